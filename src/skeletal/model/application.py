@@ -1,0 +1,117 @@
+"""The parameters of one application of a stroke along a path (DESIGN §2.2)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from skeletal.errors import GeometryError, InputError
+from skeletal.geometry.path import Subpath
+from skeletal.geometry.spline import smooth_through
+from skeletal.geometry.svgpath import parse_path
+from skeletal.model.profile import Profile
+from skeletal.model.stroke import Stroke
+
+STYLES = ("sausage", "ribbon")
+JOINTS = ("mitre", "bevel", "round")
+
+
+def to_subpath(path, where: str = "path") -> Subpath:
+    """A path from SVG data, a :class:`Subpath`, points ``(n, 2)`` or ``{"points", "smooth"}``.
+
+    Application paths are one subpath; ``{"smooth": true}`` passes a smooth
+    spline through the points.
+    """
+    if isinstance(path, Subpath):
+        sp = path
+    elif isinstance(path, str):
+        subpaths = parse_path(path, where=where)
+        if len(subpaths) != 1:
+            raise GeometryError(f"expected one subpath, got {len(subpaths)}", where)
+        sp = subpaths[0]
+    else:
+        smooth = False
+        if isinstance(path, dict):
+            smooth = bool(path.get("smooth", False))
+            path = path.get("points")
+        pts = np.asarray(path, dtype=np.float64)
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise GeometryError("expected a list of [x, y] points", where)
+        if not np.all(np.isfinite(pts)):
+            raise GeometryError("path points must be finite numbers", where)
+        if len(pts) < 2:
+            raise GeometryError(f"a path needs at least two points, got {len(pts)}", where)
+        sp = smooth_through(pts) if smooth else Subpath.polyline(pts)
+    if not (np.all(np.isfinite(sp.ctrl)) and np.all(np.isfinite(sp.start))):
+        raise GeometryError("path coordinates must be finite", where)
+    if sp.segment_count == 0:
+        raise GeometryError("a path needs at least two points", where)
+    return sp
+
+
+@dataclass(frozen=True, eq=False)
+class Application:
+    """``width`` (page units; ``None`` = the stroke's thickness), ``shear`` in degrees,
+    ``tolerance`` the page-unit bound on flattening and refinement error."""
+
+    stroke: Stroke
+    path: Subpath
+    width: float | None = None
+    shear: float = 0.0
+    style: str = "sausage"
+    joint: str = "mitre"
+    mitre_limit: float = 4.0
+    width_profile: Profile | None = None
+    shear_profile: Profile | None = None
+    reference_points: tuple[tuple[float, float], ...] = ()
+    tolerance: float = 0.05
+
+    def __post_init__(self):
+        object.__setattr__(self, "path", to_subpath(self.path))
+        object.__setattr__(self, "width_profile", Profile.of(self.width_profile, "width_profile"))
+        object.__setattr__(self, "shear_profile", Profile.of(self.shear_profile, "shear_profile"))
+        if self.width is not None:
+            w = self.width
+            if not isinstance(w, int | float) or not math.isfinite(w) or w == 0:
+                raise InputError(f"width must be a non-zero finite number, got {w!r}", "width")
+        for name in ("shear", "mitre_limit", "tolerance"):
+            value = getattr(self, name)
+            if not isinstance(value, int | float) or not math.isfinite(value):
+                raise InputError(f"expected a finite number, got {value!r}", name)
+        if abs(self.shear) >= 90:
+            raise InputError(f"shear must be strictly between -90 and 90 degrees, got {self.shear}",
+                             "shear")
+        if self.mitre_limit < 1:
+            raise InputError(f"mitre_limit must be at least 1, got {self.mitre_limit}",
+                             "mitre_limit")
+        if self.tolerance <= 0:
+            raise InputError(f"tolerance must be positive, got {self.tolerance}", "tolerance")
+        if self.style not in STYLES:
+            raise InputError(f"style must be one of {', '.join(STYLES)}, got {self.style!r}",
+                             "style")
+        if self.joint not in JOINTS:
+            raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
+                             "joint")
+        refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
+        object.__setattr__(self, "reference_points", refs)
+        _check_reference_points(refs)
+
+    @property
+    def nominal_width(self) -> float:
+        return float(self.stroke.thickness if self.width is None else self.width)
+
+
+def _check_reference_points(refs) -> None:
+    prev_r = prev_R = 0.0
+    for i, rp in enumerate(refs):
+        where = f"reference_points/{i}"
+        if len(rp) != 2 or not all(math.isfinite(v) for v in rp):
+            raise InputError("expected [r, R] with finite numbers", where)
+        r, R = rp
+        if not (0 < r < 1 and 0 < R < 1):
+            raise InputError(f"r and R must lie strictly between 0 and 1, got [{r}, {R}]", where)
+        if r <= prev_r or R <= prev_R:
+            raise InputError("reference points must be strictly increasing in r and R", where)
+        prev_r, prev_R = r, R

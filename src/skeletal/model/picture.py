@@ -1,0 +1,197 @@
+"""A Picture: many shapes with all their coordinates in one array.
+
+Layout (like shapely's ragged arrays): ``coords`` ``(N, 2)`` holds every
+vertex; ring ``r`` is ``coords[ring_offsets[r]:ring_offsets[r+1]]`` and is
+closed if ``ring_closed[r]``; shape ``s`` owns rings
+``shape_offsets[s]:shape_offsets[s+1]``. Closed rings do not repeat their
+first vertex. Per-shape data: ``kinds`` (``"path"``, ``"points"``,
+``"image"``), ``styles``, ``radii`` (dot radius for points), ``images``
+(image payload or ``None``), ``hide_backface``. Per-vertex ``anchors`` is an
+index into the owning stroke's anchor table, or -1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from skeletal.model.style import Style
+
+KINDS = ("path", "points", "image")
+
+
+def _ro(a, dtype) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class ShapeInfo:
+    """Everything about one shape except its coordinates."""
+
+    kind: str = "path"
+    style: Style = field(default_factory=Style)
+    radius: float = 0.0
+    image: object | None = None
+    hide_backface: bool = False
+
+
+@dataclass(frozen=True, eq=False)
+class Picture:
+    coords: np.ndarray
+    ring_offsets: np.ndarray
+    ring_closed: np.ndarray
+    shape_offsets: np.ndarray
+    shapes: tuple[ShapeInfo, ...]
+    anchors: np.ndarray | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "coords", _ro(np.reshape(self.coords, (-1, 2)), np.float64))
+        object.__setattr__(self, "ring_offsets", _ro(self.ring_offsets, np.int64))
+        object.__setattr__(self, "ring_closed", _ro(self.ring_closed, bool))
+        object.__setattr__(self, "shape_offsets", _ro(self.shape_offsets, np.int64))
+        object.__setattr__(self, "shapes", tuple(self.shapes))
+        if self.anchors is None:
+            object.__setattr__(self, "anchors", _ro(np.full(len(self.coords), -1), np.int32))
+        else:
+            object.__setattr__(self, "anchors", _ro(self.anchors, np.int32))
+
+    # -- construction -------------------------------------------------------
+    @staticmethod
+    def empty() -> Picture:
+        return Picture(np.zeros((0, 2)), [0], [], [0], ())
+
+    @staticmethod
+    def build(parts: Sequence[tuple[ShapeInfo, Sequence[tuple[np.ndarray, bool]]]]) -> Picture:
+        """From ``[(info, [(ring_coords, closed), ...]), ...]``."""
+        coords, ring_off, closed, shape_off = [], [0], [], [0]
+        n = 0
+        for _, rings in parts:
+            for pts, is_closed in rings:
+                pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
+                coords.append(pts)
+                n += len(pts)
+                ring_off.append(n)
+                closed.append(bool(is_closed))
+            shape_off.append(len(closed))
+        xy = np.concatenate(coords) if coords else np.zeros((0, 2))
+        return Picture(xy, ring_off, closed, shape_off, tuple(info for info, _ in parts))
+
+    @staticmethod
+    def concat(pictures: Sequence[Picture]) -> Picture:
+        pictures = [p for p in pictures if p.shape_count]
+        if not pictures:
+            return Picture.empty()
+        if len(pictures) == 1:
+            return pictures[0]
+        coords = np.concatenate([p.coords for p in pictures])
+        vshift = np.cumsum([0] + [len(p.coords) for p in pictures[:-1]])
+        rshift = np.cumsum([0] + [p.ring_count for p in pictures[:-1]])
+        ring_off = np.concatenate(
+            [[0]] + [p.ring_offsets[1:] + s for p, s in zip(pictures, vshift, strict=True)]
+        )
+        shape_off = np.concatenate(
+            [[0]] + [p.shape_offsets[1:] + s for p, s in zip(pictures, rshift, strict=True)]
+        )
+        closed = np.concatenate([p.ring_closed for p in pictures])
+        shapes = tuple(s for p in pictures for s in p.shapes)
+        anchors = np.concatenate([p.anchors for p in pictures])
+        return Picture(coords, ring_off, closed, shape_off, shapes, anchors)
+
+    # -- access -------------------------------------------------------------
+    @property
+    def shape_count(self) -> int:
+        return len(self.shapes)
+
+    @property
+    def ring_count(self) -> int:
+        return len(self.ring_closed)
+
+    def ring(self, r: int) -> np.ndarray:
+        return self.coords[self.ring_offsets[r] : self.ring_offsets[r + 1]]
+
+    def rings_of(self, s: int) -> Iterator[tuple[np.ndarray, bool]]:
+        for r in range(self.shape_offsets[s], self.shape_offsets[s + 1]):
+            yield self.ring(r), bool(self.ring_closed[r])
+
+    def ring_shape(self) -> np.ndarray:
+        """Index of the owning shape for every ring, ``(R,)``."""
+        return np.repeat(np.arange(self.shape_count), np.diff(self.shape_offsets))
+
+    def vertex_ring(self) -> np.ndarray:
+        """Index of the owning ring for every vertex, ``(N,)``."""
+        return np.repeat(np.arange(self.ring_count), np.diff(self.ring_offsets))
+
+    def bounds(self) -> np.ndarray:
+        """``[xmin, ymin, xmax, ymax]`` of all vertices (dot radii included)."""
+        if not len(self.coords):
+            return np.zeros(4)
+        lo, hi = self.coords.min(axis=0), self.coords.max(axis=0)
+        if any(s.kind == "points" for s in self.shapes):
+            r = max(s.radius for s in self.shapes)
+            lo, hi = lo - r, hi + r
+        return np.concatenate([lo, hi])
+
+    def signed_areas(self) -> np.ndarray:
+        """Shoelace signed area of every ring, ``(R,)`` (positive = clockwise on a y-down page)."""
+        return ring_signed_areas(self.coords, self.ring_offsets)
+
+    # -- derived pictures -----------------------------------------------------
+    def with_geometry(self, coords, ring_offsets=None, anchors=None) -> Picture:
+        """Same shapes with new vertices (and ring sizes, if they changed)."""
+        ro = self.ring_offsets if ring_offsets is None else ring_offsets
+        if anchors is None and ring_offsets is None:
+            anchors = self.anchors
+        return Picture(coords, ro, self.ring_closed, self.shape_offsets, self.shapes, anchors)
+
+    def transformed(self, matrix) -> Picture:
+        """Apply a 2x3 affine matrix ``[[a, c, e], [b, d, f]]`` to every vertex."""
+        m = np.asarray(matrix, dtype=np.float64)
+        scale = float(np.sqrt(abs(np.linalg.det(m[:, :2]))))
+        shapes = tuple(
+            ShapeInfo(s.kind, s.style, s.radius * scale, s.image, s.hide_backface)
+            if s.kind == "points"
+            else s
+            for s in self.shapes
+        )
+        return Picture(
+            self.coords @ m[:, :2].T + m[:, 2],
+            self.ring_offsets,
+            self.ring_closed,
+            self.shape_offsets,
+            shapes,
+            self.anchors,
+        )
+
+    def select(self, keep: np.ndarray) -> Picture:
+        """Only the shapes where ``keep`` (``(S,)`` bool) is true."""
+        keep = np.asarray(keep, dtype=bool)
+        if keep.all():
+            return self
+        parts = []
+        for s in np.flatnonzero(keep):
+            parts.append((self.shapes[s], list(self.rings_of(int(s)))))
+        pic = Picture.build(parts)
+        vkeep = keep[self.ring_shape()][self.vertex_ring()] if self.ring_count else keep[:0]
+        return pic.with_geometry(pic.coords, anchors=self.anchors[vkeep])
+
+
+def ring_signed_areas(coords: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """Signed shoelace area of each ring ``coords[offsets[r]:offsets[r+1]]``."""
+    n = len(offsets) - 1
+    if n == 0 or len(coords) == 0:
+        return np.zeros(n)
+    idx = np.arange(len(coords))
+    ring = np.repeat(np.arange(n), np.diff(offsets))
+    nxt = idx + 1
+    last = offsets[1:] - 1
+    sizes = np.diff(offsets)
+    nxt[last[sizes > 0]] = offsets[:-1][sizes > 0]
+    x, y = coords[:, 0], coords[:, 1]
+    cross = x * y[nxt] - x[nxt] * y
+    out = np.zeros(n)
+    np.add.at(out, ring, cross)
+    return 0.5 * out

@@ -1,0 +1,52 @@
+"""Flesh shapes as drawn in a definition (or on a page), before flattening."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from skeletal.geometry.path import Path
+from skeletal.model.style import Style
+
+
+@dataclass(frozen=True, eq=False)
+class PathShape:
+    """Lines and curves: covers ``polygon``, ``polyline`` and ``path`` items.
+
+    ``anchor`` is one anchor ID for the whole shape, or (for a shape whose
+    subpaths are all straight) a tuple with one ID or ``None`` per node.
+    ``backface == "hide"`` hides a closed shape whose orientation reverses.
+    """
+
+    subpaths: Path
+    style: Style = field(default_factory=Style)
+    anchor: str | tuple[str | None, ...] | None = None
+    backface: str = "show"
+
+
+@dataclass(frozen=True, eq=False)
+class PointsShape:
+    """Dots of ``radius`` (definition units) centred at ``points`` ``(n, 2)``."""
+
+    points: np.ndarray
+    radius: float = 1.0
+    style: Style = field(default_factory=Style)
+    anchor: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class ImageShape:
+    """A sampled image (RGBA ``uint8`` ``(h, w, 4)``) placed in a rectangle."""
+
+    pixels: np.ndarray
+    x: float
+    y: float
+    width: float
+    height: float
+    href: str = ""
+    style: Style = field(default_factory=Style)
+    anchor: str | None = None
+
+
+Shape = PathShape | PointsShape | ImageShape
