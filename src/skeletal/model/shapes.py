@@ -49,4 +49,21 @@ class ImageShape:
     anchor: str | None = None
 
 
-Shape = PathShape | PointsShape | ImageShape
+
+
+@dataclass(frozen=True, eq=False)
+class ApplicationShape:
+    """A stroke application inside a definition's flesh (higher-order strokes).
+
+    ``stroke`` names a stroke of the owning scope (it may be the definition
+    itself: a recursive stroke); ``path`` is in definition coordinates;
+    ``params`` holds the remaining :class:`~skeletal.model.Application`
+    keyword arguments (``width``, ``shear``, ``style``, …).
+    """
+
+    stroke: str
+    path: object
+    params: dict = field(default_factory=dict)
+
+
+Shape = PathShape | PointsShape | ImageShape | ApplicationShape

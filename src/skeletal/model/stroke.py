@@ -7,10 +7,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skeletal.errors import GeometryError, InputError
-from skeletal.geometry.flatten import flatten
-from skeletal.geometry.outline import stroke_outline
-from skeletal.model.picture import Picture, ShapeInfo
-from skeletal.model.shapes import ImageShape, PathShape, PointsShape, Shape
+from skeletal.model.drawing import shapes_picture
+from skeletal.model.picture import Picture
+from skeletal.model.shapes import Shape
 
 #: Flesh curves are flattened to this fraction of the backbone length when the
 #: default thickness is measured.
@@ -43,11 +42,18 @@ class Stroke:
     keyframes: tuple = ()
     recursion: dict | None = None
     name: str = ""
+    scope: dict = field(default_factory=dict, repr=False, compare=False)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @staticmethod
     def create(backbone, shapes, thickness: float | None = None, anchors=(), keyframes=(),
-               recursion=None, name: str = "") -> Stroke:
+               recursion=None, name: str = "", scope: dict | None = None) -> Stroke:
+        """Check and build a definition.
+
+        ``scope`` maps stroke names to strokes for applications inside the
+        flesh (it may be filled in after creation, so strokes can refer to each
+        other and to themselves).
+        """
         bb = np.asarray(backbone, dtype=np.float64)
         if bb.shape != (2, 2) or not np.all(np.isfinite(bb)):
             raise GeometryError("backbone must be two finite points [[x0, y0], [x1, y1]]",
@@ -58,7 +64,8 @@ class Stroke:
         if not shapes:
             raise GeometryError("stroke has no flesh", "flesh")
         bb.setflags(write=False)
-        stroke = Stroke(bb, 1.0, shapes, tuple(anchors), tuple(keyframes), recursion, name)
+        stroke = Stroke(bb, 1.0, shapes, tuple(anchors), tuple(keyframes), recursion, name,
+                        {} if scope is None else scope)
         if thickness is None:
             b = stroke.backbone_length
             pic = stroke.flesh(_MEASURE_TOLERANCE * b)
@@ -110,75 +117,8 @@ class Stroke:
         key = float(tolerance)
         pic = self._cache.get(key)
         if pic is None:
-            pic = _flesh_picture(self, key)
+            pic = shapes_picture(self.shapes, key, self.anchor_index)
             if len(self._cache) > 16:
                 self._cache.clear()
             self._cache[key] = pic
         return pic
-
-
-def _flesh_picture(stroke: Stroke, tolerance: float) -> Picture:
-    parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
-    for shape in stroke.shapes:
-        parts.extend(_shape_parts(stroke, shape, tolerance))
-    pic = Picture.build([(info, rings) for info, rings, _ in parts])
-    anchors = np.concatenate([a for *_, a in parts]) if parts else np.zeros(0, np.int32)
-    return pic.with_geometry(pic.coords, anchors=anchors)
-
-
-def _anchor_ids(stroke: Stroke, anchor, n: int) -> np.ndarray:
-    if anchor is None:
-        return np.full(n, -1, np.int32)
-    if isinstance(anchor, str):
-        return np.full(n, stroke.anchor_index(anchor), np.int32)
-    return np.array([-1 if a is None else stroke.anchor_index(a) for a in anchor], np.int32)
-
-
-def _shape_parts(stroke: Stroke, shape: Shape, tolerance: float):
-    if isinstance(shape, PointsShape):
-        pts = np.asarray(shape.points, dtype=np.float64).reshape(-1, 2)
-        info = ShapeInfo("points", shape.style, float(shape.radius))
-        return [(info, [(pts, False)], _anchor_ids(stroke, shape.anchor, len(pts)))]
-    if isinstance(shape, ImageShape):
-        x, y, w, h = shape.x, shape.y, shape.width, shape.height
-        rect = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]], dtype=np.float64)
-        info = ShapeInfo("image", shape.style, image=shape)
-        return [(info, [(rect, True)], _anchor_ids(stroke, shape.anchor, 4))]
-    return _path_parts(stroke, shape, tolerance)
-
-
-def _path_parts(stroke: Stroke, shape: PathShape, tolerance: float):
-    style = shape.style
-    per_vertex = isinstance(shape.anchor, tuple)
-    rings, ids = [], []
-    offset = 0
-    for sp in shape.subpaths:
-        pts, _ = flatten(sp, tolerance)
-        rings.append((pts, sp.closed))
-        if per_vertex:
-            nodes = sp.segment_count + (0 if sp.closed else 1)
-            ids.append(_anchor_ids(stroke, shape.anchor[offset : offset + nodes], nodes))
-            offset += nodes
-    if not per_vertex:
-        ids = [_anchor_ids(stroke, shape.anchor, len(p)) for p, _ in rings]
-    hide = shape.backface == "hide"
-    outline = style.stroke is not None and style.stroke_mode == "outline" and style.stroke_width > 0
-    parts = []
-    if style.fill is not None or (style.stroke is not None and not outline):
-        kept = style.with_(stroke=None) if outline else style
-        parts.append((ShapeInfo("path", kept, hide_backface=hide), rings,
-                      np.concatenate(ids) if ids else np.zeros(0, np.int32)))
-    if outline:
-        if per_vertex:
-            raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
-                             "use \"stroke_mode\": \"hairline\"", "anchor")
-        out_rings, out_ids = [], []
-        for (pts, closed), vid in zip(rings, ids, strict=True):
-            for ring in stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
-                                       style.stroke_linecap, style.stroke_miterlimit, tolerance):
-                out_rings.append((ring, True))
-                out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
-        info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
-                         hide_backface=hide)
-        parts.append((info, out_rings, np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)))
-    return parts

@@ -1,0 +1,192 @@
+"""The bend kernel: straight-frame coordinates ``(X, Y)`` to the page (DESIGN §2.3).
+
+``X`` is arc length along the flattened path, ``Y`` the lateral offset along
+the normal ``N = rot(T)`` (both page units). One vectorised call maps any
+number of points: the mitre mapping of the paper, the no-fold clamp on the
+concave side, bevel and round joint zones on the convex side of corners, and
+straight continuation past the free ends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skeletal.errors import GeometryError
+
+SMOOTH, MITRE, BEVEL, ROUND = 0, 1, 2, 3
+JOINT_CODES = {"mitre": MITRE, "bevel": BEVEL, "round": ROUND}
+
+#: Relative length below which a segment counts as zero-length and is dropped.
+_ZERO = 1e-12
+#: |N_in + N_out| below this is an exact reversal (cusp).
+_CUSP = 1e-9
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class BendPath:
+    """Frames of a polyline path, precomputed once per application.
+
+    Per vertex (``M+1``): ``points``, arc length ``S``, bisector ``B`` and
+    ``joint`` code (``SMOOTH`` vertices and free ends use the plain mitre
+    mapping). Per segment (``M``): ``T``, ``N``, length ``L`` and the end
+    projections ``a0 = B_j·T``, ``b0 = B_j·N``, ``a1 = B_{j+1}·T``,
+    ``b1 = B_{j+1}·N``.
+    """
+
+    points: np.ndarray
+    S: np.ndarray
+    B: np.ndarray
+    joint: np.ndarray
+    corner: np.ndarray
+    T: np.ndarray
+    N: np.ndarray
+    L: np.ndarray
+    a0: np.ndarray
+    b0: np.ndarray
+    a1: np.ndarray
+    b1: np.ndarray
+
+    @property
+    def length(self) -> float:
+        return float(self.S[-1])
+
+    @property
+    def segment_count(self) -> int:
+        return len(self.L)
+
+    def locate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Segment index ``j`` and unclamped fraction ``ξ`` of every arc length ``X``."""
+        j = np.clip(np.searchsorted(self.S, X, side="right") - 1, 0, len(self.L) - 1)
+        return j, (X - self.S[j]) / self.L[j]
+
+
+def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "mitre",
+            mitre_limit: float = 4.0) -> BendPath:
+    """Frames for the polyline ``points`` ``(m, 2)``.
+
+    ``corner`` flags vertices with a tangent discontinuity (default: every
+    interior vertex); they get ``joint`` (``mitre`` past ``mitre_limit``, the
+    SVG ratio of mitre length to width, and at cusps becomes ``bevel``).
+    Zero-length segments are dropped first.
+    """
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    c = np.ones(len(p), bool) if corner is None else np.asarray(corner, bool).copy()
+    if len(p) < 2 or not np.all(np.isfinite(p)):
+        raise GeometryError("a path needs at least two finite points", "path")
+    scale = max(float(np.abs(p).max()), 1.0)
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    keep = np.concatenate([[True], seg > _ZERO * scale])
+    if not keep.all():
+        # A dropped duplicate passes its corner flag on to the vertex it duplicates.
+        group = np.cumsum(keep) - 1
+        merged = np.zeros(int(group[-1]) + 1, bool)
+        np.logical_or.at(merged, group, c)
+        p, c = p[keep], merged
+    if len(p) < 2:
+        raise GeometryError("the path has zero length", "path")
+    d = np.diff(p, axis=0)
+    L = np.hypot(d[:, 0], d[:, 1])
+    T = d / L[:, None]
+    N = np.stack([-T[:, 1], T[:, 0]], axis=1)
+    M = len(L)
+    B = np.empty((M + 1, 2))
+    B[0], B[-1] = N[0], N[-1]
+    if M > 1:
+        s = N[:-1] + N[1:]
+        n = np.hypot(s[:, 0], s[:, 1])
+        cusp = n < _CUSP
+        B[1:-1] = np.where(cusp[:, None], T[:-1], s / np.where(cusp, 1.0, n)[:, None])
+    S = np.concatenate([[0.0], np.cumsum(L)])
+    a0 = np.einsum("ij,ij->i", B[:-1], T)
+    b0 = np.einsum("ij,ij->i", B[:-1], N)
+    a1 = np.einsum("ij,ij->i", B[1:], T)
+    b1 = np.einsum("ij,ij->i", B[1:], N)
+    code = np.zeros(M + 1, np.int8)
+    c[0] = c[-1] = False
+    if M > 1:
+        bis = b1[:-1]  # cos(turn/2) at each interior vertex; 0 at a cusp
+        kind = np.full(M - 1, JOINT_CODES[joint], np.int8)
+        past = bis * mitre_limit < 1.0 - 1e-12
+        kind = np.where((kind == MITRE) & past, BEVEL, kind)
+        code[1:-1] = np.where(c[1:-1], kind, SMOOTH)
+    return BendPath(*(_ro(a) for a in (p, S, B, code, c, T, N, L, a0, b0, a1, b1)))
+
+
+def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """Page positions ``(n, 2)`` of straight-frame points ``X``, ``Y`` (each ``(n,)``)."""
+    X = np.asarray(X, dtype=np.float64)
+    Y = np.asarray(Y, dtype=np.float64)
+    j, xi = bp.locate(X)
+    xc = np.clip(xi, 0.0, 1.0)
+    L = bp.L[j]
+    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
+    D = (1.0 - xc) * b0 + xc * b1
+    A = (1.0 - xc) * a0 + xc * a1
+    c = a1 * b0 - a0 * b1
+    # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lim = np.where(c != 0.0, L * D * D / np.abs(c), np.inf)
+    Yc = np.where(Y * c < 0.0, np.sign(Y) * np.minimum(np.abs(Y), lim), Y)
+    flat = D <= 1e-12
+    Ds = np.where(flat, 1.0, D)
+    T = bp.T[j]
+    Yp = (1.0 - xc)[:, None] * bp.B[j] + xc[:, None] * bp.B[j + 1]
+    base = bp.points[j] + (X - bp.S[j])[:, None] * T
+    k = np.where(flat, 0.0, Yc / Ds)
+    out = base + k[:, None] * Yp
+    if not np.any(bp.joint[1:-1] >= BEVEL):
+        return out
+    # Joint zones: convex side of a bevel/round corner, past the segment's end normal.
+    jf, jn = bp.joint[j + 1], bp.joint[j]
+    far = (jf >= BEVEL) & (Yc * a1 > 0.0) & (Yc * A > (1.0 - xi) * L * D)
+    near = (jn >= BEVEL) & (Yc * a0 < 0.0) & (Yc * A < -xi * L * D) & ~far
+    zone = far | near
+    if not zone.any():
+        return out
+    idx = np.flatnonzero(zone)
+    isfar = far[idx]
+    v = np.where(isfar, j[idx] + 1, j[idx])
+    C = bp.points[v]
+    Bc = bp.B[v]
+    bc = np.where(isfar, b1[idx], b0[idx])
+    y = Yc[idx]
+    yp = Yp[idx]
+    d = base[idx] - C
+    lam = np.empty(len(idx))
+    rnd = np.where(isfar, jf[idx], jn[idx]) == ROUND
+    if rnd.any():
+        # Lines of constant Y are arcs of radius |Y| about the corner.
+        alpha = np.einsum("ij,ij->i", yp[rnd], yp[rnd])
+        beta = np.einsum("ij,ij->i", yp[rnd], d[rnd])
+        gamma = np.einsum("ij,ij->i", d[rnd], d[rnd]) - y[rnd] ** 2
+        disc = np.sqrt(np.maximum(beta * beta - alpha * gamma, 0.0))
+        lam[rnd] = (-beta + np.sign(y[rnd]) * disc) / alpha
+    bev = ~rnd
+    if bev.any():
+        # Bevel lines: (Q - C)·B = Y·(B·N), perpendicular to the bisector.
+        den = np.einsum("ij,ij->i", yp[bev], Bc[bev])
+        num = y[bev] * bc[bev] - np.einsum("ij,ij->i", d[bev], Bc[bev])
+        lam[bev] = num / np.where(np.abs(den) < 1e-12, 1e-12, den)
+    out[idx] = base[idx] + lam[:, None] * yp
+    return out
+
+
+def naive(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """The naive method (paper, Fig. 9b): offset along interpolated vertex normals.
+
+    Kept as the baseline that folds; not used for drawing.
+    """
+    j, xi = bp.locate(np.asarray(X, dtype=np.float64))
+    xc = np.clip(xi, 0.0, 1.0)[:, None]
+    n = (1.0 - xc) * bp.B[j] + xc * bp.B[j + 1]
+    n /= np.maximum(np.hypot(n[:, 0], n[:, 1]), 1e-300)[:, None]
+    base = bp.points[j] + (np.asarray(X) - bp.S[j])[:, None] * bp.T[j]
+    return base + np.asarray(Y)[:, None] * n

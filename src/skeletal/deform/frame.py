@@ -1,0 +1,142 @@
+"""The straight frame (DESIGN §2.2 steps 1–2, §2.5, §2.6).
+
+Flesh points in definition units ``(px, py)`` (along ``u`` and ``v`` from B0)
+go to arc length ``X`` and lateral offset ``Y`` on the straightened path:
+first sections (reference points) and anchoring, then width profile and
+shear. Refinement happens between the two steps, so the width/shear map is
+evaluated at every refined point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skeletal.errors import InputError
+from skeletal.model.application import Application
+from skeletal.model.stroke import Stroke
+
+
+@dataclass(frozen=True, eq=False)
+class Sections:
+    """Backbone breakpoints ``r`` (definition units) and path breakpoints ``R`` (page units)."""
+
+    r: np.ndarray
+    R: np.ndarray
+    delta: np.ndarray  # Δ per section
+    scale_x: np.ndarray  # s_i / b_i per section
+
+    def of(self, x: np.ndarray) -> np.ndarray:
+        """Section index of backbone positions ``x`` (definition units; outside → end sections)."""
+        return np.clip(np.searchsorted(self.r, x, side="right") - 1, 0, len(self.delta) - 1)
+
+
+def sections(stroke: Stroke, app: Application, s: float) -> Sections:
+    b, t = stroke.backbone_length, stroke.thickness
+    K = app.nominal_width / t
+    refs = np.array(app.reference_points, dtype=np.float64).reshape(-1, 2)
+    r = np.concatenate([[0.0], refs[:, 0], [1.0]]) * b
+    R = np.concatenate([[0.0], refs[:, 1], [1.0]]) * s
+    scale_x = np.diff(R) / np.diff(r)
+    delta = scale_x / abs(K) - 1.0
+    return Sections(r, R, delta, scale_x)
+
+
+def anchor_chains(stroke: Stroke, sec: Sections) -> np.ndarray:
+    """``ā`` of every anchor in every section: ``(n_anchors, n_sections, 2)``.
+
+    ``ā⁰ = a⁰`` and ``āⁿ = āⁿ⁻¹·Δ + aⁿ`` (paper, Higher Order Anchoring), in
+    definition units along ``u``, ``v``, relative to each section's start.
+    """
+    n = len(stroke.anchors)
+    out = np.zeros((n, len(sec.delta), 2))
+    if not n:
+        return out
+    local = _anchor_local(stroke)
+    origin = np.stack([sec.r[:-1], np.zeros(len(sec.delta))], axis=1)
+    for i in _parent_order(stroke):
+        out[i] = local[i] - origin
+        parent = stroke.anchors[i].parent
+        if parent is not None:
+            out[i] += out[parent] * sec.delta[:, None]
+    return out
+
+
+def _anchor_local(stroke: Stroke) -> np.ndarray:
+    at = np.array([a.at for a in stroke.anchors], dtype=np.float64).reshape(-1, 2)
+    px, py = stroke.local(at)
+    return np.stack([px, py], axis=1)
+
+
+def _parent_order(stroke: Stroke) -> list[int]:
+    """Anchor indices with every parent before its children (a cycle raises)."""
+    order, state = [], {}
+    for start in range(len(stroke.anchors)):
+        chain, i = [], start
+        while i is not None and state.get(i) != 2:
+            if state.get(i) == 1:
+                names = " → ".join(stroke.anchors[k].name for k in chain + [i])
+                raise InputError(f"anchor parents form a cycle: {names}", "anchors")
+            state[i] = 1
+            chain.append(i)
+            i = stroke.anchors[i].parent
+        for k in reversed(chain):
+            state[k] = 2
+            order.append(k)
+    return order
+
+
+def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarray,
+                   py: np.ndarray, anchors: np.ndarray):
+    """Straight-frame ``X``, ``Y`` before width/shear, and per-point weight ``g``.
+
+    Plain points: ``X = x·s``, ``Y = y·t·K`` within their section. Anchored
+    points: ``P = K·(p + āⁿ·Δ)`` (relative to the section start) with ``K``
+    taken from the width at the anchor-origin's own place; ``|K|`` along the
+    path, signed ``K`` across it (negative widths flip, never reverse).
+    ``g`` is 1 where the width profile still has to act, 0 where it is
+    already inside the anchored point's ``K``.
+    """
+    K = app.nominal_width / stroke.thickness
+    plain = anchors < 0
+    X = np.empty(len(px))
+    Y = np.empty(len(px))
+    if plain.any():
+        i = sec.of(px[plain])
+        X[plain] = sec.R[i] + (px[plain] - sec.r[i]) * sec.scale_x[i]
+        Y[plain] = py[plain] * K
+    if not plain.all():
+        ids = anchors[~plain]
+        local = _anchor_local(stroke)
+        i = sec.of(local[ids, 0])
+        d = sec.delta[i]
+        abar = anchor_chains(stroke, sec)[ids, i]
+        own_x = local[ids, 0] - sec.r[i]
+        # The anchor-origin's own place on the path: K·(aⁿ + āⁿ·Δ).
+        place = sec.R[i] + abs(K) * (own_x + abar[:, 0] * d)
+        k = np.full(len(ids), K)
+        if app.width_profile is not None:
+            k = K * app.width_profile(place / sec.R[-1])
+        X[~plain] = sec.R[i] + np.abs(k) * (px[~plain] - sec.r[i] + abar[:, 0] * d)
+        Y[~plain] = k * (py[~plain] + abar[:, 1] * d)
+    return X, Y, plain.astype(np.float64)
+
+
+def width_shear(app: Application, sec: Sections, theta, X, Y, g):
+    """Apply width profile and shear in the straight frame: returns ``X'``, ``Y'``.
+
+    ``theta(X)`` gives the normal's page angle (radians) for the ribbon style.
+    """
+    s = sec.R[-1]
+    u = X / s
+    f = np.ones_like(X) if app.width_profile is None else app.width_profile(u)
+    fe = g * f + (1.0 - g)
+    phi = np.full_like(X, np.radians(app.shear))
+    if app.shear_profile is not None:
+        phi = phi + np.radians(app.shear_profile(u))
+    if app.style == "ribbon":
+        # The width arrow keeps the page direction it has at the start.
+        phi = phi + (theta(X) - theta(np.zeros(1))[0])
+    lat = Y * fe
+    return X + lat * np.sin(phi), lat * np.cos(phi)

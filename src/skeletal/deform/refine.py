@@ -1,0 +1,116 @@
+"""Extra points (DESIGN §2.4): refine flesh edges before bending.
+
+Edges are refined in the anchored straight frame, where they are straight:
+first split where they cross a partition boundary (the arc length of every
+path vertex), then halved until the mapped midpoint of each piece lies within
+``tolerance`` (page units) of the mapped chord.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+#: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
+MAX_DEPTH = 16
+
+
+def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
+           ring_refine: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
+           split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
+           tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
+
+    ``pts`` ``(N, k)`` are straight-frame points (columns beyond the first two
+    are interpolated too); ``mapping`` takes such rows to the page.
+    ``split_x(rows)`` gives the bending arc length of rows (where partitions
+    apply); ``partitions`` are sorted arc lengths. Rings with
+    ``ring_refine[r] == False`` (dots) are mapped vertex by vertex.
+    """
+    n = len(pts)
+    if n == 0:
+        return np.zeros((0, 2)), np.asarray(ring_offsets)
+    sizes = np.diff(ring_offsets)
+    ring = np.repeat(np.arange(len(sizes)), sizes)
+    start = ring_offsets[:-1][ring]
+    nxt = np.arange(n) + 1
+    last = nxt == ring_offsets[1:][ring]
+    nxt[last] = start[last]
+    # Every vertex starts an edge; the last vertex of an open ring (and dots) start none.
+    has_edge = ring_refine[ring] & ~(last & ~ring_closed[ring]) & (sizes[ring] > 1)
+    e = np.flatnonzero(has_edge)
+    a, b = pts[e], pts[nxt[e]]
+    mapped = mapping(pts)
+
+    # 1. partition boundaries crossed by each edge
+    xa, xb = split_x(a), split_x(b)
+    lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
+    k0 = np.searchsorted(partitions, lo, side="right")
+    k1 = np.searchsorted(partitions, hi, side="left")
+    cnt = np.maximum(k1 - k0, 0)
+    rep = np.repeat(np.arange(len(e)), cnt)
+    kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tcut = (partitions[kk] - xa[rep]) / (xb[rep] - xa[rep])
+    tcut = np.clip(np.nan_to_num(tcut, nan=0.5), 0.0, 1.0)
+    # pieces: sorted breakpoints per edge including 0 and 1
+    edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
+    tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
+    order = np.lexsort((tval, edge_id))
+    edge_id, tval = edge_id[order], tval[order]
+    same = edge_id[1:] == edge_id[:-1]
+    pe, t0, t1 = edge_id[:-1][same], tval[:-1][same], tval[1:][same]
+    if len(pe):
+        ok = t1 > t0
+        first = np.ones(len(pe), bool)
+        first[1:] = pe[1:] != pe[:-1]
+        keep = ok | first
+        pe, t0, t1 = pe[keep], t0[keep], t1[keep]
+
+    def at(edges, t):
+        return a[edges] + t[:, None] * (b[edges] - a[edges])
+
+    q0 = np.where((t0 == 0)[:, None], mapped[e[pe]], 0.0)
+    inner = t0 > 0
+    if inner.any():
+        q0[inner] = mapping(at(pe[inner], t0[inner]))
+    q1 = np.empty_like(q0)
+    if len(pe):
+        q1[:-1] = q0[1:]
+        lastp = np.ones(len(pe), bool)
+        lastp[:-1] = pe[1:] != pe[:-1]
+        q1[lastp] = mapped[nxt[e[pe[lastp]]]]
+
+    # 2. halve until the mapped midpoint is within tolerance of the chord
+    out_e, out_t, out_q = [pe], [t0], [q0]
+    cur = (pe, t0, t1, q0, q1)
+    for _ in range(MAX_DEPTH):
+        ce, c0, c1, cq0, cq1 = cur
+        if not len(ce):
+            break
+        tm = 0.5 * (c0 + c1)
+        qm = mapping(at(ce, tm))
+        err = np.hypot(*(qm - 0.5 * (cq0 + cq1)).T)
+        bad = err > tolerance
+        if not bad.any():
+            break
+        out_e.append(ce[bad])
+        out_t.append(tm[bad])
+        out_q.append(qm[bad])
+        cur = (np.concatenate([ce[bad], ce[bad]]), np.concatenate([c0[bad], tm[bad]]),
+               np.concatenate([tm[bad], c1[bad]]), np.concatenate([cq0[bad], qm[bad]]),
+               np.concatenate([qm[bad], cq1[bad]]))
+
+    # 3. assemble: refined edge points, plus vertices that start no edge
+    fe = np.concatenate(out_e)
+    ft = np.concatenate(out_t)
+    fq = np.concatenate(out_q)
+    lone = np.flatnonzero(~has_edge)
+    vert = np.concatenate([e[fe], lone])
+    tt = np.concatenate([ft, np.zeros(len(lone))])
+    qq = np.concatenate([fq, mapped[lone]])
+    order = np.lexsort((tt, vert))
+    qq = qq[order]
+    counts = np.bincount(ring[vert], minlength=len(sizes))
+    return qq, np.concatenate([[0], np.cumsum(counts)])

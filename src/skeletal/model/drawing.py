@@ -1,0 +1,90 @@
+"""Shapes to Pictures: flattening curves and outlining strokes."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from skeletal.errors import InputError
+from skeletal.geometry.flatten import flatten
+from skeletal.geometry.outline import stroke_outline
+from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.shapes import ApplicationShape, ImageShape, PathShape, PointsShape, Shape
+
+
+def shapes_picture(shapes, tolerance: float,
+                   anchor_index: Callable[[str], int] | None = None) -> Picture:
+    """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
+
+    Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
+    outline (a nonzero union of same-orientation rings) drawn after their
+    fill. Application shapes are skipped (the deform layer evaluates them).
+    ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
+    """
+    parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
+    for shape in shapes:
+        parts.extend(_shape_parts(anchor_index, shape, tolerance))
+    pic = Picture.build([(info, rings) for info, rings, _ in parts])
+    anchors = np.concatenate([a for *_, a in parts]) if parts else np.zeros(0, np.int32)
+    return pic.with_geometry(pic.coords, anchors=anchors)
+
+
+def _anchor_ids(anchor_index, anchor, n: int) -> np.ndarray:
+    if anchor is None or anchor_index is None:
+        return np.full(n, -1, np.int32)
+    if isinstance(anchor, str):
+        return np.full(n, anchor_index(anchor), np.int32)
+    return np.array([-1 if a is None else anchor_index(a) for a in anchor], np.int32)
+
+
+def _shape_parts(anchor_index, shape: Shape, tolerance: float):
+    if isinstance(shape, ApplicationShape):
+        return []  # applications are evaluated by the deform layer, not drawn here
+    if isinstance(shape, PointsShape):
+        pts = np.asarray(shape.points, dtype=np.float64).reshape(-1, 2)
+        info = ShapeInfo("points", shape.style, float(shape.radius))
+        return [(info, [(pts, False)], _anchor_ids(anchor_index, shape.anchor, len(pts)))]
+    if isinstance(shape, ImageShape):
+        x, y, w, h = shape.x, shape.y, shape.width, shape.height
+        rect = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]], dtype=np.float64)
+        info = ShapeInfo("image", shape.style, image=shape)
+        return [(info, [(rect, True)], _anchor_ids(anchor_index, shape.anchor, 4))]
+    return _path_parts(anchor_index, shape, tolerance)
+
+
+def _path_parts(anchor_index, shape: PathShape, tolerance: float):
+    style = shape.style
+    per_vertex = isinstance(shape.anchor, tuple)
+    rings, ids = [], []
+    offset = 0
+    for sp in shape.subpaths:
+        pts, _ = flatten(sp, tolerance)
+        rings.append((pts, sp.closed))
+        if per_vertex:
+            nodes = sp.segment_count + (0 if sp.closed else 1)
+            ids.append(_anchor_ids(anchor_index, shape.anchor[offset : offset + nodes], nodes))
+            offset += nodes
+    if not per_vertex:
+        ids = [_anchor_ids(anchor_index, shape.anchor, len(p)) for p, _ in rings]
+    hide = shape.backface == "hide"
+    outline = style.stroke is not None and style.stroke_mode == "outline" and style.stroke_width > 0
+    parts = []
+    if style.fill is not None or (style.stroke is not None and not outline):
+        kept = style.with_(stroke=None) if outline else style
+        parts.append((ShapeInfo("path", kept, hide_backface=hide), rings,
+                      np.concatenate(ids) if ids else np.zeros(0, np.int32)))
+    if outline:
+        if per_vertex:
+            raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
+                             "use \"stroke_mode\": \"hairline\"", "anchor")
+        out_rings, out_ids = [], []
+        for (pts, closed), vid in zip(rings, ids, strict=True):
+            for ring in stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
+                                       style.stroke_linecap, style.stroke_miterlimit, tolerance):
+                out_rings.append((ring, True))
+                out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
+        info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
+                         hide_backface=hide)
+        parts.append((info, out_rings, np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)))
+    return parts
