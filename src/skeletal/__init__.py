@@ -1,0 +1,28 @@
+"""Skeletal strokes (Hsu, Lee & Wiseman 1993): vector pictures bent, stretched,
+sheared and twisted along paths.
+
+>>> import skeletal
+>>> doc = skeletal.load("examples/joints.json")     # doctest: +SKIP
+>>> skeletal.save(doc, "joints.svg")                # doctest: +SKIP
+"""
+
+from skeletal.api import load, load_stroke, render_bytes, save
+from skeletal.deform.apply import apply
+from skeletal.errors import SkeletalError
+from skeletal.io.document import Document
+from skeletal.model.application import Application
+from skeletal.model.picture import Picture
+from skeletal.model.stroke import Stroke
+
+__all__ = [
+    "Application",
+    "Document",
+    "Picture",
+    "SkeletalError",
+    "Stroke",
+    "apply",
+    "load",
+    "load_stroke",
+    "render_bytes",
+    "save",
+]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.deform.bend import BendPath, bend, prepare
+from skeletal.deform.bend import BendPath, bend_many, prepare
 from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
 from skeletal.deform.refine import refine
 from skeletal.geometry.flatten import flatten
@@ -35,6 +35,13 @@ def normal_angle(bp: BendPath):
     t_start = np.where(smooth[:-1], vert[:-1], theta)
     t_end = np.where(smooth[1:], vert[1:], theta)
     t_start[0], t_end[-1] = theta[0], theta[-1]
+    if M > 1:
+        # at a free end next to a smooth vertex, extrapolate half a turn: the flattened
+        # first segment's normal lags the curve's own end normal by about that much
+        if smooth[1]:
+            t_start[0] = theta[0] - 0.5 * (theta[1] - theta[0])
+        if smooth[-2]:
+            t_end[-1] = theta[-1] + 0.5 * (theta[-1] - theta[-2])
 
     def angle(X):
         j, xi = bp.locate(np.asarray(X, dtype=np.float64))
@@ -77,7 +84,7 @@ def apply(app: Application) -> Picture:
 
     def mapping(rows):
         Xs, Ys = sheared(rows)
-        return bend(bp, Xs, Ys)
+        return bend_many(bp, Xs, Ys)
 
     rows = np.stack([X, Y, g], axis=1)
     kinds = np.array([s.kind for s in flesh.shapes])

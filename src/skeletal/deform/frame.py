@@ -55,11 +55,12 @@ def anchor_chains(stroke: Stroke, sec: Sections) -> np.ndarray:
         return out
     local = _anchor_local(stroke)
     origin = np.stack([sec.r[:-1], np.zeros(len(sec.delta))], axis=1)
-    for i in _parent_order(stroke):
-        out[i] = local[i] - origin
-        parent = stroke.anchors[i].parent
-        if parent is not None:
-            out[i] += out[parent] * sec.delta[:, None]
+    parent, depth = anchor_tree(stroke)
+    for level in range(int(depth.max()) + 1):
+        ids = np.flatnonzero(depth == level)
+        out[ids] = local[ids, None, :] - origin[None, :, :]
+        if level:
+            out[ids] += out[parent[ids]] * sec.delta[None, :, None]
     return out
 
 
@@ -69,22 +70,25 @@ def _anchor_local(stroke: Stroke) -> np.ndarray:
     return np.stack([px, py], axis=1)
 
 
-def _parent_order(stroke: Stroke) -> list[int]:
-    """Anchor indices with every parent before its children (a cycle raises)."""
-    order, state = [], {}
-    for start in range(len(stroke.anchors)):
-        chain, i = [], start
-        while i is not None and state.get(i) != 2:
-            if state.get(i) == 1:
-                names = " → ".join(stroke.anchors[k].name for k in chain + [i])
-                raise InputError(f"anchor parents form a cycle: {names}", "anchors")
-            state[i] = 1
-            chain.append(i)
-            i = stroke.anchors[i].parent
-        for k in reversed(chain):
-            state[k] = 2
-            order.append(k)
-    return order
+def anchor_tree(stroke: Stroke) -> tuple[np.ndarray, np.ndarray]:
+    """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
+    n = len(stroke.anchors)
+    parent = np.array([-1 if a.parent is None else a.parent for a in stroke.anchors], np.int64)
+    depth = np.zeros(n, np.int64)
+    cur = parent.copy()
+    for _ in range(n + 1):
+        live = cur >= 0
+        if not live.any():
+            return parent, depth
+        depth[live] += 1
+        cur[live] = parent[cur[live]]
+    k = int(np.flatnonzero(cur >= 0)[0])
+    chain: list[int] = []
+    while k not in chain:
+        chain.append(k)
+        k = int(parent[k])
+    chain = [stroke.anchors[i].name for i in chain[chain.index(k):]]
+    raise InputError(f"anchor parents form a cycle: {' → '.join(chain + chain[:1])}", "anchors")
 
 
 def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarray,

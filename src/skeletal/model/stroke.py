@@ -100,10 +100,12 @@ class Stroke:
         return d @ u, d @ v
 
     def anchor_index(self, name: str) -> int:
-        for i, a in enumerate(self.anchors):
-            if a.name == name:
-                return i
-        raise InputError(f"unknown anchor {name!r}", "anchor")
+        index = self._cache.get("anchor_index")
+        if index is None:
+            index = self._cache["anchor_index"] = {a.name: i for i, a in enumerate(self.anchors)}
+        if name not in index:
+            raise InputError(f"unknown anchor {name!r}", "anchor")
+        return index[name]
 
     # -- flesh ----------------------------------------------------------------
     def flesh(self, tolerance: float) -> Picture:
@@ -119,6 +121,6 @@ class Stroke:
         if pic is None:
             pic = shapes_picture(self.shapes, key, self.anchor_index)
             if len(self._cache) > 16:
-                self._cache.clear()
+                self._cache.clear()  # memo only: recomputed on demand
             self._cache[key] = pic
         return pic

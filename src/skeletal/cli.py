@@ -1,0 +1,123 @@
+"""The ``skeletal`` command: parse arguments, call the library, write one file.
+
+Every problem with the input ends in one line ``skeletal: error: …`` on
+stderr and exit status 2; output files are written atomically, so a failed
+run leaves none behind.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from skeletal.api import load, load_stroke, save
+from skeletal.deform.apply import apply
+from skeletal.errors import InputError, SkeletalError, ValidationError
+from skeletal.model.application import JOINTS, STYLES, Application, to_subpath
+from skeletal.model.picture import Picture
+
+#: Margin around an ``apply`` result, as a fraction of its larger side.
+APPLY_MARGIN = 0.05
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="skeletal", description="Skeletal strokes: bend vector pictures "
+                                                  "along paths.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    render = sub.add_parser("render", help="draw a document to SVG, PNG, PDF or geometry JSON")
+    render.add_argument("document", help="the document (.json)")
+    _output_options(render)
+    render.set_defaults(run=_render)
+
+    app = sub.add_parser("apply", help="apply one stroke along a path")
+    app.add_argument("stroke_file", metavar="STROKE",
+                     help="a stroke definition (.json), or a document with its strokes")
+    app.add_argument("--stroke", help="the stroke to use from a document with several")
+    app.add_argument("--path", required=True, help='SVG path data, e.g. "M 0 0 C 50 -40 …"')
+    app.add_argument("--width", type=float, help="page width of the stroke (default: its "
+                                                 "thickness; negative flips it)")
+    app.add_argument("--shear", type=float, default=0.0, help="shear angle in degrees")
+    app.add_argument("--style", choices=STYLES, default="sausage")
+    app.add_argument("--joint", choices=JOINTS, default="mitre")
+    app.add_argument("--mitre-limit", type=float, default=4.0)
+    _output_options(app)
+    app.set_defaults(run=_apply)
+    return parser
+
+
+def _output_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("-o", "--output", required=True,
+                        help="output file: .svg, .png, .pdf or .json (geometry)")
+    parser.add_argument("--scale", type=float, default=1.0,
+                        help="PNG pixels / PDF points per page unit")
+    parser.add_argument("--tolerance", type=float, default=0.05,
+                        help="largest geometric error, in page units")
+    parser.add_argument("--no-fit", dest="fit", action="store_false",
+                        help="write polylines to SVG instead of fitted curves")
+
+
+def _render(args) -> None:
+    document = load(args.document)
+    save(document, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale)
+
+
+def _apply(args) -> None:
+    stroke = load_stroke(args.stroke_file, args.stroke)
+    params = {"width": args.width, "shear": args.shear, "style": args.style,
+              "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance}
+    try:
+        app = Application(stroke, to_subpath(args.path, "--path"), **params)
+    except InputError as e:
+        where = e.where if e.where in (None, "--path") else "--" + e.where.replace("_", "-")
+        raise InputError(e.message, where) from None
+    picture, canvas = framed(apply(app))
+    save(picture, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale,
+         canvas=canvas)
+
+
+def framed(picture: Picture) -> tuple[Picture, dict]:
+    """``picture`` moved onto a canvas of its bounds plus a margin."""
+    xmin, ymin, xmax, ymax = (float(v) for v in picture.bounds())
+    reach = max((0.5 * s.style.stroke_width for s in picture.shapes if s.style.stroke), default=0)
+    margin = max(APPLY_MARGIN * max(xmax - xmin, ymax - ymin), 1.0) + reach
+    moved = picture.transformed([[1.0, 0.0, margin - xmin], [0.0, 1.0, margin - ymin]])
+    return moved, {"width": xmax - xmin + 2 * margin, "height": ymax - ymin + 2 * margin}
+
+
+def error_line(error: BaseException) -> str:
+    """One line that says what went wrong."""
+    if isinstance(error, ValidationError):
+        head = f"{error.source}: " if error.source else ""
+        problems = [f"{p or '/'}: {m}" for p, m in error.problems]
+        if len(problems) > 1:
+            head += f"{len(problems)} problems: "
+        return head + "; ".join(problems)
+    if isinstance(error, OSError) and error.filename is not None:
+        return f"{error.filename}: {error.strerror or error}"
+    return " ".join(str(error).split())
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status."""
+    try:
+        args = _parser().parse_args(argv)
+        args.run(args)
+    except SystemExit as e:  # --help
+        return int(e.code or 0)
+    except _UsageError as e:
+        print(f"skeletal: error: {e}", file=sys.stderr)
+        return 2
+    except (SkeletalError, OSError, RecursionError) as e:
+        print(f"skeletal: error: {error_line(e)}", file=sys.stderr)
+        return 2
+    return 0

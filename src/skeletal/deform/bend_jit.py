@@ -1,0 +1,91 @@
+"""Optional compiled bend kernel (numba): the same mapping as :func:`bend.bend`, one
+loop per point. Used for large point sets when numba is installed
+(``pip install skeletal[fast]``); results agree with the numpy kernel to 1e-9.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from skeletal.deform.bend import BEVEL, ROUND, BendPath
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, table, out):  # pragma: no cover
+    M = Lseg.shape[0]
+    nb = table.shape[0]
+    scale = nb / S[M]
+    for i in range(X.shape[0]):
+        x = X[i]
+        y = Y[i]
+        # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
+        f = x * scale
+        if f <= 0.0:
+            j = 0
+        else:
+            j = table[min(int(f), nb - 1)]
+            while j < M - 1 and S[j + 1] <= x:
+                j += 1
+        L = Lseg[j]
+        xi = (x - S[j]) / L
+        xc = min(max(xi, 0.0), 1.0)
+        a0, b0, a1, b1 = a0s[j], b0s[j], a1s[j], b1s[j]
+        D = (1.0 - xc) * b0 + xc * b1
+        A = (1.0 - xc) * a0 + xc * a1
+        c = a1 * b0 - a0 * b1
+        if y * c < 0.0:
+            lim = L * D * D / abs(c)
+            if abs(y) > lim:
+                y = math.copysign(lim, y)
+        tx, ty = T[j, 0], T[j, 1]
+        ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
+        ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
+        bx = P[j, 0] + (x - S[j]) * tx
+        by = P[j, 1] + (x - S[j]) * ty
+        k = 0.0 if D <= 1e-12 else y / D
+        qx = bx + k * ypx
+        qy = by + k * ypy
+        jf, jn = joint[j + 1], joint[j]
+        v = -1
+        if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
+            v, kind, bc = j + 1, jf, b1
+        elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
+            v, kind, bc = j, jn, b0
+        if v >= 0:
+            dx, dy = bx - P[v, 0], by - P[v, 1]
+            if kind == ROUND:
+                alpha = ypx * ypx + ypy * ypy
+                beta = ypx * dx + ypy * dy
+                gamma = dx * dx + dy * dy - y * y
+                disc = math.sqrt(max(beta * beta - alpha * gamma, 0.0))
+                lam = (-beta + math.copysign(disc, y)) / alpha if y != 0.0 else -beta / alpha
+            else:
+                den = ypx * B[v, 0] + ypy * B[v, 1]
+                if abs(den) < 1e-12:
+                    den = 1e-12
+                lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
+            qx = bx + lam * ypx
+            qy = by + lam * ypy
+        out[i, 0] = qx
+        out[i, 1] = qy
+
+
+def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """Compiled equivalent of :func:`skeletal.deform.bend.bend`."""
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    Y = np.ascontiguousarray(Y, dtype=np.float64)
+    out = np.empty((len(X), 2))
+    _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
+            _buckets(bp), out)
+    return out
+
+
+def _buckets(bp: BendPath) -> np.ndarray:
+    """Segment index at the start of each of ``4·M`` equal arc-length buckets."""
+    nb = 4 * bp.segment_count
+    edges = np.arange(nb) * (bp.length / nb)
+    j = np.searchsorted(bp.S, edges, side="right") - 1
+    return np.clip(j, 0, bp.segment_count - 1).astype(np.int64)

@@ -1,0 +1,119 @@
+"""Subpaths to polylines within a tolerance, with the corners marked (DESIGN §2.3).
+
+Straight segments stay exact (no interior points). Each cubic is cut into
+``n = ceil(sqrt(max|B''| / (8 tolerance)))`` equal parameter pieces (see
+:func:`skeletal.geometry.bezier.uniform_piece_counts`): the Hausdorff distance
+between curve and polyline is then at most ``tolerance``, in coordinate units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skeletal.errors import GeometryError, InputError
+from skeletal.geometry.bezier import end_directions, uniform_piece_counts
+from skeletal.geometry.path import LINE, Subpath
+
+#: Junctions whose tangent directions differ by more than this (radians) are corners.
+CORNER_ANGLE = 1e-4
+#: Control-point differences below this fraction of the coordinates' magnitude are rounding noise.
+DEGENERATE = 1e-13
+#: Most points one subpath may flatten to (a guard against absurd tolerances).
+MAX_POINTS = 10_000_000
+
+
+def check_tolerance(tolerance) -> float:
+    """``tolerance`` as a positive finite float, else :class:`InputError`."""
+    try:
+        tol = float(tolerance)
+    except (TypeError, ValueError):
+        tol = math.nan
+    if not (math.isfinite(tol) and tol > 0):
+        raise InputError(f"expected a positive number, got {tolerance!r}", "tolerance")
+    return tol
+
+
+def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """The polyline ``(points (m, 2), corner (m,) bool)`` of ``sp``, read-only arrays.
+
+    Every point of the curve is within ``tolerance`` (coordinate units) of the
+    polyline and every point of the polyline within ``tolerance`` of the curve.
+    Consecutive duplicate points are removed; segments whose control points all
+    coincide (up to rounding) are dropped. ``corner`` is True where the tangent
+    direction jumps by more than :data:`CORNER_ANGLE` at a segment junction
+    (using the first non-vanishing derivative where control points coincide
+    with end points) and at both ends of an open subpath; points inside a curve
+    are smooth. A closed subpath's points do not repeat the start, and
+    ``corner[0]`` describes the join of the last segment into the first. A
+    subpath without (non-degenerate) segments gives its start, a corner.
+    """
+    tol = check_tolerance(tolerance)
+    cubics = sp.cubics()
+    if not (np.all(np.isfinite(cubics)) and np.all(np.isfinite(sp.start))):
+        raise GeometryError("subpath coordinates must be finite", "path")
+    eps = DEGENERATE * (float(np.abs(cubics).max()) if len(cubics) else 0.0)
+    keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
+    cub, kinds = cubics[keep], sp.kinds[keep]
+    if len(cub) == 0:
+        return _frozen(sp.start[None].copy()), _frozen(np.ones(1, bool))
+
+    pieces = np.where(kinds == LINE, 1, uniform_piece_counts(cub, tol))
+    total = int(pieces.sum())
+    if total > MAX_POINTS:
+        raise GeometryError(f"flattening to tolerance {tol:g} needs {total} points "
+                            f"(more than {MAX_POINTS}); use a larger tolerance", "tolerance")
+    first = np.cumsum(pieces) - pieces
+    seg = np.repeat(np.arange(len(cub)), pieces)
+    t = ((np.arange(total) - first[seg]) / pieces[seg])[:, None]
+    s = 1.0 - t
+    pts = (s * s * s) * cub[seg, 0]
+    pts += (3.0 * s * s * t) * cub[seg, 1]
+    pts += (3.0 * s * t * t) * cub[seg, 2]
+    pts += (t * t * t) * cub[seg, 3]
+
+    d_start, d_end = end_directions(cub, eps)
+    corner = np.zeros(total, bool)
+    corner[first[1:]] = _turn(d_end[:-1], d_start[1:]) > CORNER_ANGLE
+    if sp.closed:
+        corner[0] = _turn(d_end[-1:], d_start[:1])[0] > CORNER_ANGLE
+    else:
+        pts = np.vstack([pts, cub[-1, 3][None]])
+        corner = np.append(corner, True)
+        corner[0] = True
+    pts, corner = drop_repeats(pts, corner, sp.closed)
+    return _frozen(pts), _frozen(corner)
+
+
+def flatten_path(subpaths, tolerance: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """:func:`flatten` applied to each subpath, in order."""
+    return [flatten(sp, tolerance) for sp in subpaths]
+
+
+def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angles (radians, in ``[0, π]``) between unit direction rows ``a`` and ``b``."""
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    dot = np.sum(a * b, axis=1)
+    return np.arctan2(np.abs(cross), dot)
+
+
+def drop_repeats(pts: np.ndarray, flags: np.ndarray, closed: bool):
+    """``(pts, flags)`` without consecutive equal points (nor, if ``closed``, a last point
+    equal to the first); the flags of each dropped run are or-ed into the kept point."""
+    if len(pts) == 0:
+        return pts, flags
+    run_start = np.ones(len(pts), bool)
+    run_start[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+    idx = np.flatnonzero(run_start)
+    flags = np.logical_or.reduceat(flags, idx)
+    pts = pts[idx]
+    if closed and len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
+        flags[0] |= flags[-1]
+        pts, flags = pts[:-1], flags[:-1]
+    return pts, flags
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a

@@ -1,0 +1,164 @@
+"""The area covered by stroking a polyline, as rings to fill (SVG stroke geometry).
+
+Each segment gives one ring: its rectangle, merged with the join piece at its
+end vertex (mitre quadrilateral, bevel triangle or round wedge, on the outer
+side of the turn) and with the caps of an open polyline's ends. Every ring is a
+simple polygon with positive shoelace area; the union of the rings (nonzero
+fill) is the stroke. Round parts are inscribed polygons whose chords stay
+within ``tolerance`` of the true circle, so the result never covers more than
+the exact stroke and misses at most ``tolerance`` (units of the points).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skeletal.errors import InputError
+from skeletal.geometry.flatten import check_tolerance, drop_repeats
+
+JOINS = ("miter", "round", "bevel")
+CAPS = ("butt", "round", "square")
+
+# ring slots, in drawing order (right side forward, end, left side back, start)
+_A_RIGHT, _B_RIGHT, _ARC_RIGHT, _B_RIGHT_NEXT, _CENTRE, _B_LEFT_NEXT, _ARC_LEFT, _B_LEFT, \
+    _A_LEFT, _ARC_START = range(10)
+#: Joins turning by less than this many tolerances (times the half width) are left out.
+_NEGLIGIBLE = 1e-3
+
+
+def stroke_outline(points, closed: bool, width: float, join: str, cap: str, miterlimit: float,
+                   tolerance: float, *, corners=None) -> list[np.ndarray]:
+    """Rings ``(k, 2)`` (first point not repeated) whose nonzero union is the stroke's area.
+
+    ``points`` ``(m, 2)`` is the polyline (``closed``: the last point joins the
+    first; a repeated first point is ignored), ``width`` the full stroke width,
+    ``join`` ``'miter' | 'round' | 'bevel'``, ``cap`` ``'butt' | 'round' |
+    'square'``, ``miterlimit`` the SVG ratio of mitre length to width (≥ 1;
+    beyond it the join is bevelled). Round joins and caps are flattened to
+    ``tolerance``. Every ring has positive shoelace area. Optional ``corners``
+    ``(m,)`` bool marks the vertices that are true corners: the others (the
+    smooth vertices of a flattened curve) get round joins, the exact limit of
+    a curve's stroke. A single point gives a disc (round cap), a square
+    (square cap) or nothing (butt cap). Rings are read-only views of one array.
+    """
+    tol = check_tolerance(tolerance)
+    if join not in JOINS:
+        raise InputError(f"expected one of {', '.join(JOINS)}, got {join!r}", "join")
+    if cap not in CAPS:
+        raise InputError(f"expected one of {', '.join(CAPS)}, got {cap!r}", "cap")
+    if not (isinstance(miterlimit, int | float) and math.isfinite(miterlimit) and miterlimit >= 1):
+        raise InputError(f"expected a number ≥ 1, got {miterlimit!r}", "miterlimit")
+    if not (isinstance(width, int | float) and math.isfinite(width) and width >= 0):
+        raise InputError(f"expected a non-negative number, got {width!r}", "width")
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if not np.all(np.isfinite(p)):
+        raise InputError("expected finite coordinates", "points")
+    flags = np.ones(len(p), bool) if corners is None else np.asarray(corners, bool).reshape(-1)
+    if len(flags) != len(p):
+        raise InputError(f"expected {len(p)} corner flags, got {len(flags)}", "corners")
+    p, flags = drop_repeats(p, flags, closed)
+    h = 0.5 * float(width)
+    if h == 0 or len(p) == 0:
+        return []
+    step = 2.0 * math.acos(max(1.0 - tol / h, -1.0))  # largest chord angle within tolerance
+    if len(p) == 1:
+        return _dot(p[0], h, cap, step)
+
+    A = p
+    B = np.roll(p, -1, axis=0)
+    if not closed:
+        A, B = A[:-1], B[:-1]
+    nseg = len(A)
+    T = B - A
+    T /= np.linalg.norm(T, axis=1)[:, None]
+    n = np.stack([-T[:, 1], T[:, 0]], axis=1)
+    nxt = (np.arange(nseg) + 1) % nseg
+    T1, n1 = T[nxt], n[nxt]
+    cross = T[:, 0] * T1[:, 1] - T[:, 1] * T1[:, 0]
+    cos_turn = np.sum(T * T1, axis=1)
+    turn = np.arctan2(np.abs(cross), cos_turn)
+    has_join = np.ones(nseg, bool) if closed else np.arange(nseg) < nseg - 1
+    has_join &= h * turn > _NEGLIGIBLE * tol
+    reversal = has_join & (h * (np.pi - turn) <= _NEGLIGIBLE * tol)
+    left = has_join & ~reversal & (cross > 0)
+    right = has_join & ~reversal & (cross < 0)
+    is_round = np.full(nseg, join == "round")
+    if corners is not None:
+        is_round |= ~flags[nxt]
+    mitre = (join == "miter") & ~is_round & (np.cos(0.5 * turn) * miterlimit >= 1.0)
+    mitre &= left | right
+    round_join = is_round & has_join
+    start_cap = np.zeros(nseg, bool)
+    end_cap = np.zeros(nseg, bool)
+    if not closed:
+        start_cap[0] = True
+        end_cap[-1] = True
+
+    counts = np.zeros((nseg, 10), np.int64)
+    fixed = {}  # slot -> (mask, points)
+    ext_a = np.where(start_cap[:, None] & (cap == "square"), -h * T, 0.0)
+    ext_b = np.where(end_cap[:, None] & (cap == "square"), h * T, 0.0)
+    fixed[_A_RIGHT] = (np.ones(nseg, bool), A - h * n + ext_a)
+    fixed[_B_RIGHT] = (np.ones(nseg, bool), B - h * n + ext_b)
+    fixed[_B_RIGHT_NEXT] = (left, B - h * n1)
+    fixed[_CENTRE] = (left | right, B)
+    fixed[_B_LEFT_NEXT] = (right, B + h * n1)
+    fixed[_B_LEFT] = (np.ones(nseg, bool), B + h * n + ext_b)
+    fixed[_A_LEFT] = (np.ones(nseg, bool), A + h * n + ext_a)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tip = h * (n + n1) / (1.0 + cos_turn)[:, None]
+    fixed[(_ARC_RIGHT, "mitre")] = (mitre & left, B - tip)
+    fixed[(_ARC_LEFT, "mitre")] = (mitre & right, B + tip)
+
+    # arcs: (slot, mask, centre, first unit radius, sweep)
+    half = np.full(nseg, np.pi)
+    arcs = [(_ARC_RIGHT, round_join & left, B, -n, turn),
+            (_ARC_RIGHT, round_join & reversal, B, -n, half),
+            (_ARC_RIGHT, end_cap & (cap == "round"), B, -n, half),
+            (_ARC_LEFT, round_join & right, B, n1, turn),
+            (_ARC_START, start_cap & (cap == "round"), A, n, half)]
+    arc_counts = []
+    for slot, mask, _, _, sweep in arcs:
+        k = np.where(mask, np.maximum(np.ceil(sweep / step), 1) - 1, 0).astype(np.int64)
+        counts[:, slot] += k
+        arc_counts.append(k)
+    for key, (mask, _) in fixed.items():
+        counts[:, key[0] if isinstance(key, tuple) else key] += mask
+
+    offsets = (np.cumsum(counts.ravel()) - counts.ravel()).reshape(counts.shape)
+    out = np.empty((int(counts.sum()), 2))
+    for key, (mask, pts) in fixed.items():
+        slot = key[0] if isinstance(key, tuple) else key
+        out[offsets[mask, slot]] = pts[mask]
+    for (slot, _, centre, r0, sweep), k in zip(arcs, arc_counts, strict=True):
+        rows = np.repeat(np.arange(nseg), k)
+        if len(rows) == 0:
+            continue
+        j = np.arange(len(rows)) - np.repeat(np.cumsum(k) - k, k) + 1
+        angle = sweep[rows] * j / (k[rows] + 1)
+        out[offsets[rows, slot] + j - 1] = _on_circle(centre[rows], r0[rows], angle, h)
+    out.setflags(write=False)
+    return np.split(out, np.cumsum(counts.sum(axis=1))[:-1])
+
+
+def _on_circle(centre: np.ndarray, r0: np.ndarray, angle: np.ndarray, h: float) -> np.ndarray:
+    """``centre + h R(angle) r0`` (counter-clockwise in the shoelace sense)."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    perp = np.stack([-r0[:, 1], r0[:, 0]], axis=1)
+    return centre + h * (c * r0 + s * perp)
+
+
+def _dot(q: np.ndarray, h: float, cap: str, step: float) -> list[np.ndarray]:
+    """The stroke of a single point: a disc, an axis-aligned square or nothing."""
+    if cap == "butt":
+        return []
+    if cap == "square":
+        ring = q + h * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    else:
+        k = max(4, math.ceil(2.0 * math.pi / step))
+        a = 2.0 * math.pi * np.arange(k) / k
+        ring = q + h * np.stack([np.cos(a), np.sin(a)], axis=1)
+    ring.setflags(write=False)
+    return [ring]

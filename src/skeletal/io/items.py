@@ -1,0 +1,709 @@
+"""Validation of document items: shapes, styles and applications (DESIGN §3.1).
+
+The first half holds small validators that collect problems instead of
+stopping at the first; the second half parses the items themselves. Every
+problem is a ``(pointer, message)`` pair: ``pointer`` is a JSON pointer (RFC
+6901) into the document, ``message`` says what was expected and what
+arrived, e.g. ``expected a non-zero number, got "wide"``. A check that fails
+records its problem and returns :data:`INVALID`, so callers go on checking
+the rest of the document.
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+import math
+import urllib.parse
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import skia
+
+from skeletal.errors import InputError
+from skeletal.geometry.path import LINE, Subpath
+from skeletal.geometry.svgpath import parse_path
+from skeletal.model.application import JOINTS, STYLES, to_subpath
+from skeletal.model.shapes import ImageShape, PathShape, PointsShape
+from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
+from skeletal.render.colour import parse_colour
+
+
+class _Invalid:
+    """The result of a failed check (its problem is already recorded)."""
+
+    _instance = None
+
+    def __new__(cls):
+        if cls._instance is None:
+            cls._instance = super().__new__(cls)
+        return cls._instance
+
+    def __repr__(self) -> str:
+        return "INVALID"
+
+    def __bool__(self) -> bool:
+        return False
+
+
+INVALID = _Invalid()
+
+
+def invalid(*values) -> bool:
+    """Whether any of ``values`` is :data:`INVALID`."""
+    return any(v is INVALID for v in values)
+
+
+class NonFinite:
+    """A ``NaN``/``Infinity`` literal read from JSON text, kept so that it is reported."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
+class Problem(Exception):
+    """Raised by a single check; :meth:`Problems.check` records it."""
+
+    def __init__(self, pointer: str, message: str):
+        super().__init__(f"{pointer}: {message}")
+        self.pointer = pointer
+        self.message = message
+
+
+class Problems:
+    """The problems found so far, in document order."""
+
+    def __init__(self):
+        self.items: list[tuple[str, str]] = []
+
+    def add(self, pointer: str, message: str) -> _Invalid:
+        self.items.append((pointer, message))
+        return INVALID
+
+    def check(self, fn: Callable, *args, **kwargs):
+        """``fn(*args, **kwargs)``, or :data:`INVALID` with its :class:`Problem` recorded."""
+        try:
+            return fn(*args, **kwargs)
+        except Problem as p:
+            return self.add(p.pointer, p.message)
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+
+def child(pointer: str, key) -> str:
+    """The pointer of ``key`` (an object key or array index) below ``pointer``."""
+    text = str(key).replace("~", "~0").replace("/", "~1")
+    return f"{pointer}/{text}"
+
+
+def describe(value) -> str:
+    """A short JSON-like rendering of ``value`` for messages."""
+    if isinstance(value, NonFinite):
+        return value.text
+    if isinstance(value, float) and not math.isfinite(value):
+        return "NaN" if math.isnan(value) else ("Infinity" if value > 0 else "-Infinity")
+    if isinstance(value, dict):
+        return "an object"
+    if isinstance(value, list | tuple) and len(value) > 4:
+        return f"a list of {len(value)} items"
+    try:
+        text = json.dumps(value, default=repr, allow_nan=True)
+    except (TypeError, ValueError):
+        text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "…"
+
+
+def quoted(options: Iterable[str]) -> str:
+    return ", ".join(f'"{o}"' for o in options)
+
+
+# -- single values ----------------------------------------------------------
+
+
+def is_number(value) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def number(value, pointer: str, expected: str = "a number",
+           ok: Callable[[float], bool] = lambda v: True) -> float:
+    """A finite number for which ``ok`` holds; ``expected`` names what is wanted."""
+    if not is_number(value) or not math.isfinite(value) or not ok(float(value)):
+        raise Problem(pointer, f"expected {expected}, got {describe(value)}")
+    return float(value)
+
+
+def finite(value, pointer: str) -> float:
+    return number(value, pointer, "a finite number")
+
+
+def positive(value, pointer: str) -> float:
+    return number(value, pointer, "a positive number", lambda v: v > 0)
+
+
+def nonnegative(value, pointer: str) -> float:
+    return number(value, pointer, "a number ≥ 0", lambda v: v >= 0)
+
+
+def nonzero(value, pointer: str) -> float:
+    return number(value, pointer, "a non-zero number", lambda v: v != 0)
+
+
+def unit_interval(value, pointer: str) -> float:
+    return number(value, pointer, "a number from 0 to 1", lambda v: 0 <= v <= 1)
+
+
+def integer(value, pointer: str, minimum: int | None = None) -> int:
+    """An integer (not a boolean, not a float) of at least ``minimum``."""
+    ok = isinstance(value, int) and not isinstance(value, bool)
+    if ok and (minimum is None or value >= minimum):
+        return int(value)
+    what = "an integer" if minimum is None else f"an integer ≥ {minimum}"
+    raise Problem(pointer, f"expected {what}, got {describe(value)}")
+
+
+def boolean(value, pointer: str) -> bool:
+    if not isinstance(value, bool):
+        raise Problem(pointer, f"expected true or false, got {describe(value)}")
+    return value
+
+
+def string(value, pointer: str, expected: str = "a string") -> str:
+    if not isinstance(value, str) or not value:
+        raise Problem(pointer, f"expected {expected}, got {describe(value)}")
+    return value
+
+
+def choice(value, pointer: str, options: Iterable[str]) -> str:
+    options = tuple(options)
+    if value not in options:
+        raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}")
+    return value
+
+
+def colour(value, pointer: str) -> str | None:
+    """A CSS colour string, or ``None`` for ``"none"``."""
+    expected = 'expected a CSS colour or "none"'
+    if not isinstance(value, str):
+        raise Problem(pointer, f"{expected}, got {describe(value)}")
+    if value.strip().lower() == "none":
+        return None
+    try:
+        parse_colour(value)
+    except InputError:
+        raise Problem(pointer, f"{expected}, got {describe(value)}") from None
+    return value
+
+
+# -- structures ---------------------------------------------------------------
+
+
+def obj(problems: Problems, value, pointer: str, required: Iterable[str] = (),
+        optional: Iterable[str] = (), what: str = "an object") -> bool:
+    """Whether ``value`` is an object; records missing and unknown keys."""
+    if not isinstance(value, dict):
+        problems.add(pointer, f"expected {what}, got {describe(value)}")
+        return False
+    required, optional = tuple(required), tuple(optional)
+    for key in required:
+        if key not in value:
+            problems.add(pointer, f'missing required key "{key}"')
+    allowed = required + optional
+    for key in value:
+        if key not in allowed:
+            problems.add(child(pointer, key),
+                         f"unknown key; expected one of {quoted(allowed)}")
+    return True
+
+
+def array(problems: Problems, value, pointer: str, what: str = "a list") -> bool:
+    if not isinstance(value, list):
+        problems.add(pointer, f"expected {what}, got {describe(value)}")
+        return False
+    return True
+
+
+def point(value, pointer: str) -> tuple[float, float]:
+    """``[x, y]`` with finite numbers."""
+    if not isinstance(value, list) or len(value) != 2:
+        raise Problem(pointer, f"expected a point [x, y], got {describe(value)}")
+    return (finite(value[0], child(pointer, 0)), finite(value[1], child(pointer, 1)))
+
+
+def points(problems: Problems, value, pointer: str, minimum: int = 1):
+    """An ``(n, 2)`` array of at least ``minimum`` finite points, or :data:`INVALID`."""
+    if not array(problems, value, pointer, "a list of [x, y] points"):
+        return INVALID
+    before = len(problems)
+    pts = [problems.check(point, p, child(pointer, i)) for i, p in enumerate(value)]
+    if len(pts) < minimum:
+        problems.add(pointer, f"expected at least {minimum} point{'s' if minimum > 1 else ''}, "
+                              f"got {len(pts)}")
+    if len(problems) > before:
+        return INVALID
+    return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+
+def pairs(problems: Problems, value, pointer: str, what: str, check_u: Callable | None = None,
+          increasing: str = "u"):
+    """A list of ``[u, value]`` pairs with strictly increasing ``u``, or :data:`INVALID`."""
+    if not array(problems, value, pointer, f"a list of {what} pairs"):
+        return INVALID
+    before = len(problems)
+    out = []
+    for i, item in enumerate(value):
+        where = child(pointer, i)
+        if not isinstance(item, list) or len(item) != 2:
+            problems.add(where, f"expected a pair {what}, got {describe(item)}")
+            continue
+        a = problems.check(check_u or finite, item[0], child(where, 0))
+        b = problems.check(finite, item[1], child(where, 1))
+        if invalid(a, b):
+            continue
+        if out and a <= out[-1][0]:
+            problems.add(child(where, 0), f"expected {increasing} values in strictly increasing "
+                                          f"order, got {a:g} after {out[-1][0]:g}")
+        out.append((a, b))
+    if not value:
+        problems.add(pointer, f"expected at least one {what} pair, got an empty list")
+    return INVALID if len(problems) > before else tuple(out)
+
+
+# -- items ------------------------------------------------------------------
+
+SHAPE_TYPES = ("polygon", "polyline", "path", "points", "image")
+ITEM_TYPES = SHAPE_TYPES + ("application",)
+STYLE_KEYS = ("fill", "stroke", "stroke_width", "opacity", "fill_rule", "stroke_mode",
+              "stroke_linejoin", "stroke_linecap", "stroke_miterlimit")
+APPLICATION_KEYS = ("width", "shear", "style", "joint", "mitre_limit", "width_profile",
+                    "shear_profile", "reference_points", "tolerance")
+LIBRARY_PREFIX = "library:"
+
+
+@dataclass(frozen=True)
+class ItemContext:
+    """Where items are parsed.
+
+    ``anchors`` is ``None`` on the page (no ``anchor``/``backface`` keys) and the
+    set of anchor IDs inside a definition's flesh; ``stroke_names`` are the
+    strokes an application may name (besides ``library:`` ones).
+    """
+
+    problems: Problems
+    base_dir: Path | None = None
+    anchors: frozenset[str] | None = None
+    stroke_names: frozenset[str] = frozenset()
+
+
+@dataclass(frozen=True, eq=False)
+class ApplicationSpec:
+    """A checked application item: ``params`` are keyword arguments of ``Application``."""
+
+    stroke: str
+    path: Subpath
+    params: dict
+    pointer: str
+
+
+def parse_items(ctx: ItemContext, value, pointer: str, *, non_empty: bool = False) -> list:
+    """Every item of a list (failed items are left out; their problems are recorded)."""
+    if not array(ctx.problems, value, pointer, "a list of items"):
+        return []
+    if non_empty and not value:
+        ctx.problems.add(pointer, "expected at least one item, got an empty list")
+    out = []
+    for i, item in enumerate(value):
+        parsed = parse_item(ctx, item, child(pointer, i))
+        out.append(parsed)
+    return out
+
+
+def parse_item(ctx: ItemContext, value, pointer: str):
+    """A shape, an :class:`ApplicationSpec`, or :data:`INVALID`."""
+    if not isinstance(value, dict):
+        return ctx.problems.add(pointer, f"expected an item object, got {describe(value)}")
+    kind = value.get("type")
+    if kind not in ITEM_TYPES:
+        if "type" not in value:
+            return ctx.problems.add(pointer, f'missing required key "type" (one of '
+                                             f"{quoted(ITEM_TYPES)})")
+        return ctx.problems.add(child(pointer, "type"),
+                                f"expected one of {quoted(ITEM_TYPES)}, got {describe(kind)}")
+    before = len(ctx.problems)
+    result = _PARSERS[kind](ctx, value, pointer)
+    return INVALID if len(ctx.problems) > before else result
+
+
+def _keys(ctx: ItemContext, value: dict, pointer: str, required, extra=(), backface=False):
+    optional = STYLE_KEYS + tuple(extra)
+    if ctx.anchors is not None:
+        optional += ("anchor",) + (("backface",) if backface else ())
+    obj(ctx.problems, value, pointer, ("type",) + tuple(required), optional)
+
+
+def _checked(fn: Callable) -> Callable:
+    """``fn(value, pointer, ...)`` as a collecting check ``(problems, value, pointer, ...)``."""
+
+    def check(problems: Problems, value, pointer: str, *args):
+        return problems.check(fn, value, pointer, *args)
+
+    return check
+
+
+def _field(ctx: ItemContext, value: dict, pointer: str, key: str, check: Callable, *args):
+    """``check(problems, value[key], pointer/key, *args)``; :data:`INVALID` if the key is
+    missing (which :func:`obj` has already reported)."""
+    if key not in value:
+        return INVALID
+    return check(ctx.problems, value[key], child(pointer, key), *args)
+
+
+def _polygon(ctx: ItemContext, value: dict, pointer: str):
+    _keys(ctx, value, pointer, ("points",), backface=True)
+    pts = _field(ctx, value, pointer, "points", points, 3)
+    style = parse_style(ctx, value, pointer, closed=True)
+    anchor = _anchor(ctx, value, pointer, None if pts is INVALID else len(pts), style)
+    face = _backface(ctx, value, pointer, closed=True)
+    if invalid(pts, anchor):
+        return INVALID
+    if len(pts) > 3 and np.array_equal(pts[0], pts[-1]):  # an explicitly repeated first point
+        pts = pts[:-1]
+        anchor = anchor[:-1] if isinstance(anchor, tuple) else anchor
+    return PathShape((Subpath.polyline(pts, closed=True),), style, anchor, face)
+
+
+def _polyline(ctx: ItemContext, value: dict, pointer: str):
+    _keys(ctx, value, pointer, ("points",), backface=True)
+    pts = _field(ctx, value, pointer, "points", points, 2)
+    style = parse_style(ctx, value, pointer, closed=False)
+    anchor = _anchor(ctx, value, pointer, None if pts is INVALID else len(pts), style)
+    face = _backface(ctx, value, pointer, closed=False)
+    if invalid(pts, anchor):
+        return INVALID
+    return PathShape((Subpath.polyline(pts),), style, anchor, face)
+
+
+def _path(ctx: ItemContext, value: dict, pointer: str):
+    _keys(ctx, value, pointer, ("d",), backface=True)
+    subpaths = _field(ctx, value, pointer, "d", _checked(path_data))
+    ok = subpaths is not INVALID
+    style = parse_style(ctx, value, pointer, closed=ok and any(sp.closed for sp in subpaths))
+    anchor = _anchor(ctx, value, pointer, None, style)
+    face = _backface(ctx, value, pointer, closed=not ok or all(sp.closed for sp in subpaths))
+    if invalid(subpaths, anchor):
+        return INVALID
+    return PathShape(subpaths, style, anchor, face)
+
+
+def _points(ctx: ItemContext, value: dict, pointer: str):
+    _keys(ctx, value, pointer, ("points",), ("radius",))
+    pts = _field(ctx, value, pointer, "points", points, 1)
+    radius = ctx.problems.check(positive, value.get("radius", 1.0), child(pointer, "radius"))
+    style = parse_style(ctx, value, pointer, closed=True)
+    anchor = _anchor(ctx, value, pointer, None, style)
+    if invalid(pts, radius):
+        return INVALID
+    return PointsShape(pts, radius, style, anchor)
+
+
+def _image(ctx: ItemContext, value: dict, pointer: str):
+    _keys(ctx, value, pointer, ("href", "x", "y", "width", "height"))
+    x = _field(ctx, value, pointer, "x", _checked(finite))
+    y = _field(ctx, value, pointer, "y", _checked(finite))
+    w = _field(ctx, value, pointer, "width", _checked(positive))
+    h = _field(ctx, value, pointer, "height", _checked(positive))
+    href = _field(ctx, value, pointer, "href", _checked(string), "a file name or data: URL")
+    pixels = INVALID if href is INVALID else ctx.problems.check(
+        load_image, href, ctx.base_dir, child(pointer, "href"))
+    style = parse_style(ctx, value, pointer, closed=True)
+    anchor = _anchor(ctx, value, pointer, None, style)
+    if invalid(x, y, w, h, pixels):
+        return INVALID
+    return ImageShape(pixels, x, y, w, h, href, style, anchor)
+
+
+# -- styles -------------------------------------------------------------------
+
+
+def parse_style(ctx: ItemContext, value: dict, pointer: str, closed: bool) -> Style:
+    """The item's style; fill defaults to black on closed shapes and to none on open ones.
+
+    An open shape that gives neither ``fill`` nor ``stroke`` is stroked black,
+    so that a bare polyline is visible.
+    """
+    p = ctx.problems
+    fields = {}
+    checks = {
+        "fill": colour, "stroke": colour, "stroke_width": nonnegative,
+        "opacity": unit_interval, "stroke_miterlimit": _at_least_one,
+    }
+    choices = {
+        "fill_rule": FILL_RULES, "stroke_mode": STROKE_MODES,
+        "stroke_linejoin": LINE_JOINS, "stroke_linecap": LINE_CAPS,
+    }
+    for key in STYLE_KEYS:
+        if key not in value:
+            continue
+        where = child(pointer, key)
+        if key in checks:
+            result = p.check(checks[key], value[key], where)
+        else:
+            result = p.check(choice, value[key], where, choices[key])
+        if result is not INVALID:
+            fields[key] = result
+    if not closed:
+        fields.setdefault("fill", None)
+        if "fill" not in value and "stroke" not in value:
+            fields["stroke"] = "black"
+    return Style(**fields)
+
+
+def _at_least_one(value, pointer: str) -> float:
+    return number(value, pointer, "a number ≥ 1", lambda v: v >= 1)
+
+
+def _outlined(style: Style) -> bool:
+    return style.stroke is not None and style.stroke_mode == "outline" and style.stroke_width > 0
+
+
+def _anchor(ctx: ItemContext, value: dict, pointer: str, vertices: int | None, style: Style):
+    """The shape's anchor ID, a per-vertex tuple (polygons and polylines of
+    ``vertices`` points, if known), or ``None``."""
+    if ctx.anchors is None or "anchor" not in value:
+        return None
+    a, where = value["anchor"], child(pointer, "anchor")
+    if isinstance(a, str):
+        return ctx.problems.check(_anchor_id, ctx, a, where)
+    per_vertex = value.get("type") in ("polygon", "polyline")
+    if not per_vertex or not isinstance(a, list):
+        what = "an anchor ID or a list of them" if per_vertex else "an anchor ID"
+        return ctx.problems.add(where, f"expected {what}, got {describe(a)}")
+    if vertices is not None and len(a) != vertices:
+        return ctx.problems.add(where, f"expected one anchor ID or null per point ({vertices}), "
+                                       f"got {len(a)}")
+    ids = tuple(None if x is None else ctx.problems.check(_anchor_id, ctx, x, child(where, i))
+                for i, x in enumerate(a))
+    if _outlined(style):
+        return ctx.problems.add(where, "a shape anchored per vertex cannot have its stroke "
+                                       'outlined; use "stroke_mode": "hairline"')
+    return ids
+
+
+def _anchor_id(ctx: ItemContext, value, pointer: str) -> str:
+    if not isinstance(value, str):
+        raise Problem(pointer, f"expected an anchor ID, got {describe(value)}")
+    if value not in ctx.anchors:
+        known = quoted(sorted(ctx.anchors)) if ctx.anchors else "none are defined"
+        raise Problem(pointer, f'unknown anchor "{value}"; known anchors: {known}')
+    return value
+
+
+def _backface(ctx: ItemContext, value: dict, pointer: str, closed: bool) -> str:
+    if "backface" not in value or ctx.anchors is None:
+        return "show"
+    where = child(pointer, "backface")
+    face = ctx.problems.check(choice, value["backface"], where, ("show", "hide"))
+    if face == "hide" and not closed:
+        ctx.problems.add(where, '"hide" needs a closed shape (a polygon or closed path)')
+    return "show" if face is INVALID else face
+
+
+# -- geometry -------------------------------------------------------------------
+
+
+def path_data(d, pointer: str) -> tuple[Subpath, ...]:
+    """SVG path data to subpaths with at least one segment each (empty ``M x y`` runs dropped)."""
+    if not isinstance(d, str):
+        raise Problem(pointer, f"expected SVG path data, got {describe(d)}")
+    try:
+        subpaths = parse_path(d, where=pointer)
+    except InputError as e:
+        raise Problem(pointer, e.message) from None
+    subpaths = tuple(sp for sp in subpaths if sp.segment_count)
+    if not subpaths:
+        raise Problem(pointer, f"expected path data with at least one segment, got {describe(d)}")
+    for sp in subpaths:
+        if not (np.all(np.isfinite(sp.start)) and np.all(np.isfinite(sp.ctrl))):
+            raise Problem(pointer, "expected finite coordinates in path data")
+    return subpaths
+
+
+def _nonzero_length(sp: Subpath, pointer: str) -> Subpath:
+    if np.all(sp.ctrl == sp.start):
+        raise Problem(pointer, "expected a path of non-zero length, got all points equal")
+    return sp
+
+
+def application_path(problems: Problems, value, pointer: str):
+    """The one subpath of an application: SVG data or ``{"points": …, "smooth": bool}``."""
+    if isinstance(value, str):
+        subpaths = problems.check(path_data, value, pointer)
+        if subpaths is INVALID:
+            return INVALID
+        if len(subpaths) != 1:
+            return problems.add(pointer, f"expected one subpath, got {len(subpaths)}")
+        return problems.check(_nonzero_length, subpaths[0], pointer)
+    if not isinstance(value, dict):
+        return problems.add(pointer, "expected SVG path data or {\"points\": [[x, y], ...], "
+                                     f'"smooth": false}}, got {describe(value)}')
+    obj(problems, value, pointer, ("points",), ("smooth",))
+    pts = points(problems, value.get("points", []), child(pointer, "points"), 2)
+    smooth = problems.check(boolean, value.get("smooth", False), child(pointer, "smooth"))
+    if invalid(pts, smooth):
+        return INVALID
+    try:
+        sp = to_subpath({"points": pts, "smooth": smooth}, pointer)
+    except InputError as e:
+        return problems.add(pointer, e.message)
+    return problems.check(_nonzero_length, sp, pointer)
+
+
+# -- applications -----------------------------------------------------------------
+
+
+def _application(ctx: ItemContext, value: dict, pointer: str):
+    p = ctx.problems
+    obj(p, value, pointer, ("type", "stroke", "path"), APPLICATION_KEYS)
+    name = INVALID
+    if "stroke" in value:
+        name = p.check(_stroke_name, ctx, value["stroke"], child(pointer, "stroke"))
+    path = _field(ctx, value, pointer, "path", application_path)
+    params = application_params(p, value, pointer)
+    if invalid(name, path):
+        return INVALID
+    return ApplicationSpec(name, path, params, pointer)
+
+
+def _stroke_name(ctx: ItemContext, value, pointer: str) -> str:
+    if not isinstance(value, str) or not value:
+        raise Problem(pointer, f"expected a stroke name, got {describe(value)}")
+    if value not in ctx.stroke_names and not value.startswith(LIBRARY_PREFIX):
+        known = quoted(sorted(ctx.stroke_names)) if ctx.stroke_names else "none are defined"
+        raise Problem(pointer, f'unknown stroke "{value}"; known strokes: {known}')
+    return value
+
+
+def _shear(value, pointer: str) -> float:
+    return number(value, pointer, "an angle strictly between -90 and 90 degrees",
+                  lambda v: -90 < v < 90)
+
+
+def application_params(problems: Problems, value: dict, pointer: str) -> dict:
+    """The checked optional parameters present in ``value``, as ``Application`` keywords."""
+    checks = {
+        "width": nonzero, "shear": _shear, "mitre_limit": _at_least_one, "tolerance": positive,
+    }
+    out = {}
+    for key, fn in checks.items():
+        if key in value:
+            out[key] = problems.check(fn, value[key], child(pointer, key))
+    if "style" in value:
+        out["style"] = problems.check(choice, value["style"], child(pointer, "style"), STYLES)
+    if "joint" in value:
+        out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), JOINTS)
+    if "width_profile" in value:
+        out["width_profile"] = pairs(problems, value["width_profile"],
+                                     child(pointer, "width_profile"), "[u, factor]")
+    if "shear_profile" in value:
+        out["shear_profile"] = _shear_profile(problems, value, pointer, out.get("shear", 0.0))
+    if "reference_points" in value:
+        out["reference_points"] = reference_points(problems, value["reference_points"],
+                                                   child(pointer, "reference_points"))
+    return {k: v for k, v in out.items() if v is not INVALID}
+
+
+def _shear_profile(problems: Problems, value: dict, pointer: str, shear):
+    where = child(pointer, "shear_profile")
+    samples = pairs(problems, value["shear_profile"], where, "[u, degrees]")
+    if invalid(samples, shear):
+        return samples
+    for i, (_, deg) in enumerate(samples):
+        if not -90 < shear + deg < 90:
+            problems.add(child(child(where, i), 1),
+                         f"expected shear + profile strictly between -90 and 90 degrees, got "
+                         f"{shear:g} + {deg:g}")
+            return INVALID
+    return samples
+
+
+def _open_fraction(value, pointer: str) -> float:
+    return number(value, pointer, "a fraction strictly between 0 and 1", lambda v: 0 < v < 1)
+
+
+def reference_points(problems: Problems, value, pointer: str):
+    """``[[r, R], ...]`` in (0, 1), strictly increasing in both ``r`` and ``R``."""
+    samples = pairs(problems, value, pointer, "[r, R]", _open_fraction, "r")
+    if samples is INVALID:
+        return INVALID
+    for i, (_, R) in enumerate(samples):
+        where = child(child(pointer, i), 1)
+        if problems.check(_open_fraction, R, where) is INVALID:
+            return INVALID
+        if i and R <= samples[i - 1][1]:
+            return problems.add(where, f"expected R values in strictly increasing order, got "
+                                       f"{R:g} after {samples[i - 1][1]:g}")
+    return samples
+
+
+_PARSERS = {
+    "polygon": _polygon, "polyline": _polyline, "path": _path, "points": _points,
+    "image": _image, "application": _application,
+}
+
+
+# -- topology (keyframes) ------------------------------------------------------
+
+
+def topology(item) -> str:
+    """A description of what must stay the same between keyframes of one flesh item."""
+    if isinstance(item, ApplicationSpec):
+        return "an application"
+    if isinstance(item, PointsShape):
+        return f"points with {len(item.points)} dots"
+    if isinstance(item, ImageShape):
+        return "an image"
+    parts = []
+    for sp in item.subpaths:
+        kinds = "".join("L" if k == LINE else "C" for k in sp.kinds)
+        parts.append(f"{'closed' if sp.closed else 'open'} {kinds}")
+    return f"a path of {len(parts)} subpath{'s' if len(parts) != 1 else ''} ({', '.join(parts)})"
+
+
+# -- images -----------------------------------------------------------------------
+
+
+def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
+    """RGBA ``uint8`` ``(h, w, 4)`` pixels of a PNG/JPEG/… file or ``data:`` URL."""
+    if href.startswith("data:"):
+        header, comma, payload = href.partition(",")
+        if not comma:
+            raise Problem(pointer, "expected a data: URL with a comma before the data")
+        try:
+            if header.endswith(";base64"):
+                data = base64.b64decode(payload, validate=True)
+            else:
+                data = urllib.parse.unquote_to_bytes(payload)
+        except (binascii.Error, ValueError):
+            raise Problem(pointer, "expected base64 data in the data: URL") from None
+        name = "data: URL"
+    else:
+        path = Path(href) if base_dir is None else Path(base_dir) / href
+        try:
+            data = path.read_bytes()
+        except OSError as e:
+            raise Problem(pointer, f'cannot read image file "{path}": {e.strerror}') from None
+        name = f'"{path}"'
+    image = skia.Image.MakeFromEncoded(skia.Data.MakeWithCopy(data)) if data else None
+    if image is None:
+        raise Problem(pointer, f"expected an image (PNG, JPEG, WebP, GIF), cannot decode {name}")
+    pixels = image.toarray(colorType=skia.kRGBA_8888_ColorType,
+                           alphaType=skia.kUnpremul_AlphaType)
+    pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+    pixels.setflags(write=False)
+    return pixels

@@ -1,0 +1,334 @@
+"""PNG and PDF output through skia; both draw with the same ``draw``.
+
+Page geometry: with a ``canvas`` (``{"width", "height", "background"?}``)
+the page shows page coordinates ``0..width`` × ``0..height``; without one it
+shows the picture's bounds (dot radii and stroke reach included) plus a
+margin of 2 % of the larger side. ``scale`` multiplies the output size: PNG
+pixels are ``ceil(width·scale)`` × ``ceil(height·scale)``, PDF pages are
+``width·scale`` × ``height·scale`` points.
+
+Painting follows SVG: a ``path`` shape is one path of all its rings (fill
+rule from the style; open rings are filled as if closed and stroked with
+caps), filled, then stroked. ``opacity`` is group opacity, as SVG's
+``opacity`` property: a shape that both fills and strokes is drawn in a
+layer composited with that alpha, so the overlap does not double; otherwise
+it is folded into the paint's alpha. Colours' own alpha multiplies in. A
+``points`` shape is the union of its dots (discs of ``radius``) painted once
+with its fill, like a path's fill: overlapping dots of one shape do not
+darken each other, whatever the colour's alpha and the opacity.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+import numpy as np
+import skia
+
+from skeletal.errors import InputError
+from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.style import Style
+from skeletal.render.colour import parse_colour
+
+MAX_PIXELS = 100_000_000
+"""Largest output accepted, ``width · height · scale²`` (pixels or pt²)."""
+
+MARGIN = 0.02
+"""Margin around the picture bounds when no canvas is given, as a fraction of the larger side."""
+
+MANY_POINTS = 10_000
+"""From this many dots in one shape on, dots are drawn fast rather than precisely."""
+
+MAX_DOT_VERTICES = 1_000_000
+"""Precise dots are drawn fast instead when their polygons would need more vertices."""
+
+DOT_TOLERANCE = 0.02
+"""Largest distance, in device pixels, between a drawn dot's outline and its circle."""
+
+_POINT_CHUNK = 1 << 16
+
+_FILL_TYPES = {"nonzero": skia.PathFillType.kWinding, "evenodd": skia.PathFillType.kEvenOdd}
+_JOINS = {
+    "miter": skia.Paint.kMiter_Join,
+    "round": skia.Paint.kRound_Join,
+    "bevel": skia.Paint.kBevel_Join,
+}
+_CAPS = {
+    "butt": skia.Paint.kButt_Cap,
+    "round": skia.Paint.kRound_Cap,
+    "square": skia.Paint.kSquare_Cap,
+}
+
+
+# -- page -------------------------------------------------------------------
+
+
+def _number(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise InputError(f"expected a number, got {value!r}", where)
+    value = float(value)
+    if not math.isfinite(value) or value <= 0:
+        raise InputError(f"expected a positive finite number, got {value!r}", where)
+    return value
+
+
+def _stroke_reach(style: Style) -> float:
+    """How far a stroke's paint can reach from the path, in shape units."""
+    if style.stroke is None or style.stroke_width <= 0:
+        return 0.0
+    factor = 1.0
+    if style.stroke_linejoin == "miter":
+        factor = max(factor, style.stroke_miterlimit)
+    if style.stroke_linecap == "square":
+        factor = max(factor, math.sqrt(2.0))
+    return 0.5 * style.stroke_width * factor
+
+
+def _page(picture: Picture, canvas: dict | None, scale: float):
+    """``(x0, y0, width, height, background, scale)``: page origin and size, checked."""
+    scale = _number(scale, "scale")
+    if canvas is None:
+        if picture.shape_count and len(picture.coords):
+            xmin, ymin, xmax, ymax = (float(v) for v in picture.bounds())
+            reach = max(
+                (_stroke_reach(s.style) for s in picture.shapes if s.kind == "path"), default=0.0
+            )
+        else:
+            xmin = ymin = xmax = ymax = reach = 0.0
+        pad = reach + MARGIN * max(xmax - xmin, ymax - ymin)
+        if not all(math.isfinite(v) for v in (xmin, ymin, xmax, ymax, pad)):
+            raise InputError("picture has non-finite coordinates", "picture")
+        x0, y0 = xmin - pad, ymin - pad
+        width, height = max(xmax - xmin + 2 * pad, 1.0), max(ymax - ymin + 2 * pad, 1.0)
+        background = None
+    else:
+        if not isinstance(canvas, dict):
+            raise InputError(f"expected a dict with width and height, got {canvas!r}", "canvas")
+        unknown = set(canvas) - {"width", "height", "background"}
+        if unknown:
+            raise InputError(f"unknown keys {sorted(unknown)}", "canvas")
+        for key in ("width", "height"):
+            if key not in canvas:
+                raise InputError(f"missing {key!r}", "canvas")
+        width = _number(canvas["width"], "canvas/width")
+        height = _number(canvas["height"], "canvas/height")
+        x0 = y0 = 0.0
+        background = canvas.get("background")
+        if isinstance(background, str) and background.strip().lower() == "none":
+            background = None
+        if background is not None:
+            background = parse_colour(background)
+    size = width * height * scale * scale
+    if size > MAX_PIXELS:
+        raise InputError(
+            f"output of {width:g} × {height:g} at scale {scale:g} is {size / 1e6:.0f} "
+            f"megapixels; at most {MAX_PIXELS / 1e6:.0f} are allowed",
+            "canvas",
+        )
+    return x0, y0, width, height, background, scale
+
+
+def _begin(sk: skia.Canvas, x0: float, y0: float, scale: float, background) -> None:
+    if background is not None:
+        paint = skia.Paint(AntiAlias=False)
+        paint.setColor4f(skia.Color4f(*background))
+        sk.drawPaint(paint)
+    sk.scale(scale, scale)
+    sk.translate(-x0, -y0)
+
+
+# -- drawing ----------------------------------------------------------------
+
+
+def _paint(rgba, alpha: float) -> skia.Paint:
+    paint = skia.Paint(AntiAlias=True)
+    r, g, b, a = rgba
+    paint.setColor4f(skia.Color4f(r, g, b, a * alpha))
+    return paint
+
+
+def _skia_points(xy: np.ndarray) -> list:
+    return list(map(skia.Point, xy[:, 0].tolist(), xy[:, 1].tolist()))
+
+
+def _path(picture: Picture, s: int, fill_rule: str) -> skia.Path:
+    path = skia.Path()
+    path.setFillType(_FILL_TYPES.get(fill_rule, skia.PathFillType.kWinding))
+    for ring, closed in picture.rings_of(s):
+        if len(ring):
+            path.addPoly(_skia_points(ring), closed)
+    return path
+
+
+def _layer(sk: skia.Canvas, bounds: skia.Rect, opacity: float) -> None:
+    paint = skia.Paint()
+    paint.setAlphaf(opacity)
+    sk.saveLayer(bounds, paint)
+
+
+def _draw_path(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
+    style = info.style
+    fill = parse_colour(style.fill) if style.fill is not None else None
+    stroke = None
+    if style.stroke is not None and style.stroke_width > 0:
+        stroke = parse_colour(style.stroke)
+    if fill is not None and fill[3] <= 0:
+        fill = None
+    if stroke is not None and stroke[3] <= 0:
+        stroke = None
+    if fill is None and stroke is None:
+        return
+    path = _path(picture, s, style.fill_rule)
+    grouped = fill is not None and stroke is not None and style.opacity < 1
+    alpha = 1.0 if grouped else style.opacity
+    if grouped:
+        _layer(
+            sk,
+            path.computeTightBounds().makeOutset(*(2 * [_stroke_reach(style) + 1])),
+            style.opacity,
+        )
+    if fill is not None:
+        sk.drawPath(path, _paint(fill, alpha))
+    if stroke is not None:
+        paint = _paint(stroke, alpha)
+        paint.setStyle(skia.Paint.kStroke_Style)
+        paint.setStrokeWidth(style.stroke_width)
+        paint.setStrokeJoin(_JOINS.get(style.stroke_linejoin, skia.Paint.kMiter_Join))
+        paint.setStrokeCap(_CAPS.get(style.stroke_linecap, skia.Paint.kButt_Cap))
+        paint.setStrokeMiter(style.stroke_miterlimit)
+        sk.drawPath(path, paint)
+    if grouped:
+        sk.restore()
+
+
+def _dot_sides(radius_px: float) -> int:
+    """Sides of a polygon within ``DOT_TOLERANCE`` pixels of a circle of ``radius_px``."""
+    if radius_px <= DOT_TOLERANCE:
+        return 8
+    n = math.pi / math.acos(1.0 - DOT_TOLERANCE / radius_px)
+    return int(min(max(math.ceil(n), 8), 512))
+
+
+def _dots_path(xy: np.ndarray, radius: float, sides: int) -> skia.Path:
+    """One path of a ``sides``-gon around every dot (all clockwise: nonzero is their union)."""
+    angle = np.linspace(0.0, 2.0 * np.pi, sides, endpoint=False)
+    ring = radius * np.column_stack([np.cos(angle), np.sin(angle)])
+    verts = (xy[:, None, :] + ring[None]).reshape(-1, 2)
+    verbs = np.full((len(xy), sides + 1), int(skia.Path.kLine_Verb), np.int64)
+    verbs[:, 0] = int(skia.Path.kMove_Verb)
+    verbs[:, -1] = int(skia.Path.kClose_Verb)
+    return skia.Path.Make(
+        _skia_points(verts), verbs.ravel().tolist(), [], skia.PathFillType.kWinding
+    )
+
+
+def _draw_points(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
+    """All dots of a shape are one area (their union), painted once.
+
+    Below ``MANY_POINTS`` dots they are one path: on a vector device true
+    circles; on a raster device polygons within ``DOT_TOLERANCE`` device
+    pixels of their circles, because skia's own circles are rasterised
+    coarsely (up to a quarter of a pixel's coverage wrong at radius 6 px).
+    From ``MANY_POINTS`` on, speed wins: ``drawPoints`` with round caps of
+    width ``2·radius`` (about 1 s for a million dots of radius 0.6 px,
+    conversion included; one path of ``addCircle`` calls takes about 3 s, a
+    numpy splat about 1.8 s), in chunks, opaque, inside a layer that applies
+    the colour's alpha and the opacity once.
+    """
+    style = info.style
+    if style.fill is None or info.radius <= 0:
+        return
+    r, g, b, a = parse_colour(style.fill)
+    alpha = a * style.opacity
+    if alpha <= 0:
+        return
+    start = picture.ring_offsets[picture.shape_offsets[s]]
+    stop = picture.ring_offsets[picture.shape_offsets[s + 1]]
+    xy = picture.coords[start:stop]
+    xy = xy[np.isfinite(xy).all(axis=1)]
+    if not len(xy):
+        return
+    paint = _paint((r, g, b, 1.0), alpha)
+    if len(xy) < MANY_POINTS and vector:
+        path = skia.Path()
+        for x, y in xy.tolist():
+            path.addCircle(x, y, info.radius)
+        sk.drawPath(path, paint)
+        return
+    if len(xy) < MANY_POINTS:
+        m = sk.getTotalMatrix()
+        det = m.getScaleX() * m.getScaleY() - m.getSkewX() * m.getSkewY()
+        sides = _dot_sides(info.radius * math.sqrt(abs(det)))
+        if len(xy) * sides <= MAX_DOT_VERTICES:
+            sk.drawPath(_dots_path(xy, info.radius, sides), paint)
+            return
+    grouped = alpha < 1
+    if grouped:
+        lo, hi = xy.min(axis=0) - info.radius - 1, xy.max(axis=0) + info.radius + 1
+        _layer(sk, skia.Rect.MakeLTRB(lo[0], lo[1], hi[0], hi[1]), alpha)
+    paint = _paint((r, g, b, 1.0), 1.0)
+    paint.setStyle(skia.Paint.kStroke_Style)
+    paint.setStrokeCap(skia.Paint.kRound_Cap)
+    paint.setStrokeWidth(2.0 * info.radius)
+    for i in range(0, len(xy), _POINT_CHUNK):
+        sk.drawPoints(skia.Canvas.kPoints_PointMode, _skia_points(xy[i : i + _POINT_CHUNK]), paint)
+    if grouped:
+        sk.restore()
+
+
+def _draw_image(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
+    """Sampled images are not drawn yet."""
+
+
+_DRAWERS = {"path": _draw_path, "points": _draw_points, "image": _draw_image}
+
+
+def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) -> None:
+    """Paint every visible shape of ``picture`` in order, in the canvas's current coordinates.
+
+    ``vector`` is for devices whose output is rasterised later, at any zoom
+    (PDF): curves are then kept as curves instead of being fitted to the
+    device's pixel grid.
+    """
+    for s, info in enumerate(picture.shapes):
+        if info.style.opacity <= 0:
+            continue
+        drawer = _DRAWERS.get(info.kind)
+        if drawer is None:
+            raise InputError(f"unknown shape kind {info.kind!r}", f"shape {s}")
+        skia_canvas.save()
+        drawer(skia_canvas, picture, s, info, vector)
+        skia_canvas.restore()
+
+
+# -- output -----------------------------------------------------------------
+
+
+def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0) -> bytes:
+    """PNG bytes of ``picture`` (transparent unless the canvas has a background)."""
+    x0, y0, width, height, background, scale = _page(picture, canvas, scale)
+    pw = max(1, math.ceil(width * scale - 1e-9))
+    ph = max(1, math.ceil(height * scale - 1e-9))
+    surface = skia.Surface(pw, ph)
+    sk = surface.getCanvas()
+    sk.clear(skia.ColorTRANSPARENT)
+    _begin(sk, x0, y0, scale, background)
+    draw(picture, sk)
+    data = surface.makeImageSnapshot().encodeToData()
+    if data is None:
+        raise InputError("PNG encoding failed", "picture")
+    return bytes(data)
+
+
+def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0) -> bytes:
+    """One-page PDF bytes of ``picture``; one page unit is ``scale`` points."""
+    x0, y0, width, height, background, scale = _page(picture, canvas, scale)
+    stream = skia.DynamicMemoryWStream()
+    document = skia.PDF.MakeDocument(stream, Creator="skeletal", Producer="skeletal")
+    sk = document.beginPage(width * scale, height * scale)
+    _begin(sk, x0, y0, scale, background)
+    draw(picture, sk, vector=True)
+    document.endPage()
+    document.close()
+    return bytes(stream.detachAsData())

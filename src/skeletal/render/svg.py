@@ -1,0 +1,252 @@
+"""A Picture as an SVG 1.1 document, written directly (no SVG library).
+
+One ``<path>`` per visible shape, in drawing order, holding all its rings.
+With ``fit=True`` rings are written as lines and cubics fitted at
+``0.9·tolerance`` (:func:`skeletal.geometry.fit.fit_ring`) and coordinates are
+rounded to at most ``0.1·tolerance`` (Euclidean), so the drawn outline stays
+within ``tolerance`` of the picture's polylines; with ``fit=False`` rings are
+written as straight segments, rounded the same way.
+
+Dots (``points`` shapes) of one shape share one ``<path>``: each dot is a
+circle of two arcs while the shape has at most 20,000 dots; past that each
+is a square of side ``2·r·√π/2 ≈ 1.772·r`` (same area, so the same ink) to
+keep files small and rendering fast. Colours are written as ``#rrggbb``
+(with ``fill-opacity``/``stroke-opacity`` for translucent ones) where
+:func:`skeletal.render.colour.parse_colour` reads them, verbatim otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from skeletal.errors import GeometryError, InputError
+from skeletal.geometry.fit import fit_ring
+from skeletal.geometry.path import LINE, Subpath
+from skeletal.model.picture import Picture
+from skeletal.model.style import Style
+from skeletal.render.colour import parse_colour
+
+#: Dots per shape up to which they are drawn as circles (squares past it).
+MAX_ROUND_DOTS = 20_000
+_SQUARE_SIDE = math.sqrt(math.pi) / 2.0  # side / (2·radius) for a square of the disc's area
+_XML_INVALID = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
+
+
+def picture_to_svg(
+    picture: Picture, canvas: dict | None = None, *, fit: bool = True, tolerance: float = 0.05
+) -> str:
+    """The SVG document text of ``picture``.
+
+    ``canvas`` is ``{"width": w, "height": h, "background": css?}`` (page
+    units; the background becomes a full-size rectangle); without it the
+    viewBox is the picture's bounds (stroke half-widths included) plus a 2 %
+    margin. ``tolerance`` (page units) bounds the distance between the written
+    outlines and the picture's rings; it also sets how many decimals are written.
+    """
+    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+        raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
+    if not np.all(np.isfinite(picture.coords)):
+        raise GeometryError("the picture has non-finite coordinates")
+    fmt = _Formatter(tolerance)
+    x, y, w, h = _view_box(picture, canvas)
+    box = fmt.join([x, y, w, h])
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>\n',
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{fmt.join([w])}" '
+        f'height="{fmt.join([h])}" viewBox="{box}">\n',
+    ]
+    if canvas and canvas.get("background") not in (None, "none"):
+        out.append(
+            f'<rect x="{fmt.join([x])}" y="{fmt.join([y])}" width="{fmt.join([w])}" '
+            f'height="{fmt.join([h])}"{_paint("fill", canvas["background"])}/>\n'
+        )
+    for s, info in enumerate(picture.shapes):
+        if not info.style.visible:
+            continue
+        if info.kind == "image":
+            out.append(_image_element(picture, s, fmt))
+            continue
+        rings = [(r, c) for r, c in picture.rings_of(s) if len(r)]
+        if not rings:
+            continue
+        if info.kind == "points":
+            d = _dots_data(np.concatenate([r for r, _ in rings]), info.radius, fmt)
+        elif fit:
+            d = "".join(_subpath_data(fit_ring(r, c, 0.9 * tolerance), fmt) for r, c in rings)
+        else:
+            d = "".join(_polyline_data(r, c, fmt) for r, c in rings)
+        if d:
+            out.append(f'<path d="{d}"{_style_attributes(info.style, fmt)}/>\n')
+    out.append("</svg>\n")
+    return "".join(out)
+
+
+def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
+    """SVG for an ``image`` shape; images are not written yet, so this is empty."""
+    return ""
+
+
+# -- geometry -------------------------------------------------------------------
+
+
+def _view_box(picture: Picture, canvas: dict | None) -> tuple[float, float, float, float]:
+    if canvas is not None:
+        try:
+            w, h = float(canvas["width"]), float(canvas["height"])
+        except (KeyError, TypeError, ValueError):
+            raise InputError("canvas needs numeric width and height", "canvas") from None
+        if not (math.isfinite(w) and math.isfinite(h) and w > 0 and h > 0):
+            raise InputError(f"canvas size must be positive, got {w!r} x {h!r}", "canvas")
+        return 0.0, 0.0, w, h
+    lo, hi = picture.bounds().reshape(2, 2)
+    pad = max(
+        (s.style.stroke_width / 2 for s in picture.shapes
+         if s.kind == "path" and s.style.stroke is not None),
+        default=0.0,
+    )
+    lo, hi = lo - pad, hi + pad
+    margin = 0.02 * float(max(hi - lo)) or 1.0
+    lo, hi = lo - margin, hi + margin
+    return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
+
+
+def _subpath_data(sp: Subpath, fmt: _Formatter) -> str:
+    """Path data of a fitted subpath; a closed one drops a final straight segment for ``Z``."""
+    kinds, ctrl = sp.kinds, sp.ctrl
+    if sp.closed and len(kinds) and kinds[-1] == LINE:
+        kinds, ctrl = kinds[:-1], ctrl[:-1]
+    parts = ["M", fmt.join(sp.start)]
+    if len(kinds):
+        change = np.flatnonzero(np.diff(kinds)) + 1
+        for a, b in zip(np.r_[0, change], np.r_[change, len(kinds)], strict=True):
+            if kinds[a] == LINE:
+                parts += ["L", fmt.join(ctrl[a:b, 2].ravel())]
+            else:
+                parts += ["C", fmt.join(ctrl[a:b].ravel())]
+    if sp.closed:
+        parts.append("Z")
+    return "".join(parts)
+
+
+def _polyline_data(ring: np.ndarray, closed: bool, fmt: _Formatter) -> str:
+    """``M`` with implicit line-tos through every vertex (``Z`` if closed)."""
+    return "M" + fmt.join(ring.ravel()) + ("Z" if closed else "")
+
+
+def _dots_data(centres: np.ndarray, radius: float, fmt: _Formatter) -> str:
+    if not radius > 0 or not len(centres):
+        return ""
+    if len(centres) <= MAX_ROUND_DOTS:
+        r = fmt.join([radius, radius])
+        arc = f"a{r} 0 1 0 "
+        d2 = fmt.join([2 * radius, 0.0])
+        m2 = fmt.join([-2 * radius, 0.0])
+        starts = centres - [radius, 0.0]
+        return "".join(f"M{p}{arc}{d2}{arc}{m2}Z" for p in fmt.pairs(starts))
+    side = 2.0 * radius * _SQUARE_SIDE
+    sv, nv = fmt.join([side]), fmt.join([-side])
+    tail = f"h{sv}v{sv}h{nv}Z"
+    return "".join(f"M{p}{tail}" for p in fmt.pairs(centres - side / 2.0))
+
+
+# -- style ------------------------------------------------------------------------
+
+
+def _style_attributes(style: Style, fmt: _Formatter) -> str:
+    out = [_paint("fill", style.fill)]
+    if style.fill is not None and style.fill_rule != "nonzero":
+        out.append(f' fill-rule="{_escape(style.fill_rule)}"')
+    if style.stroke is not None:
+        out.append(_paint("stroke", style.stroke))
+        out.append(f' stroke-width="{_number(style.stroke_width)}"')
+        out.append(f' stroke-linejoin="{_escape(style.stroke_linejoin)}"')
+        out.append(f' stroke-linecap="{_escape(style.stroke_linecap)}"')
+        if style.stroke_linejoin == "miter" and style.stroke_miterlimit != 4.0:
+            out.append(f' stroke-miterlimit="{_number(style.stroke_miterlimit)}"')
+    if style.opacity != 1.0:
+        out.append(f' opacity="{_number(style.opacity)}"')
+    return "".join(out)
+
+
+def _paint(name: str, colour: str | None) -> str:
+    """``name="…"`` (and ``name-opacity`` for a translucent colour)."""
+    if colour is None:
+        return f' {name}="none"'
+    try:
+        r, g, b, a = parse_colour(colour)
+    except InputError:
+        return f' {name}="{_escape(colour)}"'
+    hexa = "#{:02x}{:02x}{:02x}".format(*(round(c * 255) for c in (r, g, b)))
+    if a >= 1.0:
+        return f' {name}="{hexa}"'
+    return f' {name}="{hexa}" {name}-opacity="{_number(a)}"'
+
+
+def _escape(value: str) -> str:
+    """An attribute value safe inside double quotes (characters XML forbids dropped)."""
+    value = _XML_INVALID.sub("", str(value))
+    return (
+        value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+        .replace('"', "&quot;")
+    )
+
+
+def _number(v: float) -> str:
+    """A style number: shortest repr that reads back the same float."""
+    return _strip(repr(float(v)))
+
+
+# -- numbers ------------------------------------------------------------------------
+
+
+def _strip(s: str) -> str:
+    """Drop trailing zeros and a leading zero: ``0.500`` → ``.5``, ``-0.0`` → ``0``."""
+    if "e" in s or "E" in s:
+        return s
+    if "." in s:
+        s = s.rstrip("0").rstrip(".")
+    if s in ("-0", ""):
+        return "0"
+    if s.startswith("0."):
+        return s[1:]
+    if s.startswith("-0."):
+        return "-" + s[2:]
+    return s
+
+
+class _Formatter:
+    """Coordinates with the fewest fixed decimals keeping rounding within ``tolerance/10``.
+
+    A point moves by at most ``√2/2·10^-d`` when both coordinates are rounded to
+    ``d`` decimals, and a cubic by at most as much as its control points.
+    """
+
+    def __init__(self, tolerance: float):
+        self.decimals = int(min(12, max(0, math.ceil(math.log10(5.0 * math.sqrt(2) / tolerance)))))
+
+    def strings(self, values) -> list[str]:
+        v = np.round(np.asarray(values, dtype=np.float64).ravel(), self.decimals) + 0.0
+        d = self.decimals
+        return [_strip(f"{x:.{d}f}") for x in v.tolist()]
+
+    def join(self, values) -> str:
+        """Numbers separated by a space only where the next one needs it."""
+        out: list[str] = []
+        prev = ""
+        for s in self.strings(values):
+            if out and not (s[0] == "-" or (s[0] == "." and "." in prev)):
+                out.append(" ")
+            out.append(s)
+            prev = s
+        return "".join(out)
+
+    def pairs(self, points: np.ndarray) -> list[str]:
+        """``"x y"`` (compacted) for every row of ``points`` ``(n, 2)``."""
+        s = self.strings(points)
+        return [
+            x + ("" if (y[0] == "-" or (y[0] == "." and "." in x)) else " ") + y
+            for x, y in zip(s[0::2], s[1::2], strict=True)
+        ]

@@ -1,0 +1,23 @@
+"""The compiled bend kernel agrees with the numpy kernel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skeletal.deform.bend import bend, prepare
+
+bend_jit = pytest.importorskip("skeletal.deform.bend_jit").bend_jit
+
+
+@pytest.mark.parametrize("joint", ["mitre", "bevel", "round"])
+def test_same_as_numpy(joint):
+    rng = np.random.default_rng(5)
+    heading = np.cumsum(rng.uniform(-2.5, 2.5, 60))
+    steps = rng.uniform(0.5, 10, 60)[:, None] * np.column_stack([np.cos(heading), np.sin(heading)])
+    path = np.vstack([[0, 0], np.cumsum(steps, axis=0)])
+    path = np.vstack([path, path[-1], path[-2]])  # a zero-length segment and a cusp
+    bp = prepare(path, None, joint, 4.0)
+    X = rng.uniform(-10, bp.length + 10, 50_000)
+    Y = rng.uniform(-8, 8, 50_000)
+    np.testing.assert_allclose(bend_jit(bp, X, Y), bend(bp, X, Y), rtol=0, atol=1e-9)

@@ -1,0 +1,135 @@
+"""Flattening: Hausdorff distance to svgelements' exact curves, exact lines, corner flags."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from svgelements import CubicBezier, Move, Path
+
+from skeletal.errors import InputError
+from skeletal.geometry.flatten import flatten, flatten_path
+from skeletal.geometry.path import CUBIC, Subpath
+from skeletal.geometry.svgpath import parse_path
+
+
+def _dist_to_polyline(q, poly):
+    """Distances from points ``q`` (P, 2) to the polyline through ``poly`` (E+1, 2)."""
+    if len(poly) == 1:
+        return np.linalg.norm(q - poly[0], axis=1)
+    a, ab = poly[:-1], poly[1:] - poly[:-1]
+    L2 = np.sum(ab * ab, axis=1)
+    t = np.einsum("pec,ec->pe", q[:, None] - a[None], ab) / np.where(L2 > 0, L2, 1.0)
+    closest = a[None] + np.clip(t, 0, 1)[..., None] * ab[None]
+    return np.linalg.norm(q[:, None] - closest, axis=-1).min(axis=1)
+
+
+def _along(poly, k=8):
+    """Points spread along every edge of ``poly``."""
+    s = np.linspace(0, 1, k, endpoint=False)[None, :, None]
+    return (poly[:-1, None] + s * (poly[1:, None] - poly[:-1, None])).reshape(-1, 2)
+
+
+def _check_hausdorff(truth, truth_error, pts, closed, tol):
+    poly = np.vstack([pts, pts[:1]]) if closed else pts
+    assert _dist_to_polyline(truth, poly).max() <= tol * (1 + 1e-9)
+    assert _dist_to_polyline(_along(poly), truth).max() <= tol * (1 + 1e-9) + truth_error
+
+
+@settings(max_examples=60, deadline=None)
+@given(arrays(np.float64, (4, 2), elements=st.floats(-100, 100)),
+       st.floats(-3, 1).map(lambda e: 10.0**e))
+def test_cubic_within_tolerance(ctrl, tol):
+    sp = Subpath(ctrl[0], [CUBIC], ctrl[1:])
+    pts, corner = flatten(sp, tol)
+    k = 3001
+    truth = CubicBezier(*[complex(*p) for p in ctrl]).npoint(np.linspace(0, 1, k))
+    d2 = 6 * max(np.linalg.norm(ctrl[0] - 2 * ctrl[1] + ctrl[2]),
+                 np.linalg.norm(ctrl[1] - 2 * ctrl[2] + ctrl[3]))
+    _check_hausdorff(truth, d2 / (8 * (k - 1) ** 2), pts, False, tol)
+    assert corner[0] and corner[-1] and not corner[1:-1].any()
+    assert np.array_equal(pts[0], ctrl[0]) and np.array_equal(pts[-1], ctrl[3])
+
+
+@pytest.mark.parametrize("d", [
+    "M100,200 C100,100 250,100 250,200 S400,300 400,200",
+    "M200,300 Q400,50 600,300 T1000,300",
+    "M300,200 h-150 a150,150 0 1,0 150,-150 z",
+    "M10 80 C 40 10, 65 10, 95 80 S 150 150, 180 80 L 180 10 Z",
+])
+@pytest.mark.parametrize("tol", [0.01, 0.5])
+def test_paths_within_tolerance(d, tol):
+    (sp,) = parse_path(d)
+    pts, _ = flatten(sp, tol)
+    truth = np.vstack([seg.npoint(np.linspace(0, 1, 2001)) for seg in Path(d)
+                       if not isinstance(seg, Move)])
+    _check_hausdorff(truth, 1e-3 * tol, pts, sp.closed, tol)
+
+
+def test_lines_stay_exact():
+    (sp,) = parse_path("M0 0 L10 0 L10 10 L0 10 Z")
+    pts, corner = flatten(sp, 1e-6)
+    np.testing.assert_array_equal(pts, [[0, 0], [10, 0], [10, 10], [0, 10]])
+    assert corner.all()
+    (sp,) = parse_path("M0 0 L10 0 L20 0 L20 5")
+    pts, corner = flatten(sp, 1e-6)
+    np.testing.assert_array_equal(pts, [[0, 0], [10, 0], [20, 0], [20, 5]])
+    assert corner.tolist() == [True, False, True, True]
+
+
+def test_corners_at_junctions():
+    # C then S: the reflection makes the junction smooth
+    pts, corner = flatten(parse_path("M0 0 C 10 0 10 10 20 10 S 30 20 40 0")[0], 0.01)
+    junction = np.flatnonzero(np.all(pts == [20, 10], axis=1))[0]
+    assert not corner[junction]
+    assert corner[0] and corner[-1] and corner.sum() == 2
+    # C then C with a turned handle: a corner
+    pts, corner = flatten(parse_path("M0 0 C 10 0 10 10 20 10 C 20 20 30 20 40 0")[0], 0.01)
+    junction = np.flatnonzero(np.all(pts == [20, 10], axis=1))[0]
+    assert corner[junction] and corner.sum() == 3
+
+
+def test_degenerate_handles_use_next_derivative():
+    # handle on the end point: the tangent is p2 - p0, along the incoming line
+    _, corner = flatten(parse_path("M-10 -10 L0 0 C0 0 10 10 20 10")[0], 0.01)
+    assert corner.sum() == 2
+    _, corner = flatten(parse_path("M-10 0 L0 0 C0 0 10 10 20 10")[0], 0.01)
+    assert corner.sum() == 3
+
+
+def test_closed_paths():
+    (circle,) = parse_path("M10 0 A10 10 0 0 1 -10 0 A10 10 0 0 1 10 0 Z")
+    pts, corner = flatten(circle, 0.001)
+    assert not np.array_equal(pts[0], pts[-1])
+    assert not corner.any()  # smooth everywhere, including the closing join
+    np.testing.assert_allclose(np.hypot(pts[:, 0], pts[:, 1]), 10, atol=1e-8)
+    mid = 0.5 * (pts + np.roll(pts, -1, axis=0))
+    assert 10 - np.hypot(mid[:, 0], mid[:, 1]).min() <= 0.001
+    (tear,) = parse_path("M0 0 C 10 -10 20 0 20 10 C 20 20 10 30 0 0 Z")
+    _, corner = flatten(tear, 0.01)
+    assert corner[0] and corner.sum() == 2  # the closing join and the junction at (20, 10)
+
+
+def test_duplicates_removed():
+    (sp,) = parse_path("M0 0 L0 0 L10 0 L10 0 L20 5 C20 5 20 5 20 5")
+    pts, corner = flatten(sp, 0.1)
+    np.testing.assert_array_equal(pts, [[0, 0], [10, 0], [20, 5]])
+    assert corner.tolist() == [True, True, True]
+    pts, corner = flatten(parse_path("M5 5")[0], 0.1)
+    np.testing.assert_array_equal(pts, [[5, 5]])
+    assert corner.tolist() == [True]
+
+
+def test_flatten_path_and_read_only():
+    out = flatten_path(parse_path("M0 0 L1 0 M 2 2 Q 3 3 4 2"), 0.01)
+    assert len(out) == 2
+    pts, corner = out[1]
+    assert pts.dtype == np.float64 and corner.dtype == bool
+    with pytest.raises(ValueError):
+        pts[0, 0] = 1
+
+
+@pytest.mark.parametrize("tol", [0, -1, float("nan"), float("inf"), "a"])
+def test_bad_tolerance(tol):
+    with pytest.raises(InputError, match="tolerance"):
+        flatten(parse_path("M0 0 L1 1")[0], tol)
