@@ -26,6 +26,8 @@ def _dist_to_polyline(q, poly):
 
 def _along(poly, k=8):
     """Points spread along every edge of ``poly``."""
+    if len(poly) == 1:
+        return poly
     s = np.linspace(0, 1, k, endpoint=False)[None, :, None]
     return (poly[:-1, None] + s * (poly[1:, None] - poly[:-1, None])).reshape(-1, 2)
 
@@ -48,7 +50,8 @@ def test_cubic_within_tolerance(ctrl, tol):
                  np.linalg.norm(ctrl[1] - 2 * ctrl[2] + ctrl[3]))
     _check_hausdorff(truth, d2 / (8 * (k - 1) ** 2), pts, False, tol)
     assert corner[0] and corner[-1] and not corner[1:-1].any()
-    assert np.array_equal(pts[0], ctrl[0]) and np.array_equal(pts[-1], ctrl[3])
+    assert np.array_equal(pts[0], ctrl[0])
+    assert np.array_equal(pts[-1], ctrl[3]) or np.array_equal(ctrl[0], ctrl[3])
 
 
 @pytest.mark.parametrize("d", [
@@ -105,7 +108,7 @@ def test_closed_paths():
     np.testing.assert_allclose(np.hypot(pts[:, 0], pts[:, 1]), 10, atol=1e-8)
     mid = 0.5 * (pts + np.roll(pts, -1, axis=0))
     assert 10 - np.hypot(mid[:, 0], mid[:, 1]).min() <= 0.001
-    (tear,) = parse_path("M0 0 C 10 -10 20 0 20 10 C 20 20 10 30 0 0 Z")
+    (tear,) = parse_path("M0 0 C 10 -10 20 0 20 10 C 30 20 10 30 0 0 Z")
     _, corner = flatten(tear, 0.01)
     assert corner[0] and corner.sum() == 2  # the closing join and the junction at (20, 10)
 

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skeletal.errors import InputError
 from skeletal.model.application import Application
 from skeletal.model.stroke import Stroke
 
@@ -55,10 +54,11 @@ def anchor_chains(stroke: Stroke, sec: Sections) -> np.ndarray:
         return out
     local = _anchor_local(stroke)
     origin = np.stack([sec.r[:-1], np.zeros(len(sec.delta))], axis=1)
-    parent, depth = anchor_tree(stroke)
+    parent, depth = stroke.anchor_tree()
+    placed = np.array([not a.relative for a in stroke.anchors], dtype=np.float64)
     for level in range(int(depth.max()) + 1):
         ids = np.flatnonzero(depth == level)
-        out[ids] = local[ids, None, :] - origin[None, :, :]
+        out[ids] = local[ids, None, :] - placed[ids, None, None] * origin[None, :, :]
         if level:
             out[ids] += out[parent[ids]] * sec.delta[None, :, None]
     return out
@@ -68,27 +68,6 @@ def _anchor_local(stroke: Stroke) -> np.ndarray:
     at = np.array([a.at for a in stroke.anchors], dtype=np.float64).reshape(-1, 2)
     px, py = stroke.local(at)
     return np.stack([px, py], axis=1)
-
-
-def anchor_tree(stroke: Stroke) -> tuple[np.ndarray, np.ndarray]:
-    """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
-    n = len(stroke.anchors)
-    parent = np.array([-1 if a.parent is None else a.parent for a in stroke.anchors], np.int64)
-    depth = np.zeros(n, np.int64)
-    cur = parent.copy()
-    for _ in range(n + 1):
-        live = cur >= 0
-        if not live.any():
-            return parent, depth
-        depth[live] += 1
-        cur[live] = parent[cur[live]]
-    k = int(np.flatnonzero(cur >= 0)[0])
-    chain: list[int] = []
-    while k not in chain:
-        chain.append(k)
-        k = int(parent[k])
-    chain = [stroke.anchors[i].name for i in chain[chain.index(k):]]
-    raise InputError(f"anchor parents form a cycle: {' → '.join(chain + chain[:1])}", "anchors")
 
 
 def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarray,
@@ -113,12 +92,14 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
     if not plain.all():
         ids = anchors[~plain]
         local = _anchor_local(stroke)
-        i = sec.of(local[ids, 0])
+        relative = np.array([stroke.anchors[k].relative for k in range(len(stroke.anchors))])
+        # a point belongs to the section of its anchor-origin (of itself for coefficient chains)
+        key_x = np.where(relative[ids], px[~plain], local[ids, 0])
+        i = sec.of(key_x)
         d = sec.delta[i]
         abar = anchor_chains(stroke, sec)[ids, i]
-        own_x = local[ids, 0] - sec.r[i]
         # The anchor-origin's own place on the path: K·(aⁿ + āⁿ·Δ).
-        place = sec.R[i] + abs(K) * (own_x + abar[:, 0] * d)
+        place = sec.R[i] + abs(K) * (key_x - sec.r[i] + abar[:, 0] * d)
         k = np.full(len(ids), K)
         if app.width_profile is not None:
             k = K * app.width_profile(place / sec.R[-1])

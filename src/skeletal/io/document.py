@@ -254,8 +254,10 @@ def _create(p: Problems, name: str, d: _Definition, scope: dict) -> Stroke | Non
     except InputError as e:
         if e.where in DEFINITION_KEYS:
             p.add(child(d.pointer, e.where), e.message)
+        elif e.where in (None, d.pointer):
+            p.add(d.pointer, e.message)
         else:
-            p.add(d.pointer, e.message if not e.where else f"{e.where}: {e.message}")
+            p.add(d.pointer, f"{e.where}: {e.message}")
         return None
 
 
@@ -415,7 +417,9 @@ def parse_keyframes(ctx: ItemContext, value, pointer: str, flesh: tuple, refs: l
 def _same_topology(p: Problems, flesh: tuple, shapes: tuple, flesh_pointer: str,
                    pointer: str) -> None:
     if len(shapes) != len(flesh):
-        p.add(pointer, f"expected {len(flesh)} items, as in {flesh_pointer}, got {len(shapes)}")
+        n = len(flesh)
+        p.add(pointer, f"expected {n} item{'s' if n != 1 else ''}, as in {flesh_pointer}, "
+                       f"got {len(shapes)}")
         return
     for i, (a, b) in enumerate(zip(flesh, shapes, strict=True)):
         ta, tb = _topology(a), _topology(b)

@@ -342,8 +342,15 @@ def parse_item(ctx: ItemContext, value, pointer: str):
 
 def _keys(ctx: ItemContext, value: dict, pointer: str, required, extra=(), backface=False):
     optional = STYLE_KEYS + tuple(extra)
+    flesh_only = ("anchor",) + (("backface",) if backface else ())
     if ctx.anchors is not None:
-        optional += ("anchor",) + (("backface",) if backface else ())
+        optional += flesh_only
+    else:
+        for key in flesh_only:
+            if key in value:
+                ctx.problems.add(child(pointer, key), f'unknown key; "{key}" belongs to shapes '
+                                                      "in a stroke's flesh, not on the page")
+        value = {k: v for k, v in value.items() if k not in flesh_only}
     obj(ctx.problems, value, pointer, ("type",) + tuple(required), optional)
 
 
@@ -499,8 +506,10 @@ def _anchor_id(ctx: ItemContext, value, pointer: str) -> str:
     if not isinstance(value, str):
         raise Problem(pointer, f"expected an anchor ID, got {describe(value)}")
     if value not in ctx.anchors:
-        known = quoted(sorted(ctx.anchors)) if ctx.anchors else "none are defined"
-        raise Problem(pointer, f'unknown anchor "{value}"; known anchors: {known}')
+        known = "no anchors are defined"
+        if ctx.anchors:
+            known = f"known anchors: {quoted(sorted(ctx.anchors))}"
+        raise Problem(pointer, f'unknown anchor "{value}"; {known}')
     return value
 
 
@@ -584,8 +593,9 @@ def _stroke_name(ctx: ItemContext, value, pointer: str) -> str:
     if not isinstance(value, str) or not value:
         raise Problem(pointer, f"expected a stroke name, got {describe(value)}")
     if value not in ctx.stroke_names and not value.startswith(LIBRARY_PREFIX):
-        known = quoted(sorted(ctx.stroke_names)) if ctx.stroke_names else "none are defined"
-        raise Problem(pointer, f'unknown stroke "{value}"; known strokes: {known}')
+        names = ctx.stroke_names
+        known = f"known strokes: {quoted(sorted(names))}" if names else "no strokes are defined"
+        raise Problem(pointer, f'unknown stroke "{value}"; {known}')
     return value
 
 

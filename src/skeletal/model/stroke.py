@@ -18,11 +18,16 @@ _MEASURE_TOLERANCE = 1e-3
 
 @dataclass(frozen=True)
 class Anchor:
-    """An anchor-origin: ``at`` in definition coordinates; ``parent`` an index or ``None``."""
+    """An anchor-origin: ``at`` in definition coordinates; ``parent`` an index or ``None``.
+
+    A ``relative`` anchor holds a polynomial coefficient (from keyframes)
+    rather than a place: reference-point sections do not shift it.
+    """
 
     name: str
     at: tuple[float, float]
     parent: int | None = None
+    relative: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,8 +68,14 @@ class Stroke:
         shapes = tuple(shapes)
         if not shapes:
             raise GeometryError("stroke has no flesh", "flesh")
+        anchors = tuple(anchors)
+        if keyframes:
+            shapes, anchors = _solve_keyframes(bb, shapes, anchors, keyframes)
         bb.setflags(write=False)
-        stroke = Stroke(bb, 1.0, shapes, tuple(anchors), tuple(keyframes), recursion, name,
+        for a in anchors:
+            if a.parent is not None and not 0 <= a.parent < len(anchors):
+                raise InputError(f"anchor {a.name!r} has no parent number {a.parent}", "anchors")
+        stroke = Stroke(bb, 1.0, shapes, anchors, tuple(keyframes), recursion, name,
                         {} if scope is None else scope)
         if thickness is None:
             b = stroke.backbone_length
@@ -80,7 +91,21 @@ class Stroke:
             raise GeometryError(f"thickness must be a positive number, got {thickness!r}",
                                 "thickness")
         object.__setattr__(stroke, "thickness", float(thickness))
+        stroke.anchor_tree()  # parents must form a forest
+        known = {a.name for a in anchors}
+        for i, shape in enumerate(stroke.shapes):
+            names = getattr(shape, "anchor", None)
+            for n in (names,) if isinstance(names, str) else (names or ()):
+                if n is not None and n not in known:
+                    raise InputError(f"unknown anchor {n!r}", f"flesh/{i}/anchor")
         return stroke
+
+    @staticmethod
+    def from_keyframes(backbone, shapes, keyframes, **kw) -> Stroke:
+        """A definition whose flesh at Δ = 0 is ``shapes`` and at each ``delta`` looks like
+        the matching ``shapes`` of ``keyframes = [(delta, shapes), ...]`` (same topology).
+        """
+        return Stroke.create(backbone, shapes, keyframes=tuple(keyframes), **kw)
 
     # -- frame --------------------------------------------------------------
     @property
@@ -107,6 +132,26 @@ class Stroke:
             raise InputError(f"unknown anchor {name!r}", "anchor")
         return index[name]
 
+    def anchor_tree(self) -> tuple[np.ndarray, np.ndarray]:
+        """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
+        n = len(self.anchors)
+        parent = np.array([-1 if a.parent is None else a.parent for a in self.anchors], np.int64)
+        depth = np.zeros(n, np.int64)
+        cur = parent.copy()
+        for _ in range(n + 1):
+            live = cur >= 0
+            if not live.any():
+                return parent, depth
+            depth[live] += 1
+            cur[live] = parent[cur[live]]
+        k = int(np.flatnonzero(cur >= 0)[0])
+        chain: list[int] = []
+        while k not in chain:
+            chain.append(k)
+            k = int(parent[k])
+        chain = [self.anchors[i].name for i in chain[chain.index(k):]]
+        raise InputError(f"anchor parents form a cycle: {' → '.join(chain + chain[:1])}", "anchors")
+
     # -- flesh ----------------------------------------------------------------
     def flesh(self, tolerance: float) -> Picture:
         """The flesh as a Picture in definition coordinates.
@@ -124,3 +169,25 @@ class Stroke:
                 self._cache.clear()  # memo only: recomputed on demand
             self._cache[key] = pic
         return pic
+
+
+def _solve_keyframes(bb: np.ndarray, shapes, anchors, keyframes):
+    from skeletal.model.keyframes import keyframed_shapes
+
+    b = float(np.hypot(*(bb[1] - bb[0])))
+    u = (bb[1] - bb[0]) / b
+    v = np.array([-u[1], u[0]])
+
+    def frame(coords):
+        d = np.asarray(coords, dtype=np.float64) - bb[0]
+        return d @ u, d @ v
+
+    new_shapes, specs = keyframed_shapes(shapes, keyframes, bb, frame)
+    anchors = list(anchors)
+    index = {a.name: i for i, a in enumerate(anchors)}
+    for name, coeff, parent in specs:
+        at = bb[0] + coeff[0] * u + coeff[1] * v
+        index[name] = len(anchors)
+        anchors.append(Anchor(name, (float(at[0]), float(at[1])),
+                              None if parent is None else index[parent], relative=True))
+    return tuple(new_shapes), tuple(anchors)
