@@ -34,11 +34,12 @@ def write(path: Path, text: str) -> Path:
 
 def check_output(path: Path) -> None:
     data = path.read_bytes()
-    if path.suffix == ".svg":
+    suffix = path.suffix.lower()
+    if suffix == ".svg":
         assert data.startswith(b"<?xml") and b"<path" in data
-    elif path.suffix == ".png":
+    elif suffix == ".png":
         assert data.startswith(b"\x89PNG\r\n\x1a\n")
-    elif path.suffix == ".pdf":
+    elif suffix == ".pdf":
         assert data.startswith(b"%PDF")
     else:
         geometry = json.loads(data)
@@ -143,8 +144,7 @@ def test_save_formats_by_extension(tmp_path):
     for fmt in (".svg", ".PNG", ".pdf", ".json"):
         out = tmp_path / f"out{fmt}"
         skeletal.save(doc, out)
-        check_output(out.with_suffix(fmt.lower())) if fmt.islower() else None
-        assert out.exists()
+        check_output(out)
     png = skeletal.api.render_bytes(doc, ".png", scale=2.0)
     import skia
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from pathlib import Path
 
@@ -100,6 +101,8 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True, toleran
     ``scale`` multiplies PNG pixels and PDF points.
     """
     fmt = fmt.lower()
+    _positive(tolerance, "tolerance")
+    _positive(scale, "scale")
     if fmt not in FORMATS:
         raise InputError(f"expected an output name ending in {', '.join(FORMATS)}, got "
                          f"{fmt or 'no extension'}", "output")
@@ -118,6 +121,12 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True, toleran
     return (render_png if fmt == ".png" else render_pdf)(picture, canvas, scale=scale)
 
 
+def _positive(value, name: str) -> None:
+    ok = isinstance(value, int | float) and not isinstance(value, bool)
+    if not (ok and math.isfinite(value) and value > 0):
+        raise InputError(f"expected a positive number, got {value!r}", name)
+
+
 def save(obj: Document | Picture, path: str | os.PathLike, *, fit: bool = True,
          tolerance: float = 0.05, scale: float = 1.0, canvas: dict | None = None) -> None:
     """Write ``obj`` to ``path`` in the format its extension names (see :func:`render_bytes`).
@@ -125,5 +134,8 @@ def save(obj: Document | Picture, path: str | os.PathLike, *, fit: bool = True,
     The file is written atomically: on any error it is left as it was.
     """
     data = render_bytes(obj, Path(path).suffix, fit=fit, tolerance=tolerance, scale=scale,
-                  canvas=canvas)
-    write_atomic(path, data)
+                        canvas=canvas)
+    try:
+        write_atomic(path, data)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror or str(e), str(path)) from e

@@ -8,6 +8,7 @@ run leaves none behind.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from skeletal.api import load, load_stroke, save
@@ -18,6 +19,21 @@ from skeletal.model.picture import Picture
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05
+
+
+def _number(text: str, positive: bool = False) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or (positive and value <= 0):
+        what = "a positive number" if positive else "a finite number"
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+    return value
+
+
+def _positive(text: str) -> float:
+    return _number(text, positive=True)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -44,12 +60,13 @@ def _parser() -> argparse.ArgumentParser:
                      help="a stroke definition (.json), or a document with its strokes")
     app.add_argument("--stroke", help="the stroke to use from a document with several")
     app.add_argument("--path", required=True, help='SVG path data, e.g. "M 0 0 C 50 -40 …"')
-    app.add_argument("--width", type=float, help="page width of the stroke (default: its "
+    app.add_argument("--width", type=_number, help="page width of the stroke (default: its "
                                                  "thickness; negative flips it)")
-    app.add_argument("--shear", type=float, default=0.0, help="shear angle in degrees")
+    app.add_argument("--shear", type=_number, default=0.0, help="shear angle in degrees")
     app.add_argument("--style", choices=STYLES, default="sausage")
     app.add_argument("--joint", choices=JOINTS, default="mitre")
-    app.add_argument("--mitre-limit", type=float, default=4.0)
+    app.add_argument("--mitre-limit", type=_number, default=4.0,
+                     help="longest mitre, in widths, before a joint is bevelled")
     _output_options(app)
     app.set_defaults(run=_apply)
     return parser
@@ -58,9 +75,9 @@ def _parser() -> argparse.ArgumentParser:
 def _output_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", required=True,
                         help="output file: .svg, .png, .pdf or .json (geometry)")
-    parser.add_argument("--scale", type=float, default=1.0,
+    parser.add_argument("--scale", type=_positive, default=1.0,
                         help="PNG pixels / PDF points per page unit")
-    parser.add_argument("--tolerance", type=float, default=0.05,
+    parser.add_argument("--tolerance", type=_positive, default=0.05,
                         help="largest geometric error, in page units")
     parser.add_argument("--no-fit", dest="fit", action="store_false",
                         help="write polylines to SVG instead of fitted curves")

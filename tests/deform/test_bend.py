@@ -133,3 +133,23 @@ def test_kernel_is_finite_and_bounded(pts, ys, joint):
     lo, hi = p.min(axis=0), p.max(axis=0)
     reach = np.abs(Y).max() * 4.0 + 1e-6
     assert np.all(q >= lo - reach) and np.all(q <= hi + reach)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    pts=st.lists(st.tuples(st.floats(-60, 60), st.floats(-60, 60)), min_size=3, max_size=7),
+    y=st.floats(-25, 25),
+    joint=st.sampled_from(["mitre", "bevel", "round"]),
+)
+def test_lines_of_constant_y_do_not_tear(pts, y, joint):
+    """The map is continuous: neighbouring segments agree on their shared bisector."""
+    p = np.array(pts, float)
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    if seg.min() < 0.5:
+        return
+    bp = prepare(p, None, joint, 4.0)
+    X = np.linspace(0, bp.length, 200_001)
+    q = bend(bp, X, np.full_like(X, y))
+    step = np.hypot(*np.diff(q, axis=0).T)
+    # a tear would show as one step far longer than the rest; a fine scan bounds jumps
+    assert step.max() < 0.05 * max(abs(y), 1.0) + 50 * (X[1] - X[0]) * (1 + abs(y))

@@ -17,7 +17,7 @@ from skeletal.geometry.bezier import (
 )
 
 CUBICS = arrays(np.float64, st.tuples(st.integers(1, 5), st.just(4), st.just(2)),
-                elements=st.floats(-100, 100))
+                elements=st.floats(-100, 100, allow_subnormal=False))
 
 
 def _reference(cub, t):

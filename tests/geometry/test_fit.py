@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from skeletal.errors import InputError
-from skeletal.geometry.fit import fit_ring
+from skeletal.geometry.fit import fit_ring, polyline_distances
 from skeletal.geometry.path import CUBIC, LINE
 
 SETTINGS = settings(max_examples=40, deadline=None,
@@ -260,3 +260,15 @@ def test_bad_points():
         fit_ring(np.zeros((0, 2)), False, 0.1)
     with pytest.raises(InputError):
         fit_ring(np.array([[0, 0], [np.inf, 1]]), False, 0.1)
+
+
+def test_polyline_distances_match_shapely():
+    from shapely.geometry import Point
+
+    rng = np.random.default_rng(7)
+    line = np.cumsum(rng.normal(size=(300, 2)), axis=0)
+    q = rng.uniform(-20, 20, (500, 2))
+    ours = polyline_distances(q, line)
+    ref = LineString(line)
+    expected = np.array([ref.distance(Point(p)) for p in q])
+    np.testing.assert_allclose(ours, expected, atol=1e-9)

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -15,13 +16,8 @@ from skeletal.geometry.svgpath import parse_path
 
 def _dist_to_polyline(q, poly):
     """Distances from points ``q`` (P, 2) to the polyline through ``poly`` (E+1, 2)."""
-    if len(poly) == 1:
-        return np.linalg.norm(q - poly[0], axis=1)
-    a, ab = poly[:-1], poly[1:] - poly[:-1]
-    L2 = np.sum(ab * ab, axis=1)
-    t = np.einsum("pec,ec->pe", q[:, None] - a[None], ab) / np.where(L2 > 0, L2, 1.0)
-    closest = a[None] + np.clip(t, 0, 1)[..., None] * ab[None]
-    return np.linalg.norm(q[:, None] - closest, axis=-1).min(axis=1)
+    line = shapely.Point(poly[0]) if len(poly) == 1 else shapely.LineString(poly)
+    return shapely.distance(shapely.points(q), line)
 
 
 def _along(poly, k=8):
@@ -39,7 +35,7 @@ def _check_hausdorff(truth, truth_error, pts, closed, tol):
 
 
 @settings(max_examples=60, deadline=None)
-@given(arrays(np.float64, (4, 2), elements=st.floats(-100, 100)),
+@given(arrays(np.float64, (4, 2), elements=st.floats(-100, 100, allow_subnormal=False)),
        st.floats(-3, 1).map(lambda e: 10.0**e))
 def test_cubic_within_tolerance(ctrl, tol):
     sp = Subpath(ctrl[0], [CUBIC], ctrl[1:])

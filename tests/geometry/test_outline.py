@@ -4,14 +4,16 @@ import math
 
 import numpy as np
 import pytest
+import resvg_py
 import shapely
+import skia
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LinearRing, LineString, Point, Polygon
 
 from skeletal.errors import InputError
-from skeletal.geometry.outline import stroke_outline
+from skeletal.geometry.outline import CAPS, JOINS, stroke_outline
 
 CAP = {"butt": "flat", "round": "round", "square": "square"}
 JOIN = {"miter": "mitre", "round": "round", "bevel": "bevel"}
@@ -30,7 +32,10 @@ def _union(rings):
 
 
 def _iou(a, b):
-    return a.intersection(b).area / a.union(b).area
+    """Area IoU, with snap-rounded overlay (plain overlay can fail on shared hole edges)."""
+    grid = 1e-7
+    return shapely.intersection(a, b, grid_size=grid).area / shapely.union(
+        a, b, grid_size=grid).area
 
 
 def _distinct(p, closed):
@@ -41,7 +46,13 @@ def _distinct(p, closed):
         p = p[:-1]
     # GEOS buffers a line whose ends meet as a ring (no caps); SVG caps an open one
     assume(closed or not np.array_equal(p[0], p[-1]))
+    assume(len(p) >= (3 if closed else 2))
     return p
+
+
+def _segments(p, closed):
+    q = np.vstack([p, p[:1]]) if closed else p
+    return q, np.linalg.norm(np.diff(q, axis=0), axis=1)
 
 
 def _mitre_ratios(p, closed):
@@ -60,27 +71,77 @@ def _reference(p, closed, width, join, cap, limit):
                        quad_segs=64)
 
 
-@settings(max_examples=150, deadline=None)
-@given(POLYLINES, st.booleans(), st.floats(0.5, 12), st.sampled_from(["round", "bevel"]),
-       st.sampled_from(list(CAP)))
-def test_round_and_bevel_match_shapely(p, closed, width, join, cap):
+def _geos_case(p, closed, frac):
+    """Inputs where GEOS's buffer is the SVG stroke: GEOS trims the rectangles of segments
+    shorter than the width at the flat caps, and mis-fills self-crossing rings."""
     p = _distinct(p, closed)
-    assume(len(p) >= (3 if closed else 2))
+    if closed:
+        assume(LinearRing(p).is_simple)
+    return p, frac * _segments(p, closed)[1].min()
+
+
+@settings(max_examples=150, deadline=None)
+@given(POLYLINES, st.booleans(), st.floats(0.05, 1.0), st.sampled_from(["round", "bevel"]),
+       st.sampled_from(list(CAP)))
+def test_round_and_bevel_match_shapely(p, closed, frac, join, cap):
+    p, width = _geos_case(p, closed, frac)
     rings = stroke_outline(p, closed, width, join, cap, 4.0, 1e-4 * width)
     assert len(rings) == (len(p) if closed else len(p) - 1)
     assert _iou(_union(rings), _reference(p, closed, width, join, cap, 4.0)) >= 0.999
 
 
 @settings(max_examples=100, deadline=None)
-@given(POLYLINES, st.booleans(), st.floats(0.5, 12), st.sampled_from(list(CAP)))
-def test_mitre_under_limit_matches_shapely(p, closed, width, cap):
-    p = _distinct(p, closed)
-    assume(len(p) >= (3 if closed else 2))
-    ratios = _mitre_ratios(p, closed)
+@given(POLYLINES, st.booleans(), st.floats(0.05, 1.0), st.sampled_from(list(CAP)))
+def test_mitre_under_limit_matches_shapely(p, closed, frac, cap):
+    p, width = _geos_case(p, closed, frac)
     limit = 10.0
-    assume(np.all(ratios < 0.99 * limit))
+    assume(np.all(_mitre_ratios(p, closed) < 0.99 * limit))
     rings = stroke_outline(p, closed, width, "miter", cap, limit, 1e-4 * width)
     assert _iou(_union(rings), _reference(p, closed, width, "miter", cap, limit)) >= 0.999
+
+
+@settings(max_examples=60, deadline=None)
+@given(POLYLINES, st.floats(0.05, 1.0))
+def test_self_crossing_closed_round_is_union_of_capsules(p, frac):
+    p = _distinct(p, True)
+    q, length = _segments(p, True)
+    width = frac * length.min()
+    rings = stroke_outline(p, True, width, "round", "butt", 4.0, 1e-4 * width)
+    capsules = shapely.union_all([LineString(q[i:i + 2]).buffer(width / 2, quad_segs=64)
+                                  for i in range(len(q) - 1)])
+    assert _iou(_union(rings), capsules) >= 0.999
+
+
+def _render(body):
+    """Alpha coverage (400 x 400 px) of an SVG body in a 200 x 200 viewBox, drawn by resvg."""
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="200" height="200" '
+           f'viewBox="0 0 200 200">{body}</svg>')
+    png = resvg_py.svg_to_bytes(svg_string=svg, width=400, height=400)
+    return skia.Image.MakeFromEncoded(bytes(png)).toarray()[..., 3] / 255.0
+
+
+def _d(points, closed):
+    return "M" + " L".join(f"{float(x)!r},{float(y)!r}" for x, y in points) + (
+        " Z" if closed else "")
+
+
+@settings(max_examples=40, deadline=None)
+@given(arrays(np.float64, st.tuples(st.integers(1, 6), st.just(2)),
+              elements=st.integers(30, 170).map(float)),
+       st.booleans(), st.floats(1, 40), st.sampled_from(JOINS), st.sampled_from(CAPS),
+       st.floats(1, 8))
+def test_matches_resvg_stroke(p, closed, width, join, cap, limit):
+    """resvg's stroker (SVG semantics, incl. short wide segments and bevelled mitres)."""
+    style = (f'fill="none" stroke="black" stroke-width="{width!r}" stroke-linejoin="{join}" '
+             f'stroke-linecap="{cap}" stroke-miterlimit="{limit!r}"')
+    d = _d(p, closed) if len(p) > 1 else _d(np.vstack([p, p]), False)  # a zero-length line
+    ref = _render(f'<path d="{d}" {style}/>')
+    rings = stroke_outline(p, closed, width, join, cap, limit, 0.01)
+    fill = " ".join(_d(r, True) for r in rings)
+    ours = _render(f'<path d="{fill}" fill="black"/>') if rings else np.zeros_like(ref)
+    err = np.abs(ours - ref)
+    assert np.count_nonzero(err > 0.35) <= 2
+    assert err.sum() <= 0.01 * max(ref.sum(), 1.0)
 
 
 def test_mitre_past_limit_is_bevelled():

@@ -40,7 +40,9 @@ class BendPath:
     ``joint`` code (``SMOOTH`` vertices and free ends use the plain mitre
     mapping). Per segment (``M``): ``T``, ``N``, length ``L`` and the end
     projections ``a0 = B_j·T``, ``b0 = B_j·N``, ``a1 = B_{j+1}·T``,
-    ``b1 = B_{j+1}·N``.
+    ``b1 = B_{j+1}·N``; ``limit_pos``/``limit_neg`` (per vertex) bound the
+    lateral offset on the ``Y > 0`` / ``Y < 0`` side at that vertex's bisector,
+    the smaller of the two adjacent segments' no-fold limits there.
     """
 
     points: np.ndarray
@@ -55,6 +57,8 @@ class BendPath:
     b0: np.ndarray
     a1: np.ndarray
     b1: np.ndarray
+    limit_pos: np.ndarray
+    limit_neg: np.ndarray
 
     @property
     def length(self) -> float:
@@ -119,7 +123,28 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
         past = bis * mitre_limit < 1.0 - 1e-12
         kind = np.where((kind == MITRE) & past, BEVEL, kind)
         code[1:-1] = np.where(c[1:-1], kind, SMOOTH)
-    return BendPath(*(_ro(a) for a in (p, S, B, code, c, T, N, L, a0, b0, a1, b1)))
+    lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1)
+    arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg)
+    return BendPath(*(_ro(a) for a in arrays))
+
+
+def _vertex_limits(L, a0, b0, a1, b1):
+    """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits.
+
+    Segment ``j`` folds on the side where ``Y·c < 0`` (``c = a1·b0 − a0·b1``)
+    beyond ``L·D(ξ)²/|c|``; at its ends ``D`` is ``b0`` and ``b1``.
+    """
+    c = a1 * b0 - a0 * b1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        start = np.where(c != 0, L * b0 * b0 / np.abs(c), np.inf)
+        end = np.where(c != 0, L * b1 * b1 / np.abs(c), np.inf)
+    out = []
+    for concave in (c < 0, c > 0):  # Y > 0 is concave where c < 0, Y < 0 where c > 0
+        m = np.full(len(L) + 1, np.inf)
+        m[:-1] = np.where(concave, start, np.inf)
+        m[1:] = np.minimum(m[1:], np.where(concave, end, np.inf))
+        out.append(m)
+    return out
 
 
 def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
@@ -133,10 +158,15 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     D = (1.0 - xc) * b0 + xc * b1
     A = (1.0 - xc) * a0 + xc * a1
     c = a1 * b0 - a0 * b1
-    # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|.
+    # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|;
+    # near a vertex also at that vertex's limit plus the distance from it (slope 1), so
+    # that the two segments meeting on a bisector clamp alike there (no tearing).
     with np.errstate(divide="ignore", invalid="ignore"):
-        lim = np.where(c != 0.0, L * D * D / np.abs(c), np.inf)
-    Yc = np.where(Y * c < 0.0, np.sign(Y) * np.minimum(np.abs(Y), lim), Y)
+        lim = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
+    vlim = np.where(Y >= 0.0, bp.limit_pos[j], bp.limit_neg[j])
+    vlim1 = np.where(Y >= 0.0, bp.limit_pos[j + 1], bp.limit_neg[j + 1])
+    lim = np.minimum(lim, np.minimum(vlim + xc * L, vlim1 + (1.0 - xc) * L))
+    Yc = np.sign(Y) * np.minimum(np.abs(Y), lim)
     flat = D <= 1e-12
     Ds = np.where(flat, 1.0, D)
     T = bp.T[j]

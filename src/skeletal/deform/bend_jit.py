@@ -14,7 +14,7 @@ from skeletal.deform.bend import BEVEL, ROUND, BendPath
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, table, out):  # pragma: no cover
+def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out):  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
@@ -36,10 +36,15 @@ def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, table, out):  # p
         D = (1.0 - xc) * b0 + xc * b1
         A = (1.0 - xc) * a0 + xc * a1
         c = a1 * b0 - a0 * b1
+        lim = math.inf
         if y * c < 0.0:
             lim = L * D * D / abs(c)
-            if abs(y) > lim:
-                y = math.copysign(lim, y)
+        if y >= 0.0:
+            lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
+        else:
+            lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
+        if abs(y) > lim:
+            y = math.copysign(lim, y)
         tx, ty = T[j, 0], T[j, 1]
         ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
         ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
@@ -79,7 +84,7 @@ def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     Y = np.ascontiguousarray(Y, dtype=np.float64)
     out = np.empty((len(X), 2))
     _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            _buckets(bp), out)
+            bp.limit_pos, bp.limit_neg, _buckets(bp), out)
     return out
 
 

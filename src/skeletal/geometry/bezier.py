@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+_MAX_PIECES = float(2**40)
+
 
 def _prepare(cubics, t) -> tuple[np.ndarray, np.ndarray]:
     """Control points reshaped to broadcast against ``t[..., None]``."""
@@ -85,11 +87,14 @@ def uniform_piece_counts(cubics, tolerance: float) -> np.ndarray:
     On a parameter interval of width ``h`` the chord deviates from the curve by
     at most ``h² max|B''| / 8`` (both ways: every curve point is that close to
     the chord and every chord point to the curve), so
-    ``n = ceil(sqrt(max|B''| / (8 tolerance)))`` pieces suffice. At least 1.
+    ``n = ceil(sqrt(max|B''| / (8 tolerance)))`` pieces suffice. At least 1;
+    counts beyond ``2**40`` (or overflowing) are clipped there.
     """
-    bound = second_derivative_bound(cubics)
-    n = np.ceil(np.sqrt(bound / (8.0 * tolerance)) * (1.0 + 1e-12))
-    return np.maximum(n, 1.0).astype(np.int64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        bound = second_derivative_bound(cubics)
+        n = np.ceil(np.sqrt(bound / (8.0 * tolerance)) * (1.0 + 1e-12))
+    n = np.where(np.isfinite(n), n, _MAX_PIECES)
+    return np.clip(n, 1.0, _MAX_PIECES).astype(np.int64)
 
 
 def end_directions(cubics, eps: float) -> tuple[np.ndarray, np.ndarray]:

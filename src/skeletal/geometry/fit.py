@@ -12,15 +12,18 @@ Curves", Graphics Gems, 1990) in numpy, with its result *checked*:
    straight segment. Otherwise a cubic is fitted by least squares with
    chord-length parameters and end tangents estimated from the run's first and
    last three points, refined by Newton–Raphson reparameterisation, and split
-   at the worst point (tangent-continuous there) until it passes the check.
+   at the worst point (tangent-continuous there) until it passes the check;
+   neighbouring cubics are then refitted as one where the check allows.
 3. The check, per cubic: (a) every input point ``p_i`` is within
    ``tolerance`` of the curve, measured as ``|B(u_i) − p_i|`` at its own
    parameter (an upper bound of the true distance); (b) every curve point is
    within ``tolerance`` of the input polyline: the cubic is sampled so densely
-   that its chords stay within ``ε = tolerance/20`` of it, and each chord is
-   bounded by the larger distance of its two ends to one input segment (the
-   distance to a segment is convex), which must not exceed ``tolerance − ε``.
-   Two-point runs are exact straight lines, so the recursion always ends.
+   that its chords stay within ``ε ≤ tolerance/20`` of it (second-derivative
+   bound), and each chord's distance to the polyline is bounded from above
+   through the convexity of the distance to a segment (see
+   :func:`_chord_bounds`); the bound must not exceed ``tolerance − ε``.
+   Chords that fail only because they are long are resampled first. Two-point
+   runs are exact straight lines, so the recursion always ends.
 4. Neighbouring straight segments are merged while every input point they
    cover stays within ``tolerance`` of the merged segment, which keeps both
    directions of the bound (a polyline within ``d`` of a segment with the same
@@ -324,7 +327,7 @@ def _curve_gap(ctrl, run, u, tol):
     t = np.linspace(0.0, 1.0, n + 1)
     lo, hi = t[:-1], t[1:]
     umono = np.maximum.accumulate(u)
-    for _ in range(4):
+    for rounds in range(4):
         gap, far = _chord_bounds(ctrl, lo, hi, run, umono)
         if far.max() > tol - eps:  # a sampled curve point itself is too far: no refinement helps
             worst = int(np.argmax(far))
@@ -332,6 +335,8 @@ def _curve_gap(ctrl, run, u, tol):
         bad = gap > tol - eps
         if not bad.any():
             return None
+        if rounds == 3:
+            break
         lo, hi = lo[bad], hi[bad]
         t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 9)
         lo, hi = t[:, :-1].ravel(), t[:, 1:].ravel()
@@ -446,16 +451,6 @@ def _bezier_d1(ctrl, t):
 def _bezier_d2(ctrl, t):
     d = 6.0 * np.diff(ctrl, n=2, axis=0)
     return np.outer(1.0 - t, d[0]) + np.outer(t, d[1])
-
-
-def sample_cubics(cubics: np.ndarray, per_segment: int) -> np.ndarray:
-    """Points ``(n·per_segment + 1, 2)`` along consecutive cubics ``(n, 4, 2)``, equal parameter steps."""
-    c = np.asarray(cubics, dtype=np.float64).reshape(-1, 4, 2)
-    if not len(c):
-        return np.zeros((0, 2))
-    t = np.arange(per_segment) / per_segment
-    pts = np.einsum("tk,nkd->ntd", _bernstein(t), c).reshape(-1, 2)
-    return np.vstack([pts, c[-1, 3]])
 
 
 def segment_distances(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -48,10 +48,8 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
         raise InputError(f"expected one of {', '.join(JOINS)}, got {join!r}", "join")
     if cap not in CAPS:
         raise InputError(f"expected one of {', '.join(CAPS)}, got {cap!r}", "cap")
-    if not (isinstance(miterlimit, int | float) and math.isfinite(miterlimit) and miterlimit >= 1):
-        raise InputError(f"expected a number ≥ 1, got {miterlimit!r}", "miterlimit")
-    if not (isinstance(width, int | float) and math.isfinite(width) and width >= 0):
-        raise InputError(f"expected a non-negative number, got {width!r}", "width")
+    miterlimit = _number(miterlimit, 1.0, "miterlimit", "a number ≥ 1")
+    width = _number(width, 0.0, "width", "a non-negative number")
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if not np.all(np.isfinite(p)):
         raise InputError("expected finite coordinates", "points")
@@ -96,41 +94,41 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
         start_cap[0] = True
         end_cap[-1] = True
 
-    counts = np.zeros((nseg, 10), np.int64)
-    fixed = {}  # slot -> (mask, points)
     ext_a = np.where(start_cap[:, None] & (cap == "square"), -h * T, 0.0)
     ext_b = np.where(end_cap[:, None] & (cap == "square"), h * T, 0.0)
-    fixed[_A_RIGHT] = (np.ones(nseg, bool), A - h * n + ext_a)
-    fixed[_B_RIGHT] = (np.ones(nseg, bool), B - h * n + ext_b)
-    fixed[_B_RIGHT_NEXT] = (left, B - h * n1)
-    fixed[_CENTRE] = (left | right, B)
-    fixed[_B_LEFT_NEXT] = (right, B + h * n1)
-    fixed[_B_LEFT] = (np.ones(nseg, bool), B + h * n + ext_b)
-    fixed[_A_LEFT] = (np.ones(nseg, bool), A + h * n + ext_a)
     with np.errstate(divide="ignore", invalid="ignore"):
-        tip = h * (n + n1) / (1.0 + cos_turn)[:, None]
-    fixed[(_ARC_RIGHT, "mitre")] = (mitre & left, B - tip)
-    fixed[(_ARC_LEFT, "mitre")] = (mitre & right, B + tip)
-
-    # arcs: (slot, mask, centre, first unit radius, sweep)
+        tip = h * (n + n1) / (1.0 + cos_turn)[:, None]  # mitre tip offset from the vertex
+    every = np.ones(nseg, bool)
+    # single points: (slot, mask, point)
+    fixed = [(_A_RIGHT, every, A - h * n + ext_a),
+             (_B_RIGHT, every, B - h * n + ext_b),
+             (_ARC_RIGHT, mitre & left, B - tip),
+             (_B_RIGHT_NEXT, left, B - h * n1),
+             (_CENTRE, left | right, B),
+             (_B_LEFT_NEXT, right, B + h * n1),
+             (_ARC_LEFT, mitre & right, B + tip),
+             (_B_LEFT, every, B + h * n + ext_b),
+             (_A_LEFT, every, A + h * n + ext_a)]
+    # arc interiors: (slot, mask, centre, first unit radius, counter-clockwise sweep)
     half = np.full(nseg, np.pi)
     arcs = [(_ARC_RIGHT, round_join & left, B, -n, turn),
             (_ARC_RIGHT, round_join & reversal, B, -n, half),
             (_ARC_RIGHT, end_cap & (cap == "round"), B, -n, half),
             (_ARC_LEFT, round_join & right, B, n1, turn),
             (_ARC_START, start_cap & (cap == "round"), A, n, half)]
+    # the entries sharing a slot exclude each other, so each slot has one source per ring
+    counts = np.zeros((nseg, 10), np.int64)
+    for slot, mask, _ in fixed:
+        counts[:, slot] += mask
     arc_counts = []
     for slot, mask, _, _, sweep in arcs:
         k = np.where(mask, np.maximum(np.ceil(sweep / step), 1) - 1, 0).astype(np.int64)
         counts[:, slot] += k
         arc_counts.append(k)
-    for key, (mask, _) in fixed.items():
-        counts[:, key[0] if isinstance(key, tuple) else key] += mask
 
     offsets = (np.cumsum(counts.ravel()) - counts.ravel()).reshape(counts.shape)
     out = np.empty((int(counts.sum()), 2))
-    for key, (mask, pts) in fixed.items():
-        slot = key[0] if isinstance(key, tuple) else key
+    for slot, mask, pts in fixed:
         out[offsets[mask, slot]] = pts[mask]
     for (slot, _, centre, r0, sweep), k in zip(arcs, arc_counts, strict=True):
         rows = np.repeat(np.arange(nseg), k)
@@ -141,6 +139,16 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
         out[offsets[rows, slot] + j - 1] = _on_circle(centre[rows], r0[rows], angle, h)
     out.setflags(write=False)
     return np.split(out, np.cumsum(counts.sum(axis=1))[:-1])
+
+
+def _number(value, low: float, where: str, expected: str) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and x >= low):
+        raise InputError(f"expected {expected}, got {value!r}", where)
+    return x
 
 
 def _on_circle(centre: np.ndarray, r0: np.ndarray, angle: np.ndarray, h: float) -> np.ndarray:

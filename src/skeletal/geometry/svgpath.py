@@ -306,23 +306,32 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     # F.6.5 step 1: the half chord in the ellipse's axes
     hx, hy = (a0[:, 0] - a1[:, 0]) / 2.0, (a0[:, 1] - a1[:, 1]) / 2.0
     x1, y1 = cos * hx + sin * hy, -sin * hx + cos * hy
-    # F.6.6: radii too small to reach are scaled up to a half ellipse
-    lam = (x1 / rxa) ** 2 + (y1 / rya) ** 2
-    grow = np.sqrt(np.maximum(lam, 1.0))
+    # F.6.6: radii too small to reach are scaled up to a half ellipse (Λ = root²)
+    root = np.hypot(x1 / rxa, y1 / rya)
+    grow = np.maximum(root, 1.0)
     rxa, rya = rxa * grow, rya * grow
-    # F.6.5 step 2: the centre; (rx²ry² - rx²y1² - ry²x1²)/(rx²y1² + ry²x1²) = 1/Λ - 1
-    coef = np.sqrt(np.maximum(1.0 / lam - 1.0, 0.0)) * np.where(large_arc[arc] != sweep[arc], 1, -1)
-    cxp, cyp = coef * rxa * y1 / rya, -coef * rya * x1 / rxa
+    a, b = x1 / rxa, y1 / rya  # the half chord in unit-circle coordinates
+    # F.6.5 step 2: the centre. The radicand (rx²ry² - rx²y1² - ry²x1²)/(rx²y1² + ry²x1²)
+    # is 1/Λ - 1; in this form every intermediate stays bounded by the radii.
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        coef = np.sqrt(np.maximum((1.0 - root) * (1.0 + root), 0.0)) / root
+    coef *= np.where(large_arc[arc] != sweep[arc], 1.0, -1.0)
+    cxp, cyp = coef * b * rxa, -coef * a * rya
     cx = cos * cxp - sin * cyp + (a0[:, 0] + a1[:, 0]) / 2.0
     cy = sin * cxp + cos * cyp + (a0[:, 1] + a1[:, 1]) / 2.0
     # F.6.5 steps 3-4: start angle and sweep
-    ux, uy = (x1 - cxp) / rxa, (y1 - cyp) / rya
-    vx, vy = (-x1 - cxp) / rxa, (-y1 - cyp) / rya
+    ux, uy = a - coef * b, b + coef * a
+    vx, vy = -a - coef * b, -b + coef * a
     theta1 = np.arctan2(uy, ux)
     dtheta = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
     sw = sweep[arc]
     dtheta = np.where(~sw & (dtheta > 0), dtheta - 2.0 * np.pi, dtheta)
     dtheta = np.where(sw & (dtheta < 0), dtheta + 2.0 * np.pi, dtheta)
+    # a chord below the radii's precision (root underflows): the minor arc is its chord
+    flat = (root == 0) & ~large_arc[arc]
+    bad = ~(np.isfinite(dtheta) & np.isfinite(cx) & np.isfinite(cy)
+            & np.isfinite(rxa) & np.isfinite(rya)) & ~flat
+    dtheta[bad | flat] = 0.0
 
     pieces = arc_piece_counts(dtheta)
     counts = np.zeros(len(p0), np.int64)
@@ -335,19 +344,29 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     ctrl[offsets[line]] = line_ctrl(p0[line], p1[line])
 
     which = np.repeat(np.arange(len(pieces)), pieces)
-    j = np.arange(len(which)) - np.repeat(np.cumsum(pieces) - pieces, pieces)
+    first = np.cumsum(pieces) - pieces
+    j = np.arange(len(which)) - first[which]
     step = (dtheta / pieces)[which]
     b0 = theta1[which] + step * j
     b1 = b0 + step
     k = (4.0 / 3.0) * np.tan(step / 4.0)
-    ux0, uy0, ux1, uy1 = np.cos(b0), np.sin(b0), np.cos(b1), np.sin(b1)
-    unit = np.stack([np.stack([ux0 - k * uy0, uy0 + k * ux0], -1),
-                     np.stack([ux1 + k * uy1, uy1 - k * ux1], -1),
-                     np.stack([ux1, uy1], -1)], axis=1)  # (p, 3, 2) on the unit circle
-    ex, ey = unit[..., 0] * rxa[which, None], unit[..., 1] * rya[which, None]
-    c, s = cos[which, None], sin[which, None]
-    pts = np.stack([c * ex - s * ey + cx[which, None], s * ex + c * ey + cy[which, None]], -1)
-    last = np.cumsum(pieces) - 1
-    pts[last, 2] = a1
+    c, s = cos[which], sin[which]
+    rx_w, ry_w = rxa[which], rya[which]
+
+    def page(vx, vy):  # a unit-circle vector through the ellipse's axes and rotation
+        ex, ey = vx * rx_w, vy * ry_w
+        return np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
+
+    ends = page(np.cos(b1), np.sin(b1)) + np.stack([cx, cy], axis=-1)[which]
+    ends[first + pieces - 1] = a1
+    starts = np.roll(ends, 1, axis=0)
+    starts[first] = a0
+    # handles are offsets from the piece's own end points: no cancellation for huge radii
+    c1 = starts + k[:, None] * page(-np.sin(b0), np.cos(b0))
+    c2 = ends - k[:, None] * page(-np.sin(b1), np.cos(b1))
+    pts = np.stack([c1, c2, ends], axis=1)
+    pts[flat[which]] = line_ctrl(a0[flat], a1[flat])
+    pts[bad[which]] = np.nan  # reported by the caller as out of range
     ctrl[offsets[arc][which] + j] = pts
+    kinds[offsets[arc][flat]] = LINE
     return kinds, ctrl

@@ -64,7 +64,12 @@ def _chunks(data) -> Iterable[bytes]:
         yield bytes(data)
     else:
         for chunk in data:
-            yield chunk.encode("utf-8") if isinstance(chunk, str) else bytes(chunk)
+            if isinstance(chunk, str):
+                yield chunk.encode("utf-8")
+            elif isinstance(chunk, (bytes, bytearray, memoryview)):
+                yield bytes(chunk)
+            else:
+                raise TypeError(f"expected str or bytes chunks, got {type(chunk).__name__}")
 
 
 def _sync_directory(folder: Path) -> None:

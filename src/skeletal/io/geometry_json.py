@@ -101,7 +101,10 @@ def _style_dict(style: Style) -> dict:
 def _canvas_dict(canvas: dict | None) -> dict | None:
     if canvas is None:
         return None
-    out = {"width": float(canvas["width"]), "height": float(canvas["height"])}
+    try:
+        out = {"width": float(canvas["width"]), "height": float(canvas["height"])}
+    except (KeyError, TypeError, ValueError):
+        raise InputError("canvas needs numeric width and height", "canvas") from None
     if canvas.get("background") is not None:
         out["background"] = canvas["background"]
     return out
@@ -163,7 +166,7 @@ def _read_shape(item, where, problems):
     radius = 0.0
     if kind == "points":
         pts = _points(item.get("points"), f"{where}/points", problems)
-        rings = [] if pts is None or not len(pts) else [(pts, False)]
+        rings = [] if pts is None else [(pts, False)]
         radius = _number(item.get("radius"), f"{where}/radius", problems, minimum=0.0)
     else:
         rings = _subpaths(item.get("subpaths"), f"{where}/subpaths", problems)

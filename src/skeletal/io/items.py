@@ -35,13 +35,6 @@ from skeletal.render.colour import parse_colour
 class _Invalid:
     """The result of a failed check (its problem is already recorded)."""
 
-    _instance = None
-
-    def __new__(cls):
-        if cls._instance is None:
-            cls._instance = super().__new__(cls)
-        return cls._instance
-
     def __repr__(self) -> str:
         return "INVALID"
 
@@ -114,7 +107,7 @@ def describe(value) -> str:
     if isinstance(value, list | tuple) and len(value) > 4:
         return f"a list of {len(value)} items"
     try:
-        text = json.dumps(value, default=repr, allow_nan=True)
+        text = json.dumps(value, default=repr, allow_nan=True, ensure_ascii=False)
     except (TypeError, ValueError):
         text = repr(value)
     return text if len(text) <= 40 else text[:37] + "…"
@@ -312,16 +305,12 @@ class ApplicationSpec:
 
 
 def parse_items(ctx: ItemContext, value, pointer: str, *, non_empty: bool = False) -> list:
-    """Every item of a list (failed items are left out; their problems are recorded)."""
+    """Every item of a list, :data:`INVALID` in place of those with problems."""
     if not array(ctx.problems, value, pointer, "a list of items"):
         return []
     if non_empty and not value:
         ctx.problems.add(pointer, "expected at least one item, got an empty list")
-    out = []
-    for i, item in enumerate(value):
-        parsed = parse_item(ctx, item, child(pointer, i))
-        out.append(parsed)
-    return out
+    return [parse_item(ctx, item, child(pointer, i)) for i, item in enumerate(value)]
 
 
 def parse_item(ctx: ItemContext, value, pointer: str):

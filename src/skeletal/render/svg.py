@@ -52,7 +52,7 @@ def picture_to_svg(
         raise GeometryError("the picture has non-finite coordinates")
     fmt = _Formatter(tolerance)
     x, y, w, h = _view_box(picture, canvas)
-    box = fmt.join([x, y, w, h])
+    box = " ".join(fmt.strings([x, y, w, h]))
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>\n',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{fmt.join([w])}" '
@@ -79,7 +79,7 @@ def picture_to_svg(
         else:
             d = "".join(_polyline_data(r, c, fmt) for r, c in rings)
         if d:
-            out.append(f'<path d="{d}"{_style_attributes(info.style, fmt)}/>\n')
+            out.append(f'<path d="{d}"{_style_attributes(info.style)}/>\n')
     out.append("</svg>\n")
     return "".join(out)
 
@@ -155,7 +155,7 @@ def _dots_data(centres: np.ndarray, radius: float, fmt: _Formatter) -> str:
 # -- style ------------------------------------------------------------------------
 
 
-def _style_attributes(style: Style, fmt: _Formatter) -> str:
+def _style_attributes(style: Style) -> str:
     out = [_paint("fill", style.fill)]
     if style.fill is not None and style.fill_rule != "nonzero":
         out.append(f' fill-rule="{_escape(style.fill_rule)}"')

@@ -1,0 +1,108 @@
+"""Bend-kernel and end-to-end benchmark (figures for docs/performance.md).
+
+Prints, from one run: bend-kernel throughput (numpy and, when numba is
+installed, compiled) for 1,000,000 points on a 200-segment polyline beside a
+plain numpy affine transform of the same points; the naive normal-offset
+method; and end-to-end ``apply`` + SVG for a ~3,000-vertex curved flesh
+along a path of 20 Béziers and 10 corners. Times are the best of several
+repeats (the machine is shared; ratios matter more than absolute figures).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from skeletal.deform.apply import apply
+from skeletal.deform.bend import bend, naive, prepare
+from skeletal.geometry.path import Subpath
+from skeletal.geometry.svgpath import parse_path
+from skeletal.model import Application, PathShape, Stroke, Style
+from skeletal.render.svg import picture_to_svg
+
+
+def best(fn, repeats=7):
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def kernel_figures(n=1_000_000):
+    rng = np.random.default_rng(0)
+    heading = np.cumsum(rng.uniform(-1.2, 1.2, 200))
+    steps = 10 * np.column_stack([np.cos(heading), np.sin(heading)])
+    path = np.vstack([[0, 0], np.cumsum(steps, axis=0)])
+    bp = prepare(path, None, "round", 4.0)
+    X = rng.uniform(0, bp.length, n)
+    Y = rng.uniform(-4, 4, n)
+    pts = np.column_stack([X, Y])
+    m = np.array([[0.8, -0.6], [0.6, 0.8]])
+    rows = {"affine (numpy baseline)": best(lambda: pts @ m.T + 1.0),
+            "bend, numpy": best(lambda: bend(bp, X, Y), 3),
+            "naive normals, numpy": best(lambda: naive(bp, X, Y), 3)}
+    try:
+        from skeletal.deform.bend_jit import bend_jit
+
+        bend_jit(bp, X[:10], Y[:10])  # compile outside the timing
+        rows["bend, compiled (numba)"] = best(lambda: bend_jit(bp, X, Y))
+    except ImportError:
+        pass
+    base = rows["affine (numpy baseline)"]
+    print(f"Bend kernel, {n:,} points on a 200-segment polyline (round joints):")
+    for name, t in rows.items():
+        print(f"  {name:28s} {t * 1e3:8.1f} ms  {n / t / 1e6:8.1f} M points/s"
+              f"  {t / base:6.1f}x affine")
+
+
+def flesh_3000():
+    """A ~3,000-vertex curved flesh: wavy bands and round dots (definition 0..100 × -10..10)."""
+    x = np.linspace(0, 100, 500)
+    shapes = []
+    for k, y0 in enumerate((-6.0, 0.0, 6.0)):
+        top = np.column_stack([x, y0 - 2 + 1.5 * np.sin(x / 4 + k)])
+        bot = np.column_stack([x[::-1], y0 + 2 + 1.5 * np.sin(x[::-1] / 5 + k)])
+        shapes.append(PathShape((Subpath.polyline(np.vstack([top, bot]), closed=True),),
+                                Style(fill=["#c33", "#3a6", "#36c"][k])))
+    return Stroke.create([[0, 0], [100, 0]], shapes, thickness=20.0)
+
+
+def path_20_beziers_10_corners():
+    parts, x = ["M0 0"], 0.0
+    rng = np.random.default_rng(1)
+    for i in range(20):
+        x += 60
+        y1, y2, y3 = rng.uniform(-60, 60, 3)
+        parts.append(f"C {x - 40} {y1} {x - 20} {y2} {x} {y3}")
+        if i % 2 == 1:  # a straight leg starting at a corner
+            parts.append(f"L {x + 10} {y3 + rng.choice([-40, 40])}")
+            x += 10
+    return " ".join(parts)
+
+
+def end_to_end():
+    stroke = flesh_3000()
+    d = path_20_beziers_10_corners()
+    sp = parse_path(d)[0]
+    vertices = len(stroke.flesh(0.05).coords)
+
+    def run():
+        pic = apply(Application(stroke, sp, width=24.0, joint="round"))
+        return picture_to_svg(pic)
+
+    run()
+    t = best(run, 9)
+    t_apply = best(lambda: apply(Application(stroke, sp, width=24.0, joint="round")), 9)
+    pic = apply(Application(stroke, sp, width=24.0, joint="round"))
+    print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners "
+          f"({len(pic.coords):,} output vertices):")
+    print(f"  apply           {t_apply * 1e3:8.2f} ms")
+    print(f"  apply + SVG     {t * 1e3:8.2f} ms   (paper, DECstation 5000: ~500 ms)")
+
+
+if __name__ == "__main__":
+    kernel_figures()
+    end_to_end()
