@@ -129,12 +129,14 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
 
 
 def _vertex_limits(L, a0, b0, a1, b1):
-    """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits.
+    """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits,
+    lowered where needed so that it changes by at most one unit per unit of arc length.
 
     Segment ``j`` folds on the side where ``Y·c < 0`` (``c = a1·b0 − a0·b1``)
     beyond ``L·D(ξ)²/|c|``; at its ends ``D`` is ``b0`` and ``b1``.
     """
     c = a1 * b0 - a0 * b1
+    S = np.concatenate([[0.0], np.cumsum(L)])
     with np.errstate(divide="ignore", invalid="ignore"):
         start = np.where(c != 0, L * b0 * b0 / np.abs(c), np.inf)
         end = np.where(c != 0, L * b1 * b1 / np.abs(c), np.inf)
@@ -143,6 +145,10 @@ def _vertex_limits(L, a0, b0, a1, b1):
         m = np.full(len(L) + 1, np.inf)
         m[:-1] = np.where(concave, start, np.inf)
         m[1:] = np.minimum(m[1:], np.where(concave, end, np.inf))
+        # 1-Lipschitz in arc length (m_k ≤ m_i + |S_k − S_i|), so that the clamp
+        # envelope min(m_j + ξL, m_{j+1} + (1−ξ)L) is continuous across vertices
+        m = np.minimum(m, S + np.minimum.accumulate(m - S))
+        m = np.minimum(m, np.minimum.accumulate((m + S)[::-1])[::-1] - S)
         out.append(m)
     return out
 
