@@ -14,6 +14,10 @@ from skeletal.geometry.path import CUBIC, Subpath
 from skeletal.geometry.svgpath import parse_path
 
 
+# micro-unit grid: GEOS distances break down on coordinates near underflow
+COORD = st.integers(-10**8, 10**8).map(lambda i: i / 10**6)
+
+
 def _dist_to_polyline(q, poly):
     """Distances from points ``q`` (P, 2) to the polyline through ``poly`` (E+1, 2)."""
     line = shapely.Point(poly[0]) if len(poly) == 1 else shapely.LineString(poly)
@@ -35,7 +39,7 @@ def _check_hausdorff(truth, truth_error, pts, closed, tol):
 
 
 @settings(max_examples=60, deadline=None)
-@given(arrays(np.float64, (4, 2), elements=st.floats(-100, 100, allow_subnormal=False)),
+@given(arrays(np.float64, (4, 2), elements=COORD),
        st.floats(-3, 1).map(lambda e: 10.0**e))
 def test_cubic_within_tolerance(ctrl, tol):
     sp = Subpath(ctrl[0], [CUBIC], ctrl[1:])

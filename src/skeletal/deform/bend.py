@@ -231,7 +231,7 @@ def naive(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
 
 
 #: Point count from which the compiled kernel (if numba is installed) is used.
-JIT_MIN_POINTS = 20_000
+JIT_MIN_POINTS = 256
 
 
 def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:

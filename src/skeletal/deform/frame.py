@@ -113,6 +113,9 @@ def width_shear(app: Application, sec: Sections, theta, X, Y, g):
 
     ``theta(X)`` gives the normal's page angle (radians) for the ribbon style.
     """
+    if app.width_profile is None and app.shear_profile is None and app.style == "sausage":
+        phi = np.radians(app.shear)
+        return X + Y * np.sin(phi), Y * np.cos(phi)
     s = sec.R[-1]
     u = X / s
     f = np.ones_like(X) if app.width_profile is None else app.width_profile(u)

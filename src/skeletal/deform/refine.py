@@ -57,7 +57,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     # pieces: sorted breakpoints per edge including 0 and 1
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
     tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
-    order = np.lexsort((tval, edge_id))
+    order = _order(edge_id, tval)
     edge_id, tval = edge_id[order], tval[order]
     same = edge_id[1:] == edge_id[:-1]
     pe, t0, t1 = edge_id[:-1][same], tval[:-1][same], tval[1:][same]
@@ -110,7 +110,11 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     vert = np.concatenate([e[fe], lone])
     tt = np.concatenate([ft, np.zeros(len(lone))])
     qq = np.concatenate([fq, mapped[lone]])
-    order = np.lexsort((tt, vert))
-    qq = qq[order]
+    qq = qq[_order(vert, tt)]
     counts = np.bincount(ring[vert], minlength=len(sizes))
     return qq, np.concatenate([[0], np.cumsum(counts)])
+
+
+def _order(major: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Indices sorting by integer ``major`` then ``t`` in [0, 1] (one float key, stable)."""
+    return np.argsort(major + 0.5 * t, kind="stable")
