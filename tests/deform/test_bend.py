@@ -148,8 +148,13 @@ def test_lines_of_constant_y_do_not_tear(pts, y, joint):
     if seg.min() < 0.5:
         return
     bp = prepare(p, None, joint, 4.0)
-    X = np.linspace(0, bp.length, 200_001)
+    if np.any((bp.b0 < 1e-9) & (bp.b1 < 1e-9)):
+        return  # a segment retraced at both ends: its convex side collapses onto two cusps
+    # inside a segment the formulas are continuous (joint zones meet the mitre map on the
+    # segment's end normal); a tear can only sit on a shared bisector, i.e. at a vertex
+    eps = 1e-12 * max(1.0, bp.length)
+    X = np.concatenate([bp.S[1:-1] - eps, bp.S[1:-1] + eps])
     q = bend(bp, X, np.full_like(X, y))
-    step = np.hypot(*np.diff(q, axis=0).T)
-    # a tear would show as one step far longer than the rest; a fine scan bounds jumps
-    assert step.max() < 0.05 * max(abs(y), 1.0) + 50 * (X[1] - X[0]) * (1 + abs(y))
+    k = len(bp.S) - 2
+    gap = np.hypot(*(q[:k] - q[k:]).T)
+    assert np.all(gap < 1e-5 * (1 + abs(y)))

@@ -13,7 +13,6 @@ from skeletal.geometry.flatten import flatten, flatten_path
 from skeletal.geometry.path import CUBIC, Subpath
 from skeletal.geometry.svgpath import parse_path
 
-
 # micro-unit grid: GEOS distances break down on coordinates near underflow
 COORD = st.integers(-10**8, 10**8).map(lambda i: i / 10**6)
 

@@ -6,6 +6,8 @@ import numpy as np
 
 from skeletal.deform.bend import BendPath, bend_many, prepare
 from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
+from skeletal.deform.higher import flesh_picture
+from skeletal.deform.image import warp_images
 from skeletal.deform.refine import refine
 from skeletal.geometry.flatten import flatten
 from skeletal.model.application import Application
@@ -72,7 +74,7 @@ def apply(app: Application) -> Picture:
     stroke = app.stroke
     bp = bend_path(app)
     sec = sections(stroke, app, bp.length)
-    flesh = stroke.flesh(_definition_tolerance(app, sec))
+    flesh = flesh_picture(stroke, _definition_tolerance(app, sec))
     if flesh.shape_count == 0:
         return flesh
     px, py = stroke.local(flesh.coords)
@@ -91,8 +93,13 @@ def apply(app: Application) -> Picture:
     ring_refine = (kinds[flesh.ring_shape()] != "points") if flesh.ring_count else np.zeros(0, bool)
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine, mapping,
                              lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance)
-    out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets,
-                  _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness)))
+    shapes = _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness))
+    coords, offsets, shapes = warp_images(
+        flesh, rows, coords, offsets, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1],
+        (1 - _PATH_SHARE) * app.tolerance,
+        frame=lambda xy, ids: np.stack(
+            anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1))
+    out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
     return _hide_backfaces(flesh, out)
 
 

@@ -22,8 +22,9 @@ JOINT_CODES = {"mitre": MITRE, "bevel": BEVEL, "round": ROUND}
 
 #: Relative length below which a segment counts as zero-length and is dropped.
 _ZERO = 1e-12
-#: |N_in + N_out| below this is an exact reversal (cusp).
-_CUSP = 1e-9
+#: |N_in + N_out| = 2·cos(turn/2) below this counts as an exact reversal (cusp):
+#: turns within ~3e-5° of 180°, where the bisector's direction is lost to rounding.
+_CUSP = 1e-6
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
@@ -112,9 +113,10 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
         B[1:-1] = np.where(cusp[:, None], T[:-1], s / np.where(cusp, 1.0, n)[:, None])
     S = np.concatenate([[0.0], np.cumsum(L)])
     a0 = np.einsum("ij,ij->i", B[:-1], T)
-    b0 = np.einsum("ij,ij->i", B[:-1], N)
+    # b = cos(turn/2) ≥ 0 in exact arithmetic; rounding must not make it negative
+    b0 = np.maximum(np.einsum("ij,ij->i", B[:-1], N), 0.0)
     a1 = np.einsum("ij,ij->i", B[1:], T)
-    b1 = np.einsum("ij,ij->i", B[1:], N)
+    b1 = np.maximum(np.einsum("ij,ij->i", B[1:], N), 0.0)
     code = np.zeros(M + 1, np.int8)
     c[0] = c[-1] = False
     if M > 1:
@@ -123,28 +125,39 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
         past = bis * mitre_limit < 1.0 - 1e-12
         kind = np.where((kind == MITRE) & past, BEVEL, kind)
         code[1:-1] = np.where(c[1:-1], kind, SMOOTH)
-    lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1)
+    lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1, code)
     arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg)
     return BendPath(*(_ro(a) for a in arrays))
 
 
-def _vertex_limits(L, a0, b0, a1, b1):
+def _vertex_limits(L, a0, b0, a1, b1, code):
     """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits,
     lowered where needed so that it changes by at most one unit per unit of arc length.
 
     Segment ``j`` folds on the side where ``Y·c < 0`` (``c = a1·b0 − a0·b1``)
-    beyond ``L·D(ξ)²/|c|``; at its ends ``D`` is ``b0`` and ``b1``.
+    beyond ``L·D(ξ)²/|c|``; at its ends ``D`` is ``b0`` and ``b1``. Where one
+    end is a bevel/round joint on its convex side and the other end is concave
+    on that side, the concave bisector must not reach back past the joint's
+    normal (``|Y| ≤ L·b/|a|`` at the concave end), or the joint zone would
+    cover the whole segment and tear it from its neighbour.
     """
     c = a1 * b0 - a0 * b1
     S = np.concatenate([[0.0], np.cumsum(L)])
     with np.errstate(divide="ignore", invalid="ignore"):
         start = np.where(c != 0, L * b0 * b0 / np.abs(c), np.inf)
         end = np.where(c != 0, L * b1 * b1 / np.abs(c), np.inf)
+    same = a0 * a1 > 0  # one end convex, the other concave, on the same side
+    with np.errstate(divide="ignore", invalid="ignore"):
+        reach_end = np.where(same & (code[:-1] >= BEVEL), L * b1 / np.abs(a1), np.inf)
+        reach_start = np.where(same & (code[1:] >= BEVEL), L * b0 / np.abs(a0), np.inf)
     out = []
-    for concave in (c < 0, c > 0):  # Y > 0 is concave where c < 0, Y < 0 where c > 0
+    for sign, concave in ((1.0, c < 0), (-1.0, c > 0)):  # Y>0 folds where c<0, Y<0 where c>0
         m = np.full(len(L) + 1, np.inf)
         m[:-1] = np.where(concave, start, np.inf)
         m[1:] = np.minimum(m[1:], np.where(concave, end, np.inf))
+        # convex near end for side `sign` means sign·a0 < 0; convex far end, sign·a1 > 0
+        m[1:] = np.minimum(m[1:], np.where(sign * a0 < 0, reach_end, np.inf))
+        m[:-1] = np.minimum(m[:-1], np.where(sign * a1 > 0, reach_start, np.inf))
         # 1-Lipschitz in arc length (m_k ≤ m_i + |S_k − S_i|), so that the clamp
         # envelope min(m_j + ξL, m_{j+1} + (1−ξ)L) is continuous across vertices
         m = np.minimum(m, S + np.minimum.accumulate(m - S))
@@ -213,7 +226,14 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
         den = np.einsum("ij,ij->i", yp[bev], Bc[bev])
         num = y[bev] * bc[bev] - np.einsum("ij,ij->i", d[bev], Bc[bev])
         lam[bev] = num / np.where(np.abs(den) < 1e-12, 1e-12, den)
-    out[idx] = base[idx] + lam[:, None] * yp
+    q = base[idx] + lam[:, None] * yp
+    # joint-zone points lie within |Y| of the corner; guard near-degenerate intersections
+    off = q - C
+    dist = np.hypot(off[:, 0], off[:, 1])
+    over = dist > np.abs(y)
+    if over.any():
+        q[over] = C[over] + off[over] * (np.abs(y[over]) / dist[over])[:, None]
+    out[idx] = q
     return out
 
 

@@ -74,6 +74,11 @@ def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table
                 lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
             qx = bx + lam * ypx
             qy = by + lam * ypy
+            ox, oy = qx - P[v, 0], qy - P[v, 1]
+            dist = math.sqrt(ox * ox + oy * oy)
+            if dist > abs(y):
+                qx = P[v, 0] + ox * abs(y) / dist
+                qy = P[v, 1] + oy * abs(y) / dist
         out[i, 0] = qx
         out[i, 1] = qy
 

@@ -6,8 +6,11 @@ Commands ``M L H V C S Q T A Z`` (and relative forms), implicit repetition
 Quadratics become exact cubics. Elliptical arcs follow the SVG implementation
 notes (F.6): endpoint to centre parametrisation, out-of-range radii scaled up,
 a zero radius gives a straight line, identical endpoints omit the arc; each
-arc is split into cubic pieces whose radial error is below ``1e-9`` times its
-larger radius (see :func:`arc_piece_counts`).
+arc is split into equal-angle cubic pieces whose radial error is below
+``1e-9`` times its larger radius: the standard cubic for a circular arc of
+angle ``a`` deviates from the circle by at most ``(2/27) sin⁶(a/4) / cos²(a/4)``
+radii, so a sweep ``Δθ`` takes the fewest ``n`` with that bound at ``Δθ/n``
+below ``1e-9`` (17 pieces for a half ellipse; see :func:`arc_piece_counts`).
 """
 
 from __future__ import annotations

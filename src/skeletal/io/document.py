@@ -90,14 +90,31 @@ def located(error: InputError, pointer: str, source: str | None = None) -> Input
 
 
 def resolve_library(name: str, pointer: str) -> Stroke:
-    """The stroke ``library:NAME`` of the built-in brush library."""
-    raise InputError(f'unknown library stroke "{name}"', pointer)
+    """The stroke ``library:NAME`` (or plain ``NAME``) of the built-in brush library."""
+    from skeletal import library
+
+    short = name[len(LIBRARY_PREFIX):] if name.startswith(LIBRARY_PREFIX) else name
+    try:
+        return library.load(short)
+    except InputError as e:
+        raise InputError(e.message, pointer) from None
 
 
 def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     """A stroke drawn as SVG (DESIGN §3.2); ``overrides`` may hold ``backbone``
-    (``(2, 2)`` array) and ``thickness``."""
-    raise InputError("SVG stroke definitions are not supported yet", pointer)
+    (``(2, 2)`` array) and ``thickness``, in the file's user units.
+
+    Errors are raised at ``pointer``; their message names the file (unless
+    ``pointer`` is the file's name) and the element at fault.
+    """
+    from skeletal.io.svg_import import load_svg_stroke
+
+    try:
+        return load_svg_stroke(path, backbone=overrides.get("backbone"),
+                               thickness=overrides.get("thickness"))
+    except InputError as e:
+        message = e.message if e.where in (None, pointer) else f"{e.where}: {e.message}"
+        raise InputError(message, pointer) from None
 
 
 # -- the document -------------------------------------------------------------

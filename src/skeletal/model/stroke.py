@@ -9,7 +9,7 @@ import numpy as np
 from skeletal.errors import GeometryError, InputError
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
-from skeletal.model.shapes import Shape
+from skeletal.model.shapes import ApplicationShape, Shape
 
 #: Flesh curves are flattened to this fraction of the backbone length when the
 #: default thickness is measured.
@@ -81,6 +81,8 @@ class Stroke:
             b = stroke.backbone_length
             pic = stroke.flesh(_MEASURE_TOLERANCE * b)
             _, py = stroke.local(pic.coords)
+            py = np.concatenate([py, *(_application_reach(stroke, sh) for sh in shapes
+                                       if isinstance(sh, ApplicationShape))])
             extent = float(py.max() - py.min()) if len(py) else 0.0
             radii = [s.radius for s in pic.shapes if s.kind == "points"]
             extent = max(extent, 2 * max(radii, default=0.0))
@@ -169,6 +171,22 @@ class Stroke:
                 self._cache.clear()  # memo only: recomputed on demand
             self._cache[key] = pic
         return pic
+
+
+def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:
+    """Lateral offsets (definition units) of an application's path nodes, widened by half
+    its width on either side; the width defaults to the applied stroke's thickness
+    when that stroke is already in the scope (else the nodes alone count)."""
+    from skeletal.model.application import to_subpath
+
+    nodes = to_subpath(shape.path, "flesh/path").nodes()
+    _, py = stroke.local(nodes)
+    width = shape.params.get("width")
+    if width is None:
+        target = stroke.scope.get(shape.stroke)
+        width = getattr(target, "thickness", 0.0)
+    half = 0.5 * abs(float(width))
+    return np.concatenate([py - half, py + half])
 
 
 def _solve_keyframes(bb: np.ndarray, shapes, anchors, keyframes):

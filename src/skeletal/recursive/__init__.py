@@ -1,0 +1,43 @@
+"""Recursive strokes (DESIGN §2.7): a stroke whose flesh applies itself.
+
+Its ``recursion`` setting picks the renderer: ``ifs`` (random iteration,
+:mod:`skeletal.recursive.ifs`) or ``expand`` (deterministic recursion with a
+condensation set, :mod:`skeletal.recursive.expand`). Either produces the
+flesh in definition coordinates; ``apply`` then bends it like any flesh.
+"""
+
+from __future__ import annotations
+
+from skeletal.errors import InputError
+from skeletal.model.picture import Picture
+from skeletal.model.stroke import Stroke
+from skeletal.recursive.expand import expand_picture
+from skeletal.recursive.ifs import chaos_game, ifs_picture, parametric_maps, straight_application
+
+MODES = ("ifs", "expand")
+
+
+def recursive_flesh(stroke: Stroke, tolerance: float) -> Picture:
+    """The flesh of a recursive stroke (definition coordinates, within ``tolerance``
+    definition units), drawn by the mode of ``stroke.recursion``."""
+    mode = (stroke.recursion or {}).get("mode")
+    if mode == "ifs":
+        return ifs_picture(stroke, tolerance)
+    if mode == "expand":
+        key = ("expand", float(tolerance))
+        pic = stroke._cache.get(key)
+        if pic is None:
+            pic = stroke._cache[key] = expand_picture(stroke, tolerance)
+        return pic
+    raise InputError(f"recursion mode must be one of {', '.join(MODES)}, got {mode!r}",
+                     "recursion/mode")
+
+
+__all__ = [
+    "chaos_game",
+    "expand_picture",
+    "ifs_picture",
+    "parametric_maps",
+    "recursive_flesh",
+    "straight_application",
+]

@@ -30,6 +30,7 @@ from skeletal.errors import InputError
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import Style
 from skeletal.render.colour import parse_colour
+from skeletal.render.texture import draw_mesh, draw_mesh_vector, mesh_of
 
 MAX_PIXELS = 100_000_000
 """Largest output accepted, ``width · height · scale²`` (pixels or pt²)."""
@@ -278,7 +279,20 @@ def _draw_points(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vec
 
 
 def _draw_image(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
-    """Sampled images are not drawn yet."""
+    """A sampled image (plain or warped) through its triangle mesh, clipped to its ring.
+
+    Raster devices draw every triangle (:func:`skeletal.render.texture.draw_mesh`);
+    vector devices get one raster of the warped image clipped to its outline
+    (:func:`skeletal.render.texture.draw_mesh_vector`). Shapes without pixels
+    are skipped.
+    """
+    mesh = mesh_of(picture, s)
+    if mesh is None:
+        return
+    if vector:
+        draw_mesh_vector(sk, mesh, info.style.opacity)
+    else:
+        draw_mesh(sk, mesh, info.style.opacity)
 
 
 _DRAWERS = {"path": _draw_path, "points": _draw_points, "image": _draw_image}

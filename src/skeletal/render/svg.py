@@ -17,6 +17,7 @@ keep files small and rendering fast. Colours are written as ``#rrggbb``
 
 from __future__ import annotations
 
+import base64
 import math
 import re
 
@@ -28,6 +29,7 @@ from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
 from skeletal.render.colour import parse_colour
+from skeletal.render.texture import mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).
 MAX_ROUND_DOTS = 20_000
@@ -85,8 +87,32 @@ def picture_to_svg(
 
 
 def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
-    """SVG for an ``image`` shape; images are not written yet, so this is empty."""
-    return ""
+    """SVG for an ``image`` shape: its (warped) image once, as a PNG ``data:`` URL.
+
+    The mesh is drawn into one raster covering the outline's bounding box
+    (:func:`skeletal.render.texture.mesh_raster`: its resolution follows the
+    image's own on the page, capped at ``MAX_RASTER_SIDE`` pixels a side),
+    placed as an ``<image>`` clipped to the outline. Shapes without pixels
+    write nothing.
+    """
+    mesh = mesh_of(picture, shape)
+    if mesh is None:
+        return ""
+    image, (x, y, w, h) = mesh_raster(mesh)
+    data = image.encodeToData()
+    if data is None:
+        return ""
+    href = "data:image/png;base64," + base64.b64encode(bytes(data)).decode("ascii")
+    ident = f"skeletal-image-{shape}"
+    outline = _polyline_data(mesh.vertices[mesh.outline], True, fmt)
+    opacity = picture.shapes[shape].style.opacity
+    extra = f' opacity="{_number(opacity)}"' if opacity != 1.0 else ""
+    return (
+        f'<defs><clipPath id="{ident}"><path d="{outline}"/></clipPath></defs>\n'
+        f'<image xmlns:xlink="http://www.w3.org/1999/xlink" x="{fmt.join([x])}" '
+        f'y="{fmt.join([y])}" width="{fmt.join([w])}" height="{fmt.join([h])}" '
+        f'preserveAspectRatio="none" clip-path="url(#{ident})"{extra} xlink:href="{href}"/>\n'
+    )
 
 
 # -- geometry -------------------------------------------------------------------

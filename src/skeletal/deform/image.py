@@ -1,0 +1,313 @@
+"""Sampled images as deformed triangle meshes (DESIGN §2.8).
+
+An image shape is a rectangle of pixels. Bending is non-linear, so the image
+is cut into a grid in the straight frame and every grid vertex is mapped by
+the same ``mapping`` as the rest of the flesh; each triangle is then drawn
+with the affine map of its texture coordinates. The grid is refined like
+edges (DESIGN §2.4): its lines along the path start at the partition
+boundaries (the arc lengths of the path's vertices), and a column or row of
+cells is halved while any mapped cell's edge or diagonal midpoint lies
+farther than ``tolerance`` (page units) from its mapped chord. Refinement
+works on whole columns and rows, so the mesh stays conforming (no T-junctions,
+no cracks).
+
+The result, :class:`WarpedImage`, is the payload (``ShapeInfo.image``) of an
+image shape whose single ring is the mesh's boundary: the deformed outline,
+used for clipping and bounds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.shapes import ImageShape
+
+#: A column or row is halved at most this often (its cells are then 2⁻¹⁶ of the image).
+MAX_DEPTH = 16
+#: Refinement stops once the grid has this many cells (the error may then exceed the
+#: tolerance; 65,536 cells is far past what any ordinary bend needs).
+MAX_CELLS = 1 << 16
+#: Samples along the image per line when locating partition crossings.
+_CROSSING_SAMPLES = 65
+#: Breakpoints closer than this (fraction of the image side) are merged.
+_MERGE = 1e-9
+
+
+def _ro(a, dtype) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class WarpedImage:
+    """An image drawn as a triangle mesh.
+
+    ``pixels``: RGBA ``uint8`` ``(h, w, 4)``, not premultiplied. ``vertices``
+    ``(n, 2)``: page coordinates; ``uv`` ``(n, 2)``: texture coordinates in
+    pixels (``0..w`` across, ``0..h`` down); ``triangles`` ``(m, 3)``: vertex
+    indices; ``outline`` ``(k,)``: the boundary's vertex indices in ring order
+    (the owning shape's ring is ``vertices[outline]``). ``source`` is the
+    flesh image, whose ``href`` and rectangle stay known for geometry output.
+    """
+
+    pixels: np.ndarray
+    vertices: np.ndarray
+    uv: np.ndarray
+    triangles: np.ndarray
+    outline: np.ndarray
+    source: ImageShape | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "vertices", _ro(np.reshape(self.vertices, (-1, 2)), np.float64))
+        object.__setattr__(self, "uv", _ro(np.reshape(self.uv, (-1, 2)), np.float64))
+        object.__setattr__(self, "triangles", _ro(np.reshape(self.triangles, (-1, 3)), np.int64))
+        object.__setattr__(self, "outline", _ro(self.outline, np.int64))
+
+    @property
+    def href(self) -> str | None:
+        return None if self.source is None else self.source.href
+
+    @property
+    def x(self) -> float | None:
+        return None if self.source is None else self.source.x
+
+    @property
+    def y(self) -> float | None:
+        return None if self.source is None else self.source.y
+
+    @property
+    def width(self) -> float | None:
+        return None if self.source is None else self.source.width
+
+    @property
+    def height(self) -> float | None:
+        return None if self.source is None else self.source.height
+
+    def with_vertices(self, vertices: np.ndarray) -> WarpedImage:
+        return WarpedImage(self.pixels, vertices, self.uv, self.triangles, self.outline,
+                           self.source)
+
+    def fitted(self, ring: np.ndarray) -> WarpedImage:
+        """The mesh moved onto ``ring`` (its shape's current outline).
+
+        A Picture transformed after warping (``Picture.transformed``) moves
+        its rings but not this payload: when ``ring`` has the outline's
+        vertex count but other coordinates, the affine map taking the outline
+        onto it (least squares) is applied to every vertex.
+        """
+        ring = np.asarray(ring, dtype=np.float64).reshape(-1, 2)
+        own = self.vertices[self.outline]
+        if len(ring) != len(own) or len(own) < 3:
+            return self
+        if np.allclose(ring, own, rtol=0.0, atol=1e-9 * (1.0 + float(np.abs(own).max()))):
+            return self
+        src = np.column_stack([own, np.ones(len(own))])
+        m, *_ = np.linalg.lstsq(src, ring, rcond=None)
+        moved = np.column_stack([self.vertices, np.ones(len(self.vertices))]) @ m
+        return self.with_vertices(moved)
+
+
+def rectangle_uv(pixels: np.ndarray) -> np.ndarray:
+    """Texture coordinates of an image rectangle's ring corners, in ring order."""
+    h, w = np.shape(pixels)[:2]
+    return np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
+
+
+# -- the grid --------------------------------------------------------------------
+
+
+def _bilinear(corners: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Rows at parameters ``(s, t)``; ``corners`` at (0,0), (1,0), (1,1), (0,1)."""
+    s, t = s[:, None], t[:, None]
+    return ((1 - s) * (1 - t) * corners[0] + s * (1 - t) * corners[1]
+            + s * t * corners[2] + (1 - s) * t * corners[3])
+
+
+def _crossings(corners, split_x, partitions, along: int) -> np.ndarray:
+    """Parameters (along axis ``along``) where lines at the other parameter 0, ½, 1
+    cross a partition boundary (linear interpolation between samples)."""
+    if not len(partitions):
+        return np.zeros(0)
+    a = np.linspace(0.0, 1.0, _CROSSING_SAMPLES)
+    out = []
+    for b in (0.0, 0.5, 1.0):
+        other = np.full_like(a, b)
+        s, t = (a, other) if along == 0 else (other, a)
+        x = split_x(_bilinear(corners, s, t))
+        x0, x1 = x[:-1], x[1:]
+        lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
+        k0 = np.searchsorted(partitions, lo, side="right")
+        k1 = np.searchsorted(partitions, hi, side="left")
+        cnt = np.maximum(k1 - k0, 0)
+        seg = np.repeat(np.arange(len(x0)), cnt)
+        kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[seg]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = (partitions[kk] - x0[seg]) / (x1[seg] - x0[seg])
+        f = np.clip(np.nan_to_num(f, nan=0.5), 0.0, 1.0)
+        out.append(a[seg] + f * (a[1] - a[0]))
+    return np.concatenate(out)
+
+
+def _breaks(values: np.ndarray) -> np.ndarray:
+    v = np.unique(np.clip(np.concatenate([[0.0, 1.0], values]), 0.0, 1.0))
+    keep = np.ones(len(v), bool)
+    keep[1:] = np.diff(v) > _MERGE
+    keep[-1] = True
+    v = v[keep]
+    if len(v) > 2 and v[-1] - v[-2] <= _MERGE:
+        v = np.delete(v, -2)
+    return v
+
+
+def _dist(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return np.hypot(p[..., 0] - q[..., 0], p[..., 1] - q[..., 1])
+
+
+def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
+              split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
+              tolerance: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A refined grid over a quadrilateral of the straight frame, mapped to the page.
+
+    ``corners`` ``(4, k)``: straight-frame rows of the image's corners in ring
+    order (texture (0,0), (1,0), (1,1), (0,1)); inside, rows are bilinear in
+    the texture parameters, as edges are linear in :func:`refine`.
+    Returns page ``vertices`` ``(n, 2)``, parameters ``st`` ``(n, 2)`` in
+    ``[0, 1]²``, ``triangles`` ``(m, 3)`` and the boundary ``outline`` in ring order.
+    """
+    corners = np.asarray(corners, dtype=np.float64)
+    xc = split_x(corners)
+    reach_s = abs((xc[1] - xc[0]) + (xc[2] - xc[3]))
+    reach_t = abs((xc[3] - xc[0]) + (xc[2] - xc[1]))
+    along = 0 if reach_s >= reach_t else 1
+    axes = [np.array([0.0, 1.0]), np.array([0.0, 1.0])]
+    axes[along] = _breaks(_crossings(corners, split_x, np.asarray(partitions), along))
+    min_step = 2.0 ** -MAX_DEPTH
+    while True:
+        s, t = axes
+        ns, nt = len(s) - 1, len(t) - 1
+        S, T = np.meshgrid(s, t, indexing="ij")
+        P = mapping(_bilinear(corners, S.ravel(), T.ravel())).reshape(ns + 1, nt + 1, 2)
+        sm, tm = 0.5 * (s[:-1] + s[1:]), 0.5 * (t[:-1] + t[1:])
+        # midpoints of the edges along s (ns, nt+1), along t (ns+1, nt) and of the diagonals
+        a1, b1 = np.meshgrid(sm, t, indexing="ij")
+        a2, b2 = np.meshgrid(s, tm, indexing="ij")
+        a3, b3 = np.meshgrid(sm, tm, indexing="ij")
+        st = np.concatenate([a.ravel() for a in (a1, a2, a3)])
+        tt = np.concatenate([b.ravel() for b in (b1, b2, b3)])
+        Q = mapping(_bilinear(corners, st, tt))
+        n1, n2 = a1.size, a2.size
+        q1 = Q[:n1].reshape(ns, nt + 1, 2)
+        q2 = Q[n1:n1 + n2].reshape(ns + 1, nt, 2)
+        q3 = Q[n1 + n2:].reshape(ns, nt, 2)
+        e1 = _dist(q1, 0.5 * (P[:-1] + P[1:])) > tolerance
+        e2 = _dist(q2, 0.5 * (P[:, :-1] + P[:, 1:])) > tolerance
+        e3 = _dist(q3, 0.5 * (P[:-1, :-1] + P[1:, 1:])) > tolerance
+        split_s = (e1.any(axis=1) | e3.any(axis=1)) & (np.diff(s) > min_step)
+        split_t = (e2.any(axis=0) | e3.any(axis=0)) & (np.diff(t) > min_step)
+        grown = (ns + int(split_s.sum())) * (nt + int(split_t.sum()))
+        if not (split_s.any() or split_t.any()) or grown > MAX_CELLS:
+            break
+        axes = [np.sort(np.concatenate([s, sm[split_s]])),
+                np.sort(np.concatenate([t, tm[split_t]]))]
+    s, t = axes
+    ns, nt = len(s) - 1, len(t) - 1
+    S, T = np.meshgrid(s, t, indexing="ij")
+    idx = np.arange((ns + 1) * (nt + 1)).reshape(ns + 1, nt + 1)
+    v00, v10 = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+    v11, v01 = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    tri = np.concatenate([np.stack([v00, v10, v11], 1), np.stack([v00, v11, v01], 1)])
+    outline = np.concatenate([idx[:-1, 0], idx[-1, :-1], idx[:0:-1, -1], idx[0, :0:-1]])
+    return P.reshape(-1, 2), np.column_stack([S.ravel(), T.ravel()]), tri, outline
+
+
+# -- an already warped image bent again (higher-order strokes) ---------------------
+
+
+def subdivided_mesh(rows: np.ndarray, uv: np.ndarray, triangles: np.ndarray,
+                    outline: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
+                    tolerance: float):
+    """A triangle mesh (straight-frame ``rows``) mapped to the page, every triangle
+    split in four until each mapped edge midpoint is within ``tolerance`` of its chord.
+
+    Uniform splitting keeps the mesh conforming. Returns ``vertices``, ``uv``,
+    ``triangles``, ``outline``.
+    """
+    rows, uv = np.asarray(rows, np.float64), np.asarray(uv, np.float64)
+    tri, outline = np.asarray(triangles, np.int64), np.asarray(outline, np.int64)
+    for _ in range(MAX_DEPTH):
+        P = mapping(rows)
+        edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+        edges, inverse = np.unique(edges, axis=0, return_inverse=True)
+        mid_rows = 0.5 * (rows[edges[:, 0]] + rows[edges[:, 1]])
+        err = _dist(mapping(mid_rows), 0.5 * (P[edges[:, 0]] + P[edges[:, 1]]))
+        if not (err > tolerance).any() or 4 * len(tri) > 2 * MAX_CELLS:
+            return P, uv, tri, outline
+        n = len(rows)
+        mid = n + inverse.reshape(3, -1).T  # (m, 3): mids of edges 01, 12, 20
+        a, b, c = tri.T
+        m01, m12, m20 = mid.T
+        tri = np.concatenate([np.stack(x, 1) for x in
+                              ((a, m01, m20), (m01, b, m12), (m20, m12, c), (m01, m12, m20))])
+        rows = np.concatenate([rows, mid_rows])
+        uv = np.concatenate([uv, 0.5 * (uv[edges[:, 0]] + uv[edges[:, 1]])])
+        key = {(int(p), int(q)): n + i for i, (p, q) in enumerate(edges.tolist())}
+        nxt = np.roll(outline, -1)
+        mids = [key[(min(p, q), max(p, q))] for p, q in zip(outline.tolist(), nxt.tolist(),
+                                                             strict=True)]
+        outline = np.stack([outline, np.array(mids, np.int64)], 1).ravel()
+    return mapping(rows), uv, tri, outline
+
+
+# -- the hook for apply ------------------------------------------------------------
+
+
+def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: np.ndarray,
+                shapes: tuple[ShapeInfo, ...], mapping: Callable[[np.ndarray], np.ndarray],
+                split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
+                tolerance: float,
+                frame: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None):
+    """Replace the refined rings of ``flesh``'s image shapes by warped meshes.
+
+    ``rows`` are the straight-frame rows of ``flesh.coords``; ``coords`` and
+    ``offsets`` the refined page rings of every flesh ring; ``shapes`` the
+    output shape infos. An image shape's ring becomes its mesh's outline and
+    its payload a :class:`WarpedImage`. A payload that is already a
+    ``WarpedImage`` (an application's result used as flesh) is bent again,
+    its vertices taken to the straight frame by ``frame(xy, anchor_ids)``.
+    Returns new ``coords``, ``offsets`` and ``shapes``; drawing order is kept.
+    """
+    images = [s for s, info in enumerate(shapes) if info.kind == "image"]
+    if not images:
+        return coords, offsets, shapes
+    rings = [coords[offsets[r]:offsets[r + 1]] for r in range(len(offsets) - 1)]
+    shapes = list(shapes)
+    for s in images:
+        info = shapes[s]
+        r0, r1 = int(flesh.shape_offsets[s]), int(flesh.shape_offsets[s + 1])
+        if r1 - r0 != 1:
+            continue
+        lo, hi = int(flesh.ring_offsets[r0]), int(flesh.ring_offsets[r0 + 1])
+        image = info.image
+        if isinstance(image, ImageShape) and hi - lo == 4:
+            P, st, tri, outline = grid_mesh(rows[lo:hi], mapping, split_x, partitions, tolerance)
+            h, w = image.pixels.shape[:2]
+            warped = WarpedImage(image.pixels, P, st * [w, h], tri, outline, image)
+        elif isinstance(image, WarpedImage) and frame is not None:
+            image = image.fitted(flesh.coords[lo:hi])
+            ids = np.full(len(image.vertices), flesh.anchors[lo] if hi > lo else -1, np.int32)
+            P, uv, tri, outline = subdivided_mesh(frame(image.vertices, ids), image.uv,
+                                                  image.triangles, image.outline, mapping,
+                                                  tolerance)
+            warped = WarpedImage(image.pixels, P, uv, tri, outline, image.source)
+        else:
+            continue
+        rings[r0] = warped.vertices[warped.outline]
+        shapes[s] = ShapeInfo(info.kind, info.style, info.radius, warped, info.hide_backface)
+    sizes = [len(r) for r in rings]
+    new_coords = np.concatenate(rings) if rings else np.zeros((0, 2))
+    return new_coords, np.concatenate([[0], np.cumsum(sizes)]), tuple(shapes)

@@ -1,0 +1,72 @@
+"""The built-in brush library: stroke definitions drawn as SVG (DESIGN §3.2).
+
+Each ``NAME.svg`` in this folder is one stroke, used in documents as
+``"library:NAME"`` and on the command line as ``skeletal apply library:NAME``.
+Its ``<desc>`` (else its ``<title>``) is the one-line description that
+``skeletal strokes`` lists. A stroke's backbone runs from ``(0, 50)`` to
+``(400, 50)`` in its file; its thickness line sets what ``width`` means
+(usually the stroke's full width).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from importlib import resources
+
+from skeletal.errors import InputError
+from skeletal.io.svg_import import parse_svg_stroke, svg_metadata
+from skeletal.model.stroke import Stroke
+
+SUFFIX = ".svg"
+
+
+def _folder():
+    return resources.files(__name__)
+
+
+@lru_cache(maxsize=1)
+def _names() -> tuple[str, ...]:
+    return tuple(sorted(entry.name[: -len(SUFFIX)] for entry in _folder().iterdir()
+                        if entry.name.endswith(SUFFIX) and entry.is_file()))
+
+
+def names() -> list[str]:
+    """The names of the built-in strokes, sorted."""
+    return list(_names())
+
+
+def _data(name: str) -> bytes:
+    if not isinstance(name, str) or name not in _names():
+        known = ", ".join(_names())
+        raise InputError(f"unknown library stroke {name!r}; known: {known}")
+    return _folder().joinpath(name + SUFFIX).read_bytes()
+
+
+def _where(name: str) -> str:
+    return f"library:{name}"
+
+
+@lru_cache(maxsize=None)
+def _load(name: str) -> Stroke:
+    return parse_svg_stroke(_data(name), _where(name), name=name)
+
+
+def load(name: str, *, backbone=None, thickness: float | None = None) -> Stroke:
+    """The built-in stroke ``name``; ``backbone``/``thickness`` override its own
+    (in its file's units). Raises ``InputError`` for an unknown name."""
+    if backbone is None and thickness is None:
+        return _load(name)
+    return parse_svg_stroke(_data(name), _where(name), backbone=backbone, thickness=thickness,
+                            name=name)
+
+
+@lru_cache(maxsize=None)
+def describe(name: str) -> str:
+    """One line about the stroke ``name``: its ``<desc>``, else its ``<title>``."""
+    title, desc = svg_metadata(_data(name), _where(name))
+    return desc or title or name
+
+
+def title(name: str) -> str:
+    """The stroke's ``<title>`` (its name if it has none)."""
+    return svg_metadata(_data(name), _where(name))[0] or name

@@ -1,0 +1,273 @@
+"""Texture warping: an image shape's triangle mesh drawn with skia (DESIGN §2.8).
+
+Every triangle is drawn as its texture-space triangle under the affine map
+taking texture coordinates to the page, filled with one shared image shader
+(linear filtering, linear between mipmap levels, so a minified image is
+averaged, not aliased). Measured on skia-python 144.1: ``drawVertices`` ignores
+mipmaps on the CPU backend and the PDF and SVG canvases drop it; a new image
+shader per triangle costs about 0.7 ms each; one shader under a per-triangle
+matrix costs about 5 µs per triangle and picks each triangle's mipmap level
+from its own scale.
+
+Seams: triangles are filled without anti-aliasing, so triangles sharing an
+edge cover every pixel exactly once (translucent images are not doubled),
+and the whole mesh is clipped, anti-aliased, to its outline. Pixels on the
+outline whose centres lie outside the mesh are covered by a bleed: a strip of
+quads outside every boundary edge, textured with its triangle's own map (the
+shader clamps at the image's edges).
+
+Vector output (PDF, SVG) cannot draw triangles seamlessly at every zoom, so
+there the mesh is drawn once into a raster covering the outline's bounding
+box (:func:`mesh_raster`) and placed clipped to the outline.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+
+import numpy as np
+import skia
+
+from skeletal.deform.image import WarpedImage, rectangle_uv
+from skeletal.model.picture import Picture
+from skeletal.model.shapes import ImageShape
+
+#: Filtering of every image draw: bilinear, and linear between mipmap levels.
+SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
+
+#: Bleed outside the outline on raster devices, in device pixels.
+BLEED = 1.0
+
+#: Raster pixels per page unit of a warped image for vector output, at least.
+MIN_DENSITY = 2.0
+#: Oversampling of the image's own mean on-page resolution for vector output.
+OVERSAMPLE = 2.0
+#: Largest side and area (pixels) of the raster embedded in vector output.
+MAX_RASTER_SIDE = 4096
+MAX_RASTER_PIXELS = 1 << 24
+#: Bleed outside the outline in the raster for vector output, in raster pixels.
+RASTER_BLEED = 2.0
+
+#: Triangles whose page area is below this (page units²) cover nothing and are skipped.
+_DEGENERATE = 1e-12
+#: Vertex bleed offsets are at most this many times the bleed (sharp outline corners).
+_MITRE = 4.0
+_CACHE_SIZE = 16
+_images: dict[int, tuple[weakref.ref, skia.Image]] = {}
+
+
+def mesh_of(picture: Picture, s: int) -> WarpedImage | None:
+    """Shape ``s``'s image as a mesh on its current ring, or ``None`` if it has no pixels.
+
+    A warped payload is moved onto its ring (see :meth:`WarpedImage.fitted`);
+    a plain :class:`ImageShape` on the page is two triangles on its four corners.
+    """
+    image = picture.shapes[s].image
+    rings = [r for r, _ in picture.rings_of(s)]
+    if len(rings) != 1:
+        return None
+    ring = rings[0]
+    if isinstance(image, WarpedImage):
+        mesh = image.fitted(ring)
+    elif isinstance(image, ImageShape) and len(ring) == 4:
+        mesh = WarpedImage(image.pixels, ring, rectangle_uv(image.pixels),
+                           [[0, 1, 2], [0, 2, 3]], [0, 1, 2, 3], image)
+    else:
+        return None
+    pixels = np.asarray(mesh.pixels)
+    if pixels.ndim != 3 or pixels.shape[2] != 4 or 0 in pixels.shape or not len(mesh.triangles):
+        return None
+    if not np.isfinite(mesh.vertices).all():
+        return None
+    return mesh
+
+
+def skia_image(pixels: np.ndarray) -> skia.Image:
+    """The premultiplied, mipmapped skia image of RGBA ``uint8`` pixels (cached per array)."""
+    key = id(pixels)
+    hit = _images.get(key)
+    if hit is not None and hit[0]() is pixels:
+        return hit[1]
+    rgba = np.asarray(pixels, dtype=np.uint8)
+    alpha = rgba[..., 3:4].astype(np.uint16)
+    premul = rgba.copy()
+    premul[..., :3] = ((rgba[..., :3].astype(np.uint16) * alpha + 127) // 255).astype(np.uint8)
+    image = skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.kRGBA_8888_ColorType,
+                                 alphaType=skia.kPremul_AlphaType).withDefaultMipmaps()
+    if len(_images) >= _CACHE_SIZE:
+        _images.clear()
+    try:
+        _images[key] = (weakref.ref(pixels), image)
+    except TypeError:
+        pass
+    return image
+
+
+def outline_path(mesh: WarpedImage) -> skia.Path:
+    path = skia.Path()
+    ring = mesh.vertices[mesh.outline]
+    path.addPoly(list(map(skia.Point, ring[:, 0].tolist(), ring[:, 1].tolist())), True)
+    return path
+
+
+def _affine(mesh: WarpedImage) -> tuple[np.ndarray, np.ndarray]:
+    """Per triangle the 2×3 map texture → page, ``(m, 2, 3)``, and which triangles to draw."""
+    tri = mesh.triangles
+    uv, page = mesh.uv[tri], mesh.vertices[tri]  # (m, 3, 2)
+    du = uv[:, 1:] - uv[:, :1]  # (m, 2, 2): rows are the two edge vectors
+    dp = page[:, 1:] - page[:, :1]
+    det_uv = du[:, 0, 0] * du[:, 1, 1] - du[:, 0, 1] * du[:, 1, 0]
+    area = 0.5 * np.abs(dp[:, 0, 0] * dp[:, 1, 1] - dp[:, 0, 1] * dp[:, 1, 0])
+    ok = (np.abs(det_uv) > 1e-12) & (area > _DEGENERATE)
+    safe = np.where(ok, det_uv, 1.0)
+    inv = np.stack([np.stack([du[:, 1, 1], -du[:, 0, 1]], 1),
+                    np.stack([-du[:, 1, 0], du[:, 0, 0]], 1)], 1) / safe[:, None, None]
+    lin = np.einsum("mik,mkj->mji", inv, dp)  # page = lin @ (uv - uv0) + page0
+    off = page[:, 0] - np.einsum("mij,mj->mi", lin, uv[:, 0])
+    return np.concatenate([lin, off[:, :, None]], axis=2), ok
+
+
+def _bleed(mesh: WarpedImage, width: float):
+    """Quads outside every boundary edge (page ``(k, 4, 2)``) and the triangle owning each."""
+    outline = mesh.outline
+    ring = mesh.vertices[outline]
+    k = len(ring)
+    if k < 3 or width <= 0:
+        return np.zeros((0, 4, 2)), np.zeros(0, np.int64)
+    nxt = np.roll(np.arange(k), -1)
+    edge = ring[nxt] - ring
+    length = np.hypot(edge[:, 0], edge[:, 1])
+    x, y = ring[:, 0], ring[:, 1]
+    orient = 1.0 if np.sum(x * y[nxt] - x[nxt] * y) >= 0 else -1.0
+    # outward normal of a clockwise (positive-area, y-down) ring is rot(-T) = (T.y, -T.x)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normal = orient * np.column_stack([edge[:, 1], -edge[:, 0]]) / length[:, None]
+    normal = np.nan_to_num(normal)
+    prev = np.roll(np.arange(k), 1)
+    mitre = normal + normal[prev]
+    dot = np.einsum("ij,ij->i", mitre, normal)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mitre = mitre / dot[:, None]
+    mitre = np.nan_to_num(mitre)
+    reach = np.hypot(mitre[:, 0], mitre[:, 1])
+    mitre *= (np.minimum(reach, _MITRE) / np.where(reach > 0, reach, 1.0))[:, None]
+    pushed = ring + width * mitre
+    quads = np.stack([ring, ring[nxt], pushed[nxt], pushed], axis=1)
+    # the triangle that owns every boundary edge
+    tri = mesh.triangles
+    n = len(mesh.vertices)
+    pairs = np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+    keys = np.minimum(pairs[:, 0], pairs[:, 1]) * n + np.maximum(pairs[:, 0], pairs[:, 1])
+    owner = np.tile(np.arange(len(tri)), 3)
+    order = np.argsort(keys, kind="stable")
+    keys, owner = keys[order], owner[order]
+    want = np.minimum(outline, outline[nxt]) * n + np.maximum(outline, outline[nxt])
+    at = np.clip(np.searchsorted(keys, want), 0, max(len(keys) - 1, 0))
+    found = (keys[at] == want) & (length > 0)
+    return quads[found], owner[at[found]]
+
+
+def _device_scale(sk: skia.Canvas) -> float:
+    m = sk.getTotalMatrix()
+    det = m.getScaleX() * m.getScaleY() - m.getSkewX() * m.getSkewY()
+    return math.sqrt(abs(det)) or 1.0
+
+
+def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip: bool = True,
+              bleed: float = BLEED) -> None:
+    """Paint ``mesh`` on a raster canvas in its current (page) coordinates.
+
+    ``clip`` clips to the outline with anti-aliasing; ``bleed`` (device
+    pixels) is how far the texture reaches past the outline.
+    """
+    maps, ok = _affine(mesh)
+    image = skia_image(mesh.pixels)
+    paint = skia.Paint(AntiAlias=False)
+    paint.setShader(image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING))
+    outline = outline_path(mesh)
+    sk.save()
+    if clip:
+        sk.clipPath(outline, skia.ClipOp.kIntersect, True)
+    layered = opacity < 1.0
+    if layered:
+        layer = skia.Paint()
+        layer.setAlphaf(opacity)
+        bounds = outline.computeTightBounds()
+        pad = (bleed + 1.0) / _device_scale(sk)
+        sk.saveLayer(bounds.makeOutset(pad, pad), layer)
+    quads, owner = _bleed(mesh, bleed / _device_scale(sk))
+    keep = ok[owner]
+    quads, owner = quads[keep], owner[keep]
+    # texture-space polygons: the triangles' own uv, and the bleed quads mapped back
+    tri_uv = mesh.uv[mesh.triangles]
+    lin, off = maps[owner, :, :2], maps[owner, :, 2]
+    inv = np.linalg.inv(lin) if len(owner) else np.zeros((0, 2, 2))
+    quad_uv = np.einsum("kij,kvj->kvi", inv, quads - off[:, None, :])
+    polys = [(int(t), p) for t, p in zip(owner.tolist(), quad_uv.tolist(), strict=True)]
+    polys += [(int(t), tri_uv[t].tolist()) for t in np.flatnonzero(ok).tolist()]
+    flat = maps.tolist()
+    for t, poly in polys:
+        (a, c, e), (b, d, f) = flat[t]
+        sk.save()
+        sk.concat(skia.Matrix.MakeAll(a, c, e, b, d, f, 0.0, 0.0, 1.0))
+        path = skia.Path()
+        path.addPoly([skia.Point(u, v) for u, v in poly], True)
+        sk.drawPath(path, paint)
+        sk.restore()
+    if layered:
+        sk.restore()
+    sk.restore()
+
+
+# -- one raster for vector output ----------------------------------------------------
+
+
+def raster_density(mesh: WarpedImage) -> float:
+    """Raster pixels per page unit for the mesh in vector output.
+
+    ``OVERSAMPLE`` times the image's mean resolution on the page (its pixels
+    over the mesh's page area), at least ``MIN_DENSITY``; then lowered so that
+    the outline's bounding box fits ``MAX_RASTER_SIDE`` and ``MAX_RASTER_PIXELS``.
+    """
+    h, w = mesh.pixels.shape[:2]
+    p = mesh.vertices[mesh.triangles]
+    d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    area = 0.5 * float(np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]).sum())
+    density = MIN_DENSITY if area <= 0 else max(MIN_DENSITY, OVERSAMPLE * math.sqrt(w * h / area))
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    bw, bh = (float(v) for v in (hi - lo))
+    side = max(bw, bh, 1e-9)
+    density = min(density, MAX_RASTER_SIDE / side)
+    if bw * bh > 0:
+        density = min(density, math.sqrt(MAX_RASTER_PIXELS / (bw * bh)))
+    return density
+
+
+def mesh_raster(mesh: WarpedImage) -> tuple[skia.Image, tuple[float, float, float, float]]:
+    """The mesh drawn once (not clipped, bleeding ``RASTER_BLEED`` pixels past its outline)
+    into a raster; returns the image and the page box ``(x, y, width, height)`` it fills."""
+    density = raster_density(mesh)
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    pad = (RASTER_BLEED + 1.0) / density
+    x0, y0 = float(lo[0]) - pad, float(lo[1]) - pad
+    pw = max(1, min(MAX_RASTER_SIDE + 8, math.ceil((float(hi[0]) + pad - x0) * density)))
+    ph = max(1, min(MAX_RASTER_SIDE + 8, math.ceil((float(hi[1]) + pad - y0) * density)))
+    surface = skia.Surface(pw, ph)
+    sk = surface.getCanvas()
+    sk.clear(skia.ColorTRANSPARENT)
+    sk.scale(density, density)
+    sk.translate(-x0, -y0)
+    draw_mesh(sk, mesh, clip=False, bleed=RASTER_BLEED)
+    return surface.makeImageSnapshot(), (x0, y0, pw / density, ph / density)
+
+
+def draw_mesh_vector(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0) -> None:
+    """Paint ``mesh`` on a vector canvas (PDF): one raster, clipped to the outline."""
+    image, (x, y, w, h) = mesh_raster(mesh)
+    paint = skia.Paint(AntiAlias=True)
+    paint.setAlphaf(opacity)
+    sk.save()
+    sk.clipPath(outline_path(mesh), skia.ClipOp.kIntersect, True)
+    sk.drawImageRect(image, skia.Rect.MakeXYWH(x, y, w, h), SAMPLING, paint)
+    sk.restore()
