@@ -10,11 +10,16 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[test,fast]'
 	touch $(STAMP)
 
-# skia needs EGL/GL client libraries; install them when missing (CI runs as root).
+# skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
+# (poppler-utils). Install what is missing (CI runs as root).
 system-deps:
-	@if ! ldconfig -p | grep -q libEGL.so.1 || ! ldconfig -p | grep -q libGL.so.1; then \
-		if [ "$$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq libegl1 libgl1 >/dev/null; \
-		else echo "please install libegl1 libgl1"; fi; fi
+	@missing=""; \
+	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
+	ldconfig -p | grep -q libGL.so.1 || missing="$$missing libgl1"; \
+	command -v pdftoppm >/dev/null || missing="$$missing poppler-utils"; \
+	if [ -n "$$missing" ]; then \
+		if [ "$$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq $$missing >/dev/null; \
+		else echo "please install:$$missing"; fi; fi
 
 demo: system-deps $(STAMP)
 	$(PY) -m skeletal.demo examples out
@@ -24,7 +29,7 @@ test: system-deps $(STAMP)
 	$(PY) -m pytest
 
 bench: system-deps $(STAMP)
-	$(PY) bench/bench_bend.py
+	for b in bench/bench_*.py; do $(PY) $$b; done
 
 clean:
 	rm -rf $(VENV) out
