@@ -93,14 +93,21 @@ def end_to_end():
         pic = apply(Application(stroke, sp, width=24.0, joint="round"))
         return picture_to_svg(pic)
 
+    def run_straight():
+        pic = apply(Application(stroke, sp, width=24.0, joint="round"))
+        return picture_to_svg(pic, fit=False)
+
     run()
     t = best(run, 9)
+    t_straight = best(run_straight, 9)
     t_apply = best(lambda: apply(Application(stroke, sp, width=24.0, joint="round")), 9)
     pic = apply(Application(stroke, sp, width=24.0, joint="round"))
     print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners "
           f"({len(pic.coords):,} output vertices):")
     print(f"  apply           {t_apply * 1e3:8.2f} ms")
-    print(f"  apply + SVG     {t * 1e3:8.2f} ms   (paper, DECstation 5000: ~500 ms)")
+    print(f"  apply + SVG     {t_straight * 1e3:8.2f} ms   (--no-fit: straight segments)")
+    print(f"  apply + SVG     {t * 1e3:8.2f} ms   (cubics fitted back; paper, DECstation 5000:"
+          " ~500 ms)")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 
 Every problem with the input ends in one line ``skeletal: error: …`` on
 stderr and exit status 2; output files are written atomically, so a failed
-run leaves none behind.
+run leaves none behind. Warnings (e.g. an SVG gradient drawn flat) are
+printed as ``skeletal: warning: …`` lines after a successful run.
 """
 
 from __future__ import annotations
@@ -10,8 +11,14 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
 
 from skeletal.api import load, load_stroke, save
+from skeletal.io.document import load_svg_definition, resolve_library
+from skeletal.io.items import LIBRARY_PREFIX
 from skeletal.deform.apply import apply
 from skeletal.errors import InputError, SkeletalError, ValidationError
 from skeletal.model.application import JOINTS, STYLES, Application, to_subpath
@@ -36,6 +43,17 @@ def _positive(text: str) -> float:
     return _number(text, positive=True)
 
 
+def _backbone(text: str) -> np.ndarray:
+    parts = [p for p in text.replace(",", " ").split() if p]
+    values = [_number(p) for p in parts] if len(parts) == 4 else []
+    if len(values) != 4:
+        raise argparse.ArgumentTypeError(f"expected four numbers x0,y0,x1,y1, got {text!r}")
+    bb = np.array(values).reshape(2, 2)
+    if np.hypot(*(bb[1] - bb[0])) <= 1e-12:
+        raise argparse.ArgumentTypeError(f"expected two different points, got {text!r}")
+    return bb
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):
         raise _UsageError(message)
@@ -57,8 +75,14 @@ def _parser() -> argparse.ArgumentParser:
 
     app = sub.add_parser("apply", help="apply one stroke along a path")
     app.add_argument("stroke_file", metavar="STROKE",
-                     help="a stroke definition (.json), or a document with its strokes")
+                     help="a stroke definition (.json or .svg), a document with its strokes, "
+                          "or library:NAME (see 'skeletal strokes')")
     app.add_argument("--stroke", help="the stroke to use from a document with several")
+    app.add_argument("--backbone", type=_backbone, metavar="X0,Y0,X1,Y1",
+                     help="backbone of an SVG or library stroke, in its file's user units "
+                          "(default: the file's backbone element)")
+    app.add_argument("--thickness", type=_positive,
+                     help="thickness of an SVG or library stroke, in its file's user units")
     app.add_argument("--path", required=True, help='SVG path data, e.g. "M 0 0 C 50 -40 …"')
     app.add_argument("--width", type=_number, help="page width of the stroke (default: its "
                                                  "thickness; negative flips it)")
@@ -69,6 +93,14 @@ def _parser() -> argparse.ArgumentParser:
                      help="longest mitre, in widths, before a joint is bevelled")
     _output_options(app)
     app.set_defaults(run=_apply)
+
+    strokes = sub.add_parser("strokes", help="list the built-in strokes (library:NAME), or "
+                                             "draw a preview sheet of them")
+    strokes.add_argument("--sheet", metavar="OUT",
+                         help="also write a preview sheet: .png, .svg, .pdf or .json")
+    strokes.add_argument("--scale", type=_positive, default=1.0,
+                         help="PNG pixels / PDF points per page unit of the sheet")
+    strokes.set_defaults(run=_strokes)
     return parser
 
 
@@ -88,8 +120,31 @@ def _render(args) -> None:
     save(document, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale)
 
 
+def _load_apply_stroke(args):
+    name = args.stroke_file
+    overrides = {k: v for k, v in (("backbone", args.backbone), ("thickness", args.thickness))
+                 if v is not None}
+    if name.startswith(LIBRARY_PREFIX):
+        if overrides:
+            from skeletal import library
+
+            short = name[len(LIBRARY_PREFIX):]
+            try:
+                return library.load(short, **overrides)
+            except InputError as e:
+                raise InputError(e.message, e.where or name) from None
+        return resolve_library(name, name)
+    if Path(name).suffix.lower() == ".svg":
+        return load_svg_definition(Path(name), overrides, name)
+    if overrides:
+        option = "--backbone" if "backbone" in overrides else "--thickness"
+        raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
+                         option)
+    return load_stroke(name, args.stroke)
+
+
 def _apply(args) -> None:
-    stroke = load_stroke(args.stroke_file, args.stroke)
+    stroke = _load_apply_stroke(args)
     params = {"width": args.width, "shear": args.shear, "style": args.style,
               "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance}
     try:
@@ -100,6 +155,20 @@ def _apply(args) -> None:
     picture, canvas = framed(apply(app))
     save(picture, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale,
          canvas=canvas)
+
+
+def _strokes(args) -> None:
+    from skeletal import library
+
+    names = library.names()
+    pad = max(len(n) for n in names)
+    if args.sheet is not None:
+        from skeletal.library.sheet import sheet
+
+        picture, canvas = sheet(names)
+        save(picture, args.sheet, canvas=canvas, scale=args.scale)
+    for name in names:
+        print(f"{name.ljust(pad)}  {library.describe(name)}")
 
 
 def framed(picture: Picture) -> tuple[Picture, dict]:
@@ -128,7 +197,11 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status."""
     try:
         args = _parser().parse_args(argv)
-        args.run(args)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            args.run(args)
+        for w in caught:
+            print(f"skeletal: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
     except SystemExit as e:  # --help
         return int(e.code or 0)
     except _UsageError as e:

@@ -175,7 +175,11 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
 
     ``corners`` ``(4, k)``: straight-frame rows of the image's corners in ring
     order (texture (0,0), (1,0), (1,1), (0,1)); inside, rows are bilinear in
-    the texture parameters, as edges are linear in :func:`refine`.
+    the texture parameters ``(s, t)``, as edges are linear in :func:`refine`.
+    The first cells are the columns between partition crossings; a cell is
+    halved across ``s`` when an edge along ``s`` or its diagonal misses, and
+    across ``t`` when an edge along ``t`` or its diagonal misses (so a bend
+    refines along the path only, and a joint only near itself).
     Returns page ``vertices`` ``(n, 2)``, parameters ``st`` ``(n, 2)`` in
     ``[0, 1]²``, ``triangles`` ``(m, 3)`` and the boundary ``outline`` in ring order.
     """
@@ -186,43 +190,123 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
     along = 0 if reach_s >= reach_t else 1
     axes = [np.array([0.0, 1.0]), np.array([0.0, 1.0])]
     axes[along] = _breaks(_crossings(corners, split_x, np.asarray(partitions), along))
+    a0, a1 = np.meshgrid(axes[0][:-1], axes[1][:-1], indexing="ij")
+    b0, b1 = np.meshgrid(axes[0][1:], axes[1][1:], indexing="ij")
+    cells = np.column_stack([a0.ravel(), b0.ravel(), a1.ravel(), b1.ravel()])  # s0 s1 t0 t1
+    done = [np.zeros((0, 4))]
+    count = len(cells)
     min_step = 2.0 ** -MAX_DEPTH
-    while True:
-        s, t = axes
-        ns, nt = len(s) - 1, len(t) - 1
-        S, T = np.meshgrid(s, t, indexing="ij")
-        P = mapping(_bilinear(corners, S.ravel(), T.ravel())).reshape(ns + 1, nt + 1, 2)
-        sm, tm = 0.5 * (s[:-1] + s[1:]), 0.5 * (t[:-1] + t[1:])
-        # midpoints of the edges along s (ns, nt+1), along t (ns+1, nt) and of the diagonals
-        a1, b1 = np.meshgrid(sm, t, indexing="ij")
-        a2, b2 = np.meshgrid(s, tm, indexing="ij")
-        a3, b3 = np.meshgrid(sm, tm, indexing="ij")
-        st = np.concatenate([a.ravel() for a in (a1, a2, a3)])
-        tt = np.concatenate([b.ravel() for b in (b1, b2, b3)])
-        Q = mapping(_bilinear(corners, st, tt))
-        n1, n2 = a1.size, a2.size
-        q1 = Q[:n1].reshape(ns, nt + 1, 2)
-        q2 = Q[n1:n1 + n2].reshape(ns + 1, nt, 2)
-        q3 = Q[n1 + n2:].reshape(ns, nt, 2)
-        e1 = _dist(q1, 0.5 * (P[:-1] + P[1:])) > tolerance
-        e2 = _dist(q2, 0.5 * (P[:, :-1] + P[:, 1:])) > tolerance
-        e3 = _dist(q3, 0.5 * (P[:-1, :-1] + P[1:, 1:])) > tolerance
-        split_s = (e1.any(axis=1) | e3.any(axis=1)) & (np.diff(s) > min_step)
-        split_t = (e2.any(axis=0) | e3.any(axis=0)) & (np.diff(t) > min_step)
-        grown = (ns + int(split_s.sum())) * (nt + int(split_t.sum()))
-        if not (split_s.any() or split_t.any()) or grown > MAX_CELLS:
+    for _ in range(MAX_DEPTH + 1):
+        if not len(cells):
             break
-        axes = [np.sort(np.concatenate([s, sm[split_s]])),
-                np.sort(np.concatenate([t, tm[split_t]]))]
-    s, t = axes
-    ns, nt = len(s) - 1, len(t) - 1
-    S, T = np.meshgrid(s, t, indexing="ij")
-    idx = np.arange((ns + 1) * (nt + 1)).reshape(ns + 1, nt + 1)
-    v00, v10 = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
-    v11, v01 = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-    tri = np.concatenate([np.stack([v00, v10, v11], 1), np.stack([v00, v11, v01], 1)])
-    outline = np.concatenate([idx[:-1, 0], idx[-1, :-1], idx[:0:-1, -1], idx[0, :0:-1]])
-    return P.reshape(-1, 2), np.column_stack([S.ravel(), T.ravel()]), tri, outline
+        s0, s1, t0, t1 = cells.T
+        sm, tm = 0.5 * (s0 + s1), 0.5 * (t0 + t1)
+        # corners 00 10 11 01, then mids of bottom, right, top, left, then the centre
+        ss = np.stack([s0, s1, s1, s0, sm, s1, sm, s0, sm], 1)
+        tt = np.stack([t0, t0, t1, t1, t0, tm, t1, tm, tm], 1)
+        P = mapping(_bilinear(corners, ss.ravel(), tt.ravel())).reshape(-1, 9, 2)
+        chord = 0.5 * (P[:, [0, 1, 2, 3, 0]] + P[:, [1, 2, 3, 0, 2]])
+        bad = _dist(P[:, 4:], chord) > tolerance  # bottom, right, top, left, diagonal
+        cut_s = (bad[:, 0] | bad[:, 2] | bad[:, 4]) & (s1 - s0 > min_step)
+        cut_t = (bad[:, 1] | bad[:, 3] | bad[:, 4]) & (t1 - t0 > min_step)
+        grown = count + int(cut_s.sum()) + int(cut_t.sum()) + int((cut_s & cut_t).sum())
+        if grown > MAX_CELLS:
+            break
+        count = grown
+        keep = ~(cut_s | cut_t)
+        done.append(cells[keep])
+        parts = []
+        for cs, ct in ((True, False), (False, True), (True, True)):
+            m = (cut_s == cs) & (cut_t == ct)
+            c0, c1, d0, d1 = cells[m].T
+            cm, dm = 0.5 * (c0 + c1), 0.5 * (d0 + d1)
+            sp = [(c0, cm), (cm, c1)] if cs else [(c0, c1)]
+            tp = [(d0, dm), (dm, d1)] if ct else [(d0, d1)]
+            parts += [np.column_stack([a, b, c, d]) for a, b in sp for c, d in tp]
+        cells = np.concatenate(parts)
+    done.append(cells)
+    return _triangulate(np.concatenate(done), corners, mapping)
+
+
+def _ranges(order: np.ndarray, lo: np.ndarray, n: np.ndarray, reverse: bool):
+    """``order[lo:lo+n]`` for every row (reversed if asked), concatenated, and the row of each."""
+    row = np.repeat(np.arange(len(lo)), n)
+    j = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
+    pick = lo[row] + (n[row] - 1 - j if reverse else j)
+    return order[pick], row, j
+
+
+def _triangulate(cells: np.ndarray, corners, mapping):
+    """Vertices, parameters, triangles and outline of leaf cells ``(c, 4)`` (s0 s1 t0 t1).
+
+    A side that holds corners of smaller neighbouring cells keeps them (no
+    T-junctions): such a cell becomes a fan around its centre; others two
+    triangles.
+    """
+    s0, s1, t0, t1 = cells.T
+    cs = np.stack([s0, s1, s1, s0], 1).ravel()
+    ct = np.stack([t0, t0, t1, t1], 1).ravel()
+    su, si = np.unique(cs, return_inverse=True)
+    tu, ti = np.unique(ct, return_inverse=True)
+    key = si * len(tu) + ti
+    uniq, corner_id = np.unique(key, return_inverse=True)
+    corner_id = corner_id.reshape(-1, 4)
+    vs, vt = uniq // len(tu), uniq % len(tu)  # ranks of every vertex
+    n_s, n_t = len(su), len(tu)
+    by_row = np.argsort(vt * n_s + vs, kind="stable")  # same t, increasing s
+    row_key = (vt * n_s + vs)[by_row]
+    by_col = np.argsort(vs * n_t + vt, kind="stable")  # same s, increasing t
+    col_key = (vs * n_t + vt)[by_col]
+    r = si.reshape(-1, 4)
+    q = ti.reshape(-1, 4)
+    rs0, rs1, rt0, rt1 = r[:, 0], r[:, 1], q[:, 0], q[:, 2]
+
+    def side(keys, fixed, a, b, width):
+        lo = np.searchsorted(keys, fixed * width + a, side="right")
+        hi = np.searchsorted(keys, fixed * width + b, side="left")
+        return lo, np.maximum(hi - lo, 0)
+
+    sides = [side(row_key, rt0, rs0, rs1, n_s), side(col_key, rs1, rt0, rt1, n_t),
+             side(row_key, rt1, rs0, rs1, n_s), side(col_key, rs0, rt0, rt1, n_t)]
+    orders = [(by_row, False), (by_col, False), (by_row, True), (by_col, True)]
+    lens = np.ones((len(cells), 8), np.int64)
+    for k, (_, n) in enumerate(sides):
+        lens[:, 2 * k + 1] = n
+    offsets = np.cumsum(lens.ravel()) - lens.ravel()
+    offsets = offsets.reshape(-1, 8)
+    poly = np.empty(int(lens.sum()), np.int64)
+    for k in range(4):
+        poly[offsets[:, 2 * k]] = corner_id[:, k]
+        (lo, n), (order, rev) = sides[k], orders[k]
+        vals, row, j = _ranges(order, lo, n, rev)
+        poly[offsets[row, 2 * k + 1] + j] = vals
+    size = lens.sum(axis=1)
+    start = offsets[:, 0]
+    # triangles: plain cells split along the 00-11 diagonal, others fanned around their centre
+    plain = size == 4
+    p = start[plain]
+    tris = [np.stack([poly[p], poly[p + 1], poly[p + 2]], 1),
+            np.stack([poly[p], poly[p + 2], poly[p + 3]], 1)]
+    fan = np.flatnonzero(~plain)
+    n_vert = len(uniq)
+    centre = n_vert + np.arange(len(fan))
+    m = size[fan]
+    row = np.repeat(np.arange(len(fan)), m)
+    j = np.arange(int(m.sum())) - np.repeat(np.cumsum(m) - m, m)
+    a = poly[start[fan][row] + j]
+    b = poly[start[fan][row] + (j + 1) % m[row]]
+    tris.append(np.stack([centre[row], a, b], 1))
+    st = np.concatenate([np.column_stack([su[vs], tu[vt]]),
+                         np.column_stack([0.5 * (s0 + s1)[fan], 0.5 * (t0 + t1)[fan]])])
+    # outline: bottom (t = 0) left to right, right side down, top right to left, left side up
+    last_s, last_t = n_s - 1, n_t - 1
+    rank = [(vt == 0) & (vs < last_s), (vs == last_s) & (vt < last_t),
+            (vt == last_t) & (vs > 0), (vs == 0) & (vt > 0)]
+    keys = [vs, vt, -vs, -vt]
+    outline = np.concatenate([np.flatnonzero(mk)[np.argsort(kk[mk], kind="stable")]
+                              for mk, kk in zip(rank, keys, strict=True)])
+    P = mapping(_bilinear(corners, st[:, 0], st[:, 1]))
+    return P, st, np.concatenate(tris), outline
 
 
 # -- an already warped image bent again (higher-order strokes) ---------------------

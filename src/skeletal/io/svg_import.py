@@ -150,10 +150,11 @@ def _style_value(el: ET.Element, key: str) -> str | None:
     return el.get(key)
 
 
-def _paint_servers(root: ET.Element) -> dict[str, str | None]:
-    """Flat colours of gradients (their first stop, following ``href``) and patterns (None)."""
+def _paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
+    """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
+    None if none can be read) and patterns (None)."""
     by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    out: dict[str, str | None] = {}
+    out: dict[str, tuple[str, str | None]] = {}
     for pid, el in by_id.items():
         tag = _local(el.tag)
         if tag not in ("linearGradient", "radialGradient", "pattern"):
@@ -167,7 +168,7 @@ def _paint_servers(root: ET.Element) -> dict[str, str | None]:
                 break
             href = el.get(XLINK_HREF) or el.get("href") or ""
             el = by_id.get(href[1:]) if href.startswith("#") else None
-        out[pid] = colour
+        out[pid] = ("pattern" if tag == "pattern" else "gradient", colour)
     return out
 
 
@@ -406,21 +407,19 @@ class _Reader:
         m = _URL.match(raw)
         if m is not None:
             server = m.group(1)
-            flat = self.gradients.get(server)
-            if server not in self.gradients:
-                rest = raw[m.end():].strip()
-                if rest.lower() in ("", "none"):
-                    return None
-                fallback = se.Color(rest)
-                if fallback.value is None:
-                    return None
-                flat = _colour_text(fallback)
-            colour = se.Color(flat or FALLBACK_COLOUR)
-            if opacity is not None:
-                colour.opacity = max(0.0, min(1.0, _float(opacity, 1.0)))
+            kind, flat = self.gradients.get(server, ("", None))
+            if not kind:  # a missing paint server: the fallback colour after the url, if any
+                colour = se.Color(raw[m.end():].strip() or "none")
+            else:
+                colour = se.Color(flat or FALLBACK_COLOUR)
+            if colour.value is None:
+                return None
+            alpha = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
+            colour.opacity = alpha
             text = _colour_text(colour)
-            kind = "a pattern" if flat is None and server in self.gradients else "a gradient"
-            self.warn(f"element {label}: {what} is {kind} (#{server}); drawn flat in {text}")
+            if kind:
+                self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
+                          f"{text}")
             return text
         if colour is None or colour.value is None:
             return None
