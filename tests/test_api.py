@@ -207,7 +207,7 @@ def test_load_stroke_reports_definition_problems(tmp_path):
     assert info.value.problems == [("/flesh", "expected at least one item, got an empty list")]
 
 
-def test_load_stroke_svg_is_not_supported_yet(tmp_path):
+def test_load_stroke_svg_without_drawable_elements(tmp_path):
     path = write(tmp_path / "pen.svg", "<svg/>")
-    with pytest.raises(InputError, match="SVG stroke definitions are not supported yet"):
+    with pytest.raises(InputError, match="drawable elements"):
         skeletal.load_stroke(path)

@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from skeletal.api import load, load_stroke, save
-from skeletal.io.document import load_svg_definition, resolve_library
-from skeletal.io.items import LIBRARY_PREFIX
 from skeletal.deform.apply import apply
 from skeletal.errors import InputError, SkeletalError, ValidationError
+from skeletal.io.document import load_svg_definition
+from skeletal.io.items import LIBRARY_PREFIX
 from skeletal.model.application import JOINTS, STYLES, Application, to_subpath
 from skeletal.model.picture import Picture
 
@@ -125,15 +125,12 @@ def _load_apply_stroke(args):
     overrides = {k: v for k, v in (("backbone", args.backbone), ("thickness", args.thickness))
                  if v is not None}
     if name.startswith(LIBRARY_PREFIX):
-        if overrides:
-            from skeletal import library
+        from skeletal import library
 
-            short = name[len(LIBRARY_PREFIX):]
-            try:
-                return library.load(short, **overrides)
-            except InputError as e:
-                raise InputError(e.message, e.where or name) from None
-        return resolve_library(name, name)
+        try:
+            return library.load(name[len(LIBRARY_PREFIX):], **overrides)
+        except InputError as e:
+            raise InputError(e.message, e.where or name) from None
     if Path(name).suffix.lower() == ".svg":
         return load_svg_definition(Path(name), overrides, name)
     if overrides:

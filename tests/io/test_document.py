@@ -389,7 +389,7 @@ CASES = {
     "library stroke": (_set(A + ("stroke",), "library:pen"), "/items/1/stroke",
                        'unknown library stroke "library:pen"'),
     "svg definition": (_set(S, {"svg": "pen.svg"}), "/strokes/s",
-                       "SVG stroke definitions are not supported yet"),
+                       "cannot read the SVG file"),
     "library name defined": (lambda d: d["strokes"].update({"library:x": stroke(d)}),
                              "/strokes/library:x", 'does not start with "library:"'),
     "missing image file": (_set(("items", 0), {"type": "image", "href": "nowhere.png", "x": 0,

@@ -141,8 +141,8 @@ def _crossings(corners, split_x, partitions, along: int) -> np.ndarray:
         x = split_x(_bilinear(corners, s, t))
         x0, x1 = x[:-1], x[1:]
         lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
-        k0 = np.searchsorted(partitions, lo, side="right")
-        k1 = np.searchsorted(partitions, hi, side="left")
+        k0 = np.searchsorted(partitions, lo, side="left")
+        k1 = np.searchsorted(partitions, hi, side="right")  # a crossing at a sample counts
         cnt = np.maximum(k1 - k0, 0)
         seg = np.repeat(np.arange(len(x0)), cnt)
         kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[seg]
@@ -177,9 +177,10 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
     order (texture (0,0), (1,0), (1,1), (0,1)); inside, rows are bilinear in
     the texture parameters ``(s, t)``, as edges are linear in :func:`refine`.
     The first cells are the columns between partition crossings; a cell is
-    halved across ``s`` when an edge along ``s`` or its diagonal misses, and
-    across ``t`` when an edge along ``t`` or its diagonal misses (so a bend
-    refines along the path only, and a joint only near itself).
+    halved across ``s`` when an edge along ``s`` misses, across ``t`` when an
+    edge along ``t`` misses, and across its longer side (on the page) when
+    only its diagonal misses: a bend refines along the path, a joint only
+    near itself.
     Returns page ``vertices`` ``(n, 2)``, parameters ``st`` ``(n, 2)`` in
     ``[0, 1]²``, ``triangles`` ``(m, 3)`` and the boundary ``outline`` in ring order.
     """
@@ -207,8 +208,14 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
         P = mapping(_bilinear(corners, ss.ravel(), tt.ravel())).reshape(-1, 9, 2)
         chord = 0.5 * (P[:, [0, 1, 2, 3, 0]] + P[:, [1, 2, 3, 0, 2]])
         bad = _dist(P[:, 4:], chord) > tolerance  # bottom, right, top, left, diagonal
-        cut_s = (bad[:, 0] | bad[:, 2] | bad[:, 4]) & (s1 - s0 > min_step)
-        cut_t = (bad[:, 1] | bad[:, 3] | bad[:, 4]) & (t1 - t0 > min_step)
+        cut_s, cut_t = bad[:, 0] | bad[:, 2], bad[:, 1] | bad[:, 3]
+        # a diagonal that misses while the edges hold (the cell's twist): halve the
+        # cell across its longer side on the page
+        twist = bad[:, 4] & ~(cut_s | cut_t)
+        along_s = _dist(P[:, 1], P[:, 0]) + _dist(P[:, 2], P[:, 3])
+        along_t = _dist(P[:, 3], P[:, 0]) + _dist(P[:, 2], P[:, 1])
+        cut_s = (cut_s | (twist & (along_s >= along_t))) & (s1 - s0 > min_step)
+        cut_t = (cut_t | (twist & (along_s < along_t))) & (t1 - t0 > min_step)
         grown = count + int(cut_s.sum()) + int(cut_t.sum()) + int((cut_s & cut_t).sum())
         if grown > MAX_CELLS:
             break

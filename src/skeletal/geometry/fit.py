@@ -57,6 +57,14 @@ _CHUNK = 1 << 20
 _ROUNDS = 12
 #: Newton–Raphson reparameterisation steps after each least-squares solve.
 _NEWTON = 2
+#: Weight of the error along the curve's tangent in the refits.
+_LAMBDA = 0.0
+#: A fit whose error falls by less than this factor (squared) in a round stops.
+_STALL = 0.9025
+_SPLIT = 0.8
+_MIDSPLIT = False
+_CUT = (50.0, 5.0, 1.5, 1.0)
+_SPLITEXP = 0.25
 
 
 def fit_ring(
@@ -249,10 +257,10 @@ def _units(v: np.ndarray, fallback: np.ndarray) -> np.ndarray:
 
 
 class _Gather(NamedTuple):
-    """The points of runs ``P[a_r..b_r]`` laid end to end.
+    """The points of runs ``a_r..b_r`` laid end to end.
 
-    ``idx`` holds their indices into ``P``, ``rid`` the run of each, and run
-    ``r`` occupies positions ``start[r]`` to ``stop[r] - 1``.
+    ``idx`` holds their indices into the point arrays, ``rid`` the run of each,
+    and run ``r`` occupies positions ``start[r]`` to ``stop[r] - 1``.
     """
 
     idx: np.ndarray
@@ -269,33 +277,47 @@ def _gather(a: np.ndarray, b: np.ndarray) -> _Gather:
     return _Gather(idx, np.repeat(np.arange(len(a)), size), start, stop)
 
 
+class _Points(NamedTuple):
+    """All rings' points end to end: ``p`` ``(m, 2)``, its columns ``x`` and ``y``, and
+    ``arc``, the polyline length up to each point (only differences within a ring
+    are used)."""
+
+    p: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    arc: np.ndarray
+
+
 def _fit_rings(rings: list[_Ring], tol: float) -> list[Subpath]:
     if not rings:
         return []
     offset = np.cumsum([0] + [len(r.p) for r in rings])
-    P = np.vstack([r.p for r in rings])
-    # C[i]: arc length along P up to point i (only differences within a ring matter).
-    C = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(P, axis=0).T))])
-    a = np.concatenate([r.a + o for r, o in zip(rings, offset, strict=False)])
-    b = np.concatenate([r.b + o for r, o in zip(rings, offset, strict=False)])
+    p = np.vstack([r.p for r in rings])
+    x, y = p[:, 0].copy(), p[:, 1].copy()
+    dx, dy = np.diff(x), np.diff(y)
+    pts = _Points(p, x, y, np.concatenate([[0.0], np.cumsum(np.sqrt(dx * dx + dy * dy))]))
+    a = np.concatenate([r.a + o for r, o in zip(rings, offset, strict=False)]).astype(np.intp)
+    b = np.concatenate([r.b + o for r, o in zip(rings, offset, strict=False)]).astype(np.intp)
     t0 = np.concatenate([r.t0 for r in rings]).reshape(-1, 2)
     t1 = np.concatenate([r.t1 for r in rings]).reshape(-1, 2)
-    task = np.arange(len(a))
-    kind, start, end, ctrl, task = _fit_runs(P, C, a.astype(np.intp), b.astype(np.intp),
-                                             t0, t1, task, tol)
-    ring = np.searchsorted(offset, start, side="right") - 1
-    kind, start, end, ctrl = _merge_pieces(P, C, kind, start, end, ctrl, task, ring, tol)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        kind, start, end, ctrl, task, failed = _fit_runs(pts, a, b, t0, t1,
+                                                         np.arange(len(a)), tol)
+        ring = np.searchsorted(offset, start, side="right") - 1
+        kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
+                                               failed, tol)
     ring = np.searchsorted(offset, start, side="right") - 1
     cut = np.searchsorted(ring, np.arange(len(rings) + 1))
     out = []
     for r, ring_ in enumerate(rings):
         s = slice(cut[r], cut[r + 1])
-        out.append(_assemble(P, ring_.p[0], kind[s], start[s], end[s], ctrl[s], ring_.closed))
+        out.append(_assemble(p, ring_.p[0], kind[s], start[s], end[s], ctrl[s], ring_.closed))
     return out
 
 
-def _fit_runs(P, C, a, b, t0, t1, task, tol):
-    """Pieces ``(kind, start, end, ctrl, task)`` covering every run, sorted by start.
+def _fit_runs(pts, a, b, t0, t1, task, tol):
+    """Pieces ``(kind, start, end, ctrl, task)`` covering every run, sorted by start,
+    and the runs that failed as ``start·len(p) + end``.
 
     All runs are processed together: straight ones are kept, the others get a
     checked cubic or are split at their worst point, level by level.
@@ -311,11 +333,13 @@ def _fit_runs(P, C, a, b, t0, t1, task, tol):
         ctrls.append(c)
         tasks.append(tk)
 
+    p = pts.p
+    failed = [none]
     while len(a):
         line = b - a == 1
         rest = np.flatnonzero(~line)
         if len(rest):
-            line[rest] = _chord_deviation(P, a[rest], b[rest]) <= tol
+            line[rest] = _chord_deviation(pts, a[rest], b[rest]) <= tol
         emit(LINE, a[line], b[line], np.full((int(line.sum()), 4, 2), np.nan), task[line])
         keep = ~line
         a, b, t0, t1, task = a[keep], b[keep], t0[keep], t1[keep], task[keep]
@@ -323,94 +347,162 @@ def _fit_runs(P, C, a, b, t0, t1, task, tol):
             break
         need = np.isnan(t0[:, 0])
         if need.any():
-            t0[need] = _end_tangents(P[a[need]], P[a[need] + 1], P[a[need] + 2])
+            t0[need] = _end_tangents(p[a[need]], p[a[need] + 1], p[a[need] + 2])
         need = np.isnan(t1[:, 0])
         if need.any():
-            t1[need] = -_end_tangents(P[b[need]], P[b[need] - 1], P[b[need] - 2])
-        ok, ctrl, split = _fit_cubics(P, C, a, b, t0, t1, tol)
+            t1[need] = -_end_tangents(p[b[need]], p[b[need] - 1], p[b[need] - 2])
+        ok, ctrl, split, err = _fit_cubics(pts, a, b, t0, t1, tol)
         emit(CUBIC, a[ok], b[ok], ctrl[ok], task[ok])
-        f = ~ok
-        k = split[f]
-        tm = _mid_tangents(P[k - 1], P[k], P[k + 1])
-        a, b = np.concatenate([a[f], k]), np.concatenate([k, b[f]])
-        t0, t1 = np.concatenate([t0[f], tm]), np.concatenate([tm, t1[f]])
-        task = np.concatenate([task[f], task[f]])
+        f = np.flatnonzero(~ok)
+        failed.append(a[f] * len(p) + b[f])
+        a, b, t0, t1, task = _split_runs(pts, a[f], b[f], t0[f], t1[f], task[f], split[f],
+                                         err[f] / tol)
     start = np.concatenate(starts)
     order = np.argsort(start, kind="stable")
     return (np.concatenate(kinds)[order], start[order], np.concatenate(ends)[order],
-            np.concatenate(ctrls)[order], np.concatenate(tasks)[order])
+            np.concatenate(ctrls)[order], np.concatenate(tasks)[order],
+            np.unique(np.concatenate(failed)))
 
 
-def _chord_deviation(P, a, b):
-    """Per run, the largest distance of its points ``P[a..b]`` to the segment ``P[a]→P[b]``."""
+def _split_runs(pts, a, b, t0, t1, task, split, ratio):
+    """Runs ``a..b`` cut at ``split``, or, where the error ``ratio`` to the tolerance says
+    that about ``m = ratio^(1/4) > 2`` cubics are needed, at ``m − 1`` points of equal
+    arc length between; new ends take the local tangent."""
+    m = np.minimum(np.floor(_SPLIT * np.fmax(ratio, 0.0) ** _SPLITEXP), b - a).astype(np.intp)
+    m = np.where(m >= 3, m, 2)
+    multi = m >= 3
+    cuts = np.repeat(np.arange(len(a)), m - 1)
+    j = np.arange(len(cuts)) - np.repeat(np.cumsum(m - 1) - (m - 1), m - 1) + 1
+    at = pts.arc[a[cuts]] + (pts.arc[b[cuts]] - pts.arc[a[cuts]]) * (j / m[cuts])
+    k = np.clip(np.searchsorted(pts.arc, at), a[cuts] + 1, b[cuts] - 1)
+    k = np.where(multi[cuts] | _MIDSPLIT, k, split[cuts])
+    # nodes per run: a, the cuts, b; consecutive distinct nodes make the new runs
+    node = np.concatenate([a, k, b])
+    owner = np.concatenate([np.arange(len(a)), cuts, np.arange(len(a))])
+    rank = np.concatenate([np.zeros(len(a)), j, np.full(len(a), np.inf)])
+    order = np.lexsort((rank, owner))
+    node, owner = node[order], owner[order]
+    keep = np.flatnonzero((owner[1:] == owner[:-1]) & (node[1:] > node[:-1]))
+    na, nb, own = node[keep], node[keep + 1], owner[keep]
+    p = pts.p
+    inner = np.flatnonzero(~np.isin(np.arange(len(node)), [])).size  # placeholder
+    del inner
+    mid = np.unique(np.concatenate([na[na != a[own]], nb[nb != b[own]]]))
+    tm = _mid_tangents(p[mid - 1], p[mid], p[mid + 1]) if len(mid) else np.zeros((0, 2))
+    ia, ib = np.searchsorted(mid, na), np.searchsorted(mid, nb)
+    s0 = np.where((na == a[own])[:, None], t0[own], tm[np.minimum(ia, len(mid) - 1)]
+                  if len(mid) else t0[own])
+    s1 = np.where((nb == b[own])[:, None], t1[own], tm[np.minimum(ib, len(mid) - 1)]
+                  if len(mid) else t1[own])
+    return na, nb, s0, s1, task[own]
+
+
+def _chord_deviation(pts, a, b):
+    """Per run, the largest distance of its points ``a..b`` to the segment from ``a`` to ``b``."""
     g = _gather(a, b)
-    d = segment_distances(P[g.idx], P[a][g.rid], P[b][g.rid])
-    return np.maximum.reduceat(d, g.start)
+    rid = g.rid
+    ax, ay = pts.x[a], pts.y[a]
+    dx, dy = pts.x[b] - ax, pts.y[b] - ay
+    den = dx * dx + dy * dy
+    inv = np.where(den > 0, 1.0 / den, 0.0)
+    px, py = pts.x[g.idx] - ax[rid], pts.y[g.idx] - ay[rid]
+    dx, dy, inv = dx[rid], dy[rid], inv[rid]
+    t = np.fmin(np.fmax((px * dx + py * dy) * inv, 0.0), 1.0)
+    ex, ey = px - t * dx, py - t * dy
+    return np.sqrt(np.maximum.reduceat(ex * ex + ey * ey, g.start))
 
 
-def _fit_cubics(P, C, a, b, t0, t1, tol):
-    """Checked cubics for the runs ``P[a..b]`` (three points or more) with end tangents.
+def _fit_cubics(pts, a, b, t0, t1, tol):
+    """Checked cubics for the runs ``a..b`` (three points or more) with end tangents.
 
     Returns ``(ok, ctrl, split)``: which runs passed the check, their control
-    points ``(k, 4, 2)``, and for the others an inner point to split at.
+    points ``(k, 4, 2)``, and for the others an inner point to split at. Each
+    run is computed relative to its first point.
     """
     g = _gather(a, b)
-    q = P[g.idx]
-    span = C[b] - C[a]
-    u = (C[g.idx] - C[a][g.rid]) / span[g.rid]
-    first, last = g.start, g.stop - 1
-    u[first], u[last] = 0.0, 1.0
-    p0, p3 = P[a], P[b]
-    chord = np.hypot(*(p3 - p0).T)
+    rid, first, last = g.rid, g.start, g.stop - 1
     k = len(a)
-    best = np.zeros((k, 4, 2))
-    best_e = np.full(k, np.inf)
-    best_u, best_err = u.copy(), np.full(len(u), np.inf)
+    ox, oy = pts.x[a], pts.y[a]
+    qx, qy = pts.x[g.idx] - ox[rid], pts.y[g.idx] - oy[rid]
+    ex, ey = pts.x[b] - ox, pts.y[b] - oy
+    span = pts.arc[b] - pts.arc[a]
+    u = (pts.arc[g.idx] - pts.arc[a][rid]) / span[rid]
+    u[first], u[last] = 0.0, 1.0
+    chord = np.sqrt(ex * ex + ey * ey)
+    tol2 = tol * tol
+    alpha = np.zeros((2, k))
+    best2 = np.full(k, np.inf)
+    best_u = u.copy()
     active = np.ones(k, bool)
-    for _ in range(_ROUNDS):
+    T = np.stack([t0[:, 0], t0[:, 1], t1[:, 0], t1[:, 1], ex, ey])
+    Tp = T[:, rid]
+    t01 = t0[:, 0] * t1[:, 0] + t0[:, 1] * t1[:, 1]
+    for rnd in range(_ROUNDS):
         runs = np.flatnonzero(active)
         if len(runs) == k:
-            pos, sub = slice(None), g
+            sub, pos = g, None
+            qxs, qys, us, Ts = qx, qy, u, Tp
         else:
             sub = _gather(g.start[runs], g.stop[runs] - 1)
             pos = sub.idx
-        qs, us = q[pos], u[pos]
-        ctrl = _least_squares(qs, us, sub, p0[runs], p3[runs], t0[runs], t1[runs],
-                              chord[runs], span[runs])
-        coef = _power(ctrl)[sub.rid]
-        err = _point_errors(coef, qs, us)
+            qxs, qys, us, Ts = qx[pos], qy[pos], u[pos], Tp[:, pos]
+        if rnd == 0:
+            normal = None
+        elif pos is None:
+            normal = (nx, ny)
+        else:
+            normal = (nx[pos], ny[pos])
+        al = _least_squares(qxs, qys, us, sub.start, Ts, t01[runs], chord[runs], span[runs],
+                            normal)
+        K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
+        err2 = _err2(K, qxs, qys, us)
         for _ in range(_NEWTON):
-            us, err = _newton(coef, qs, us, err, sub.start, sub.stop - 1)
-        u[pos] = us
-        e = np.maximum.reduceat(err, sub.start)
-        better = e < best_e[runs]
-        stalled = e > 0.95 * best_e[runs]
-        best[runs[better]] = ctrl[better]
-        best_e[runs[better]] = e[better]
+            us, err2, dx, dy = _newton(K, qxs, qys, us, err2, sub.start, sub.stop - 1)
+        inv = 1.0 / np.sqrt(dx * dx + dy * dy)
+        inv[~np.isfinite(inv)] = 0.0
+        if pos is None:
+            nx, ny = -dy * inv, dx * inv
+        else:
+            nx[pos], ny[pos] = -dy * inv, dx * inv
+        e2 = np.maximum.reduceat(err2, sub.start)
+        prev = best2[runs]
+        better = e2 < prev
+        won = runs[better]
+        alpha[:, won] = al[:, better]
+        best2[won] = e2[better]
         on = better[sub.rid]
-        best_u[pos] = np.where(on, us, best_u[pos])
-        best_err[pos] = np.where(on, err, best_err[pos])
-        active[runs[(e <= tol) | stalled | (e > 50.0 * tol)]] = False
+        if pos is None:
+            u = us
+            best_u = np.where(on, us, best_u)
+        else:
+            u[pos] = us
+            best_u[pos] = np.where(on, us, best_u[pos])
+        cut = _CUT[min(rnd, len(_CUT) - 1)] ** 2 * tol2
+        active[runs[(e2 <= tol2) | (e2 > _STALL * prev) | (e2 > cut)]] = False
         if not active.any():
             break
+    K = _local_power(alpha, ex, ey, t0, t1)
+    err2 = _err2(K[:, rid], qx, qy, best_u)  # exactly at the parameters kept
+    worst_e = np.sqrt(np.maximum.reduceat(err2, g.start))
+    bad = ~(worst_e <= tol)
     split = np.zeros(k, np.intp)
-    bad = ~(best_e <= tol)
     if bad.any():
-        inner = best_err.copy()
+        inner = err2.copy()
         inner[first], inner[last] = -1.0, -1.0
-        sel = np.flatnonzero(bad[g.rid])
-        runs, pos = _argmax_by(inner[sel], g.rid[sel])
-        pos = np.clip(sel[pos], first[runs] + 1, last[runs] - 1)
-        split[runs] = g.idx[pos]
+        sel = np.flatnonzero(bad[rid])
+        runs, at = _argmax_by(inner[sel], rid[sel])
+        split[runs] = g.idx[np.clip(sel[at], first[runs] + 1, last[runs] - 1)]
     good = np.flatnonzero(~bad)
     if len(good):
-        worst = _curve_gaps(P, a, b, best, good, g, best_u, best_err, tol)
+        worst = _curve_gaps(pts, a, b, K, ox, oy, good, g, best_u, np.sqrt(err2), tol)
         fail = worst >= 0
         if fail.any():
             runs = good[fail]
             split[runs] = g.idx[np.clip(worst[fail], g.start[runs] + 1, g.stop[runs] - 2)]
             bad[runs] = True
-    return ~bad, best, split
+    p0, p3 = pts.p[a], pts.p[b]
+    ctrl = np.stack([p0, p0 + alpha[0][:, None] * t0, p3 - alpha[1][:, None] * t1, p3], axis=1)
+    return ~bad, ctrl, split, worst_e
 
 
 def _argmax_by(v, grp):
@@ -426,57 +518,93 @@ def _argmax_by(v, grp):
     return grp[head], pos
 
 
-def _least_squares(q, u, g, p0, p3, t0, t1, chord, span):
-    """Control points with ``c1 = p0 + α1·t0``, ``c2 = p3 − α2·t1`` (Schneider's 2×2 system)."""
+def _least_squares(qx, qy, u, start, T, t01, chord, span, normal=None):
+    """``(α1, α2)`` per run, for ``c1 = α1·t0`` and ``c2 = e − α2·t1``, the run starting at
+    the origin and ending at ``e``; ``T`` holds ``t0, t1, e`` by coordinate, per point.
+
+    Without ``normal`` this is Schneider's 2×2 system: least squared distances
+    to the points at their parameters. Given the current curve's unit normals
+    at the parameters, only the distances along them count (tangent distance
+    minimisation), which converges much faster once the parameters are near
+    the points' feet.
+    """
+    t0x, t0y, t1x, t1y, ex, ey = T
     s = 1.0 - u
-    b1, b2 = 3.0 * s * s * u, 3.0 * s * u * u
-    w0 = s * s * (s + 3.0 * u)  # b0 + b1
-    w3 = 1.0 - w0  # b2 + b3
-    rid = g.rid
-    r = q - w0[:, None] * p0[rid] - w3[:, None] * p3[rid]
-    tr0, tr1 = t0[rid], t1[rid]
-    rt0 = r[:, 0] * tr0[:, 0] + r[:, 1] * tr0[:, 1]
-    rt1 = r[:, 0] * tr1[:, 0] + r[:, 1] * tr1[:, 1]
-    sums = np.add.reduceat(np.stack([b1 * b1, b1 * b2, b2 * b2, b1 * rt0, b2 * rt1], axis=1),
-                           g.start, axis=0)
-    c11, c22 = sums[:, 0], sums[:, 2]
-    c12 = -sums[:, 1] * np.einsum("ij,ij->i", t0, t1)
-    x1, x2 = sums[:, 3], -sums[:, 4]
+    su = s * u
+    b1, b2 = 3.0 * s * su, 3.0 * su * u
+    w3 = u * u * (3.0 - 2.0 * u)  # b2 + b3
+    cx, cy = w3 * ex - qx, w3 * ey - qy  # the curve minus the point, but for α1, α2
+    if normal is None:
+        ac = b1 * (t0x * cx + t0y * cy)
+        bc = b2 * (t1x * cx + t1y * cy)
+        sums = np.add.reduceat(np.stack([b1 * b1, b1 * b2, b2 * b2, ac, bc]), start, axis=1)
+        c11, c12, c22 = sums[0], -t01 * sums[1], sums[2]
+        r1, r2 = sums[3], -sums[4]
+    else:
+        nx, ny = normal
+        na = b1 * (nx * t0x + ny * t0y)
+        nb = b2 * (nx * t1x + ny * t1y)
+        nc = nx * cx + ny * cy
+        sums = np.add.reduceat(np.stack([na * na, na * nb, nb * nb, na * nc, nb * nc]),
+                               start, axis=1)
+        c11, c12, c22 = sums[0], -sums[1], sums[2]
+        r1, r2 = sums[3], -sums[4]
     det = c11 * c22 - c12 * c12
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        alpha1 = (x1 * c22 - x2 * c12) / det
-        alpha2 = (c11 * x2 - c12 * x1) / det
+    alpha1 = (c12 * r2 - c22 * r1) / det
+    alpha2 = (c12 * r1 - c11 * r2) / det
     eps = 1e-6 * span
     fine = ((np.abs(det) > 1e-12 * c11 * c22) & np.isfinite(alpha1) & np.isfinite(alpha2)
             & (alpha1 > eps) & (alpha2 > eps))
     guess = np.where(chord > 0.1 * span, chord, 0.25 * span) / 3.0
-    alpha1, alpha2 = np.where(fine, alpha1, guess), np.where(fine, alpha2, guess)
-    return np.stack([p0, p0 + alpha1[:, None] * t0, p3 - alpha2[:, None] * t1, p3], axis=1)
+    return np.stack([np.where(fine, alpha1, guess), np.where(fine, alpha2, guess)])
 
 
-def _newton(coef, q, u, err, first, last):
+def _local_power(alpha, ex, ey, t0, t1):
+    """Power-basis coefficients ``(6, k)`` (``t, t², t³`` by coordinate) of the cubics
+    ``0, α1·t0, e − α2·t1, e``."""
+    c1x, c1y = alpha[0] * t0[:, 0], alpha[0] * t0[:, 1]
+    c2x, c2y = ex - alpha[1] * t1[:, 0], ey - alpha[1] * t1[:, 1]
+    return np.stack([3.0 * c1x, 3.0 * c1y, 3.0 * (c2x - 2.0 * c1x), 3.0 * (c2y - 2.0 * c1y),
+                     ex + 3.0 * (c1x - c2x), ey + 3.0 * (c1y - c2y)])
+
+
+def _horner(K, t):
+    """Points ``(x, y)`` at ``t`` of the cubics with local power coefficients ``K``."""
+    return (t * (K[0] + t * (K[2] + t * K[4])), t * (K[1] + t * (K[3] + t * K[5])))
+
+
+def _err2(K, qx, qy, u):
+    x, y = _horner(K, u)
+    x, y = x - qx, y - qy
+    return x * x + y * y
+
+
+def _newton(K, qx, qy, u, err2, first, last):
     """One Newton–Raphson step of every inner parameter towards its point's foot, kept if closer.
 
-    Returns the parameters and their points' distances to the curve.
+    Returns the parameters, their points' squared distances to the curve, and
+    the curve's derivative at the parameters before the step.
     """
-    t = u[:, None]
-    k1, k2, k3 = coef[:, 1], coef[:, 2], coef[:, 3]
-    d = coef[:, 0] + t * (k1 + t * (k2 + t * k3)) - q
-    d1 = k1 + t * (2.0 * k2 + 3.0 * t * k3)
-    d2 = 2.0 * k2 + 6.0 * t * k3
-    num = d[:, 0] * d1[:, 0] + d[:, 1] * d1[:, 1]
-    den = d1[:, 0] ** 2 + d1[:, 1] ** 2 + d[:, 0] * d2[:, 0] + d[:, 1] * d2[:, 1]
-    step = np.divide(num, den, out=np.zeros_like(num), where=np.abs(den) > 1e-300)
-    v = np.clip(u - step, 0.0, 1.0)
+    k1x, k1y, k2x, k2y, k3x, k3y = K
+    x, y = _horner(K, u)
+    x, y = x - qx, y - qy
+    dx = k1x + u * (2.0 * k2x + 3.0 * u * k3x)
+    dy = k1y + u * (2.0 * k2y + 3.0 * u * k3y)
+    ddx = 2.0 * k2x + 6.0 * u * k3x
+    ddy = 2.0 * k2y + 6.0 * u * k3y
+    num = x * dx + y * dy
+    den = dx * dx + dy * dy + x * ddx + y * ddy
+    v = np.fmin(np.fmax(u - num / den, 0.0), 1.0)
     v[first], v[last] = 0.0, 1.0
-    ev = _point_errors(coef, q, v)
-    closer = ev < err
-    return np.where(closer, v, u), np.where(closer, ev, err)
+    ev2 = _err2(K, qx, qy, v)
+    closer = ev2 < err2
+    return u + closer * (v - u), np.fmin(ev2, err2), dx, dy
 
 
-def _curve_gaps(P, a, b, ctrl, runs, g, u, err, tol):
-    """Per run in ``runs``: -1 if its cubic lies within ``tol`` of its polyline, else the
-    gather position of a point next to the worst place found.
+def _curve_gaps(pts, a, b, K, ox, oy, runs, g, u, err, tol):
+    """Per run in ``runs``: -1 if its cubic (local coefficients ``K``, origin ``ox, oy``)
+    lies within ``tol`` of its polyline, else the gather position of a point next
+    to the worst place found.
 
     Between consecutive points ``p_i, p_i+1`` with parameters ``u_i, u_i+1``
     (``h`` apart) the curve is within ``h²·M/8`` of its chord ``B(u_i)→B(u_i+1)``,
@@ -490,36 +618,36 @@ def _curve_gaps(P, a, b, ctrl, runs, g, u, err, tol):
     eightfold, up to three times, before the cubic is rejected.
     """
     sub = _gather(g.start[runs], g.stop[runs] - 2)
-    ip, ir = sub.idx, sub.rid
-    coef = _power(ctrl[runs])
-    k2, k3 = coef[ir, 2], coef[ir, 3]
+    ip = sub.idx
+    Ki = K[2:, runs[sub.rid]]
     u0, u1 = u[ip], u[ip + 1]
-    acc0 = 2.0 * k2 + 6.0 * u0[:, None] * k3
-    acc1 = 2.0 * k2 + 6.0 * u1[:, None] * k3
-    bound = np.maximum(np.hypot(acc0[:, 0], acc0[:, 1]), np.hypot(acc1[:, 0], acc1[:, 1]))
+    a0x, a0y = 2.0 * Ki[0] + 6.0 * u0 * Ki[2], 2.0 * Ki[1] + 6.0 * u0 * Ki[3]
+    a1x, a1y = 2.0 * Ki[0] + 6.0 * u1 * Ki[2], 2.0 * Ki[1] + 6.0 * u1 * Ki[3]
+    bound = np.sqrt(np.maximum(a0x * a0x + a0y * a0y, a1x * a1x + a1y * a1y))
     h = np.abs(u1 - u0)
     worst = np.full(len(runs), -1, np.intp)
     weak = np.flatnonzero(np.maximum(err[ip], err[ip + 1]) + bound * h * h / 8.0 > tol)
     if not len(weak):
         return worst
-    cr, pos, bound = ir[weak], ip[weak], bound[weak]
-    lo, hi = np.minimum(u0[weak], u1[weak]), np.maximum(u0[weak], u1[weak])
+    cr, pos, bound = sub.rid[weak], ip[weak], bound[weak]
+    lo, hi = np.fmin(u0[weak], u1[weak]), np.fmax(u0[weak], u1[weak])
     n = np.clip(np.ceil((hi - lo) * np.sqrt(bound / (8.0 * tol / 20.0))), 1, 512).astype(np.intp)
     hopeless = bound * ((hi - lo) / n) ** 2 / 8.0 >= 0.5 * tol
     if hopeless.any():
         worst[cr[hopeless]] = pos[hopeless]
-        keep = ~np.isin(cr, cr[hopeless])
+        keep = worst[cr] < 0
         cr, pos, bound, lo, hi, n = cr[keep], pos[keep], bound[keep], lo[keep], hi[keep], n[keep]
     j = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
     cr, pos, bound = np.repeat(cr, n), np.repeat(pos, n), np.repeat(bound, n)
     step = np.repeat((hi - lo) / n, n)
     lo = np.repeat(lo, n) + j * step
     hi = lo + step
-    seg_lo, seg_hi = a[runs] , b[runs] - 1
+    gr = runs[cr]
     for rounds in range(4):
         if not len(cr):
             break
-        gap, far = _chord_bounds(P, coef[cr], g.idx[pos], seg_lo[cr], seg_hi[cr], lo, hi)
+        gap, far = _chord_bounds(pts, K[:, gr], ox[gr], oy[gr], g.idx[pos], a[gr], b[gr] - 1,
+                                 lo, hi)
         lim = tol - bound * (hi - lo) ** 2 / 8.0
         farbad = far > lim
         if farbad.any():
@@ -530,25 +658,29 @@ def _curve_gaps(P, a, b, ctrl, runs, g, u, err, tol):
             r, at = _argmax_by(far[sel], cr[sel])
             worst[r] = pos[sel[at]]
             keep = ~out[cr]
-            cr, pos, bound, lo, hi, gap, lim = (
-                cr[keep], pos[keep], bound[keep], lo[keep], hi[keep], gap[keep], lim[keep])
+            cr, gr, pos, bound, lo, hi, gap, lim = (
+                cr[keep], gr[keep], pos[keep], bound[keep], lo[keep], hi[keep], gap[keep],
+                lim[keep])
         bad = gap > lim
         if not bad.any():
             break
-        cr, pos, bound, lo, hi, gap = cr[bad], pos[bad], bound[bad], lo[bad], hi[bad], gap[bad]
+        cr, gr, pos, bound, lo, hi, gap = (
+            cr[bad], gr[bad], pos[bad], bound[bad], lo[bad], hi[bad], gap[bad])
         if rounds == 3:
             r, at = _argmax_by(gap, cr)
             worst[r] = pos[at]
             break
         t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 9)
         lo, hi = t[:, :-1].ravel(), t[:, 1:].ravel()
-        cr, pos, bound = np.repeat(cr, 8), np.repeat(pos, 8), np.repeat(bound, 8)
+        cr, gr, pos, bound = (np.repeat(cr, 8), np.repeat(gr, 8), np.repeat(pos, 8),
+                              np.repeat(bound, 8))
     return worst
 
 
-def _chord_bounds(P, coef, centre, seg_lo, seg_hi, lo, hi, window=2):
-    """Per chord ``B(lo)→B(hi)`` of the cubic ``coef``: an upper bound of its distance to
-    the polyline ``P[seg_lo..seg_hi + 1]``, and the larger distance of its two ends.
+def _chord_bounds(pts, K, ox, oy, centre, seg_lo, seg_hi, lo, hi, window=2):
+    """Per chord ``B(lo)→B(hi)`` of a cubic (local coefficients ``K``, origin ``ox, oy``):
+    an upper bound of its distance to the polyline through points ``seg_lo`` to
+    ``seg_hi + 1``, and the larger distance of its two ends.
 
     Candidates are the ``2·window + 1`` segments around segment ``centre``; a
     subset can only raise a distance, so the bound stays an upper bound. The
@@ -557,42 +689,55 @@ def _chord_bounds(P, coef, centre, seg_lo, seg_hi, lo, hi, window=2):
     envelope of such lines, taken over three candidates (nearest to either end,
     and best for both ends) and maximised exactly.
     """
-    j = np.clip(centre[:, None] + np.arange(-window, window + 1),
-                seg_lo[:, None], seg_hi[:, None])
-    sa, sb = P[j], P[j + 1]
-    d0 = segment_distances(_horner(coef, lo)[:, None, :], sa, sb)
-    d1 = segment_distances(_horner(coef, hi)[:, None, :], sa, sb)
-    r = np.arange(len(d0))[:, None]
-    pick = np.stack([d0.argmin(1), d1.argmin(1), np.maximum(d0, d1).argmin(1)], axis=1)
-    lo_d, hi_d = d0[r, pick], d1[r, pick]  # (c, 3): each line from lo_d at x=0 to hi_d at x=1
-    i, m = np.array([0, 0, 1]), np.array([1, 2, 2])
-    rise = hi_d - lo_d
-    slope = rise[:, i] - rise[:, m]
-    x = np.divide(lo_d[:, m] - lo_d[:, i], slope, out=np.zeros_like(slope),
-                  where=np.abs(slope) > 1e-300)
-    ones = np.ones((len(x), 1))
-    x = np.concatenate([np.clip(x, 0.0, 1.0), 0 * ones, ones], axis=1)
-    env = (lo_d[:, None, :] + x[:, :, None] * rise[:, None, :]).min(axis=2)
-    return env.max(axis=1), np.maximum(d0.min(axis=1), d1.min(axis=1))
+    j = np.clip(centre + np.arange(-window, window + 1)[:, None], seg_lo, seg_hi)
+    sx, sy = pts.x[j] - ox, pts.y[j] - oy
+    vx, vy = pts.x[j + 1] - pts.x[j], pts.y[j + 1] - pts.y[j]
+    den = vx * vx + vy * vy
+    inv = np.where(den > 0, 1.0 / den, 0.0)
+
+    def dist(t):
+        px, py = _horner(K, t)
+        px, py = px - sx, py - sy
+        f = np.fmin(np.fmax((px * vx + py * vy) * inv, 0.0), 1.0)
+        px, py = px - f * vx, py - f * vy
+        return np.sqrt(px * px + py * py)
+
+    d0, d1 = dist(lo), dist(hi)
+    cols = np.arange(len(lo))
+    pick = (d0.argmin(0), d1.argmin(0), np.maximum(d0, d1).argmin(0))
+    start = [d0[i, cols] for i in pick]  # line k runs from start[k] at x=0 to end[k] at x=1
+    end = [d1[i, cols] for i in pick]
+    rise = [e - s for s, e in zip(start, end, strict=True)]
+    best = np.maximum(start[0], end[1])
+    far = best.copy()
+    for i, m in ((0, 1), (0, 2), (1, 2)):
+        x = np.fmin(np.fmax((start[m] - start[i]) / (rise[i] - rise[m]), 0.0), 1.0)
+        env = np.fmin(np.fmin(start[0] + x * rise[0], start[1] + x * rise[1]),
+                      start[2] + x * rise[2])
+        best = np.fmax(best, env)
+    return best, far
 
 
 # -- merging and assembly -----------------------------------------------------------
 
 
-def _merge_pieces(P, C, kind, start, end, ctrl, task, ring, tol):
+def _merge_pieces(pts, kind, start, end, ctrl, task, ring, failed, tol):
     """Merge neighbouring pieces pairwise, in rounds, while the check allows.
 
     Two cubics of one run are refitted as one cubic with the outer tangents
     (splitting at the worst point over-segments); two straight pieces of one
     ring become one line when every point they cover is within ``tol`` of it.
     Each round tries disjoint pairs only; a failed pair is not retried until
-    one of its pieces changes.
+    one of its pieces changes, nor is a pair of cubics that covers a run found
+    too much for one cubic while splitting (``failed``; the refit would be the
+    same, with the same end tangents).
     """
     tried = np.zeros(len(kind), bool)  # tried[q]: merging q with q + 1 failed
     while len(kind) > 1:
         same = (kind[1:] == kind[:-1]) & (ring[1:] == ring[:-1])
         same &= (kind[:-1] == LINE) | (task[1:] == task[:-1])
         cand = same & ~tried[:-1]
+        cand[cand] = ~np.isin(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
         if not cand.any():
             break
         idx = np.arange(len(cand))
@@ -603,13 +748,13 @@ def _merge_pieces(P, C, kind, start, end, ctrl, task, ring, tol):
         lines = kind[q] == LINE
         ql = q[lines]
         if len(ql):
-            ok[lines] = _chord_deviation(P, start[ql], end[ql + 1]) <= tol
+            ok[lines] = _chord_deviation(pts, start[ql], end[ql + 1]) <= tol
         qc = q[~lines]
         if len(qc):
             left, right = ctrl[qc], ctrl[qc + 1]
             t0 = _units(left[:, 1] - left[:, 0], left[:, 2] - left[:, 0])
             t1 = _units(right[:, 3] - right[:, 2], right[:, 3] - right[:, 1])
-            good, c, _ = _fit_cubics(P, C, start[qc], end[qc + 1], t0, t1, tol)
+            good, c, _, _ = _fit_cubics(pts, start[qc], end[qc + 1], t0, t1, tol)
             ok[~lines] = good
             new[~lines] = c
         tried[q[~ok]] = True
@@ -627,31 +772,13 @@ def _merge_pieces(P, C, kind, start, end, ctrl, task, ring, tol):
     return kind, start, end, ctrl
 
 
-def _assemble(P, p0, kind, start, end, ctrl, closed):
-    out = np.where((kind == LINE)[:, None, None], line_ctrl(P[start], P[end]), ctrl[:, 1:])
-    out[:, 2] = P[end]
+def _assemble(p, p0, kind, start, end, ctrl, closed):
+    out = np.where((kind == LINE)[:, None, None], line_ctrl(p[start], p[end]), ctrl[:, 1:])
+    out[:, 2] = p[end]
     return Subpath(p0, kind, out, closed)
 
 
 # -- numpy kernels ----------------------------------------------------------------
-
-
-def _power(ctrl):
-    """Power-basis coefficients ``(k, 4, 2)`` of ``1, t, t², t³`` for cubics ``(k, 4, 2)``."""
-    c0, c1, c2, c3 = ctrl[:, 0], ctrl[:, 1], ctrl[:, 2], ctrl[:, 3]
-    return np.stack([c0, 3.0 * (c1 - c0), 3.0 * (c2 - 2.0 * c1 + c0),
-                     c3 - c0 + 3.0 * (c1 - c2)], axis=1)
-
-
-def _horner(coef, t):
-    """Points ``(n, 2)`` of the cubics with coefficients ``coef`` ``(n, 4, 2)`` at ``t`` ``(n,)``."""
-    t = t[:, None]
-    return coef[:, 0] + t * (coef[:, 1] + t * (coef[:, 2] + t * coef[:, 3]))
-
-
-def _point_errors(coef, q, u):
-    d = _horner(coef, u) - q
-    return np.hypot(d[:, 0], d[:, 1])
 
 
 def segment_distances(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

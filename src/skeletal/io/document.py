@@ -94,10 +94,14 @@ def resolve_library(name: str, pointer: str) -> Stroke:
     from skeletal import library
 
     short = name[len(LIBRARY_PREFIX):] if name.startswith(LIBRARY_PREFIX) else name
+    if short not in library.names():
+        raise InputError(f'unknown library stroke "{name}"; known: '
+                         f'{", ".join(library.names())}', pointer)
     try:
         return library.load(short)
     except InputError as e:
-        raise InputError(e.message, pointer) from None
+        raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
+                         pointer) from None
 
 
 def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
@@ -451,7 +455,7 @@ def _topology(item) -> str:
 
 
 def parse_recursion(p: Problems, value, pointer: str):
-    """``{"mode": "ifs", points?, seed?, burn_in?}`` or ``{"mode": "expand", depth?, fade?}``;
+    """``{"mode": "ifs", points?, seed?, burn_in?, radius?, fill?}`` or ``{"mode": "expand", depth?, fade?}``;
     only the given settings are kept (the recursive renderers own the defaults)."""
     if not isinstance(value, dict) or "mode" not in value:
         raise Problem(pointer, 'expected {"mode": "ifs", …} or {"mode": "expand", …}, '
@@ -459,7 +463,7 @@ def parse_recursion(p: Problems, value, pointer: str):
     mode = choice(value["mode"], child(pointer, "mode"), ("ifs", "expand"))
     checks = {
         "ifs": {"points": lambda v, w: integer(v, w, 1), "seed": lambda v, w: integer(v, w, 0),
-                "burn_in": lambda v, w: integer(v, w, 0)},
+                "burn_in": lambda v, w: integer(v, w, 0), "radius": positive, "fill": colour},
         "expand": {"depth": lambda v, w: integer(v, w, 0), "fade": unit_interval},
     }[mode]
     before = len(p)

@@ -26,8 +26,11 @@ non-scaling-stroke`` keeps it as written and draws the stroke as a hairline.
 What cannot be carried over is reported: a gradient or pattern paint is drawn
 flat in its first stop's colour (mid-grey, :data:`FALLBACK_COLOUR`, when none
 can be read) with a :class:`SVGImportWarning`; images, clip paths, masks,
-filters, markers and dashes are left out with a warning; text is an error
-(convert it to paths first). Hidden elements (``display: none``,
+filters and markers are left out and dashed strokes drawn solid, each with a
+warning; text is an error (convert it to paths first). Group opacity is
+multiplied into each shape's opacity, so shapes that overlap inside a
+translucent group show through each other (in SVG the group is composited
+once). Hidden elements (``display: none``,
 ``visibility: hidden``) are not flesh, but a hidden backbone or thickness
 guide still counts.
 """
@@ -55,6 +58,8 @@ from skeletal.model.style import Style
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
+#: Most elements a file may hold once every ``<use>`` is expanded.
+MAX_ELEMENTS = 100_000
 
 SVG_NS = "http://www.w3.org/2000/svg"
 XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
@@ -103,10 +108,14 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     See :func:`load_svg_stroke`.
     """
     root = parse_xml(data, where)
-    gradients = _paint_servers(root)
-    doc = _svgelements(root, data, where)
-    reader = _Reader(where, gradients, _inverse_viewport(doc))
-    reader.walk(doc, _Context())
+    try:
+        _check_references(root, where)
+        gradients = _paint_servers(root)
+        doc = _svgelements(root, data, where)
+        reader = _Reader(where, gradients, _inverse_viewport(doc))
+        reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
+    except RecursionError:
+        raise InputError("elements are nested too deeply", where) from None
     return reader.stroke(backbone, thickness, name)
 
 
@@ -150,6 +159,37 @@ def _style_value(el: ET.Element, key: str) -> str | None:
     return el.get(key)
 
 
+def _check_references(root: ET.Element, where: str) -> None:
+    """``<use>`` references must not form cycles nor expand past :data:`MAX_ELEMENTS`."""
+    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
+    size: dict[int, int] = {}
+    active: set[int] = set()
+
+    def expanded(el: ET.Element) -> int:
+        key = id(el)
+        if key in size:
+            return size[key]
+        if key in active:
+            name = el.get("id") or f"<{_local(el.tag)}>"
+            raise InputError(f"element {name!r}: <use> references form a cycle", where)
+        active.add(key)
+        total = 1 + sum(expanded(child) for child in el)
+        if _local(el.tag) == "use":
+            href = el.get(XLINK_HREF) or el.get("href") or ""
+            target = by_id.get(href[1:]) if href.startswith("#") else None
+            if target is not None:
+                total += expanded(target)
+        active.discard(key)
+        if total > MAX_ELEMENTS:
+            name = el.get("id") or f"<{_local(el.tag)}>"
+            raise InputError(f"element {name!r}: expands to more than {MAX_ELEMENTS} elements "
+                             "through <use>", where)
+        size[key] = total
+        return total
+
+    expanded(root)
+
+
 def _paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
     """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
     None if none can be read) and patterns (None)."""
@@ -177,41 +217,76 @@ def _stop_colour(stop: ET.Element) -> str | None:
     colour = se.Color(value)
     if colour.value is None:
         return None
-    opacity = _style_value(stop, "stop-opacity")
-    if opacity is not None:
-        try:
-            colour.opacity = max(0.0, min(1.0, float(opacity)))
-        except ValueError:
-            pass
+    opacity = _float(_style_value(stop, "stop-opacity"), 1.0)
+    colour.opacity = colour.opacity * max(0.0, min(1.0, opacity))
     return _colour_text(colour)
 
 
 def _svgelements(root: ET.Element, data: bytes, where: str) -> se.SVG:
-    """The svgelements tree; ``<symbol>``s are turned into groups inside ``<defs>`` first
-    (svgelements would draw them in place)."""
-    symbols = [el for el in root.iter() if _local(el.tag) == "symbol"]
-    if symbols:
-        parents = {c: p for p in root.iter() for c in p}
-        for el in symbols:
-            parent = parents[el]
-            el.tag = el.tag[:-len("symbol")] + "g"
+    """The svgelements tree. Elements that are only drawn where they are used
+    (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
+    symbols become groups: svgelements would draw them in place."""
+    parents = {c: p for p in root.iter() for c in p}
+    moved = False
+    for el in list(root.iter()):
+        tag = _local(el.tag)
+        if tag not in ("symbol", "marker", "mask"):
+            continue
+        if tag == "symbol":
+            el.tag = el.tag[: -len("symbol")] + "g"
             for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
                 el.attrib.pop(key, None)
-            if _local(parent.tag) != "defs":
-                i = list(parent).index(el)
-                parent.remove(el)
-                defs = ET.Element(f"{{{SVG_NS}}}defs")
-                defs.append(el)
-                parent.insert(i, defs)
+            moved = True
+        parent, up = parents[el], parents.get(el)
+        while up is not None and _local(up.tag) != "defs":
+            up = parents.get(up)
+        if up is None:
+            i = list(parent).index(el)
+            parent.remove(el)
+            defs = ET.Element(f"{{{SVG_NS}}}defs")
+            defs.append(el)
+            parent.insert(i, defs)
+            moved = True
+    for el in list(root.iter()):
+        if el is not root and _local(el.tag) == "svg":
+            _nested_svg_to_group(el, root)
+            moved = True
+    if moved:
         data = ET.tostring(root)
     try:
         doc = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=True)
     except (ValueError, KeyError, IndexError, TypeError, ZeroDivisionError, AttributeError,
             ET.ParseError) as e:
-        raise InputError(f"cannot read the SVG: {e}", where) from None
+        raise InputError(f"cannot read the SVG (svgelements failed: {type(e).__name__}: {e}); "
+                         "check its transforms and attributes", where) from None
     if not isinstance(doc, se.SVG):
         raise InputError("expected an <svg> root element", where)
     return doc
+
+
+def _nested_svg_to_group(el: ET.Element, root: ET.Element) -> None:
+    """A nested ``<svg>`` as a ``<g>`` with its viewport transform (svgelements would let
+    its ``x``/``y`` leak into its children's). Percentages are of the root viewBox."""
+    box = [float(v) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
+    size = box[2:4] if len(box) == 4 else [100.0, 100.0]
+
+    def length(key: str, default: str, whole: float) -> float:
+        text = el.attrib.pop(key, default).strip()
+        if text.endswith("%"):
+            return _float(text[:-1], 100.0) / 100.0 * whole
+        return _float(se.Length(text).value(), 0.0)
+
+    x, y = length("x", "0", size[0]), length("y", "0", size[1])
+    width, height = length("width", "100%", size[0]), length("height", "100%", size[1])
+    viewbox = [float(v) for v in _SPLIT.split(el.attrib.pop("viewBox", "").strip()) if v]
+    aspect = el.attrib.pop("preserveAspectRatio", None)
+    transform = f"translate({x!r} {y!r})"
+    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
+        transform = se.Viewbox.viewbox_transform(x, y, width, height, *viewbox, aspect)
+    if el.get("transform"):
+        transform = f"{el.get('transform')} {transform}"
+    el.set("transform", transform)
+    el.tag = el.tag[: -len("svg")] + "g"
 
 
 def _matrix(m) -> np.ndarray:
@@ -354,19 +429,26 @@ class _Reader:
             except InputError as e:
                 raise InputError(str(e), self.where) from None
         else:
-            subpaths = _segments_to_subpaths(node.segments(transformed=False))
+            with np.errstate(all="ignore"):
+                subpaths = _segments_to_subpaths(node.segments(transformed=False))
         m = self.inverse_viewport @ _matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
-        affine = m[:2]
-        return tuple(sp.transformed(affine) for sp in subpaths if sp.segment_count)
+        with np.errstate(all="ignore"):
+            out = tuple(sp.transformed(m[:2]) for sp in subpaths if sp.segment_count)
+        finite = all(np.all(np.isfinite(sp.ctrl)) and np.all(np.isfinite(sp.start))
+                     for sp in out)
+        if not finite:
+            raise InputError(f"element {label}: coordinates are out of range", self.where)
+        return out
 
     def style(self, node: se.Shape, label: str, ctx: _Context) -> Style:
         values = node.values
+        current = values.get("color")
         fill = self.paint(node.fill, values.get("fill"), values.get("fill-opacity"), label,
-                          "fill")
+                          "fill", current)
         stroke = self.paint(node.stroke, values.get("stroke"), values.get("stroke-opacity"),
-                            label, "stroke")
+                            label, "stroke", current)
         width, mode = 0.0, "outline"
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
@@ -402,7 +484,7 @@ class _Reader:
             stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), 4.0), 1.0),
         )
 
-    def paint(self, colour, raw, opacity, label: str, what: str) -> str | None:
+    def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:
         raw = "" if raw is None else str(raw).strip()
         m = _URL.match(raw)
         if m is not None:
@@ -421,8 +503,13 @@ class _Reader:
                 self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
                           f"{text}")
             return text
+        if raw.lower() == "currentcolor":
+            raw = str(current or "black")
+        if raw:  # svgelements replaces a colour's own alpha by the opacity: multiply instead
+            colour = se.Color(raw)
         if colour is None or colour.value is None:
             return None
+        colour.opacity = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
         return _colour_text(colour)
 
     # -- the stroke --

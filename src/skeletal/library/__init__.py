@@ -10,7 +10,7 @@ Its ``<desc>`` (else its ``<title>``) is the one-line description that
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache, lru_cache
 from importlib import resources
 
 from skeletal.errors import InputError
@@ -35,18 +35,22 @@ def names() -> list[str]:
     return list(_names())
 
 
-def _data(name: str) -> bytes:
+def _check(name) -> str:
     if not isinstance(name, str) or name not in _names():
         known = ", ".join(_names())
         raise InputError(f"unknown library stroke {name!r}; known: {known}")
-    return _folder().joinpath(name + SUFFIX).read_bytes()
+    return name
+
+
+def _data(name: str) -> bytes:
+    return _folder().joinpath(_check(name) + SUFFIX).read_bytes()
 
 
 def _where(name: str) -> str:
     return f"library:{name}"
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(name: str) -> Stroke:
     return parse_svg_stroke(_data(name), _where(name), name=name)
 
@@ -55,18 +59,22 @@ def load(name: str, *, backbone=None, thickness: float | None = None) -> Stroke:
     """The built-in stroke ``name``; ``backbone``/``thickness`` override its own
     (in its file's units). Raises ``InputError`` for an unknown name."""
     if backbone is None and thickness is None:
-        return _load(name)
+        return _load(_check(name))
     return parse_svg_stroke(_data(name), _where(name), backbone=backbone, thickness=thickness,
                             name=name)
 
 
-@lru_cache(maxsize=None)
 def describe(name: str) -> str:
     """One line about the stroke ``name``: its ``<desc>``, else its ``<title>``."""
-    title, desc = svg_metadata(_data(name), _where(name))
-    return desc or title or name
+    head, desc = _metadata(_check(name))
+    return desc or head or name
+
+
+@cache
+def _metadata(name: str) -> tuple[str, str]:
+    return svg_metadata(_data(name), _where(name))
 
 
 def title(name: str) -> str:
     """The stroke's ``<title>`` (its name if it has none)."""
-    return svg_metadata(_data(name), _where(name))[0] or name
+    return _metadata(_check(name))[0] or name

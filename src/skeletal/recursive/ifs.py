@@ -175,7 +175,6 @@ def chaos_game(maps: list[ParametricMap], probabilities: np.ndarray, points: int
                                   f"got {burn_in}", "recursion/burn_in")
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
     n = min(points, chains)
-    m = len(maps)
     cum = np.cumsum(np.asarray(probabilities, dtype=np.float64))
     cum /= cum[-1]
     affine = all(f.matrix is not None for f in maps)
@@ -190,11 +189,7 @@ def chaos_game(maps: list[ParametricMap], probabilities: np.ndarray, points: int
     kept = 0
     with np.errstate(all="ignore"):
         for step in range(steps):
-            k = np.searchsorted(cum, rng.random(n), side="right")
-            if m > 1:
-                np.minimum(k, m - 1, out=k)
-            else:
-                k[:] = 0
+            k = _choose(cum, rng.random(n))
             if affine:
                 x, y = a[k] * x + c[k] * y + e[k], b[k] * x + d[k] * y + f_[k]
             else:
@@ -208,6 +203,17 @@ def chaos_game(maps: list[ParametricMap], probabilities: np.ndarray, points: int
                 out[kept:kept + take, 1] = y[:take]
                 kept += take
     return out
+
+
+def _choose(cum: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Map index of every uniform ``r``: the number of cumulative weights ``≤ r``."""
+    m = len(cum)
+    if m > 8:
+        return np.minimum(np.searchsorted(cum, r, side="right"), m - 1)
+    k = np.zeros(len(r), np.intp)
+    for c in cum[:-1]:
+        k += r >= c
+    return k
 
 
 def _grouped_step(maps, k, x, y):

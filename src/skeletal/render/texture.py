@@ -54,6 +54,8 @@ _DEGENERATE = 1e-12
 #: Vertex bleed offsets are at most this many times the bleed (sharp outline corners).
 _MITRE = 4.0
 _CACHE_SIZE = 16
+#: Vertices per ``drawVertices`` call (three per triangle).
+_VERTEX_CHUNK = 3 << 14
 _images: dict[int, tuple[weakref.ref, skia.Image]] = {}
 
 
@@ -174,18 +176,53 @@ def _device_scale(sk: skia.Canvas) -> float:
     return math.sqrt(abs(det)) or 1.0
 
 
+def _min_stretch(lin: np.ndarray) -> np.ndarray:
+    """Smallest singular value of every 2×2 matrix ``(m, 2, 2)``."""
+    f = np.einsum("mij,mij->m", lin, lin)
+    det = lin[:, 0, 0] * lin[:, 1, 1] - lin[:, 0, 1] * lin[:, 1, 0]
+    return np.sqrt(np.maximum(0.5 * (f - np.sqrt(np.maximum(f * f - 4 * det * det, 0.0))), 0.0))
+
+
+def _points(xy: np.ndarray) -> list:
+    return list(map(skia.Point, xy[:, 0].tolist(), xy[:, 1].tolist()))
+
+
+def _draw_each(sk: skia.Canvas, paint: skia.Paint, maps: list, owners: np.ndarray,
+               polys: np.ndarray) -> None:
+    """Texture-space polygons ``(k, n, 2)``, each under its owner's map (``maps``: flat 2×3s)."""
+    n = polys.shape[1] if polys.ndim == 3 else 0
+    flat = polys.ravel().tolist()
+    point = skia.Point
+    for k, t in enumerate(owners.tolist()):
+        a, c, e, b, d, f = maps[6 * t:6 * t + 6]
+        uv = flat[2 * n * k:2 * n * (k + 1)]
+        sk.save()
+        sk.concat(skia.Matrix.MakeAll(a, c, e, b, d, f, 0.0, 0.0, 1.0))
+        path = skia.Path()
+        path.addPoly([point(uv[i], uv[i + 1]) for i in range(0, 2 * n, 2)], True)
+        sk.drawPath(path, paint)
+        sk.restore()
+
+
 def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip: bool = True,
               bleed: float = BLEED) -> None:
     """Paint ``mesh`` on a raster canvas in its current (page) coordinates.
 
     ``clip`` clips to the outline with anti-aliasing; ``bleed`` (device
-    pixels) is how far the texture reaches past the outline.
+    pixels) is how far the texture reaches past the outline. Triangles where
+    the image is not minified (at most one texel per device pixel in every
+    direction) need no mipmap and are drawn in one ``drawVertices`` call, with
+    the same pixels as one by one; the others one by one under their own
+    matrix, so that each gets its mipmap level.
     """
     maps, ok = _affine(mesh)
     image = skia_image(mesh.pixels)
     paint = skia.Paint(AntiAlias=False)
     paint.setShader(image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING))
     outline = outline_path(mesh)
+    ctm = sk.getTotalMatrix()
+    device = np.array([[ctm.getScaleX(), ctm.getSkewX()], [ctm.getSkewY(), ctm.getScaleY()]])
+    scale = _device_scale(sk)
     sk.save()
     if clip:
         sk.clipPath(outline, skia.ClipOp.kIntersect, True)
@@ -193,28 +230,32 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
     if layered:
         layer = skia.Paint()
         layer.setAlphaf(opacity)
-        bounds = outline.computeTightBounds()
-        pad = (bleed + 1.0) / _device_scale(sk)
-        sk.saveLayer(bounds.makeOutset(pad, pad), layer)
-    quads, owner = _bleed(mesh, bleed / _device_scale(sk))
+        pad = (bleed + 1.0) / scale
+        sk.saveLayer(outline.computeTightBounds().makeOutset(pad, pad), layer)
+    # texture-space polygons: the triangles' own, and the bleed quads mapped back
+    tri = np.flatnonzero(ok)
+    quads, owner = _bleed(mesh, bleed / scale)
     keep = ok[owner]
     quads, owner = quads[keep], owner[keep]
-    # texture-space polygons: the triangles' own uv, and the bleed quads mapped back
-    tri_uv = mesh.uv[mesh.triangles]
     lin, off = maps[owner, :, :2], maps[owner, :, 2]
     inv = np.linalg.inv(lin) if len(owner) else np.zeros((0, 2, 2))
     quad_uv = np.einsum("kij,kvj->kvi", inv, quads - off[:, None, :])
-    polys = [(int(t), p) for t, p in zip(owner.tolist(), quad_uv.tolist(), strict=True)]
-    polys += [(int(t), tri_uv[t].tolist()) for t in np.flatnonzero(ok).tolist()]
-    flat = maps.tolist()
-    for t, poly in polys:
-        (a, c, e), (b, d, f) = flat[t]
-        sk.save()
-        sk.concat(skia.Matrix.MakeAll(a, c, e, b, d, f, 0.0, 0.0, 1.0))
-        path = skia.Path()
-        path.addPoly([skia.Point(u, v) for u, v in poly], True)
-        sk.drawPath(path, paint)
-        sk.restore()
+    tri_uv = mesh.uv[mesh.triangles[tri]]
+    # magnified or 1:1 everywhere: the device map's smallest stretch is at least one
+    stretch = _min_stretch(np.einsum("ij,mjk->mik", device, maps[:, :, :2]))
+    batch = stretch >= 1.0 - 1e-9
+    bt, bq = batch[tri], batch[owner]
+    page = np.concatenate([mesh.vertices[mesh.triangles[tri[bt]]].reshape(-1, 2),
+                           quads[bq][:, [0, 1, 2, 0, 2, 3]].reshape(-1, 2)])
+    tex = np.concatenate([tri_uv[bt].reshape(-1, 2),
+                          quad_uv[bq][:, [0, 1, 2, 0, 2, 3]].reshape(-1, 2)])
+    for i in range(0, len(page), _VERTEX_CHUNK):
+        sk.drawVertices(skia.Vertices(skia.Vertices.kTriangles_VertexMode,
+                                      _points(page[i:i + _VERTEX_CHUNK]),
+                                      _points(tex[i:i + _VERTEX_CHUNK])), paint)
+    flat = maps.ravel().tolist()
+    _draw_each(sk, paint, flat, owner[~bq], quad_uv[~bq])
+    _draw_each(sk, paint, flat, tri[~bt], tri_uv[~bt])
     if layered:
         sk.restore()
     sk.restore()
