@@ -20,7 +20,13 @@ from skeletal.deform.apply import apply
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, Stroke
 from skeletal.model.shapes import ApplicationShape
-from skeletal.recursive.ifs import CHAINS, chaos_game, parametric_maps, straight_application, weights
+from skeletal.recursive.ifs import (
+    CHAINS,
+    chaos_game,
+    parametric_maps,
+    straight_application,
+    weights,
+)
 
 BARNSLEY = [
     [[0.04, 0.0, 0.0], [0.0, 0.16, 0.0]],

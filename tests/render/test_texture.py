@@ -82,13 +82,33 @@ def inside_mask(picture: Picture, erode: float, scale: float = 1.0,
 # -- a straight path is an affine warp --------------------------------------------------
 #
 # Along a straight path at constant width the application is the affine map
-# texture → page, so our PNG must equal skia drawing the image once under that
-# exact matrix (clipped by the same anti-aliased outline). Both use the same
-# filtering, so they agree to rounding: measured mean difference 0.000–0.005
-# levels, never more than 1 level on any pixel. The limit 0.25 is far below a
-# misregistration of a tenth of a pixel (measured 2.5 levels for this checker).
+# texture → page, so our PNG must equal skia filling the same anti-aliased
+# outline with the image under that exact matrix (a clamped image shader, the
+# same filtering). Measured: mean difference 0.009 levels; inside the outline no
+# pixel off by more than 1; on the outline up to 7 (we scale a layer by the
+# edge coverage, the reference blends through a clip: the coverage is rounded
+# to 8 bits at different steps). Limits: mean < 0.05, inside within 2 levels,
+# on the edge within 12. Moving the path by a fifth of a pixel is measured at
+# a mean of 0.2 or more: well past the limit.
 
-AFFINE_MEAN = 0.25
+AFFINE_MEAN = 0.05
+AFFINE_MAX = 2
+EDGE_MAX = 12
+
+
+def affine_reference(px, matrix, outline) -> np.ndarray:
+    surface = skia.Surface(W, H)
+    c = surface.getCanvas()
+    c.clear(skia.Color(0, 255, 0))
+    path = skia.Path()
+    path.addPoly([skia.Point(*q) for q in outline.tolist()], True)
+    c.clipPath(path, skia.ClipOp.kIntersect, True)
+    image = skia.Image.fromarray(np.ascontiguousarray(px), colorType=skia.kRGBA_8888_ColorType)
+    paint = skia.Paint()
+    paint.setShader(image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING,
+                                     matrix))
+    c.drawPaint(paint)
+    return decode(bytes(surface.makeImageSnapshot().encodeToData()))
 
 
 @pytest.mark.parametrize(("h", "w", "width"), [(16, 64, 40.0), (200, 800, 30.0)],
@@ -97,31 +117,19 @@ def test_straight_path_equals_the_exact_affine_warp(h, w, width):
     px = checker(h, w, max(2, w // 16))
     p0, p1 = np.array([40.0, 150.0]), np.array([260.0, 60.0])
     pic = applied(px, f"M {p0[0]} {p0[1]} L {p1[0]} {p1[1]}", width)
-    ours = decode(render_png(pic, CANVAS))
     # texture (u, v) → page: along the path by u/w of its length, across by (v/h − ½)·width
     length = float(np.hypot(*(p1 - p0)))
     T = (p1 - p0) / length
     N = np.array([-T[1], T[0]])
-    a = T * length / w
-    b = N * width / h
-    e = p0 - N * width / 2
+    a, b, e = T * length / w, N * width / h, p0 - N * width / 2
     matrix = skia.Matrix.MakeAll(a[0], b[0], e[0], a[1], b[1], e[1], 0, 0, 1)
-    surface = skia.Surface(W, H)
-    c = surface.getCanvas()
-    c.clear(skia.Color(0, 255, 0))
-    outline = skia.Path()
-    outline.addPoly([skia.Point(*q) for q in pic.ring(0).tolist()], True)
-    c.clipPath(outline, skia.ClipOp.kIntersect, True)
-    c.concat(matrix)
-    image = skia.Image.fromarray(np.ascontiguousarray(px), colorType=skia.kRGBA_8888_ColorType)
-    c.drawImage(image, 0, 0, SAMPLING, None)
-    theirs = decode(bytes(surface.makeImageSnapshot().encodeToData()))
-    diff = np.abs(ours - theirs)
-    assert diff.mean() < AFFINE_MEAN
-    # the comparison sees a tenth of a texel
-    shifted = applied(px, f"M {p0[0] + 0.1 * a[0]} {p0[1] + 0.1 * a[1]} "
-                          f"L {p1[0] + 0.1 * a[0]} {p1[1] + 0.1 * a[1]}", width)
-    assert np.abs(decode(render_png(shifted, CANVAS)) - theirs).mean() > 4 * AFFINE_MEAN
+    theirs = affine_reference(px, matrix, pic.ring(0))
+    diff = np.abs(decode(render_png(pic, CANVAS)) - theirs)
+    assert diff.mean() < AFFINE_MEAN and diff.max() <= EDGE_MAX
+    assert diff[inside_mask(pic, 1.0)].max() <= AFFINE_MAX
+    moved = applied(px, f"M {p0[0] + 0.2 * T[0]} {p0[1] + 0.2 * T[1]} "
+                        f"L {p1[0] + 0.2 * T[0]} {p1[1] + 0.2 * T[1]}", width)
+    assert np.abs(decode(render_png(moved, CANVAS)) - theirs).mean() > 2 * AFFINE_MEAN
 
 
 # -- no seams -------------------------------------------------------------------------
@@ -181,7 +189,8 @@ def test_opacity_is_applied_once_to_the_whole_image():
     pic = apply(Application(stroke, to_subpath(CURVES["arc"][0]), width=50.0))
     rgba = decode(render_png(pic, CANVAS))
     inside = rgba[inside_mask(pic, 1.5)]
-    np.testing.assert_allclose(inside[:, :3].mean(axis=0), [127.5, 127.5, 0], atol=1.0)
+    # alpha ½ is 127 or 128 of 255 in 8 bits: within 2 levels of an exact half
+    np.testing.assert_allclose(inside[:, :3].mean(axis=0), [127.5, 127.5, 0], atol=2.0)
     assert np.ptp(inside[:, 0]) <= 1
 
 
@@ -320,7 +329,8 @@ def test_plain_image_on_the_page_fills_its_rectangle():
     image = skia.Image.fromarray(np.ascontiguousarray(px), colorType=skia.kRGBA_8888_ColorType)
     c.drawImageRect(image, skia.Rect.MakeXYWH(50, 40, 160, 80), SAMPLING)
     theirs = decode(bytes(surface.makeImageSnapshot().encodeToData()))
-    assert np.abs(ours - theirs).mean() < AFFINE_MEAN
+    diff = np.abs(ours - theirs)
+    assert diff.mean() < AFFINE_MEAN and diff.max() <= EDGE_MAX
 
 
 def test_a_transformed_picture_moves_its_images():

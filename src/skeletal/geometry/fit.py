@@ -57,6 +57,7 @@ _CHUNK = 1 << 20
 _ROUNDS = 12
 #: Newton–Raphson reparameterisation steps after each least-squares solve.
 _NEWTON = 2
+_NEWTON1 = 2
 #: Weight of the error along the curve's tangent in the refits.
 _LAMBDA = 0.0
 #: A fit whose error falls by less than this factor (squared) in a round stops.
@@ -456,7 +457,7 @@ def _fit_cubics(pts, a, b, t0, t1, tol):
                             normal)
         K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
         err2 = _err2(K, qxs, qys, us)
-        for _ in range(_NEWTON):
+        for _ in range(_NEWTON if rnd == 0 else _NEWTON1):
             us, err2, dx, dy = _newton(K, qxs, qys, us, err2, sub.start, sub.stop - 1)
         inv = 1.0 / np.sqrt(dx * dx + dy * dy)
         inv[~np.isfinite(inv)] = 0.0

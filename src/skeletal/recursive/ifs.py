@@ -174,7 +174,7 @@ def chaos_game(maps: list[ParametricMap], probabilities: np.ndarray, points: int
         raise RecursionLimitError(f"burn_in must be between 0 and {MAX_BURN_IN:,}, "
                                   f"got {burn_in}", "recursion/burn_in")
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-    n = min(points, chains)
+    n = max(1, min(points, chains))
     cum = np.cumsum(np.asarray(probabilities, dtype=np.float64))
     cum /= cum[-1]
     affine = all(f.matrix is not None for f in maps)

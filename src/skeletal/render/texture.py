@@ -1,20 +1,34 @@
 """Texture warping: an image shape's triangle mesh drawn with skia (DESIGN §2.8).
 
-Every triangle is drawn as its texture-space triangle under the affine map
-taking texture coordinates to the page, filled with one shared image shader
-(linear filtering, linear between mipmap levels, so a minified image is
-averaged, not aliased). Measured on skia-python 144.1: ``drawVertices`` ignores
-mipmaps on the CPU backend and the PDF and SVG canvases drop it; a new image
-shader per triangle costs about 0.7 ms each; one shader under a per-triangle
-matrix costs about 5 µs per triangle and picks each triangle's mipmap level
-from its own scale.
+Every triangle is painted with one shared image shader (linear filtering,
+linear between mipmap levels, so a minified image is averaged, not aliased)
+under the affine map taking its texture coordinates to the page. Measured on
+skia-python 144.1 (CPU raster):
+
+- ``drawVertices`` samples without mipmaps (1-px stripes minified 5× keep a
+  standard deviation of ~127 levels), and the PDF and SVG canvases drop it.
+- Image draws under a matrix do use mipmaps (the same stripes: deviation 0),
+  with or without ``withDefaultMipmaps``; each draw picks the level of its
+  own matrix.
+- A new image shader per triangle costs 0.7 ms to 30 ms (it grows with the
+  image); one shader under a per-triangle matrix costs about 10–15 µs per
+  triangle (a 64×16 grid, 2,048 triangles: about 25 ms).
+- Triangles drawn in texture space under their own matrices leave pinholes:
+  a shared vertex is rounded differently by the two matrices. Clipping each
+  triangle in page space (one matrix for all) does not.
+
+So each minified triangle is clipped (aliased) to its page triangle and
+painted under its own matrix, and the triangles where the image is not
+minified, which need no mipmap, are batched into one ``drawVertices`` call
+(the same pixels, within one level).
 
 Seams: triangles are filled without anti-aliasing, so triangles sharing an
-edge cover every pixel exactly once (translucent images are not doubled),
-and the whole mesh is clipped, anti-aliased, to its outline. Pixels on the
-outline whose centres lie outside the mesh are covered by a bleed: a strip of
-quads outside every boundary edge, textured with its triangle's own map (the
-shader clamps at the image's edges).
+edge cover every pixel; they are drawn in a layer with the ``src`` blend mode,
+so a pixel two triangles claim is still painted once (translucent images are
+not doubled), and the layer is masked, anti-aliased, by the outline. Pixels
+on the outline whose centres lie outside the mesh are covered by a bleed: a
+strip of quads outside every boundary edge, textured with its triangle's own
+map (the shader clamps at the image's edges).
 
 Vector output (PDF, SVG) cannot draw triangles seamlessly at every zoom, so
 there the mesh is drawn once into a raster covering the outline's bounding
@@ -189,18 +203,27 @@ def _points(xy: np.ndarray) -> list:
 
 def _draw_each(sk: skia.Canvas, paint: skia.Paint, maps: list, owners: np.ndarray,
                polys: np.ndarray) -> None:
-    """Texture-space polygons ``(k, n, 2)``, each under its owner's map (``maps``: flat 2×3s)."""
+    """Page polygons ``(k, n, 2)``, each clipped (aliased) and painted under its owner's
+    texture map (``maps``: flat 2×3s).
+
+    The clip is given in page coordinates under the canvas's own matrix, so a
+    vertex shared by two triangles lands on exactly the same device point for
+    both (drawing each texture-space triangle under its own matrix rounds the
+    shared vertex differently and leaves pinholes).
+    """
     n = polys.shape[1] if polys.ndim == 3 else 0
     flat = polys.ravel().tolist()
     point = skia.Point
+    intersect = skia.ClipOp.kIntersect
     for k, t in enumerate(owners.tolist()):
         a, c, e, b, d, f = maps[6 * t:6 * t + 6]
-        uv = flat[2 * n * k:2 * n * (k + 1)]
-        sk.save()
-        sk.concat(skia.Matrix.MakeAll(a, c, e, b, d, f, 0.0, 0.0, 1.0))
+        xy = flat[2 * n * k:2 * n * (k + 1)]
         path = skia.Path()
-        path.addPoly([point(uv[i], uv[i + 1]) for i in range(0, 2 * n, 2)], True)
-        sk.drawPath(path, paint)
+        path.addPoly([point(xy[i], xy[i + 1]) for i in range(0, 2 * n, 2)], True)
+        sk.save()
+        sk.clipPath(path, intersect, False)
+        sk.concat(skia.Matrix.MakeAll(a, c, e, b, d, f, 0.0, 0.0, 1.0))
+        sk.drawPaint(paint)
         sk.restore()
 
 
@@ -208,9 +231,12 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
               bleed: float = BLEED) -> None:
     """Paint ``mesh`` on a raster canvas in its current (page) coordinates.
 
-    ``clip`` clips to the outline with anti-aliasing; ``bleed`` (device
-    pixels) is how far the texture reaches past the outline. Triangles where
-    the image is not minified (at most one texel per device pixel in every
+    ``clip`` masks the result by the outline with anti-aliasing; ``bleed``
+    (device pixels) is how far the texture reaches past the outline.
+    Triangles are painted into a layer with the ``src`` blend mode, so a pixel
+    claimed by two triangles (a vertex exactly on a pixel centre) is painted
+    once; the layer is composited once, with ``opacity``. Triangles where the
+    image is not minified (at most one texel per device pixel in every
     direction) need no mipmap and are drawn in one ``drawVertices`` call, with
     the same pixels as one by one; the others one by one under their own
     matrix, so that each gets its mipmap level.
@@ -219,20 +245,16 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
     image = skia_image(mesh.pixels)
     paint = skia.Paint(AntiAlias=False)
     paint.setShader(image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING))
+    paint.setBlendMode(skia.BlendMode.kSrc)
     outline = outline_path(mesh)
     ctm = sk.getTotalMatrix()
     device = np.array([[ctm.getScaleX(), ctm.getSkewX()], [ctm.getSkewY(), ctm.getScaleY()]])
     scale = _device_scale(sk)
-    sk.save()
-    if clip:
-        sk.clipPath(outline, skia.ClipOp.kIntersect, True)
-    layered = opacity < 1.0
-    if layered:
-        layer = skia.Paint()
-        layer.setAlphaf(opacity)
-        pad = (bleed + 1.0) / scale
-        sk.saveLayer(outline.computeTightBounds().makeOutset(pad, pad), layer)
-    # texture-space polygons: the triangles' own, and the bleed quads mapped back
+    layer = skia.Paint()
+    layer.setAlphaf(opacity)
+    pad = (bleed + 1.0) / scale
+    sk.saveLayer(outline.computeTightBounds().makeOutset(pad, pad), layer)
+    # the bleed quads in texture space, mapped back through their triangles' maps
     tri = np.flatnonzero(ok)
     quads, owner = _bleed(mesh, bleed / scale)
     keep = ok[owner]
@@ -240,24 +262,27 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
     lin, off = maps[owner, :, :2], maps[owner, :, 2]
     inv = np.linalg.inv(lin) if len(owner) else np.zeros((0, 2, 2))
     quad_uv = np.einsum("kij,kvj->kvi", inv, quads - off[:, None, :])
-    tri_uv = mesh.uv[mesh.triangles[tri]]
     # magnified or 1:1 everywhere: the device map's smallest stretch is at least one
     stretch = _min_stretch(np.einsum("ij,mjk->mik", device, maps[:, :, :2]))
     batch = stretch >= 1.0 - 1e-9
     bt, bq = batch[tri], batch[owner]
     page = np.concatenate([mesh.vertices[mesh.triangles[tri[bt]]].reshape(-1, 2),
                            quads[bq][:, [0, 1, 2, 0, 2, 3]].reshape(-1, 2)])
-    tex = np.concatenate([tri_uv[bt].reshape(-1, 2),
+    tex = np.concatenate([mesh.uv[mesh.triangles[tri[bt]]].reshape(-1, 2),
                           quad_uv[bq][:, [0, 1, 2, 0, 2, 3]].reshape(-1, 2)])
     for i in range(0, len(page), _VERTEX_CHUNK):
         sk.drawVertices(skia.Vertices(skia.Vertices.kTriangles_VertexMode,
                                       _points(page[i:i + _VERTEX_CHUNK]),
                                       _points(tex[i:i + _VERTEX_CHUNK])), paint)
     flat = maps.ravel().tolist()
-    _draw_each(sk, paint, flat, owner[~bq], quad_uv[~bq])
-    _draw_each(sk, paint, flat, tri[~bt], tri_uv[~bt])
-    if layered:
-        sk.restore()
+    _draw_each(sk, paint, flat, owner[~bq], quads[~bq])
+    _draw_each(sk, paint, flat, tri[~bt], mesh.vertices[mesh.triangles[tri[~bt]]])
+    if clip:
+        # keep the layer by the outline's coverage: clear outside, scale edge pixels
+        outline.setFillType(skia.PathFillType.kInverseWinding)
+        mask = skia.Paint(AntiAlias=True)
+        mask.setBlendMode(skia.BlendMode.kDstOut)
+        sk.drawPath(outline, mask)
     sk.restore()
 
 
