@@ -50,7 +50,7 @@ def test_anchored_part_keeps_its_shape_on_straight_paths(length, width):
 def test_higher_order_chains_match_closed_form():
     rng = np.random.default_rng(11)
     b, t = 80.0, 16.0
-    for trial in range(20):
+    for _ in range(20):
         order = int(rng.integers(0, 5))
         at = rng.uniform(-40, 120, (order + 1, 2))
         anchors = tuple(Anchor(f"a{k}", tuple(at[k]), None if k == 0 else k - 1)
@@ -64,7 +64,8 @@ def test_higher_order_chains_match_closed_form():
         delta = (s / b) / K - 1
         # P = K(a⁰Δⁿ⁺¹ + a¹Δⁿ + … + aⁿΔ + p)
         poly = p + sum(at[k] * delta ** (order + 1 - k) for k in range(order + 1))
-        np.testing.assert_allclose(out, K * poly, rtol=0, atol=1e-9 * max(1, np.abs(K * poly).max()))
+        scale = max(1, np.abs(K * poly).max())
+        np.testing.assert_allclose(out, K * poly, rtol=0, atol=1e-9 * scale)
 
 
 def test_anchoring_survives_bending():

@@ -14,7 +14,8 @@ from skeletal.deform.bend import BEVEL, ROUND, BendPath
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out):  # pragma: no cover
+def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+            out):  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]

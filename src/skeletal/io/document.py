@@ -455,7 +455,8 @@ def _topology(item) -> str:
 
 
 def parse_recursion(p: Problems, value, pointer: str):
-    """``{"mode": "ifs", points?, seed?, burn_in?, radius?, fill?}`` or ``{"mode": "expand", depth?, fade?}``;
+    """``{"mode": "ifs", points?, seed?, burn_in?, radius?, fill?}`` or
+    ``{"mode": "expand", depth?, fade?}``;
     only the given settings are kept (the recursive renderers own the defaults)."""
     if not isinstance(value, dict) or "mode" not in value:
         raise Problem(pointer, 'expected {"mode": "ifs", …} or {"mode": "expand", …}, '

@@ -86,5 +86,6 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
                 out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
         info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
                          hide_backface=hide)
-        parts.append((info, out_rings, np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)))
+        ids_all = np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)
+        parts.append((info, out_rings, ids_all))
     return parts
