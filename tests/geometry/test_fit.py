@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from skeletal.errors import InputError
-from skeletal.geometry.fit import fit_ring, polyline_distances
+from skeletal.geometry.fit import fit_picture_rings, fit_ring, polyline_distances
 from skeletal.geometry.path import CUBIC, LINE
 
 SETTINGS = settings(max_examples=40, deadline=None,
@@ -272,3 +272,53 @@ def test_polyline_distances_match_shapely():
     ref = LineString(line)
     expected = np.array([ref.distance(Point(p)) for p in q])
     np.testing.assert_allclose(ours, expected, atol=1e-9)
+
+
+# -- the bent-stroke workload ----------------------------------------------------------
+
+
+def bent_stroke_picture():
+    """Three wavy bands (~3,000 vertices) bent along 20 Béziers with 10 corners."""
+    from skeletal.deform.apply import apply
+    from skeletal.geometry.path import Subpath
+    from skeletal.geometry.svgpath import parse_path
+    from skeletal.model import Application, PathShape, Stroke, Style
+
+    x = np.linspace(0, 100, 500)
+    shapes = []
+    for k, y0 in enumerate((-6.0, 0.0, 6.0)):
+        top = np.column_stack([x, y0 - 2 + 1.5 * np.sin(x / 4 + k)])
+        bot = np.column_stack([x[::-1], y0 + 2 + 1.5 * np.sin(x[::-1] / 5 + k)])
+        shapes.append(PathShape((Subpath.polyline(np.vstack([top, bot]), closed=True),),
+                                Style(fill="#333")))
+    stroke = Stroke.create([[0, 0], [100, 0]], shapes, thickness=20.0)
+    parts, x0 = ["M0 0"], 0.0
+    rng = np.random.default_rng(1)
+    for i in range(20):
+        x0 += 60
+        y1, y2, y3 = rng.uniform(-60, 60, 3)
+        parts.append(f"C {x0 - 40} {y1} {x0 - 20} {y2} {x0} {y3}")
+        if i % 2 == 1:
+            parts.append(f"L {x0 + 10} {y3 + rng.choice([-40, 40])}")
+            x0 += 10
+    path = parse_path(" ".join(parts))[0]
+    return apply(Application(stroke, path, width=24.0, joint="round"))
+
+
+def test_bent_stroke_within_tolerance_and_compact():
+    pic = bent_stroke_picture()
+    tolerance = 0.9 * 0.05
+    fitted = fit_picture_rings(pic, tolerance)
+    vertices = segments = 0
+    for r, sp in enumerate(fitted):
+        points, closed = pic.ring(r), bool(pic.ring_closed[r])
+        assert sp.closed == closed
+        assert deviation(points, closed, sp, tolerance) <= 1.01 * tolerance
+        alone = fit_ring(points, closed, tolerance)
+        assert np.array_equal(alone.kinds, sp.kinds) and np.array_equal(alone.ctrl, sp.ctrl)
+        vertices += len(points)
+        segments += sp.segment_count
+    assert vertices > 12_000
+    # about 11.5 input vertices per segment; checked to stay above 10
+    assert segments <= vertices / 10
+    assert np.count_nonzero(np.concatenate([sp.kinds for sp in fitted]) == CUBIC) > segments / 2

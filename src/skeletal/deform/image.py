@@ -322,35 +322,60 @@ def _triangulate(cells: np.ndarray, corners, mapping):
 def subdivided_mesh(rows: np.ndarray, uv: np.ndarray, triangles: np.ndarray,
                     outline: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
                     tolerance: float):
-    """A triangle mesh (straight-frame ``rows``) mapped to the page, every triangle
-    split in four until each mapped edge midpoint is within ``tolerance`` of its chord.
+    """A triangle mesh (straight-frame ``rows``) mapped to the page and refined.
 
-    Uniform splitting keeps the mesh conforming. Returns ``vertices``, ``uv``,
-    ``triangles``, ``outline``.
+    Every edge whose mapped midpoint lies farther than ``tolerance`` from its
+    mapped chord is halved, in every triangle that has it (a triangle with
+    one, two or three halved edges becomes two, three or four), so the mesh
+    stays conforming; repeated until no edge misses. Returns ``vertices``,
+    ``uv``, ``triangles`` and ``outline``.
     """
     rows, uv = np.asarray(rows, np.float64), np.asarray(uv, np.float64)
     tri, outline = np.asarray(triangles, np.int64), np.asarray(outline, np.int64)
     for _ in range(MAX_DEPTH):
-        P = mapping(rows)
-        edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
-        edges, inverse = np.unique(edges, axis=0, return_inverse=True)
-        mid_rows = 0.5 * (rows[edges[:, 0]] + rows[edges[:, 1]])
-        err = _dist(mapping(mid_rows), 0.5 * (P[edges[:, 0]] + P[edges[:, 1]]))
-        if not (err > tolerance).any() or 4 * len(tri) > 2 * MAX_CELLS:
-            return P, uv, tri, outline
         n = len(rows)
-        mid = n + inverse.reshape(3, -1).T  # (m, 3): mids of edges 01, 12, 20
-        a, b, c = tri.T
-        m01, m12, m20 = mid.T
-        tri = np.concatenate([np.stack(x, 1) for x in
-                              ((a, m01, m20), (m01, b, m12), (m20, m12, c), (m01, m12, m20))])
-        rows = np.concatenate([rows, mid_rows])
-        uv = np.concatenate([uv, 0.5 * (uv[edges[:, 0]] + uv[edges[:, 1]])])
-        key = {(int(p), int(q)): n + i for i, (p, q) in enumerate(edges.tolist())}
+        P = mapping(rows)
+        pairs = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+        edges, inverse = np.unique(pairs, axis=0, return_inverse=True)
+        eid = inverse.reshape(3, -1).T  # (m, 3): edges 01, 12, 20 of every triangle
+        mid_rows = 0.5 * (rows[edges[:, 0]] + rows[edges[:, 1]])
+        bad = _dist(mapping(mid_rows), 0.5 * (P[edges[:, 0]] + P[edges[:, 1]])) > tolerance
+        if not bad.any():
+            return P, uv, tri, outline
+        flags = bad[eid]
+        count = flags.sum(axis=1)
+        if len(tri) + int(count.sum()) > 2 * MAX_CELLS:
+            return P, uv, tri, outline
+        new_id = np.full(len(edges), -1, np.int64)
+        new_id[bad] = n + np.arange(int(bad.sum()))
+        # rotate each triangle: one halved edge first (01), or the kept edge last (20)
+        first = np.argmax(flags, axis=1)
+        kept = np.argmin(flags, axis=1)
+        turn = np.where(count == 1, first, np.where(count == 2, (kept + 1) % 3, 0))
+        order = (np.arange(3)[None, :] + turn[:, None]) % 3
+        v = np.take_along_axis(tri, order, axis=1)
+        m = np.take_along_axis(new_id[eid], order, axis=1)  # mids of 01, 12, 20
+        a, b, c = v.T
+        m01, m12, m20 = m.T
+        out = [tri[count == 0]]
+        one, two, three = count == 1, count == 2, count == 3
+        out += [np.stack(x, 1) for x in ((a[one], m01[one], c[one]), (m01[one], b[one], c[one]))]
+        out += [np.stack(x, 1) for x in ((m01[two], b[two], m12[two]),
+                                         (a[two], m01[two], m12[two]), (a[two], m12[two], c[two]))]
+        out += [np.stack(x, 1) for x in ((a[three], m01[three], m20[three]),
+                                         (m01[three], b[three], m12[three]),
+                                         (m20[three], m12[three], c[three]),
+                                         (m01[three], m12[three], m20[three]))]
+        tri = np.concatenate(out)
+        rows = np.concatenate([rows, mid_rows[bad]])
+        uv = np.concatenate([uv, 0.5 * (uv[edges[bad, 0]] + uv[edges[bad, 1]])])
+        # halved outline edges gain their midpoints
         nxt = np.roll(outline, -1)
-        mids = [key[(min(p, q), max(p, q))] for p, q in zip(outline.tolist(), nxt.tolist(),
-                                                             strict=True)]
-        outline = np.stack([outline, np.array(mids, np.int64)], 1).ravel()
+        key = np.minimum(outline, nxt) * n + np.maximum(outline, nxt)
+        at = np.searchsorted(edges[:, 0] * n + edges[:, 1], key)
+        mids = new_id[at]
+        ring = np.stack([outline, mids], 1).ravel()
+        outline = ring[ring >= 0]
     return mapping(rows), uv, tri, outline
 
 

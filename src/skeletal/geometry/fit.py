@@ -7,37 +7,42 @@ Curves", Graphics Gems, 1990) in numpy, with its result *checked*:
    default) and at sharp local kinks (a turn of at least 15° that is at least
    three times the turn at both neighbouring vertices). An edge more than four
    times as long as one of its neighbours is kept as a straight segment of its
-   own; a curve meeting it at a turn below 10° takes its direction as tangent.
-   For that length comparison a vertex that splits an almost straight edge
-   unevenly (it lies within ``tolerance/16`` of its neighbours' chord and one
-   of its edges is over four times the other) does not end an edge: the edges
-   on both sides count as one.
+   own where that matters: where a curve leaving its end along the neighbouring
+   edge (at the turn ``θ`` there) would stray from it by about ``L·θ/4 >
+   tolerance``. A curve meeting such an edge at a turn below 10° takes its
+   direction as tangent.
 2. A run whose points all lie within ``tolerance`` of its chord becomes one
-   straight segment. Otherwise a cubic is fitted by least squares with
-   chord-length parameters and end tangents estimated from the run's first and
-   last three points, refined by Newton–Raphson reparameterisation, and split
-   at the worst point (tangent-continuous there) until it passes the check.
-   Neighbouring cubics of one run, and neighbouring straight segments, are then
-   merged pairwise in rounds while the check allows.
+   straight segment. Otherwise a cubic is fitted with end tangents estimated
+   from the run's first and last three points: least squares at chord-length
+   parameters, then Newton–Raphson reparameterisation alternating with least
+   squares along the curve's normals only (tangent distance minimisation,
+   which converges in a few rounds). A run that fails the check is split at
+   its worst point (tangent-continuous there), or, when the error says that
+   several cubics are needed, at points of equal arc length. Neighbouring
+   cubics of one run, and neighbouring straight segments, are then merged
+   pairwise in rounds while the check allows.
 3. The check, per cubic: (a) every input point ``p_i`` is within
    ``tolerance`` of the curve, measured as ``|B(u_i) − p_i|`` at its own
    parameter (an upper bound of the true distance); (b) every curve point is
-   within ``tolerance`` of the input polyline: the cubic is sampled so densely
-   that its chords stay within ``ε ≤ tolerance/20`` of it (second-derivative
-   bound), and each chord's distance to the polyline is bounded from above
-   through the convexity of the distance to a segment (see
-   :func:`_chord_bounds`); the bound must not exceed ``tolerance − ε``.
-   Chords that fail only because they are long are resampled first. Two-point
-   runs are exact straight lines, so the recursion always ends.
+   within ``tolerance`` of the input polyline. Between consecutive points the
+   curve is within ``max(e_i, e_i+1) + h²·M/8`` of the polyline (``e`` the
+   point errors, ``h`` the parameter step, ``M`` a bound of ``|B''|``; see
+   :func:`_curve_gaps`); where that bound is too large the piece of curve is
+   sampled so densely that its chords stay within ``ε ≤ tolerance/20`` of it,
+   and each chord's distance to the polyline is bounded from above through
+   the convexity of the distance to a segment (see :func:`_chord_bounds`); the
+   bound must not exceed ``tolerance − ε``. Chords that fail only because they
+   are long are resampled first. Two-point runs are exact straight lines, so
+   the splitting always ends.
 4. Straight segments are merged only while every input point they cover stays
    within ``tolerance`` of the merged segment, which keeps both directions of
    the bound (a polyline within ``d`` of a segment with the same ends also
    covers it within ``d``).
 
-Every stage works on all runs of all rings at once: runs are concatenated
-index ranges into one point array, per-run sums and maxima are segmented
-reductions (``np.add.reduceat``, ``np.maximum.reduceat``), and each round of
-splitting or merging is one vectorised pass.
+Every stage works on all runs of all rings at once: runs are index ranges into
+one point array, laid end to end; per-run sums and maxima are segmented
+reductions (``np.add.reduceat``, ``np.maximum.reduceat``); each level of
+splitting and each round of merging is one vectorised pass over all runs.
 
 Units are those of the points; ``tolerance`` is a distance in the same units.
 """
@@ -53,19 +58,16 @@ from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 
 #: Largest number of pairwise point–segment distances computed in one block.
 _CHUNK = 1 << 20
-#: Least-squares rounds per fit (each followed by Newton steps), at most.
-_ROUNDS = 12
-#: Newton–Raphson reparameterisation steps after each least-squares solve.
+#: Least-squares solves per fit, each followed by ``_NEWTON`` reparameterisations.
+_ROUNDS = 4
 _NEWTON = 2
-_NEWTON1 = 2
-#: Weight of the error along the curve's tangent in the refits.
-_LAMBDA = 0.0
-#: A fit whose error falls by less than this factor (squared) in a round stops.
-_STALL = 0.9025
+#: After solve ``r`` a fit goes on only while its error is above the tolerance but
+#: at most ``_CUT[r]`` times it, and has fallen by 5 % at least (``_STALL``, squared).
+_CUT = (50.0, 5.0, 1.5)
+_STALL = 0.95**2
+#: A run whose fit misses by a factor ``f`` is cut into ``⌊_SPLIT·f^(1/4)⌋`` pieces
+#: of equal arc length when that is three or more, else at its worst point.
 _SPLIT = 0.8
-_MIDSPLIT = False
-_CUT = (50.0, 5.0, 1.5, 1.0)
-_SPLITEXP = 0.25
 
 
 def fit_ring(
@@ -112,9 +114,11 @@ def _check_tolerance(tolerance) -> None:
 
 class _Ring(NamedTuple):
     """A ring ready for fitting: its points (a closed ring repeats its first point
-    at the end) and its runs ``p[a..b]`` with end tangents (NaN: estimate)."""
+    at the end), the length along it up to each, and its runs ``p[a..b]`` with
+    end tangents (NaN: estimate)."""
 
     p: np.ndarray
+    arc: np.ndarray
     closed: bool
     a: np.ndarray
     b: np.ndarray
@@ -129,25 +133,29 @@ def _prepare(points, closed, tolerance, corner_angle) -> _Ring:
     if not np.all(np.isfinite(p)):
         raise InputError("ring points must be finite", "points")
     p = _dedupe(p, closed, 1e-9 * tolerance)
-    empty = np.zeros(0, np.intp)
-    if len(p) == 1:
-        return _Ring(p, bool(closed), empty, empty, np.zeros((0, 2)), np.zeros((0, 2)))
     closed = bool(closed)
+    if len(p) == 1:
+        empty = np.zeros(0, np.intp)
+        return _Ring(p, np.zeros(1), closed, empty, empty, np.zeros((0, 2)), np.zeros((0, 2)))
     breaks, smooth_dir = _breaks(p, closed, np.radians(corner_angle), tolerance)
     if closed:
-        if len(breaks):
-            shift = int(breaks[0])
-            p = np.roll(p, -shift, axis=0)
-            smooth_dir = np.roll(smooth_dir, -shift, axis=0)
-            breaks = np.append(breaks - shift, len(p))
-            p = np.vstack([p, p[:1]])
-            smooth_dir = np.vstack([smooth_dir, smooth_dir[:1]])
-        else:
+        if not len(breaks):
             t = _mid_tangents(p[-1:], p[:1], p[1:2])
             p = np.vstack([p, p[:1]])
-            return _Ring(p, True, np.array([0]), np.array([len(p) - 1]), t, t.copy())
+            return _Ring(p, _arc(p), True, np.array([0]), np.array([len(p) - 1]), t, t.copy())
+        shift = int(breaks[0])
+        p = np.roll(p, -shift, axis=0)
+        smooth_dir = np.roll(smooth_dir, -shift, axis=0)
+        breaks = np.append(breaks - shift, len(p))
+        p = np.vstack([p, p[:1]])
+        smooth_dir = np.vstack([smooth_dir, smooth_dir[:1]])
     a, b = breaks[:-1], breaks[1:]
-    return _Ring(p, closed, a, b, smooth_dir[a], smooth_dir[b])
+    return _Ring(p, _arc(p), closed, a, b, smooth_dir[a], smooth_dir[b])
+
+
+def _arc(p: np.ndarray) -> np.ndarray:
+    d = np.diff(p, axis=0)
+    return np.concatenate([[0.0], np.cumsum(np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]))])
 
 
 def _dedupe(p: np.ndarray, closed: bool, eps: float) -> np.ndarray:
@@ -173,37 +181,34 @@ def _breaks(p: np.ndarray, closed: bool, corner: float,
     if closed:
         turn = _angle(np.roll(unit, 1, axis=0), unit)
         neigh = np.maximum(np.roll(turn, 1), np.roll(turn, -1))
-    else:
-        if n > 2:
-            turn[1:-1] = _angle(unit[:-1], unit[1:])
-        neigh = np.full(n, np.inf)
-        if n > 2:
-            neigh[1:-1] = np.maximum(turn[:-2], turn[2:])
-    is_corner = (turn > corner) | ((turn >= np.radians(15.0)) & (turn >= 3.0 * neigh))
-    if not closed:
-        is_corner[[0, -1]] = True
-    # long[j]: edge j is much longer than one of its neighbours.
-    if closed:
+        # long[j]: edge j is much longer than one of its neighbours.
         nb = np.minimum(np.roll(length, 1), np.roll(length, -1))
         long_edge = length > 4.0 * nb if e > 2 else np.zeros(e, bool)
     else:
+        neigh = np.full(n, np.inf)
+        if n > 2:
+            turn[1:-1] = _angle(unit[:-1], unit[1:])
+            neigh[1:-1] = np.maximum(turn[:-2], turn[2:])
         nb = np.full(e, np.inf)
         if e > 1:
             nb[1:] = length[:-1]
             nb[:-1] = np.minimum(nb[:-1], length[1:])
         long_edge = length > 4.0 * nb
-    # A long edge ends a run only where it matters: a curve leaving its end
-    # vertex along the neighbouring edge (at the turn θ there) and bending back
-    # onto the edge strays from it by about L·θ/4, so that must exceed tol.
-    bent = lambda length, theta: length * np.sin(np.minimum(theta, np.pi / 2)) > 4.0 * tol
+    is_corner = (turn > corner) | ((turn >= np.radians(15.0)) & (turn >= 3.0 * neigh))
+    if not closed:
+        is_corner[[0, -1]] = True
+    # A long edge ends a run only where a curve leaving its end vertex along the
+    # neighbouring edge, at the turn θ there, and bending back onto it would
+    # stray from it by about L·θ/4 > tol (sin θ, capped at 90°, stands for θ).
+    sin_turn = np.sin(np.minimum(turn, np.pi / 2))
     # vertex i starts edge i and ends edge i-1.
     starts_long = np.zeros(n, bool)
     ends_long = np.zeros(n, bool)
-    starts_long[:e] = long_edge & bent(length, turn[:e])
+    starts_long[:e] = long_edge & (length * sin_turn[:e] > 4.0 * tol)
     if closed:
-        ends_long = np.roll(long_edge, 1) & bent(np.roll(length, 1), turn)
+        ends_long = np.roll(long_edge, 1) & (np.roll(length, 1) * sin_turn > 4.0 * tol)
     else:
-        ends_long[1:] = long_edge & bent(length, turn[1:])
+        ends_long[1:] = long_edge & (length * sin_turn[1:] > 4.0 * tol)
     brk = is_corner | starts_long | ends_long
     smooth_dir = np.full((n, 2), np.nan)
     soft = ~is_corner & (turn < np.radians(10.0))
@@ -280,8 +285,7 @@ def _gather(a: np.ndarray, b: np.ndarray) -> _Gather:
 
 class _Points(NamedTuple):
     """All rings' points end to end: ``p`` ``(m, 2)``, its columns ``x`` and ``y``, and
-    ``arc``, the polyline length up to each point (only differences within a ring
-    are used)."""
+    ``arc``, the length along the ring's polyline up to each point."""
 
     p: np.ndarray
     x: np.ndarray
@@ -294,54 +298,48 @@ def _fit_rings(rings: list[_Ring], tol: float) -> list[Subpath]:
         return []
     offset = np.cumsum([0] + [len(r.p) for r in rings])
     p = np.vstack([r.p for r in rings])
-    x, y = p[:, 0].copy(), p[:, 1].copy()
-    dx, dy = np.diff(x), np.diff(y)
-    pts = _Points(p, x, y, np.concatenate([[0.0], np.cumsum(np.sqrt(dx * dx + dy * dy))]))
-    a = np.concatenate([r.a + o for r, o in zip(rings, offset, strict=False)]).astype(np.intp)
-    b = np.concatenate([r.b + o for r, o in zip(rings, offset, strict=False)]).astype(np.intp)
+    pts = _Points(p, p[:, 0].copy(), p[:, 1].copy(), np.concatenate([r.arc for r in rings]))
+    a = np.concatenate([r.a + o for r, o in zip(rings, offset[:-1], strict=True)])
+    b = np.concatenate([r.b + o for r, o in zip(rings, offset[:-1], strict=True)])
     t0 = np.concatenate([r.t0 for r in rings]).reshape(-1, 2)
     t1 = np.concatenate([r.t1 for r in rings]).reshape(-1, 2)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        kind, start, end, ctrl, task, failed = _fit_runs(pts, a, b, t0, t1,
-                                                         np.arange(len(a)), tol)
+        kind, start, end, ctrl, task, failed = _fit_runs(
+            pts, a.astype(np.intp), b.astype(np.intp), t0, t1, np.arange(len(a)), tol)
         ring = np.searchsorted(offset, start, side="right") - 1
         kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
                                                failed, tol)
     ring = np.searchsorted(offset, start, side="right") - 1
     cut = np.searchsorted(ring, np.arange(len(rings) + 1))
-    out = []
-    for r, ring_ in enumerate(rings):
-        s = slice(cut[r], cut[r + 1])
-        out.append(_assemble(p, ring_.p[0], kind[s], start[s], end[s], ctrl[s], ring_.closed))
-    return out
+    return [_assemble(p, r.p[0], kind[i:j], start[i:j], end[i:j], ctrl[i:j], r.closed)
+            for r, i, j in zip(rings, cut[:-1], cut[1:], strict=True)]
 
 
 def _fit_runs(pts, a, b, t0, t1, task, tol):
     """Pieces ``(kind, start, end, ctrl, task)`` covering every run, sorted by start,
-    and the runs that failed as ``start·len(p) + end``.
+    and the runs that failed, as ``start·len(p) + end``.
 
-    All runs are processed together: straight ones are kept, the others get a
-    checked cubic or are split at their worst point, level by level.
+    All runs are processed together, level by level: straight ones are kept,
+    the others get a checked cubic or are split.
     """
     none = np.zeros(0, np.intp)
     kinds, starts, ends = [np.zeros(0, np.int8)], [none], [none]
-    ctrls, tasks = [np.zeros((0, 4, 2))], [none]
+    ctrls, tasks, failed = [np.zeros((0, 4, 2))], [none], [none]
 
-    def emit(kind, i, j, c, tk):
-        kinds.append(np.full(len(i), kind, np.int8))
-        starts.append(i)
-        ends.append(j)
+    def emit(kind, keep, c):
+        kinds.append(np.full(len(c), kind, np.int8))
+        starts.append(a[keep])
+        ends.append(b[keep])
         ctrls.append(c)
-        tasks.append(tk)
+        tasks.append(task[keep])
 
     p = pts.p
-    failed = [none]
     while len(a):
         line = b - a == 1
         rest = np.flatnonzero(~line)
         if len(rest):
             line[rest] = _chord_deviation(pts, a[rest], b[rest]) <= tol
-        emit(LINE, a[line], b[line], np.full((int(line.sum()), 4, 2), np.nan), task[line])
+        emit(LINE, line, np.full((int(line.sum()), 4, 2), np.nan))
         keep = ~line
         a, b, t0, t1, task = a[keep], b[keep], t0[keep], t1[keep], task[keep]
         if not len(a):
@@ -353,11 +351,11 @@ def _fit_runs(pts, a, b, t0, t1, task, tol):
         if need.any():
             t1[need] = -_end_tangents(p[b[need]], p[b[need] - 1], p[b[need] - 2])
         ok, ctrl, split, err = _fit_cubics(pts, a, b, t0, t1, tol)
-        emit(CUBIC, a[ok], b[ok], ctrl[ok], task[ok])
-        f = np.flatnonzero(~ok)
+        emit(CUBIC, ok, ctrl[ok])
+        f = ~ok
         failed.append(a[f] * len(p) + b[f])
-        a, b, t0, t1, task = _split_runs(pts, a[f], b[f], t0[f], t1[f], task[f], split[f],
-                                         err[f] / tol)
+        a, b, t0, t1, task = _split_runs(p, pts.arc, a[f], b[f], t0[f], t1[f], task[f],
+                                         split[f], err[f] / tol)
     start = np.concatenate(starts)
     order = np.argsort(start, kind="stable")
     return (np.concatenate(kinds)[order], start[order], np.concatenate(ends)[order],
@@ -365,37 +363,44 @@ def _fit_runs(pts, a, b, t0, t1, task, tol):
             np.unique(np.concatenate(failed)))
 
 
-def _split_runs(pts, a, b, t0, t1, task, split, ratio):
-    """Runs ``a..b`` cut at ``split``, or, where the error ``ratio`` to the tolerance says
-    that about ``m = ratio^(1/4) > 2`` cubics are needed, at ``m − 1`` points of equal
-    arc length between; new ends take the local tangent."""
-    m = np.minimum(np.floor(_SPLIT * np.fmax(ratio, 0.0) ** _SPLITEXP), b - a).astype(np.intp)
+def _split_runs(p, arc, a, b, t0, t1, task, split, miss):
+    """Runs ``a..b`` cut at ``split``, or into ``m = ⌊_SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
+    equal arc length; new ends take the local tangent."""
+    m = np.minimum(np.floor(_SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
     m = np.where(m >= 3, m, 2)
-    multi = m >= 3
     cuts = np.repeat(np.arange(len(a)), m - 1)
     j = np.arange(len(cuts)) - np.repeat(np.cumsum(m - 1) - (m - 1), m - 1) + 1
-    at = pts.arc[a[cuts]] + (pts.arc[b[cuts]] - pts.arc[a[cuts]]) * (j / m[cuts])
-    k = np.clip(np.searchsorted(pts.arc, at), a[cuts] + 1, b[cuts] - 1)
-    k = np.where(multi[cuts] | _MIDSPLIT, k, split[cuts])
-    # nodes per run: a, the cuts, b; consecutive distinct nodes make the new runs
+    at = arc[a[cuts]] + (arc[b[cuts]] - arc[a[cuts]]) * (j / m[cuts])
+    k = np.clip(_first_reaching(arc, a[cuts], b[cuts], at), a[cuts] + 1, b[cuts] - 1)
+    k = np.where(m[cuts] >= 3, k, split[cuts])
+    # per run its nodes a, cuts, b in order; consecutive distinct nodes make the new runs
     node = np.concatenate([a, k, b])
     owner = np.concatenate([np.arange(len(a)), cuts, np.arange(len(a))])
     rank = np.concatenate([np.zeros(len(a)), j, np.full(len(a), np.inf)])
     order = np.lexsort((rank, owner))
     node, owner = node[order], owner[order]
-    keep = np.flatnonzero((owner[1:] == owner[:-1]) & (node[1:] > node[:-1]))
-    na, nb, own = node[keep], node[keep + 1], owner[keep]
-    p = pts.p
-    inner = np.flatnonzero(~np.isin(np.arange(len(node)), [])).size  # placeholder
-    del inner
-    mid = np.unique(np.concatenate([na[na != a[own]], nb[nb != b[own]]]))
-    tm = _mid_tangents(p[mid - 1], p[mid], p[mid + 1]) if len(mid) else np.zeros((0, 2))
-    ia, ib = np.searchsorted(mid, na), np.searchsorted(mid, nb)
-    s0 = np.where((na == a[own])[:, None], t0[own], tm[np.minimum(ia, len(mid) - 1)]
-                  if len(mid) else t0[own])
-    s1 = np.where((nb == b[own])[:, None], t1[own], tm[np.minimum(ib, len(mid) - 1)]
-                  if len(mid) else t1[own])
+    pair = np.flatnonzero((owner[1:] == owner[:-1]) & (node[1:] > node[:-1]))
+    na, nb, own = node[pair], node[pair + 1], owner[pair]
+    s0, s1 = t0[own], t1[own]
+    inner = np.flatnonzero(na != a[own])
+    s0[inner] = _mid_tangents(p[na[inner] - 1], p[na[inner]], p[na[inner] + 1])
+    ends = np.flatnonzero(nb != b[own])  # the next run starts there
+    s1[ends] = s0[ends + 1]
     return na, nb, s0, s1, task[own]
+
+
+def _first_reaching(v, lo, hi, at):
+    """Per row, the first index ``i`` in ``lo..hi`` with ``v[i] ≥ at`` (``v`` rising there,
+    ``v[hi] ≥ at``), by bisection."""
+    lo, hi = lo.copy(), hi.copy()
+    while True:
+        live = lo < hi
+        if not live.any():
+            return lo
+        mid = (lo + hi) // 2
+        up = v[mid] < at
+        lo = np.where(live & up, mid + 1, lo)
+        hi = np.where(live & ~up, mid, hi)
 
 
 def _chord_deviation(pts, a, b):
@@ -416,9 +421,10 @@ def _chord_deviation(pts, a, b):
 def _fit_cubics(pts, a, b, t0, t1, tol):
     """Checked cubics for the runs ``a..b`` (three points or more) with end tangents.
 
-    Returns ``(ok, ctrl, split)``: which runs passed the check, their control
-    points ``(k, 4, 2)``, and for the others an inner point to split at. Each
-    run is computed relative to its first point.
+    Returns ``(ok, ctrl, split, err)``: which runs passed the check, their
+    control points ``(k, 4, 2)``, for the others an inner point to split at,
+    and each run's largest point error. Each run is computed relative to its
+    first point.
     """
     g = _gather(a, b)
     rid, first, last = g.rid, g.start, g.stop - 1
@@ -429,63 +435,11 @@ def _fit_cubics(pts, a, b, t0, t1, tol):
     span = pts.arc[b] - pts.arc[a]
     u = (pts.arc[g.idx] - pts.arc[a][rid]) / span[rid]
     u[first], u[last] = 0.0, 1.0
-    chord = np.sqrt(ex * ex + ey * ey)
-    tol2 = tol * tol
-    alpha = np.zeros((2, k))
-    best2 = np.full(k, np.inf)
-    best_u = u.copy()
-    active = np.ones(k, bool)
-    T = np.stack([t0[:, 0], t0[:, 1], t1[:, 0], t1[:, 1], ex, ey])
-    Tp = T[:, rid]
-    t01 = t0[:, 0] * t1[:, 0] + t0[:, 1] * t1[:, 1]
-    for rnd in range(_ROUNDS):
-        runs = np.flatnonzero(active)
-        if len(runs) == k:
-            sub, pos = g, None
-            qxs, qys, us, Ts = qx, qy, u, Tp
-        else:
-            sub = _gather(g.start[runs], g.stop[runs] - 1)
-            pos = sub.idx
-            qxs, qys, us, Ts = qx[pos], qy[pos], u[pos], Tp[:, pos]
-        if rnd == 0:
-            normal = None
-        elif pos is None:
-            normal = (nx, ny)
-        else:
-            normal = (nx[pos], ny[pos])
-        al = _least_squares(qxs, qys, us, sub.start, Ts, t01[runs], chord[runs], span[runs],
-                            normal)
-        K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
-        err2 = _err2(K, qxs, qys, us)
-        for _ in range(_NEWTON if rnd == 0 else _NEWTON1):
-            us, err2, dx, dy = _newton(K, qxs, qys, us, err2, sub.start, sub.stop - 1)
-        inv = 1.0 / np.sqrt(dx * dx + dy * dy)
-        inv[~np.isfinite(inv)] = 0.0
-        if pos is None:
-            nx, ny = -dy * inv, dx * inv
-        else:
-            nx[pos], ny[pos] = -dy * inv, dx * inv
-        e2 = np.maximum.reduceat(err2, sub.start)
-        prev = best2[runs]
-        better = e2 < prev
-        won = runs[better]
-        alpha[:, won] = al[:, better]
-        best2[won] = e2[better]
-        on = better[sub.rid]
-        if pos is None:
-            u = us
-            best_u = np.where(on, us, best_u)
-        else:
-            u[pos] = us
-            best_u[pos] = np.where(on, us, best_u[pos])
-        cut = _CUT[min(rnd, len(_CUT) - 1)] ** 2 * tol2
-        active[runs[(e2 <= tol2) | (e2 > _STALL * prev) | (e2 > cut)]] = False
-        if not active.any():
-            break
+    alpha, u = _refine(qx, qy, u, g, ex, ey, t0, t1, np.sqrt(ex * ex + ey * ey), span, tol)
     K = _local_power(alpha, ex, ey, t0, t1)
-    err2 = _err2(K[:, rid], qx, qy, best_u)  # exactly at the parameters kept
-    worst_e = np.sqrt(np.maximum.reduceat(err2, g.start))
-    bad = ~(worst_e <= tol)
+    err2 = _err2(K[:, rid], qx, qy, u)  # exactly at the parameters kept
+    err = np.sqrt(np.maximum.reduceat(err2, g.start))
+    bad = ~(err <= tol)
     split = np.zeros(k, np.intp)
     if bad.any():
         inner = err2.copy()
@@ -495,15 +449,67 @@ def _fit_cubics(pts, a, b, t0, t1, tol):
         split[runs] = g.idx[np.clip(sel[at], first[runs] + 1, last[runs] - 1)]
     good = np.flatnonzero(~bad)
     if len(good):
-        worst = _curve_gaps(pts, a, b, K, ox, oy, good, g, best_u, np.sqrt(err2), tol)
+        worst = _curve_gaps(pts, a, b, K, ox, oy, good, g, u, np.sqrt(err2), tol)
         fail = worst >= 0
         if fail.any():
             runs = good[fail]
-            split[runs] = g.idx[np.clip(worst[fail], g.start[runs] + 1, g.stop[runs] - 2)]
+            split[runs] = g.idx[np.clip(worst[fail], first[runs] + 1, last[runs] - 1)]
             bad[runs] = True
     p0, p3 = pts.p[a], pts.p[b]
     ctrl = np.stack([p0, p0 + alpha[0][:, None] * t0, p3 - alpha[1][:, None] * t1, p3], axis=1)
-    return ~bad, ctrl, split, worst_e
+    return ~bad, ctrl, split, err
+
+
+def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
+    """Least-squares cubics for the point runs ``g`` (local coordinates ``qx, qy``,
+    initial parameters ``u``), solves alternating with Newton steps of the
+    parameters; returns the best ``(α1, α2)`` ``(2, k)`` per run and its parameters.
+
+    The first solve minimises the distances to the points at their parameters,
+    later ones the distances along the curve's normals there only.
+    """
+    k = len(g.start)
+    tol2 = tol * tol
+    alpha = np.zeros((2, k))
+    best2 = np.full(k, np.inf)
+    best_u = u.copy()
+    active = np.ones(k, bool)
+    tp = np.stack([t0[:, 0], t0[:, 1], t1[:, 0], t1[:, 1], ex, ey])[:, g.rid]
+    t01 = t0[:, 0] * t1[:, 0] + t0[:, 1] * t1[:, 1]
+    nx = ny = None
+    for rnd in range(_ROUNDS):
+        runs = np.flatnonzero(active)
+        if len(runs) == k:
+            sub, pos = g, slice(None)
+        else:
+            sub = _gather(g.start[runs], g.stop[runs] - 1)
+            pos = sub.idx
+        qxs, qys, us = qx[pos], qy[pos], u[pos]
+        normal = None if nx is None else (nx[pos], ny[pos])
+        al = _least_squares(qxs, qys, us, sub.start, tp[:, pos], t01[runs], chord[runs],
+                            span[runs], normal)
+        K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
+        err2 = _err2(K, qxs, qys, us)
+        for _ in range(_NEWTON):
+            us, err2, dx, dy = _newton(K, qxs, qys, us, err2, sub.start, sub.stop - 1)
+        inv = 1.0 / np.sqrt(dx * dx + dy * dy)
+        inv[~np.isfinite(inv)] = 0.0
+        if nx is None:
+            nx, ny = np.zeros_like(u), np.zeros_like(u)
+        nx[pos], ny[pos] = -dy * inv, dx * inv
+        u[pos] = us
+        e2 = np.maximum.reduceat(err2, sub.start)
+        prev = best2[runs]
+        better = e2 < prev
+        won = runs[better]
+        alpha[:, won] = al[:, better]
+        best2[won] = e2[better]
+        best_u[pos] = np.where(better[sub.rid], us, best_u[pos])
+        cut = _CUT[rnd] ** 2 * tol2 if rnd < len(_CUT) else tol2
+        active[runs[(e2 <= tol2) | (e2 > _STALL * prev) | (e2 > cut)]] = False
+        if not active.any():
+            break
+    return alpha, best_u
 
 
 def _argmax_by(v, grp):
@@ -519,28 +525,29 @@ def _argmax_by(v, grp):
     return grp[head], pos
 
 
-def _least_squares(qx, qy, u, start, T, t01, chord, span, normal=None):
-    """``(α1, α2)`` per run, for ``c1 = α1·t0`` and ``c2 = e − α2·t1``, the run starting at
-    the origin and ending at ``e``; ``T`` holds ``t0, t1, e`` by coordinate, per point.
+def _least_squares(qx, qy, u, start, tp, t01, chord, span, normal=None):
+    """``(α1, α2)`` ``(2, k)`` per run, for ``c1 = α1·t0`` and ``c2 = e − α2·t1``, the run
+    starting at the origin and ending at ``e``; ``tp`` holds ``t0, t1, e`` by
+    coordinate, per point.
 
     Without ``normal`` this is Schneider's 2×2 system: least squared distances
     to the points at their parameters. Given the current curve's unit normals
     at the parameters, only the distances along them count (tangent distance
     minimisation), which converges much faster once the parameters are near
-    the points' feet.
+    the points' feet. Degenerate or non-positive solutions fall back to a
+    third of the chord (a quarter of the arc length for short chords).
     """
-    t0x, t0y, t1x, t1y, ex, ey = T
+    t0x, t0y, t1x, t1y, ex, ey = tp
     s = 1.0 - u
     su = s * u
     b1, b2 = 3.0 * s * su, 3.0 * su * u
     w3 = u * u * (3.0 - 2.0 * u)  # b2 + b3
-    cx, cy = w3 * ex - qx, w3 * ey - qy  # the curve minus the point, but for α1, α2
+    cx, cy = w3 * ex - qx, w3 * ey - qy  # the curve's offset from the point, but for α1, α2
     if normal is None:
         ac = b1 * (t0x * cx + t0y * cy)
         bc = b2 * (t1x * cx + t1y * cy)
         sums = np.add.reduceat(np.stack([b1 * b1, b1 * b2, b2 * b2, ac, bc]), start, axis=1)
-        c11, c12, c22 = sums[0], -t01 * sums[1], sums[2]
-        r1, r2 = sums[3], -sums[4]
+        c12 = -t01 * sums[1]
     else:
         nx, ny = normal
         na = b1 * (nx * t0x + ny * t0y)
@@ -548,8 +555,8 @@ def _least_squares(qx, qy, u, start, T, t01, chord, span, normal=None):
         nc = nx * cx + ny * cy
         sums = np.add.reduceat(np.stack([na * na, na * nb, nb * nb, na * nc, nb * nc]),
                                start, axis=1)
-        c11, c12, c22 = sums[0], -sums[1], sums[2]
-        r1, r2 = sums[3], -sums[4]
+        c12 = -sums[1]
+    c11, c22, r1, r2 = sums[0], sums[2], sums[3], -sums[4]
     det = c11 * c22 - c12 * c12
     alpha1 = (c12 * r2 - c22 * r1) / det
     alpha2 = (c12 * r1 - c11 * r2) / det
@@ -561,7 +568,7 @@ def _least_squares(qx, qy, u, start, T, t01, chord, span, normal=None):
 
 
 def _local_power(alpha, ex, ey, t0, t1):
-    """Power-basis coefficients ``(6, k)`` (``t, t², t³`` by coordinate) of the cubics
+    """Power-basis coefficients ``(6, k)`` (of ``t, t², t³``, by coordinate) of the cubics
     ``0, α1·t0, e − α2·t1, e``."""
     c1x, c1y = alpha[0] * t0[:, 0], alpha[0] * t0[:, 1]
     c2x, c2y = ex - alpha[1] * t1[:, 0], ey - alpha[1] * t1[:, 1]
@@ -595,7 +602,7 @@ def _newton(K, qx, qy, u, err2, first, last):
     ddy = 2.0 * k2y + 6.0 * u * k3y
     num = x * dx + y * dy
     den = dx * dx + dy * dy + x * ddx + y * ddy
-    v = np.fmin(np.fmax(u - num / den, 0.0), 1.0)
+    v = np.fmin(np.fmax(u - num / den, 0.0), 1.0)  # NaN steps give 0 and are then refused
     v[first], v[last] = 0.0, 1.0
     ev2 = _err2(K, qx, qy, v)
     closer = ev2 < err2
@@ -620,10 +627,10 @@ def _curve_gaps(pts, a, b, K, ox, oy, runs, g, u, err, tol):
     """
     sub = _gather(g.start[runs], g.stop[runs] - 2)
     ip = sub.idx
-    Ki = K[2:, runs[sub.rid]]
+    k2x, k2y, k3x, k3y = K[2:, runs[sub.rid]]
     u0, u1 = u[ip], u[ip + 1]
-    a0x, a0y = 2.0 * Ki[0] + 6.0 * u0 * Ki[2], 2.0 * Ki[1] + 6.0 * u0 * Ki[3]
-    a1x, a1y = 2.0 * Ki[0] + 6.0 * u1 * Ki[2], 2.0 * Ki[1] + 6.0 * u1 * Ki[3]
+    a0x, a0y = 2.0 * k2x + 6.0 * u0 * k3x, 2.0 * k2y + 6.0 * u0 * k3y
+    a1x, a1y = 2.0 * k2x + 6.0 * u1 * k3x, 2.0 * k2y + 6.0 * u1 * k3y
     bound = np.sqrt(np.maximum(a0x * a0x + a0y * a0y, a1x * a1x + a1y * a1y))
     h = np.abs(u1 - u0)
     worst = np.full(len(runs), -1, np.intp)
@@ -709,8 +716,8 @@ def _chord_bounds(pts, K, ox, oy, centre, seg_lo, seg_hi, lo, hi, window=2):
     start = [d0[i, cols] for i in pick]  # line k runs from start[k] at x=0 to end[k] at x=1
     end = [d1[i, cols] for i in pick]
     rise = [e - s for s, e in zip(start, end, strict=True)]
-    best = np.maximum(start[0], end[1])
-    far = best.copy()
+    far = np.maximum(start[0], end[1])
+    best = far
     for i, m in ((0, 1), (0, 2), (1, 2)):
         x = np.fmin(np.fmax((start[m] - start[i]) / (rise[i] - rise[m]), 0.0), 1.0)
         env = np.fmin(np.fmin(start[0] + x * rise[0], start[1] + x * rise[1]),
@@ -729,15 +736,14 @@ def _merge_pieces(pts, kind, start, end, ctrl, task, ring, failed, tol):
     (splitting at the worst point over-segments); two straight pieces of one
     ring become one line when every point they cover is within ``tol`` of it.
     Each round tries disjoint pairs only; a failed pair is not retried until
-    one of its pieces changes, nor is a pair of cubics that covers a run found
-    too much for one cubic while splitting (``failed``; the refit would be the
-    same, with the same end tangents).
+    one of its pieces changes, nor is a pair that covers a run found too much
+    for one cubic while splitting (``failed``; the refit would be the same,
+    with the same end tangents).
     """
     tried = np.zeros(len(kind), bool)  # tried[q]: merging q with q + 1 failed
     while len(kind) > 1:
-        same = (kind[1:] == kind[:-1]) & (ring[1:] == ring[:-1])
-        same &= (kind[:-1] == LINE) | (task[1:] == task[:-1])
-        cand = same & ~tried[:-1]
+        cand = (kind[1:] == kind[:-1]) & (ring[1:] == ring[:-1]) & ~tried[:-1]
+        cand &= (kind[:-1] == LINE) | (task[1:] == task[:-1])
         cand[cand] = ~np.isin(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
         if not cand.any():
             break
@@ -779,7 +785,7 @@ def _assemble(p, p0, kind, start, end, ctrl, closed):
     return Subpath(p0, kind, out, closed)
 
 
-# -- numpy kernels ----------------------------------------------------------------
+# -- distances ----------------------------------------------------------------------
 
 
 def segment_distances(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

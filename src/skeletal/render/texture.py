@@ -53,10 +53,9 @@ SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear
 #: Bleed outside the outline on raster devices, in device pixels.
 BLEED = 1.0
 
-#: Raster pixels per page unit of a warped image for vector output, at least.
+#: Raster pixels per page unit of a warped image for vector output, at least (a
+#: magnified image is rasterised this finely, enough for a 2× display at 1:1 zoom).
 MIN_DENSITY = 2.0
-#: Oversampling of the image's own mean on-page resolution for vector output.
-OVERSAMPLE = 2.0
 #: Largest side and area (pixels) of the raster embedded in vector output.
 MAX_RASTER_SIDE = 4096
 MAX_RASTER_PIXELS = 1 << 24
@@ -67,7 +66,7 @@ RASTER_BLEED = 2.0
 _DEGENERATE = 1e-12
 #: Vertex bleed offsets are at most this many times the bleed (sharp outline corners).
 _MITRE = 4.0
-_CACHE_SIZE = 16
+_CACHE_SIZE = 8
 #: Vertices per ``drawVertices`` call (three per triangle).
 _VERTEX_CHUNK = 3 << 14
 _images: dict[int, tuple[weakref.ref, skia.Image]] = {}
@@ -100,7 +99,11 @@ def mesh_of(picture: Picture, s: int) -> WarpedImage | None:
 
 
 def skia_image(pixels: np.ndarray) -> skia.Image:
-    """The premultiplied, mipmapped skia image of RGBA ``uint8`` pixels (cached per array)."""
+    """The premultiplied, mipmapped skia image of RGBA ``uint8`` pixels.
+
+    Memoised per pixel array while the array lives (at most ``_CACHE_SIZE``),
+    so a flesh image drawn by many applications is converted once.
+    """
     key = id(pixels)
     hit = _images.get(key)
     if hit is not None and hit[0]() is pixels:
@@ -115,8 +118,9 @@ def skia_image(pixels: np.ndarray) -> skia.Image:
         _images.clear()
     try:
         _images[key] = (weakref.ref(pixels), image)
-    except TypeError:
-        pass
+        weakref.finalize(pixels, _images.pop, key, None)
+    except TypeError:  # not weakly referenceable: not memoised
+        _images.pop(key, None)
     return image
 
 
@@ -243,8 +247,11 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
     """
     maps, ok = _affine(mesh)
     image = skia_image(mesh.pixels)
-    paint = skia.Paint(AntiAlias=False)
-    paint.setShader(image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING))
+    # (``Paint.setShader`` costs time in proportion to the image: 150 ms at 4096×1024;
+    # the constructor's keyword does not)
+    paint = skia.Paint(
+        Shader=image.makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, SAMPLING),
+        AntiAlias=False)
     paint.setBlendMode(skia.BlendMode.kSrc)
     outline = outline_path(mesh)
     ctm = sk.getTotalMatrix()
@@ -292,15 +299,16 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
 def raster_density(mesh: WarpedImage) -> float:
     """Raster pixels per page unit for the mesh in vector output.
 
-    ``OVERSAMPLE`` times the image's mean resolution on the page (its pixels
-    over the mesh's page area), at least ``MIN_DENSITY``; then lowered so that
-    the outline's bounding box fits ``MAX_RASTER_SIDE`` and ``MAX_RASTER_PIXELS``.
+    The image's mean resolution on the page (the square root of its pixel
+    count over the mesh's page area), so a minified image keeps its own
+    detail, but at least ``MIN_DENSITY``; then lowered so that the outline's
+    bounding box fits ``MAX_RASTER_SIDE`` and ``MAX_RASTER_PIXELS``.
     """
     h, w = mesh.pixels.shape[:2]
     p = mesh.vertices[mesh.triangles]
     d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
     area = 0.5 * float(np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]).sum())
-    density = MIN_DENSITY if area <= 0 else max(MIN_DENSITY, OVERSAMPLE * math.sqrt(w * h / area))
+    density = MIN_DENSITY if area <= 0 else max(MIN_DENSITY, math.sqrt(w * h / area))
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     bw, bh = (float(v) for v in (hi - lo))
     side = max(bw, bh, 1e-9)
