@@ -370,9 +370,12 @@ def _split_runs(p, arc, a, b, t0, t1, task, split, miss):
     m = np.where(m >= 3, m, 2)
     cuts = np.repeat(np.arange(len(a)), m - 1)
     j = np.arange(len(cuts)) - np.repeat(np.cumsum(m - 1) - (m - 1), m - 1) + 1
-    at = arc[a[cuts]] + (arc[b[cuts]] - arc[a[cuts]]) * (j / m[cuts])
-    k = np.clip(_first_reaching(arc, a[cuts], b[cuts], at), a[cuts] + 1, b[cuts] - 1)
-    k = np.where(m[cuts] >= 3, k, split[cuts])
+    k = split[cuts]
+    even = np.flatnonzero(m[cuts] >= 3)
+    if len(even):
+        r = cuts[even]
+        at = arc[a[r]] + (arc[b[r]] - arc[a[r]]) * (j[even] / m[r])
+        k[even] = np.clip(_first_reaching(arc, a[r], b[r], at), a[r] + 1, b[r] - 1)
     # per run its nodes a, cuts, b in order; consecutive distinct nodes make the new runs
     node = np.concatenate([a, k, b])
     owner = np.concatenate([np.arange(len(a)), cuts, np.arange(len(a))])
@@ -466,7 +469,9 @@ def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
     parameters; returns the best ``(α1, α2)`` ``(2, k)`` per run and its parameters.
 
     The first solve minimises the distances to the points at their parameters,
-    later ones the distances along the curve's normals there only.
+    later ones the distances along the curve's normals there only. A run stops
+    once its error is within ``tol``, when it stalls, or when it stays far
+    above ``tol`` (``_CUT``).
     """
     k = len(g.start)
     tol2 = tol * tol
@@ -489,9 +494,8 @@ def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
         al = _least_squares(qxs, qys, us, sub.start, tp[:, pos], t01[runs], chord[runs],
                             span[runs], normal)
         K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
-        err2 = _err2(K, qxs, qys, us)
         for _ in range(_NEWTON):
-            us, err2, dx, dy = _newton(K, qxs, qys, us, err2, sub.start, sub.stop - 1)
+            us, err2, dx, dy = _newton(K, qxs, qys, us, sub.start, sub.stop - 1)
         inv = 1.0 / np.sqrt(dx * dx + dy * dy)
         inv[~np.isfinite(inv)] = 0.0
         if nx is None:
@@ -546,15 +550,14 @@ def _least_squares(qx, qy, u, start, tp, t01, chord, span, normal=None):
     if normal is None:
         ac = b1 * (t0x * cx + t0y * cy)
         bc = b2 * (t1x * cx + t1y * cy)
-        sums = np.add.reduceat(np.stack([b1 * b1, b1 * b2, b2 * b2, ac, bc]), start, axis=1)
+        sums = [np.add.reduceat(v, start) for v in (b1 * b1, b1 * b2, b2 * b2, ac, bc)]
         c12 = -t01 * sums[1]
     else:
         nx, ny = normal
         na = b1 * (nx * t0x + ny * t0y)
         nb = b2 * (nx * t1x + ny * t1y)
         nc = nx * cx + ny * cy
-        sums = np.add.reduceat(np.stack([na * na, na * nb, nb * nb, na * nc, nb * nc]),
-                               start, axis=1)
+        sums = [np.add.reduceat(v, start) for v in (na * na, na * nb, nb * nb, na * nc, nb * nc)]
         c12 = -sums[1]
     c11, c22, r1, r2 = sums[0], sums[2], sums[3], -sums[4]
     det = c11 * c22 - c12 * c12
@@ -587,7 +590,7 @@ def _err2(K, qx, qy, u):
     return x * x + y * y
 
 
-def _newton(K, qx, qy, u, err2, first, last):
+def _newton(K, qx, qy, u, first, last):
     """One Newton–Raphson step of every inner parameter towards its point's foot, kept if closer.
 
     Returns the parameters, their points' squared distances to the curve, and
@@ -604,6 +607,7 @@ def _newton(K, qx, qy, u, err2, first, last):
     den = dx * dx + dy * dy + x * ddx + y * ddy
     v = np.fmin(np.fmax(u - num / den, 0.0), 1.0)  # NaN steps give 0 and are then refused
     v[first], v[last] = 0.0, 1.0
+    err2 = x * x + y * y
     ev2 = _err2(K, qx, qy, v)
     closer = ev2 < err2
     return u + closer * (v - u), np.fmin(ev2, err2), dx, dy
