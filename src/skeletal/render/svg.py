@@ -2,7 +2,7 @@
 
 One ``<path>`` per visible shape, in drawing order, holding all its rings.
 With ``fit=True`` rings are written as lines and cubics fitted at
-``0.9·tolerance`` (:func:`skeletal.geometry.fit.fit_ring`) and coordinates are
+``0.9·tolerance`` (:func:`skeletal.geometry.fit.fit_picture_rings`) and coordinates are
 rounded to at most ``0.1·tolerance`` (Euclidean), so the drawn outline stays
 within ``tolerance`` of the picture's polylines; with ``fit=False`` rings are
 written as straight segments, rounded the same way.
@@ -24,7 +24,7 @@ import re
 import numpy as np
 
 from skeletal.errors import GeometryError, InputError
-from skeletal.geometry.fit import fit_ring
+from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
@@ -65,21 +65,23 @@ def picture_to_svg(
             f'<rect x="{fmt.join([x])}" y="{fmt.join([y])}" width="{fmt.join([w])}" '
             f'height="{fmt.join([h])}"{_paint("fill", canvas["background"])}/>\n'
         )
+    fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
     for s, info in enumerate(picture.shapes):
         if not info.style.visible:
             continue
         if info.kind == "image":
             out.append(_image_element(picture, s, fmt))
             continue
-        rings = [(r, c) for r, c in picture.rings_of(s) if len(r)]
+        first = int(picture.shape_offsets[s])
+        rings = [(k, r, c) for k, (r, c) in enumerate(picture.rings_of(s), first) if len(r)]
         if not rings:
             continue
         if info.kind == "points":
-            d = _dots_data(np.concatenate([r for r, _ in rings]), info.radius, fmt)
-        elif fit:
-            d = "".join(_subpath_data(fit_ring(r, c, 0.9 * tolerance), fmt) for r, c in rings)
+            d = _dots_data(np.concatenate([r for _, r, _ in rings]), info.radius, fmt)
+        elif fitted is not None:
+            d = "".join(_subpath_data(fitted[k], fmt) for k, _, _ in rings)
         else:
-            d = "".join(_polyline_data(r, c, fmt) for r, c in rings)
+            d = "".join(_polyline_data(r, c, fmt) for _, r, c in rings)
         if d:
             out.append(f'<path d="{d}"{_style_attributes(info.style)}/>\n')
     out.append("</svg>\n")
