@@ -288,10 +288,20 @@ def test_a_corrupt_png_in_a_flesh_is_a_clear_input_error(tmp_path, data):
     assert "/strokes/s/flesh/0/href" in text and "cannot decode" in text and "flesh.png" in text
 
 
-@pytest.mark.xfail(strict=True, reason="io.items.load_image decodes a truncated PNG partially "
-                                       "(missing rows come out transparent) without an error")
 def test_a_truncated_png_is_a_clear_input_error(tmp_path):
     png = _png(64, 64)
     path = _document_with_image(tmp_path, png[: len(png) // 2])
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match="cut short"):
         skeletal.load(path)
+
+
+def test_an_image_with_fill_none_is_still_drawn_in_svg(tmp_path):
+    from skeletal.render.svg import picture_to_svg
+
+    path = _document_with_image(tmp_path, _png(32, 8))
+    doc = json.loads(path.read_text())
+    doc["strokes"]["s"]["flesh"][0]["fill"] = "none"
+    doc["strokes"]["s"]["thickness"] = 20
+    path.write_text(json.dumps(doc))
+    text = picture_to_svg(skeletal.load(path).picture())
+    assert text.count("<image") == 1 and "data:image/png;base64," in text

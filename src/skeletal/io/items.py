@@ -677,6 +677,10 @@ def topology(item) -> str:
 # -- images -----------------------------------------------------------------------
 
 
+#: Largest decoded image accepted (pixels).
+MAX_IMAGE_PIXELS = 64_000_000
+
+
 def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
     """RGBA ``uint8`` ``(h, w, 4)`` pixels of a PNG/JPEG/… file or ``data:`` URL."""
     if href.startswith("data:"):
@@ -698,11 +702,22 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
         except OSError as e:
             raise Problem(pointer, f'cannot read image file "{path}": {e.strerror}') from None
         name = f'"{path}"'
-    image = skia.Image.MakeFromEncoded(skia.Data.MakeWithCopy(data)) if data else None
-    if image is None:
+    try:
+        codec = skia.Codec.MakeFromData(skia.Data.MakeWithCopy(data)) if data else None
+    except RuntimeError:  # skia-python raises instead of returning null
+        codec = None
+    if codec is None:
         raise Problem(pointer, f"expected an image (PNG, JPEG, WebP, GIF), cannot decode {name}")
-    pixels = image.toarray(colorType=skia.kRGBA_8888_ColorType,
-                           alphaType=skia.kUnpremul_AlphaType)
-    pixels = np.ascontiguousarray(pixels, dtype=np.uint8)
+    w, h = codec.getInfo().width(), codec.getInfo().height()
+    if w * h > MAX_IMAGE_PIXELS:
+        raise Problem(pointer, f"expected an image of at most {MAX_IMAGE_PIXELS:,} pixels, "
+                               f"{name} has {w}×{h}")
+    info = skia.ImageInfo.Make(w, h, skia.kRGBA_8888_ColorType, skia.kUnpremul_AlphaType)
+    pixels = np.zeros((h, w, 4), np.uint8)
+    result = codec.getPixels(info, pixels, 4 * w)
+    if result != skia.Codec.Result.kSuccess:
+        # a truncated file decodes partly (missing rows transparent): refuse it
+        raise Problem(pointer, f"expected a complete image, {name} is damaged or cut short "
+                               f"({str(result).rsplit('.', 1)[-1]})")
     pixels.setflags(write=False)
     return pixels

@@ -67,10 +67,11 @@ def picture_to_svg(
         )
     fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
     for s, info in enumerate(picture.shapes):
-        if not info.style.visible:
+        if info.kind == "image":  # an image is its own paint: fill/stroke do not apply
+            if info.style.opacity > 0:
+                out.append(_image_element(picture, s, fmt))
             continue
-        if info.kind == "image":
-            out.append(_image_element(picture, s, fmt))
+        if not info.style.visible:
             continue
         first = int(picture.shape_offsets[s])
         rings = [(k, r, c) for k, (r, c) in enumerate(picture.rings_of(s), first) if len(r)]
