@@ -702,8 +702,9 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
         except OSError as e:
             raise Problem(pointer, f'cannot read image file "{path}": {e.strerror}') from None
         name = f'"{path}"'
+    encoded = skia.Data.MakeWithCopy(data)  # must outlive the codec, which reads it lazily
     try:
-        codec = skia.Codec.MakeFromData(skia.Data.MakeWithCopy(data)) if data else None
+        codec = skia.Codec.MakeFromData(encoded) if data else None
     except RuntimeError:  # skia-python raises instead of returning null
         codec = None
     if codec is None:
