@@ -177,3 +177,24 @@ def test_random_applications_are_finite_and_bounded(ring, path, width, shear, jo
     reach = width * app.mitre_limit + 1e-6
     lo, hi = p.min(axis=0) - reach, p.max(axis=0) + reach
     assert np.all(out.coords >= lo) and np.all(out.coords <= hi)
+
+
+def test_naive_method_folds_where_the_model_does_not():
+    from skeletal.errors import InputError
+
+    cells = []
+    for i in range(40):
+        for k in range(6):
+            x0, y0 = i * 2.5, -7.5 + k * 2.5
+            cells.append([[x0, y0], [x0 + 2.5, y0], [x0 + 2.5, y0 + 2.5], [x0, y0 + 2.5]])
+    stroke = poly_stroke([np.array(c) for c in cells], thickness=15.0)
+    zigzag = "M0 0 L60 0 L10 25 L70 50"
+    areas = {}
+    for method in ("skeletal", "naive"):
+        out = apply(Application(stroke, zigzag, width=30.0, method=method))
+        areas[method] = out.signed_areas()
+    before = Stroke.flesh(stroke, 0.01).signed_areas()
+    assert np.all(areas["skeletal"] / before >= -1e-9)
+    assert np.min(areas["naive"] / before) < -0.05
+    with pytest.raises(InputError, match="method"):
+        Application(stroke, zigzag, method="elastic")

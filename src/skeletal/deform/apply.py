@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.deform.bend import BendPath, bend_many, prepare
+from skeletal.deform.bend import BendPath, bend_many, naive, prepare
 from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
 from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
@@ -23,6 +23,11 @@ def bend_path(app: Application) -> BendPath:
     """The application path flattened (to half the tolerance) and framed for bending."""
     pts, corner = flatten(app.path, _PATH_SHARE * app.tolerance)
     return prepare(pts, corner, app.joint, app.mitre_limit)
+
+
+def bend_kernel(app: Application):
+    """The bend of ``app.method``: the skeletal model, or naive normal offsets."""
+    return naive if app.method == "naive" else bend_many
 
 
 def normal_angle(bp: BendPath):
@@ -80,13 +85,14 @@ def apply(app: Application) -> Picture:
     px, py = stroke.local(flesh.coords)
     X, Y, g = anchored_frame(stroke, app, sec, px, py, flesh.anchors)
     theta = normal_angle(bp)
+    kernel = bend_kernel(app)
 
     def sheared(rows):
         return width_shear(app, sec, theta, rows[:, 0], rows[:, 1], rows[:, 2])
 
     def mapping(rows):
         Xs, Ys = sheared(rows)
-        return bend_many(bp, Xs, Ys)
+        return kernel(bp, Xs, Ys)
 
     rows = np.stack([X, Y, g], axis=1)
     kinds = np.array([s.kind for s in flesh.shapes])

@@ -161,21 +161,21 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
     if m is not None:
         lin, off = m[:, :2].copy(), m[:, 2].copy()
         return lambda q: np.asarray(q, dtype=np.float64).reshape(-1, 2) @ lin.T + off
-    from skeletal.deform.apply import bend_path, normal_angle
-    from skeletal.deform.bend import bend_many
+    from skeletal.deform.apply import bend_kernel, bend_path, normal_angle
     from skeletal.deform.frame import anchored_frame, sections, width_shear
 
     stroke = app.stroke
     bp = bend_path(app)
     sec = sections(stroke, app, bp.length)
     theta = normal_angle(bp)
+    kernel = bend_kernel(app)
 
     def mapped(q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
         px, py = stroke.local(q)
         X, Y, g = anchored_frame(stroke, app, sec, px, py, np.full(len(q), -1, np.int32))
         Xs, Ys = width_shear(app, sec, theta, X, Y, g)
-        return bend_many(bp, Xs, Ys)
+        return kernel(bp, Xs, Ys)
 
     return mapped
 

@@ -26,7 +26,7 @@ import skia
 from skeletal.errors import InputError
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.svgpath import parse_path
-from skeletal.model.application import JOINTS, STYLES, to_subpath
+from skeletal.model.application import JOINTS, METHODS, STYLES, to_subpath
 from skeletal.model.shapes import ImageShape, PathShape, PointsShape
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
 from skeletal.render.colour import parse_colour
@@ -275,7 +275,7 @@ ITEM_TYPES = SHAPE_TYPES + ("application",)
 STYLE_KEYS = ("fill", "stroke", "stroke_width", "opacity", "fill_rule", "stroke_mode",
               "stroke_linejoin", "stroke_linecap", "stroke_miterlimit")
 APPLICATION_KEYS = ("width", "shear", "style", "joint", "mitre_limit", "width_profile",
-                    "shear_profile", "reference_points", "tolerance")
+                    "shear_profile", "reference_points", "tolerance", "method")
 LIBRARY_PREFIX = "library:"
 
 
@@ -606,6 +606,8 @@ def application_params(problems: Problems, value: dict, pointer: str) -> dict:
         out["style"] = problems.check(choice, value["style"], child(pointer, "style"), STYLES)
     if "joint" in value:
         out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), JOINTS)
+    if "method" in value:
+        out["method"] = problems.check(choice, value["method"], child(pointer, "method"), METHODS)
     if "width_profile" in value:
         out["width_profile"] = pairs(problems, value["width_profile"],
                                      child(pointer, "width_profile"), "[u, factor]")

@@ -16,6 +16,9 @@ from skeletal.model.stroke import Stroke
 
 STYLES = ("sausage", "ribbon")
 JOINTS = ("mitre", "bevel", "round")
+#: ``skeletal``: the paper's deformation model; ``naive``: offsets along interpolated
+#: normals (the paper's Fig. 9b), kept to show what the model avoids.
+METHODS = ("skeletal", "naive")
 
 
 def to_subpath(path, where: str = "path") -> Subpath:
@@ -54,7 +57,9 @@ def to_subpath(path, where: str = "path") -> Subpath:
 @dataclass(frozen=True, eq=False)
 class Application:
     """``width`` (page units; ``None`` = the stroke's thickness), ``shear`` in degrees,
-    ``tolerance`` the page-unit bound on flattening and refinement error."""
+    ``tolerance`` the page-unit bound on flattening and refinement error;
+    ``method="naive"`` replaces the bend by offsets along interpolated normals
+    (for comparison only: it folds)."""
 
     stroke: Stroke
     path: Subpath
@@ -67,6 +72,7 @@ class Application:
     shear_profile: Profile | None = None
     reference_points: tuple[tuple[float, float], ...] = ()
     tolerance: float = 0.05
+    method: str = "skeletal"
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -91,6 +97,9 @@ class Application:
         if self.style not in STYLES:
             raise InputError(f"style must be one of {', '.join(STYLES)}, got {self.style!r}",
                              "style")
+        if self.method not in METHODS:
+            raise InputError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}",
+                             "method")
         if self.joint not in JOINTS:
             raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
                              "joint")
