@@ -188,7 +188,7 @@ def test_naive_method_folds_where_the_model_does_not():
             x0, y0 = i * 2.5, -7.5 + k * 2.5
             cells.append([[x0, y0], [x0 + 2.5, y0], [x0 + 2.5, y0 + 2.5], [x0, y0 + 2.5]])
     stroke = poly_stroke([np.array(c) for c in cells], thickness=15.0)
-    zigzag = "M0 0 L60 0 L10 25 L70 50"
+    zigzag = "M0 0 L30 0 L5 12 L35 24"
     areas = {}
     for method in ("skeletal", "naive"):
         out = apply(Application(stroke, zigzag, width=30.0, method=method))
