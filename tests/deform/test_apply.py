@@ -198,3 +198,19 @@ def test_naive_method_folds_where_the_model_does_not():
     assert np.min(areas["naive"] / before) < -0.05
     with pytest.raises(InputError, match="method"):
         Application(stroke, zigzag, method="elastic")
+
+
+@pytest.mark.parametrize("joint", ["mitre", "round"])
+def test_far_flesh_along_an_arc_stays_within_tolerance_to_the_ends(joint):
+    """A band far from the backbone along a circular arc lands on the exact annular sector."""
+    R, tol = 100.0, 0.05
+    band = np.array([[0, 24], [100, 24], [100, 30], [0, 30]], float)
+    stroke = poly_stroke([band], thickness=60.0)
+    out = apply(Application(stroke, f"M0 0 A{R} {R} 0 0 1 {R} {R}", width=60.0, joint=joint,
+                            tolerance=tol)).ring(0)
+    # exact: centre (0, R); the normal points at the centre, so lateral Y sits at R − Y
+    a = np.linspace(0, np.pi / 2, 4001)
+    inner = np.column_stack([(R - 30) * np.sin(a), R - (R - 30) * np.cos(a)])
+    outer = np.column_stack([(R - 24) * np.sin(a), R - (R - 24) * np.cos(a)])
+    exact = np.vstack([outer, inner[::-1]])
+    assert hausdorff(out, exact) <= tol

@@ -9,6 +9,7 @@ from skeletal.deform.frame import Sections, anchored_frame, sections, width_shea
 from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
 from skeletal.deform.refine import refine
+from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
@@ -20,9 +21,20 @@ _PROFILE_SAMPLES = 257
 
 
 def bend_path(app: Application) -> BendPath:
-    """The application path flattened (to half the tolerance) and framed for bending."""
+    """The application path flattened (to half the tolerance) and framed for bending.
+
+    The free ends take the curve's own end normals, not the first and last
+    flattened segments' (which lag by half a segment's turn: an error that grows
+    with the lateral offset).
+    """
     pts, corner = flatten(app.path, _PATH_SHARE * app.tolerance)
-    return prepare(pts, corner, app.joint, app.mitre_limit)
+    start, _ = end_directions(app.path.cubics()[:1], 1e-12 * _scale(pts))
+    _, end = end_directions(app.path.cubics()[-1:], 1e-12 * _scale(pts))
+    return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[0]))
+
+
+def _scale(pts: np.ndarray) -> float:
+    return max(float(np.abs(pts).max()), 1.0)
 
 
 def bend_kernel(app: Application):
@@ -42,13 +54,10 @@ def normal_angle(bp: BendPath):
     t_start = np.where(smooth[:-1], vert[:-1], theta)
     t_end = np.where(smooth[1:], vert[1:], theta)
     t_start[0], t_end[-1] = theta[0], theta[-1]
-    if M > 1:
-        # at a free end next to a smooth vertex, extrapolate half a turn: the flattened
-        # first segment's normal lags the curve's own end normal by about that much
-        if smooth[1]:
-            t_start[0] = theta[0] - 0.5 * (theta[1] - theta[0])
-        if smooth[-2]:
-            t_end[-1] = theta[-1] + 0.5 * (theta[-1] - theta[-2])
+    # the free ends take the end normals B (the curve's own, see bend_path)
+    for k, seg, out in ((0, 0, t_start), (-1, -1, t_end)):
+        n, b = bp.N[seg], bp.B[k]
+        out[k] = theta[seg] + np.arctan2(n[0] * b[1] - n[1] * b[0], n @ b)
 
     def angle(X):
         j, xi = bp.locate(np.asarray(X, dtype=np.float64))

@@ -22,6 +22,8 @@ JOINT_CODES = {"mitre": MITRE, "bevel": BEVEL, "round": ROUND}
 
 #: Relative length below which a segment counts as zero-length and is dropped.
 _ZERO = 1e-12
+#: An end tangent further than this from its end segment's direction is ignored (radians).
+_END_ANGLE = np.radians(20.0)
 #: |N_in + N_out| = 2·cos(turn/2) below this counts as an exact reversal (cusp):
 #: turns within ~3e-5° of 180°, where the bisector's direction is lost to rounding.
 _CUSP = 1e-6
@@ -76,9 +78,13 @@ class BendPath:
 
 
 def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "mitre",
-            mitre_limit: float = 4.0) -> BendPath:
+            mitre_limit: float = 4.0, end_tangents=None) -> BendPath:
     """Frames for the polyline ``points`` ``(m, 2)``.
 
+    ``end_tangents`` (the path's own unit tangents at its two ends, e.g. of the
+    curve before flattening) set the end normals; by default, and where a
+    tangent differs from its end segment by more than ``_END_ANGLE``, the
+    segments' own normals are used.
     ``corner`` flags vertices with a tangent discontinuity (default: every
     interior vertex); they get ``joint`` (``mitre`` past ``mitre_limit``, the
     SVG ratio of mitre length to width, and at cusps becomes ``bevel``).
@@ -106,6 +112,12 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
     M = len(L)
     B = np.empty((M + 1, 2))
     B[0], B[-1] = N[0], N[-1]
+    if end_tangents is not None:
+        for k, seg in ((0, 0), (-1, -1)):
+            t = np.asarray(end_tangents[k], dtype=np.float64)
+            if np.all(np.isfinite(t)) and abs(np.hypot(*t) - 1.0) < 1e-6 \
+                    and float(t @ T[seg]) > np.cos(_END_ANGLE):
+                B[k] = (-t[1], t[0])
     if M > 1:
         s = N[:-1] + N[1:]
         n = np.hypot(s[:, 0], s[:, 1])
