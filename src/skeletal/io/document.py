@@ -45,19 +45,24 @@ from skeletal.model.stroke import Anchor, Stroke
 
 FORMAT_VERSION = 1
 DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion")
+#: Optional top-level texts of a document, kept on :class:`Document`.
+TEXT_KEYS = ("title", "caption")
 
 
 @dataclass(frozen=True, eq=False)
 class Document:
     """A checked document: ``canvas`` (``width``, ``height``, optional ``background``),
     its ``strokes`` by name, and page ``items`` (shapes and ``Application`` objects)
-    in drawing order. ``source`` names the file it came from, if any."""
+    in drawing order. ``source`` names the file it came from, if any; ``title`` and
+    ``caption`` are the document's optional texts (e.g. for a gallery)."""
 
     canvas: dict
     strokes: dict[str, Stroke]
     items: tuple
     source: str | None = None
     fixed_tolerance: frozenset[int] = field(default=frozenset(), repr=False)
+    title: str | None = None
+    caption: str | None = None
 
     def picture(self, tolerance: float = 0.05) -> Picture:
         """Every item drawn in order, in page units; curves and bends are within
@@ -133,10 +138,12 @@ def parse_document(data, *, base_dir=None, source: str | None = None) -> Documen
     """
     p = Problems()
     base = None if base_dir is None else Path(base_dir)
-    if not obj(p, data, "", ("skeletal", "canvas"), ("strokes", "items"), "a document object"):
+    if not obj(p, data, "", ("skeletal", "canvas"), ("strokes", "items") + TEXT_KEYS,
+               "a document object"):
         raise ValidationError(p.items, source)
     if "skeletal" in data:
         p.check(_version, data["skeletal"], "/skeletal")
+    texts = {key: p.check(_text, data[key], f"/{key}") for key in TEXT_KEYS if key in data}
     canvas = parse_canvas(p, data["canvas"], "/canvas") if "canvas" in data else {}
     strokes_json = data.get("strokes", {})
     if not isinstance(strokes_json, dict):
@@ -147,7 +154,7 @@ def parse_document(data, *, base_dir=None, source: str | None = None) -> Documen
     items, fixed = _page_items(p, data.get("items", []), strokes, names, base)
     if p.items:
         raise ValidationError(p.items, source)
-    return Document(canvas, strokes, tuple(items), source, frozenset(fixed))
+    return Document(canvas, strokes, tuple(items), source, frozenset(fixed), **texts)
 
 
 def parse_definition(data, *, name: str = "stroke", base_dir=None,
@@ -160,6 +167,12 @@ def parse_definition(data, *, name: str = "stroke", base_dir=None,
     if p.items:
         raise ValidationError(p.items, source)
     return strokes[name]
+
+
+def _text(value, pointer: str) -> str:
+    if not isinstance(value, str):
+        raise Problem(pointer, f"expected a string, got {describe(value)}")
+    return value
 
 
 def _version(value, pointer: str) -> int:

@@ -35,6 +35,7 @@ from skeletal.deform.higher import (
     self_applications,
 )
 from skeletal.errors import InputError, RecursionLimitError
+from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
 from skeletal.model.style import Style
@@ -114,8 +115,6 @@ def mix_white(colour: str | None, amount: float) -> str | None:
     """A CSS colour mixed toward white by ``amount``, alpha kept (``None`` stays ``None``)."""
     if colour is None:
         return None
-    from skeletal.render.colour import parse_colour
-
     r, g, b, a = parse_colour(colour)
     rgb = [round(255 * (c + (1.0 - c) * amount)) for c in (r, g, b)]
     if a >= 1.0:

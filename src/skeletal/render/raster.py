@@ -27,9 +27,9 @@ import numpy as np
 import skia
 
 from skeletal.errors import InputError
+from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import Style
-from skeletal.render.colour import parse_colour
 from skeletal.render.texture import draw_mesh, draw_mesh_vector, mesh_of
 
 MAX_PIXELS = 100_000_000

@@ -12,7 +12,7 @@ circle of two arcs while the shape has at most 20,000 dots; past that each
 is a square of side ``2·r·√π/2 ≈ 1.772·r`` (same area, so the same ink) to
 keep files small and rendering fast. Colours are written as ``#rrggbb``
 (with ``fill-opacity``/``stroke-opacity`` for translucent ones) where
-:func:`skeletal.render.colour.parse_colour` reads them, verbatim otherwise.
+:func:`skeletal.model.colour.parse_colour` reads them, verbatim otherwise.
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ import numpy as np
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
+from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
-from skeletal.render.colour import parse_colour
 from skeletal.render.texture import mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).

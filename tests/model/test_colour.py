@@ -8,7 +8,7 @@ import resvg_py
 import skia
 
 from skeletal.errors import InputError
-from skeletal.render.colour import NAMED_COLOURS, parse_colour
+from skeletal.model.colour import NAMED_COLOURS, parse_colour
 
 # The 147 SVG 1.1 / CSS Color 3 keywords ("extended colour keywords"); CSS Color 4
 # adds rebeccapurple. Values below are the spec's own RGB triples.
