@@ -12,8 +12,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from skeletal.errors import GeometryError
+
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
+#: Refined points per call beyond which the result is refused (memory bound).
+MAX_POINTS = 20_000_000
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -85,6 +89,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     # 2. halve until the mapped midpoint is within tolerance of the chord
     out_e, out_t, out_q = [pe], [t0], [q0]
     cur = (pe, t0, t1, q0, q1)
+    total = len(pe)
     for _ in range(MAX_DEPTH):
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
@@ -95,6 +100,11 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
         bad = err > tolerance
         if not bad.any():
             break
+        total += int(bad.sum())
+        if total > MAX_POINTS:
+            raise GeometryError(f"the result needs more than {MAX_POINTS:,} points at tolerance "
+                                f"{tolerance:g}; use a larger tolerance or a smaller width",
+                                "tolerance")
         out_e.append(ce[bad])
         out_t.append(tm[bad])
         out_q.append(qm[bad])
