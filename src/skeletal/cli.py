@@ -19,9 +19,10 @@ import numpy as np
 from skeletal.api import load, load_stroke, save
 from skeletal.deform.apply import apply
 from skeletal.errors import InputError, SkeletalError, ValidationError
+from skeletal.geometry.path_input import to_subpath
 from skeletal.io.document import load_svg_definition
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.model.application import JOINTS, STYLES, Application, to_subpath
+from skeletal.model.application import JOINTS, STYLES, Application
 from skeletal.model.picture import Picture
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
@@ -101,6 +102,20 @@ def _parser() -> argparse.ArgumentParser:
     strokes.add_argument("--scale", type=_positive, default=1.0,
                          help="PNG pixels / PDF points per page unit of the sheet")
     strokes.set_defaults(run=_strokes)
+
+    gallery = sub.add_parser("gallery", help="draw every figure of the paper from the gallery "
+                                             "documents, with an index.html")
+    gallery.add_argument("-o", "--output", required=True, metavar="DIR",
+                         help="folder for NAME.svg, NAME.png and index.html")
+    gallery.add_argument("--source", metavar="DIR",
+                         help="folder of gallery documents (default: examples/gallery)")
+    gallery.add_argument("--scale", type=_positive, default=1.0,
+                         help="PNG pixels per page unit")
+    gallery.add_argument("--tolerance", type=_positive, default=0.05,
+                         help="largest geometric error, in page units")
+    gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
+                         help="write only PNG thumbnails this many pixels wide")
+    gallery.set_defaults(run=_gallery)
     return parser
 
 
@@ -166,6 +181,18 @@ def _strokes(args) -> None:
         save(picture, args.sheet, canvas=canvas, scale=args.scale)
     for name in names:
         print(f"{name.ljust(pad)}  {library.describe(name)}")
+
+
+def _gallery(args) -> None:
+    from skeletal import gallery
+
+    if args.thumbnails is not None:
+        gallery.write_thumbnails(args.output, args.source, width=args.thumbnails,
+                                 tolerance=args.tolerance)
+        return
+    written = gallery.render_gallery(args.output, args.source, scale=args.scale,
+                                     tolerance=args.tolerance)
+    print(written[-1])
 
 
 def framed(picture: Picture) -> tuple[Picture, dict]:

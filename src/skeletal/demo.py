@@ -1,5 +1,7 @@
 """``python -m skeletal.demo EXAMPLES OUT``: every ``EXAMPLES/*.json`` to ``OUT/NAME.svg``
-and ``OUT/NAME.png``; prints the paths written."""
+and ``OUT/NAME.png``, then, if there is an ``EXAMPLES/gallery/`` folder, the gallery
+to ``OUT/gallery/`` with its ``index.html``; prints the paths written, the gallery's
+``index.html`` last."""
 
 from __future__ import annotations
 
@@ -9,6 +11,7 @@ from pathlib import Path
 from skeletal.api import load, save
 from skeletal.cli import error_line
 from skeletal.errors import SkeletalError
+from skeletal.gallery import render_gallery
 
 FORMATS = (".svg", ".png")
 
@@ -30,13 +33,23 @@ def render_examples(examples: Path, out: Path) -> list[Path]:
     return written
 
 
+def render_all(examples: Path, out: Path) -> list[Path]:
+    """The examples to ``out`` and ``examples/gallery`` (if any) to ``out/gallery``;
+    the paths written."""
+    written = render_examples(examples, out)
+    gallery = Path(examples) / "gallery"
+    if gallery.is_dir():
+        written += render_gallery(Path(out) / "gallery", gallery)
+    return written
+
+
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 2:
         print("usage: python -m skeletal.demo EXAMPLES_DIR OUT_DIR", file=sys.stderr)
         return 2
     try:
-        for path in render_examples(Path(args[0]), Path(args[1])):
+        for path in render_all(Path(args[0]), Path(args[1])):
             print(path)
     except (SkeletalError, OSError) as e:
         print(f"skeletal.demo: error: {error_line(e)}", file=sys.stderr)

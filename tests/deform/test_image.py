@@ -14,9 +14,9 @@ from skeletal.deform.bend import prepare
 from skeletal.deform.image import WarpedImage, grid_mesh
 from skeletal.errors import InputError
 from skeletal.geometry.path import Subpath
+from skeletal.geometry.path_input import to_subpath
 from skeletal.io.geometry_json import picture_to_geometry
 from skeletal.model import Application, PathShape, Stroke, Style
-from skeletal.model.application import to_subpath
 from skeletal.model.shapes import ApplicationShape, ImageShape
 
 W_PX, H_PX = 64, 16

@@ -15,8 +15,8 @@ import skia
 
 from skeletal.deform.apply import apply
 from skeletal.deform.image import WarpedImage
+from skeletal.geometry.path_input import to_subpath
 from skeletal.model import Application, Stroke
-from skeletal.model.application import to_subpath
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 from skeletal.model.style import Style

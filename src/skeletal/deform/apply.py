@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.deform.bend import BendPath, bend_many, naive, prepare
+from skeletal.deform.bend import BendPath, naive, prepare
 from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
 from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
+from skeletal.deform.kernel import bend_many
 from skeletal.deform.refine import refine
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten

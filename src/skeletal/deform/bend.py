@@ -9,8 +9,6 @@ straight continuation past the free ends.
 
 from __future__ import annotations
 
-import functools
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -260,30 +258,3 @@ def naive(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     n /= np.maximum(np.hypot(n[:, 0], n[:, 1]), 1e-300)[:, None]
     base = bp.points[j] + (np.asarray(X) - bp.S[j])[:, None] * bp.T[j]
     return base + np.asarray(Y)[:, None] * n
-
-
-#: Point count from which the compiled kernel (if numba is installed) is used.
-JIT_MIN_POINTS = 256
-
-
-def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """:func:`bend`, through the compiled kernel for large inputs when it is available.
-
-    Set the environment variable ``SKELETAL_NO_JIT=1`` to always use numpy.
-    """
-    if len(X) >= JIT_MIN_POINTS:
-        kernel = _compiled()
-        if kernel is not None:
-            return kernel(bp, X, Y)
-    return bend(bp, X, Y)
-
-
-@functools.cache
-def _compiled():
-    if os.environ.get("SKELETAL_NO_JIT"):
-        return None
-    try:
-        from skeletal.deform.bend_jit import bend_jit
-    except ImportError:
-        return None
-    return bend_jit

@@ -25,8 +25,9 @@ import skia
 
 from skeletal.errors import InputError
 from skeletal.geometry.path import LINE, Subpath
+from skeletal.geometry.path_input import to_subpath
 from skeletal.geometry.svgpath import parse_path
-from skeletal.model.application import JOINTS, METHODS, STYLES, to_subpath
+from skeletal.model.application import JOINTS, METHODS, STYLES
 from skeletal.model.colour import parse_colour
 from skeletal.model.shapes import ImageShape, PathShape, PointsShape
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skeletal.errors import GeometryError, InputError
+from skeletal.geometry.path_input import to_subpath
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ApplicationShape, Shape
@@ -177,7 +178,6 @@ def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:
     """Lateral offsets (definition units) of an application's path nodes, widened by half
     its width on either side; the width defaults to the applied stroke's thickness
     when that stroke is already in the scope (else the nodes alone count)."""
-    from skeletal.model.application import to_subpath
 
     nodes = to_subpath(shape.path, "flesh/path").nodes()
     _, py = stroke.local(nodes)

@@ -1,0 +1,36 @@
+"""The bend kernel to use: compiled (numba) for large inputs when installed, else numpy."""
+
+from __future__ import annotations
+
+import functools
+import os
+
+import numpy as np
+
+from skeletal.deform.bend import BendPath, bend
+
+#: Point count from which the compiled kernel (if numba is installed) is used.
+JIT_MIN_POINTS = 256
+
+
+def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """:func:`bend`, through the compiled kernel for large inputs when it is available.
+
+    Set the environment variable ``SKELETAL_NO_JIT=1`` to always use numpy.
+    """
+    if len(X) >= JIT_MIN_POINTS:
+        kernel = _compiled()
+        if kernel is not None:
+            return kernel(bp, X, Y)
+    return bend(bp, X, Y)
+
+
+@functools.cache
+def _compiled():
+    if os.environ.get("SKELETAL_NO_JIT"):
+        return None
+    try:
+        from skeletal.deform.bend_jit import bend_jit
+    except ImportError:
+        return None
+    return bend_jit

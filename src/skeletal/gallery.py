@@ -1,0 +1,173 @@
+"""The gallery: every figure of the paper, reproduced from documents.
+
+The documents live in ``examples/gallery/`` of the source tree (``figNN_*.json``,
+each with a ``title`` and a ``caption``). :func:`render_gallery` draws every one
+to ``NAME.svg`` and ``NAME.png`` and writes an ``index.html`` that shows each
+figure with its title, caption and the document that made it. Figures are in
+file-name order. Everything is rendered in memory first and only then written
+(atomically, file by file), so a bad document leaves no new files behind.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from skeletal.api import load, render_bytes
+from skeletal.io.atomic import write_atomic
+
+#: Where the gallery documents are, relative to the repository root.
+GALLERY_PATH = Path("examples") / "gallery"
+#: Environment variable naming another folder of gallery documents.
+GALLERY_ENV = "SKELETAL_GALLERY"
+FORMATS = (".svg", ".png")
+INDEX = "index.html"
+
+
+@dataclass(frozen=True)
+class Figure:
+    """One rendered gallery document: its file ``name`` (without ``.json``), texts,
+    canvas, the document's own text and the rendered files' bytes by extension."""
+
+    name: str
+    title: str
+    caption: str
+    canvas: dict
+    source_text: str
+    files: dict[str, bytes]
+
+
+def gallery_dir() -> Path:
+    """The folder of gallery documents: ``$SKELETAL_GALLERY`` if set, else
+    ``examples/gallery`` of the source tree this package was installed from
+    (``pip install -e .``)."""
+    env = os.environ.get(GALLERY_ENV)
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve()
+    for parent in here.parents:
+        candidate = parent / GALLERY_PATH
+        if candidate.is_dir():
+            return candidate
+    raise FileNotFoundError(2, f"no gallery documents found (looked for {GALLERY_PATH} above "
+                               f"the package; set {GALLERY_ENV} or use --source)",
+                            str(here.parent))
+
+
+def documents(source: str | os.PathLike | None = None) -> list[Path]:
+    """The gallery documents (``*.json``) of ``source`` (default :func:`gallery_dir`),
+    sorted by file name."""
+    folder = gallery_dir() if source is None else Path(source)
+    if not folder.is_dir():
+        raise FileNotFoundError(2, "not a folder of gallery documents", str(folder))
+    paths = sorted(folder.glob("*.json"), key=lambda p: p.name)
+    if not paths:
+        raise FileNotFoundError(2, "no gallery documents (*.json) found", str(folder))
+    return paths
+
+
+def render_figure(path: str | os.PathLike, *, scale: float = 1.0, tolerance: float = 0.05,
+                  formats=FORMATS) -> Figure:
+    """One gallery document rendered to ``formats`` (bytes, nothing written).
+
+    ``scale`` multiplies PNG pixels; ``tolerance`` (page units) bounds flattening,
+    bending and SVG curve fitting. The picture is computed once for all formats.
+    """
+    path = Path(path)
+    document = load(path)
+    picture = document.picture(tolerance)
+    files = {fmt: render_bytes(picture, fmt, tolerance=tolerance, scale=scale,
+                               canvas=document.canvas) for fmt in formats}
+    text = path.read_text(encoding="utf-8-sig")
+    return Figure(path.stem, document.title or path.stem, document.caption or "",
+                  dict(document.canvas), text, files)
+
+
+def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = None, *,
+                   scale: float = 1.0, tolerance: float = 0.05) -> list[Path]:
+    """Every gallery document to ``out/NAME.svg`` and ``out/NAME.png``, then
+    ``out/index.html``; the paths written, the index last."""
+    figures = [render_figure(p, scale=scale, tolerance=tolerance) for p in documents(source)]
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for figure in figures:
+        for fmt, data in figure.files.items():
+            written.append(_write(out / (figure.name + fmt), data))
+    written.append(_write(out / INDEX, index_html(figures).encode("utf-8")))
+    return written
+
+
+def write_thumbnails(out: str | os.PathLike, source: str | os.PathLike | None = None, *,
+                     width: float = 240, tolerance: float = 0.25) -> list[Path]:
+    """A PNG of every gallery document, ``width`` pixels wide, to ``out/NAME.png``."""
+    figures = []
+    for path in documents(source):
+        scale = width / float(load(path).canvas.get("width", width))
+        figures.append(render_figure(path, scale=scale, tolerance=tolerance, formats=(".png",)))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    return [_write(out / (f.name + ".png"), f.files[".png"]) for f in figures]
+
+
+def _write(path: Path, data: bytes) -> Path:
+    try:
+        write_atomic(path, data)
+    except OSError as e:
+        raise OSError(e.errno, e.strerror or str(e), str(path)) from e
+    return path
+
+
+# -- the index page ------------------------------------------------------------------
+
+_STYLE = """
+body { font: 16px/1.45 system-ui, sans-serif; color: #222; background: #f6f5f2;
+       margin: 0 auto; max-width: 1000px; padding: 1em 1.5em 4em; }
+h1 { font-weight: 600; }
+nav ol { columns: 2; padding-left: 1.5em; }
+figure { background: #fff; margin: 2.5em 0; padding: 1em 1.2em; border-radius: 6px;
+         box-shadow: 0 1px 3px rgba(0, 0, 0, .12); }
+figure h2 { font-size: 1.15em; margin: 0 0 .6em; }
+figure img { display: block; max-width: 100%; height: auto; border: 1px solid #e4e2dc; }
+figcaption { margin: .7em 0; }
+.files { font-size: .9em; color: #666; }
+details { margin-top: .6em; }
+summary { cursor: pointer; color: #555; }
+pre { background: #f3f2ee; padding: .8em; overflow: auto; max-height: 28em;
+      font-size: 12px; line-height: 1.35; }
+"""
+
+
+def index_html(figures: list[Figure]) -> str:
+    """The gallery page: every figure's PNG with its title, caption, files and document."""
+    e = html.escape
+    toc = "\n".join(f'<li><a href="#{e(f.name)}">{e(f.title)}</a></li>' for f in figures)
+    parts = [
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+        "<title>Skeletal strokes — the gallery</title>\n"
+        f"<style>{_STYLE}</style>\n</head>\n<body>\n"
+        "<h1>Skeletal strokes — the gallery</h1>\n"
+        "<p>The figures of Hsu, Lee &amp; Wiseman, <i>Skeletal Strokes</i> (1993), "
+        "redrawn from documents in <code>examples/gallery/</code>. Each picture is "
+        "rendered from the JSON document shown below it.</p>\n"
+        f"<nav><ol>\n{toc}\n</ol></nav>\n"
+    ]
+    for f in figures:
+        width = f.canvas.get("width")
+        height = f.canvas.get("height")
+        size = f' width="{width:g}" height="{height:g}"' if width and height else ""
+        parts.append(
+            f'<figure id="{e(f.name)}">\n<h2>{e(f.title)}</h2>\n'
+            f'<a href="{e(f.name)}.svg"><img src="{e(f.name)}.png"{size} '
+            f'alt="{e(f.title)}"></a>\n'
+            f"<figcaption>{e(f.caption)}</figcaption>\n"
+            f'<div class="files"><a href="{e(f.name)}.svg">{e(f.name)}.svg</a> · '
+            f'<a href="{e(f.name)}.png">{e(f.name)}.png</a></div>\n'
+            f"<details><summary>The document: {e(f.name)}.json</summary>\n"
+            f"<pre><code>{e(f.source_text)}</code></pre>\n</details>\n</figure>\n"
+        )
+    parts.append("</body>\n</html>\n")
+    return "".join(parts)
