@@ -24,6 +24,8 @@ GALLERY_PATH = Path("examples") / "gallery"
 GALLERY_ENV = "SKELETAL_GALLERY"
 FORMATS = (".svg", ".png")
 INDEX = "index.html"
+#: Size budget of one thumbnail PNG, in bytes.
+THUMBNAIL_BYTES = 30_000
 
 
 @dataclass(frozen=True)
@@ -46,14 +48,12 @@ def gallery_dir() -> Path:
     env = os.environ.get(GALLERY_ENV)
     if env:
         return Path(env)
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        candidate = parent / GALLERY_PATH
-        if candidate.is_dir():
-            return candidate
-    raise FileNotFoundError(2, f"no gallery documents found (looked for {GALLERY_PATH} above "
-                               f"the package; set {GALLERY_ENV} or use --source)",
-                            str(here.parent))
+    root = Path(__file__).resolve().parents[2]  # src/skeletal/gallery.py -> the repository
+    candidate = root / GALLERY_PATH
+    if candidate.is_dir():
+        return candidate
+    raise FileNotFoundError(2, f"no gallery documents here (an installed copy without its "
+                               f"source tree? set {GALLERY_ENV} or use --source)", str(candidate))
 
 
 def documents(source: str | os.PathLike | None = None) -> list[Path]:
@@ -101,15 +101,41 @@ def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = No
 
 
 def write_thumbnails(out: str | os.PathLike, source: str | os.PathLike | None = None, *,
-                     width: float = 240, tolerance: float = 0.25) -> list[Path]:
-    """A PNG of every gallery document, ``width`` pixels wide, to ``out/NAME.png``."""
-    figures = []
+                     width: float = 240, tolerance: float = 0.25,
+                     max_bytes: int = THUMBNAIL_BYTES) -> list[Path]:
+    """A PNG of every gallery document, ``width`` pixels wide, to ``out/NAME.png``.
+
+    A thumbnail larger than ``max_bytes`` (noisy ones: IFS point clouds) has its
+    colour channels posterized, in ever coarser steps, until it fits or the step
+    reaches 32 levels.
+    """
+    thumbs = []
     for path in documents(source):
         scale = width / float(load(path).canvas.get("width", width))
-        figures.append(render_figure(path, scale=scale, tolerance=tolerance, formats=(".png",)))
+        fig = render_figure(path, scale=scale, tolerance=tolerance, formats=(".png",))
+        thumbs.append((fig.name, _within(fig.files[".png"], max_bytes)))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    return [_write(out / (f.name + ".png"), f.files[".png"]) for f in figures]
+    return [_write(out / (name + ".png"), data) for name, data in thumbs]
+
+
+def _within(png: bytes, max_bytes: int) -> bytes:
+    """``png`` itself if it is small enough, else posterized until it is (see above)."""
+    if len(png) <= max_bytes:
+        return png
+    import numpy as np
+    import skia
+
+    rgba = skia.Image.MakeFromEncoded(png).toarray(colorType=skia.kRGBA_8888_ColorType)
+    for step in (4, 8):
+        levels = (rgba.astype(np.int32) // step) * step + step // 2
+        levels[..., 3] = rgba[..., 3]
+        image = skia.Image.fromarray(np.clip(levels, 0, 255).astype(np.uint8),
+                                     colorType=skia.kRGBA_8888_ColorType)
+        data = bytes(image.encodeToData())
+        if len(data) <= max_bytes:
+            break
+    return data
 
 
 def _write(path: Path, data: bytes) -> Path:
