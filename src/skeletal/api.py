@@ -9,9 +9,9 @@ from pathlib import Path
 
 from skeletal.errors import InputError
 from skeletal.io.atomic import write_atomic
+from skeletal.io.checks import NonFinite
 from skeletal.io.document import Document, load_svg_definition, parse_definition, parse_document
 from skeletal.io.geometry_json import picture_to_geometry
-from skeletal.io.items import NonFinite
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
 from skeletal.render.raster import render_pdf, render_png
@@ -22,7 +22,7 @@ FORMATS = (".svg", ".json", ".png", ".pdf")
 
 def read_json(path: str | os.PathLike):
     """The JSON value of a file; ``NaN``/``Infinity`` literals are kept as
-    :class:`~skeletal.io.items.NonFinite` so that validation reports them.
+    :class:`~skeletal.io.checks.NonFinite` so that validation reports them.
 
     Raises ``InputError`` naming the file, line and column of malformed JSON,
     and ``OSError`` if the file cannot be read.

@@ -15,11 +15,8 @@ import numpy as np
 
 from skeletal.deform.apply import apply
 from skeletal.errors import GeometryError, InputError, PathDataError, ValidationError
-from skeletal.io.items import (
+from skeletal.io.checks import (
     INVALID,
-    LIBRARY_PREFIX,
-    ApplicationSpec,
-    ItemContext,
     Problem,
     Problems,
     child,
@@ -31,12 +28,11 @@ from skeletal.io.items import (
     nonzero,
     number,
     obj,
-    parse_items,
     point,
     positive,
-    topology,
     unit_interval,
 )
+from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
