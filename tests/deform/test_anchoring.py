@@ -160,3 +160,22 @@ def test_backface_hiding_changes_at_predicted_delta():
             assert ("#8ac" in visible) == (front_width > 0)
         # nothing is ever drawn reversed
         assert np.all(out.signed_areas() > -1e-9)
+
+
+def test_width_profile_does_not_move_anchor_origins():
+    """With a tapering width an end-anchored feature stays at the end, scaled by the local K."""
+    anchors = (Anchor("end", (100.0, 0.0)), Anchor("mid", (50.0, 0.0)))
+    tip = np.array([[96, -3], [100, 0], [96, 3]], float)
+    dot = np.array([[49, -1], [51, -1], [51, 1], [49, 1]], float)
+    stroke = Stroke.create([[0, 0], [100, 0]], [PointsShape(tip, 0.1, anchor="end"),
+                                                PointsShape(dot, 0.1, anchor="mid")],
+                           thickness=10.0, anchors=anchors)
+    out = apply(Application(stroke, "M0 0 L400 0", width=10.0,
+                            width_profile=[[0, 1], [1, 0.5]]))
+    got_tip, got_dot = out.ring(0), out.ring(1)
+    # the tip's anchor-origin sits at the path's end; the local width there is 0.5
+    np.testing.assert_allclose(got_tip, np.column_stack([400 + 0.5 * (tip[:, 0] - 100),
+                                                         0.5 * tip[:, 1]]), atol=1e-9)
+    f = 1 - 0.5 * 0.5
+    np.testing.assert_allclose(got_dot, np.column_stack([200 + f * (dot[:, 0] - 50),
+                                                         f * dot[:, 1]]), atol=1e-9)

@@ -75,9 +75,11 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
     """Straight-frame ``X``, ``Y`` before width/shear, and per-point weight ``g``.
 
     Plain points: ``X = x·s``, ``Y = y·t·K`` within their section. Anchored
-    points: ``P = K·(p + āⁿ·Δ)`` (relative to the section start) with ``K``
-    taken from the width at the anchor-origin's own place; ``|K|`` along the
-    path, signed ``K`` across it (negative widths flip, never reverse).
+    points: ``P = K·(p + āⁿ·Δ)`` (relative to the section start); with a width
+    profile, the anchor-origin stays at its place ``K·(aⁿ + āⁿ·Δ)`` along the
+    path and the local ``K`` (the width at that place) scales the distance
+    ``p − aⁿ`` from it and the whole lateral offset; ``|K|`` along the path,
+    signed ``K`` across it (negative widths flip, never reverse).
     ``g`` is 1 where the width profile still has to act, 0 where it is
     already inside the anchored point's ``K``.
     """
@@ -103,7 +105,8 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
         k = np.full(len(ids), K)
         if app.width_profile is not None:
             k = K * app.width_profile(place / sec.R[-1])
-        X[~plain] = sec.R[i] + np.abs(k) * (px[~plain] - sec.r[i] + abar[:, 0] * d)
+        # the anchor-origin keeps its place; the local width scales distances from it
+        X[~plain] = place + np.abs(k) * (px[~plain] - key_x)
         Y[~plain] = k * (py[~plain] + abar[:, 1] * d)
     return X, Y, plain.astype(np.float64)
 
