@@ -12,9 +12,8 @@ Times are the best of several repeats.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
+from bench_bend import best
 
 from skeletal.deform.apply import apply
 from skeletal.geometry.svgpath import parse_path
@@ -77,15 +76,6 @@ def plain_chaos_game(matrices, probabilities, points, chains, burn_in, seed=0):
             out[kept:kept + take] = p[:take]
             kept += take
     return out
-
-
-def best(fn, repeats=5):
-    times = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return min(times)
 
 
 def main() -> None:

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skeletal.deform.refine import partition_cuts
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 
@@ -139,16 +140,8 @@ def _crossings(corners, split_x, partitions, along: int) -> np.ndarray:
         other = np.full_like(a, b)
         s, t = (a, other) if along == 0 else (other, a)
         x = split_x(_bilinear(corners, s, t))
-        x0, x1 = x[:-1], x[1:]
-        lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
-        k0 = np.searchsorted(partitions, lo, side="left")
-        k1 = np.searchsorted(partitions, hi, side="right")  # a crossing at a sample counts
-        cnt = np.maximum(k1 - k0, 0)
-        seg = np.repeat(np.arange(len(x0)), cnt)
-        kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[seg]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = (partitions[kk] - x0[seg]) / (x1[seg] - x0[seg])
-        f = np.clip(np.nan_to_num(f, nan=0.5), 0.0, 1.0)
+        # a crossing at a sample counts
+        seg, f = partition_cuts(x[:-1], x[1:], partitions, at_ends=True)
         out.append(a[seg] + f * (a[1] - a[0]))
     return np.concatenate(out)
 

@@ -48,16 +48,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     mapped = mapping(pts)
 
     # 1. partition boundaries crossed by each edge
-    xa, xb = split_x(a), split_x(b)
-    lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
-    k0 = np.searchsorted(partitions, lo, side="right")
-    k1 = np.searchsorted(partitions, hi, side="left")
-    cnt = np.maximum(k1 - k0, 0)
-    rep = np.repeat(np.arange(len(e)), cnt)
-    kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tcut = (partitions[kk] - xa[rep]) / (xb[rep] - xa[rep])
-    tcut = np.clip(np.nan_to_num(tcut, nan=0.5), 0.0, 1.0)
+    rep, tcut = partition_cuts(split_x(a), split_x(b), partitions)
     # pieces: sorted breakpoints per edge including 0 and 1
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
     tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
@@ -128,3 +119,21 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
 def _order(major: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Indices sorting by integer ``major`` then ``t`` in [0, 1] (one float key, stable)."""
     return np.argsort(major + 0.5 * t, kind="stable")
+
+
+def partition_cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, *,
+                   at_ends: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Where the straight pieces ``xa[i] → xb[i]`` cross the sorted ``partitions``.
+
+    Returns the piece index and the fraction ``t`` in [0, 1] of every crossing,
+    pieces in order; a partition exactly at an end counts only if ``at_ends``.
+    """
+    lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
+    k0 = np.searchsorted(partitions, lo, side="left" if at_ends else "right")
+    k1 = np.searchsorted(partitions, hi, side="right" if at_ends else "left")
+    cnt = np.maximum(k1 - k0, 0)
+    rep = np.repeat(np.arange(len(xa)), cnt)
+    kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (partitions[kk] - xa[rep]) / (xb[rep] - xa[rep])
+    return rep, np.clip(np.nan_to_num(t, nan=0.5), 0.0, 1.0)
