@@ -44,6 +44,8 @@ class BendPath:
     ``b1 = B_{j+1}·N``; ``limit_pos``/``limit_neg`` (per vertex) bound the
     lateral offset on the ``Y > 0`` / ``Y < 0`` side at that vertex's bisector,
     the smaller of the two adjacent segments' no-fold limits there.
+    ``buckets`` (``4·M``) is the segment at the start of each equal arc-length
+    bucket, for a fast segment lookup.
     """
 
     points: np.ndarray
@@ -60,6 +62,7 @@ class BendPath:
     b1: np.ndarray
     limit_pos: np.ndarray
     limit_neg: np.ndarray
+    buckets: np.ndarray
 
     @property
     def length(self) -> float:
@@ -136,7 +139,10 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
         kind = np.where((kind == MITRE) & past, BEVEL, kind)
         code[1:-1] = np.where(c[1:-1], kind, SMOOTH)
     lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1, code)
-    arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg)
+    nb = 4 * M
+    buckets = np.clip(np.searchsorted(S, np.arange(nb) * (S[-1] / nb), side="right") - 1,
+                      0, M - 1).astype(np.int64)
+    arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg, buckets)
     return BendPath(*(_ro(a) for a in arrays))
 
 

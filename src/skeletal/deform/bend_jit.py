@@ -90,13 +90,5 @@ def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     Y = np.ascontiguousarray(Y, dtype=np.float64)
     out = np.empty((len(X), 2))
     _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, _buckets(bp), out)
+            bp.limit_pos, bp.limit_neg, bp.buckets, out)
     return out
-
-
-def _buckets(bp: BendPath) -> np.ndarray:
-    """Segment index at the start of each of ``4·M`` equal arc-length buckets."""
-    nb = 4 * bp.segment_count
-    edges = np.arange(nb) * (bp.length / nb)
-    j = np.searchsorted(bp.S, edges, side="right") - 1
-    return np.clip(j, 0, bp.segment_count - 1).astype(np.int64)
