@@ -395,10 +395,6 @@ CASES = {
     "missing image file": (_set(("items", 0), {"type": "image", "href": "nowhere.png", "x": 0,
                                                "y": 0, "width": 1, "height": 1}),
                            "/items/0/href", 'cannot read image file "nowhere.png"'),
-    "flesh of applications needs thickness": (
-        lambda d: (d["strokes"].update({"t": {"backbone": [[0, 0], [1, 0]], "flesh": [
-            {"type": "application", "stroke": "s", "path": "M 0 0 L 1 0"}]}})),
-        "/strokes/t/thickness", "give a thickness"),
 }
 
 
@@ -470,3 +466,21 @@ def test_picture_errors_name_the_item(monkeypatch):
     monkeypatch.setattr(document_module, "apply", fail)
     with pytest.raises(InputError, match=r"^doc.json: /items/1: width: went wrong$"):
         d.picture()
+
+
+def test_a_flesh_of_applications_takes_its_default_thickness_from_the_applied_stroke():
+    """Strokes are built after the strokes they apply, whatever their order in the file."""
+    doc = base()
+    doc["strokes"] = {"t": {"backbone": [[0, 0], [1, 0]], "flesh": [
+        {"type": "application", "stroke": "s", "path": "M 0 0 L 1 0"}]}, **doc["strokes"]}
+    built = parse_document(doc).strokes
+    assert built["t"].thickness == pytest.approx(built["s"].thickness)
+
+
+def test_strokes_in_a_cycle_report_only_the_cycle():
+    doc = base()
+    for a, b in (("a", "b"), ("b", "a")):
+        doc["strokes"][a] = {"backbone": [[0, 0], [1, 0]], "flesh": [
+            {"type": "application", "stroke": b, "path": "M 0 0 L 1 0"}]}
+    (pointer, message), = problems(doc)
+    assert "cycle" in message and "a → b → a" in message

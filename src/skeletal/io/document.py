@@ -256,14 +256,16 @@ def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None) -> dic
         definition = parse_definition_parts(p, value, pointer, names, base)
         if len(p) == before:
             parsed[name] = definition
+    before = len(p)
     check_references(p, parsed)
+    if len(p) > before:
+        return {}  # strokes that apply each other in a cycle cannot be built
     scope: dict[str, Stroke] = {}
     strokes = {}
-    for name, d in parsed.items():
-        stroke = _create(p, name, d, scope)
+    for name in _dependency_order(parsed):
+        stroke = _create(p, name, parsed[name], scope)
         if stroke is not None:
-            strokes[name] = stroke
-    scope.update(strokes)
+            strokes[name] = scope[name] = stroke
     for d in parsed.values():
         for target, pointer in d.refs:
             if target.startswith(LIBRARY_PREFIX) and target not in scope:
@@ -271,6 +273,26 @@ def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None) -> dic
                 if stroke is not None:
                     scope[target] = stroke
     return strokes
+
+
+def _dependency_order(defs: dict[str, _Definition]) -> list[str]:
+    """Stroke names with every stroke after the strokes its flesh applies (no cycles here),
+    so that a default thickness can use the applied strokes' thicknesses."""
+    order: list[str] = []
+    seen: set[str] = set()
+
+    def visit(name: str) -> None:
+        if name in seen:
+            return
+        seen.add(name)
+        for target, _ in defs[name].refs:
+            if target != name and target in defs:
+                visit(target)
+        order.append(name)
+
+    for name in defs:
+        visit(name)
+    return order
 
 
 def _create(p: Problems, name: str, d: _Definition, scope: dict) -> Stroke | None:
