@@ -134,28 +134,26 @@ def _field(ctx: ItemContext, value: dict, pointer: str, key: str, check: Callabl
 
 
 def _polygon(ctx: ItemContext, value: dict, pointer: str):
-    _keys(ctx, value, pointer, ("points",), backface=True)
-    pts = _field(ctx, value, pointer, "points", points, 3)
-    style = parse_style(ctx, value, pointer, closed=True)
-    anchor = _anchor(ctx, value, pointer, None if pts is INVALID else len(pts), style)
-    face = _backface(ctx, value, pointer, closed=True)
-    if invalid(pts, anchor):
-        return INVALID
-    if len(pts) > 3 and np.array_equal(pts[0], pts[-1]):  # an explicitly repeated first point
-        pts = pts[:-1]
-        anchor = anchor[:-1] if isinstance(anchor, tuple) else anchor
-    return PathShape((Subpath.polyline(pts, closed=True),), style, anchor, face)
+    return _straight(ctx, value, pointer, closed=True)
 
 
 def _polyline(ctx: ItemContext, value: dict, pointer: str):
+    return _straight(ctx, value, pointer, closed=False)
+
+
+def _straight(ctx: ItemContext, value: dict, pointer: str, closed: bool):
+    """A polygon (closed, ≥ 3 points) or polyline (open, ≥ 2 points)."""
     _keys(ctx, value, pointer, ("points",), backface=True)
-    pts = _field(ctx, value, pointer, "points", points, 2)
-    style = parse_style(ctx, value, pointer, closed=False)
+    pts = _field(ctx, value, pointer, "points", points, 3 if closed else 2)
+    style = parse_style(ctx, value, pointer, closed=closed)
     anchor = _anchor(ctx, value, pointer, None if pts is INVALID else len(pts), style)
-    face = _backface(ctx, value, pointer, closed=False)
+    face = _backface(ctx, value, pointer, closed=closed)
     if invalid(pts, anchor):
         return INVALID
-    return PathShape((Subpath.polyline(pts),), style, anchor, face)
+    if closed and len(pts) > 3 and np.array_equal(pts[0], pts[-1]):  # a repeated first point
+        pts = pts[:-1]
+        anchor = anchor[:-1] if isinstance(anchor, tuple) else anchor
+    return PathShape((Subpath.polyline(pts, closed=closed),), style, anchor, face)
 
 
 def _path(ctx: ItemContext, value: dict, pointer: str):
