@@ -95,7 +95,7 @@ def test_relative_files_are_read_from_the_document_folder(tmp_path, monkeypatch)
     monkeypatch.chdir(tmp_path)
     (image,) = skeletal.load(path).items
     assert image.pixels.shape == (2, 2, 4)
-    with pytest.raises(ValidationError, match='cannot read image file "dot.png"'):
+    with pytest.raises(ValidationError, match='"dot.png": cannot read the image file'):
         skeletal.load(doc)  # a dict: relative to the working directory
 
 

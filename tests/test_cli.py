@@ -174,7 +174,8 @@ def test_render_bad_document(capsys, tmp_path, name):
 
 
 @pytest.mark.parametrize("argv, fragment", [
-    (["render", "{tmp}/nowhere.json", "-o", "{tmp}/out.svg"], "nowhere.json: No such file"),
+    (["render", "{tmp}/nowhere.json", "-o", "{tmp}/out.svg"],
+     "nowhere.json: cannot read the JSON file: No such file"),
     (["render", str(EXAMPLE), "-o", "{tmp}/out.gif"], "expected an output name ending in"),
     (["render", str(EXAMPLE), "-o", "{tmp}/out.png", "--scale", "0"], "scale"),
     (["render", str(EXAMPLE), "-o", "{tmp}/out.svg", "--tolerance", "-1"], "tolerance"),

@@ -7,11 +7,21 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
+
 from skeletal.errors import InputError
 from skeletal.io.atomic import write_atomic
-from skeletal.io.checks import NonFinite
-from skeletal.io.document import Document, load_svg_definition, parse_definition, parse_document
+from skeletal.io.checks import NonFinite, parse_int
+from skeletal.io.document import (
+    Document,
+    load_svg_definition,
+    located,
+    parse_definition,
+    parse_document,
+)
+from skeletal.io.files import read_input
 from skeletal.io.geometry_json import picture_to_geometry
+from skeletal.limits import work_budget
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
 from skeletal.render.raster import render_pdf, render_png
@@ -25,17 +35,18 @@ def read_json(path: str | os.PathLike):
     :class:`~skeletal.io.checks.NonFinite` so that validation reports them.
 
     Raises ``InputError`` naming the file, line and column of malformed JSON,
-    and ``OSError`` if the file cannot be read.
+    or naming the file if it cannot be read, is not a regular file or is too
+    large (:mod:`skeletal.io.files`).
     """
     path = Path(path)
-    raw = path.read_bytes()
+    raw = read_input(path, "JSON")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
         raise InputError(f"expected UTF-8 text, got byte 0x{raw[e.start]:02x} at offset "
                          f"{e.start}", str(path)) from None
     try:
-        return json.loads(text, parse_constant=NonFinite)
+        return json.loads(text, parse_constant=NonFinite, parse_int=parse_int)
     except json.JSONDecodeError as e:
         raise InputError(f"invalid JSON at line {e.lineno}, column {e.colno}: {e.msg}",
                          str(path)) from None
@@ -43,20 +54,24 @@ def read_json(path: str | os.PathLike):
         raise InputError("invalid JSON: nested too deeply", str(path)) from None
 
 
-def load(source) -> Document:
+def load(source, *, limit: float | str | None = None) -> Document:
     """A checked :class:`Document` from a file name or an already parsed dict.
 
     Relative file names inside a document file are resolved against its
-    folder (for a dict: against the working directory). Raises
-    ``ValidationError`` listing every problem, ``InputError`` for malformed
-    JSON and ``OSError`` for unreadable files.
+    folder (for a dict: against the working directory). Images are decoded
+    within the work budget ``limit`` (bytes, or text such as ``"4G"``; default
+    1 GB, see :mod:`skeletal.limits`). Raises ``ValidationError`` listing every
+    problem, ``InputError`` for malformed JSON or a file that cannot be read
+    (naming the file).
     """
-    if isinstance(source, dict):
-        return parse_document(source)
-    if not isinstance(source, str | os.PathLike):
-        raise InputError(f"expected a file name or a dict, got {type(source).__name__}", "load")
-    path = Path(source)
-    return parse_document(read_json(path), base_dir=path.parent, source=str(path))
+    with work_budget(limit), np.errstate(all="ignore"):
+        if isinstance(source, dict):
+            return parse_document(source)
+        if not isinstance(source, str | os.PathLike):
+            raise InputError(f"expected a file name or a dict, got {type(source).__name__}",
+                             "load")
+        path = Path(source)
+        return parse_document(read_json(path), base_dir=path.parent, source=str(path))
 
 
 def load_stroke(source, name: str | None = None) -> Stroke:
@@ -91,15 +106,28 @@ def _pick(strokes: dict[str, Stroke], name: str | None, where: str | None) -> St
 
 
 def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True, tolerance: float = 0.05,
-           scale: float = 1.0, canvas: dict | None = None) -> bytes:
+                 scale: float = 1.0, canvas: dict | None = None,
+                 limit: float | str | None = None) -> bytes:
     """The bytes of ``obj`` as ``fmt`` (``.svg``, ``.json``, ``.png`` or ``.pdf``).
 
     A Document is drawn on its own canvas unless ``canvas`` is given; a
     Picture on ``canvas`` or, without one, on its bounds plus a margin.
     ``tolerance`` (page units) bounds flattening, bending and SVG curve
     fitting; ``fit`` writes fitted cubics instead of polylines in SVG;
-    ``scale`` multiplies PNG pixels and PDF points.
+    ``scale`` multiplies PNG pixels and PDF points. The work (points,
+    triangles, pixels) is estimated before it is done and refused with
+    ``LimitError`` past ``limit`` (bytes or text such as ``"4G"``; default 1 GB).
     """
+    with work_budget(limit), np.errstate(all="ignore"):
+        return _render_bytes(obj, fmt, fit=fit, tolerance=tolerance, scale=scale,
+                             canvas=canvas)
+
+
+def _render_bytes(obj, fmt: str, *, fit: bool, tolerance: float, scale: float,
+                  canvas: dict | None) -> bytes:
+    if not isinstance(fmt, str):
+        raise InputError(f"expected a format such as \".svg\", got {type(fmt).__name__}",
+                         "format")
     fmt = fmt.lower()
     _positive(tolerance, "tolerance")
     _positive(scale, "scale")
@@ -108,11 +136,30 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True, toleran
                          f"{fmt or 'no extension'}", "output")
     if isinstance(obj, Document):
         picture = obj.picture(tolerance)
-        canvas = obj.canvas if canvas is None else canvas
+        if canvas is None:
+            try:
+                return _encode(picture, fmt, obj.canvas, fit, tolerance, scale)
+            except InputError as e:
+                raise _on_canvas(e, obj.source) from e
     elif isinstance(obj, Picture):
         picture = obj
     else:
         raise InputError(f"expected a Document or a Picture, got {type(obj).__name__}", "save")
+    return _encode(picture, fmt, canvas, fit, tolerance, scale)
+
+
+def _on_canvas(error: InputError, source: str | None) -> InputError:
+    """A rendering error of a document's canvas, placed by file and JSON pointer."""
+    where = error.where or ""
+    if not where.startswith("canvas"):
+        return located(error, "/canvas", source)
+    pointer = "/" + where
+    cls = type(error) if type(error).__init__ is InputError.__init__ else InputError
+    return cls(error.message, f"{source}: {pointer}" if source else pointer)
+
+
+def _encode(picture: Picture, fmt: str, canvas: dict | None, fit: bool, tolerance: float,
+            scale: float) -> bytes:
     if fmt == ".svg":
         return picture_to_svg(picture, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":
@@ -128,13 +175,16 @@ def _positive(value, name: str) -> None:
 
 
 def save(obj: Document | Picture, path: str | os.PathLike, *, fit: bool = True,
-         tolerance: float = 0.05, scale: float = 1.0, canvas: dict | None = None) -> None:
+         tolerance: float = 0.05, scale: float = 1.0, canvas: dict | None = None,
+         limit: float | str | None = None) -> None:
     """Write ``obj`` to ``path`` in the format its extension names (see :func:`render_bytes`).
 
     The file is written atomically: on any error it is left as it was.
     """
+    if not isinstance(path, str | os.PathLike):
+        raise InputError(f"expected a file name, got {type(path).__name__}", "path")
     data = render_bytes(obj, Path(path).suffix, fit=fit, tolerance=tolerance, scale=scale,
-                        canvas=canvas)
+                        canvas=canvas, limit=limit)
     try:
         write_atomic(path, data)
     except OSError as e:

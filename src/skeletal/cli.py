@@ -22,6 +22,7 @@ from skeletal.errors import InputError, SkeletalError, ValidationError
 from skeletal.geometry.path_input import to_subpath
 from skeletal.io.document import load_svg_definition
 from skeletal.io.items import LIBRARY_PREFIX
+from skeletal.limits import DEFAULT_LIMIT, format_bytes, parse_limit, work_budget
 from skeletal.model.application import JOINTS, STYLES, Application
 from skeletal.model.picture import Picture
 
@@ -128,6 +129,20 @@ def _output_options(parser: argparse.ArgumentParser) -> None:
                         help="largest geometric error, in page units")
     parser.add_argument("--no-fit", dest="fit", action="store_false",
                         help="write polylines to SVG instead of fitted curves")
+    _limit_option(parser)
+
+
+def _limit_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--limit", type=_limit, default=None, metavar="SIZE",
+                        help="work budget of the document, as estimated memory, e.g. 4G "
+                             f"(default {format_bytes(DEFAULT_LIMIT)}; DESIGN §9)")
+
+
+def _limit(text: str) -> float:
+    try:
+        return parse_limit(text)
+    except InputError as e:
+        raise argparse.ArgumentTypeError(e.message) from None
 
 
 def _render(args) -> None:
@@ -217,11 +232,18 @@ def error_line(error: BaseException) -> str:
     return " ".join(str(error).split())
 
 
+#: Exit status of an internal error (a bug: never the input's fault).
+INTERNAL_ERROR = 70
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status."""
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status:
+    0, 2 for bad input (one line naming the file and the place), or
+    :data:`INTERNAL_ERROR` for a bug (one line, no traceback)."""
     try:
         args = _parser().parse_args(argv)
-        with warnings.catch_warnings(record=True) as caught:
+        with warnings.catch_warnings(record=True) as caught, np.errstate(all="ignore"), \
+                work_budget(getattr(args, "limit", None)):
             warnings.simplefilter("always")
             args.run(args)
         for w in caught:
@@ -234,4 +256,8 @@ def main(argv: list[str] | None = None) -> int:
     except (SkeletalError, OSError, RecursionError) as e:
         print(f"skeletal: error: {error_line(e)}", file=sys.stderr)
         return 2
+    except Exception as e:  # a bug; reported in one line, never as a traceback
+        print(f"skeletal: internal error: {type(e).__name__}: {' '.join(str(e).split())[:300]}",
+              file=sys.stderr)
+        return INTERNAL_ERROR
     return 0

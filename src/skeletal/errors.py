@@ -51,3 +51,13 @@ class ValidationError(InputError):
 
 class RecursionLimitError(InputError):
     """A recursive or higher-order stroke whose expansion is unbounded or too large."""
+
+
+class LimitError(InputError):
+    """Work past the document's budget or a number past the magnitude bound (DESIGN §9);
+    the message says what the work needs and how to raise the budget."""
+
+
+class InputFileError(InputError, OSError):
+    """An input file that cannot be read, is not a regular file or is too large; ``where``
+    is the file name. Also an ``OSError``, for callers that catch those."""

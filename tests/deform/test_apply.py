@@ -216,11 +216,10 @@ def test_far_flesh_along_an_arc_stays_within_tolerance_to_the_ends(joint):
     assert hausdorff(out, exact) <= tol
 
 
-def test_an_absurd_tolerance_is_refused_not_a_hang(monkeypatch):
-    import skeletal.deform.refine as refine_module
-    from skeletal.errors import GeometryError
+def test_an_absurd_tolerance_is_refused_not_a_hang():
+    from skeletal.errors import LimitError
+    from skeletal.limits import work_budget
 
-    monkeypatch.setattr(refine_module, "MAX_POINTS", 5_000)
     stroke = poly_stroke([np.array([[0, -5], [100, -5], [100, 5], [0, 5]], float)], thickness=10)
-    with pytest.raises(GeometryError, match="larger tolerance"):
+    with pytest.raises(LimitError, match="larger tolerance"), work_budget(5_000 * 160):
         apply(Application(stroke, "M0 0 C 50 -80 150 80 200 0", width=400.0, tolerance=1e-6))

@@ -394,7 +394,7 @@ CASES = {
                              "/strokes/library:x", 'does not start with "library:"'),
     "missing image file": (_set(("items", 0), {"type": "image", "href": "nowhere.png", "x": 0,
                                                "y": 0, "width": 1, "height": 1}),
-                           "/items/0/href", 'cannot read image file "nowhere.png"'),
+                           "/items/0/href", '"nowhere.png": cannot read the image file'),
 }
 
 

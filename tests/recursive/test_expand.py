@@ -13,12 +13,12 @@ from shapely.geometry import LineString
 
 from skeletal.deform.apply import apply
 from skeletal.deform.higher import flesh_picture
-from skeletal.errors import InputError, RecursionLimitError
+from skeletal.errors import InputError, LimitError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.shapes import ApplicationShape
-from skeletal.recursive.expand import MAX_VERTICES, mix_white
+from skeletal.recursive.expand import mix_white
 from skeletal.recursive.ifs import frame_matrices
 from tests.recursive.helpers import compose, recursive_stroke
 
@@ -121,11 +121,11 @@ def test_expansion_past_the_limit_is_refused_quickly():
                 np.array([[0.4, 0.0, 0.3], [0.0, 0.4, 0.3]])]
     stroke = recursive_stroke(matrices, {"mode": "expand", "depth": 14}, extra=[twig()])
     start = time.perf_counter()
-    with pytest.raises(RecursionLimitError, match="depth 14") as info:
+    with pytest.raises(LimitError, match="depth 14") as info:
         flesh_picture(stroke, 0.01)
     assert time.perf_counter() - start < 2.0
     assert f"{4 * sum(3**k for k in range(15)):,}" in str(info.value)
-    assert f"{MAX_VERTICES:,}" in str(info.value)
+    assert "--limit" in str(info.value)
 
 
 def test_expand_needs_a_condensation_set():

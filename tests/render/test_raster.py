@@ -424,7 +424,9 @@ def test_draw_paints_into_any_skia_canvas():
     ],
 )
 def test_absurd_sizes_raise(render, canvas, scale):
-    with pytest.raises(InputError, match="megapixels"):
+    # a PNG's pixels are charged to the work budget; a PDF page has a fixed bound
+    with pytest.raises(InputError, match="pixels.*--limit" if render is render_png
+                       else "megapixels"):
         render(picture_of(SCENES["opacity"]), canvas, scale=scale)
 
 

@@ -12,6 +12,7 @@ from skeletal.deform.kernel import bend_many
 from skeletal.deform.refine import refine
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
+from skeletal.limits import charge, check_magnitude
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
 
@@ -92,6 +93,7 @@ def apply(app: Application) -> Picture:
     flesh = flesh_picture(stroke, _definition_tolerance(app, sec))
     if flesh.shape_count == 0:
         return flesh
+    charge(len(flesh.coords), "points", None, "bending the flesh")
     px, py = stroke.local(flesh.coords)
     X, Y, g = anchored_frame(stroke, app, sec, px, py, flesh.anchors)
     theta = normal_angle(bp)
@@ -115,6 +117,7 @@ def apply(app: Application) -> Picture:
         (1 - _PATH_SHARE) * app.tolerance,
         frame=lambda xy, ids: np.stack(
             anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1))
+    check_magnitude(coords, None, "the bent stroke")
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
     return _hide_backfaces(flesh, out)
 

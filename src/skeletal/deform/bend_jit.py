@@ -1,6 +1,12 @@
 """Optional compiled bend kernel (numba): the same mapping as :func:`bend.bend`, one
 loop per point. Used for large point sets when numba is installed
 (``pip install skeletal[fast]``); results agree with the numpy kernel to 1e-9.
+
+The compiled loop indexes arrays without bounds checks, so :func:`bend_jit`
+checks its preconditions before the call (finite inputs of equal length,
+frame arrays of consistent shapes, bucket entries that are segment indices),
+and the loop itself clamps the bucket index before converting it to an
+integer; division follows IEEE rules (``error_model="numpy"``), never raising.
 """
 
 from __future__ import annotations
@@ -11,9 +17,10 @@ import numba
 import numpy as np
 
 from skeletal.deform.bend import BEVEL, ROUND, BendPath
+from skeletal.errors import GeometryError
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
+@numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
             out):  # pragma: no cover
     M = Lseg.shape[0]
@@ -24,8 +31,12 @@ def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table
         y = Y[i]
         # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
         f = x * scale
-        if f <= 0.0:
+        if not f > 0.0:  # also NaN
             j = 0
+        elif f >= nb:
+            j = table[nb - 1]
+            while j < M - 1 and S[j + 1] <= x:
+                j += 1
         else:
             j = table[min(int(f), nb - 1)]
             while j < M - 1 and S[j + 1] <= x:
@@ -85,10 +96,30 @@ def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table
 
 
 def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """Compiled equivalent of :func:`skeletal.deform.bend.bend`."""
-    X = np.ascontiguousarray(X, dtype=np.float64)
-    Y = np.ascontiguousarray(Y, dtype=np.float64)
+    """Compiled equivalent of :func:`skeletal.deform.bend.bend`; :class:`GeometryError`
+    if the kernel's preconditions do not hold (see the module docstring)."""
+    X = np.ascontiguousarray(X, dtype=np.float64).reshape(-1)
+    Y = np.ascontiguousarray(Y, dtype=np.float64).reshape(-1)
+    check_preconditions(bp, X, Y)
     out = np.empty((len(X), 2))
     _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
             bp.limit_pos, bp.limit_neg, bp.buckets, out)
     return out
+
+
+def check_preconditions(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> None:
+    """What the compiled loop assumes, checked (one pass over the inputs)."""
+    M = len(bp.L)
+    if len(X) != len(Y):
+        raise GeometryError(f"expected as many X as Y values, got {len(X)} and {len(Y)}",
+                            "bend")
+    if not (np.isfinite(X).all() and np.isfinite(Y).all()):
+        raise GeometryError("the straight-frame coordinates are not all finite", "bend")
+    per_vertex = (bp.points, bp.S, bp.B, bp.joint, bp.limit_pos, bp.limit_neg)
+    per_segment = (bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1)
+    if (M < 1 or any(len(a) != M + 1 for a in per_vertex)
+            or any(len(a) != M for a in per_segment) or len(bp.buckets) < 1
+            or bp.points.shape[1:] != (2,) or bp.B.shape[1:] != (2,) or bp.T.shape[1:] != (2,)
+            or int(bp.buckets.min()) < 0 or int(bp.buckets.max()) > M - 1
+            or not bp.S[-1] > 0):
+        raise GeometryError("inconsistent path frames for the bend kernel", "bend")

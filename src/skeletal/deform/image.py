@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skeletal.deform.refine import partition_cuts
+from skeletal.limits import charge
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 
@@ -243,6 +244,7 @@ def _triangulate(cells: np.ndarray, corners, mapping):
     T-junctions): such a cell becomes a fan around its centre; others two
     triangles.
     """
+    charge(4 * len(cells), "triangles", None, "the mesh of a bent image")
     s0, s1, t0, t1 = cells.T
     cs = np.stack([s0, s1, s1, s0], 1).ravel()
     ct = np.stack([t0, t0, t1, t1], 1).ravel()

@@ -12,12 +12,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from skeletal.errors import GeometryError
+from skeletal.limits import charge
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
-#: Refined points per call beyond which the result is refused (memory bound).
-MAX_POINTS = 20_000_000
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -45,6 +43,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     has_edge = ring_refine[ring] & ~(last & ~ring_closed[ring]) & (sizes[ring] > 1)
     e = np.flatnonzero(has_edge)
     a, b = pts[e], pts[nxt[e]]
+    charge(n + len(e), "points", "tolerance", "mapping the flesh")
     mapped = mapping(pts)
 
     # 1. partition boundaries crossed by each edge
@@ -80,7 +79,6 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     # 2. halve until the mapped midpoint is within tolerance of the chord
     out_e, out_t, out_q = [pe], [t0], [q0]
     cur = (pe, t0, t1, q0, q1)
-    total = len(pe)
     for _ in range(MAX_DEPTH):
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
@@ -91,11 +89,9 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
         bad = err > tolerance
         if not bad.any():
             break
-        total += int(bad.sum())
-        if total > MAX_POINTS:
-            raise GeometryError(f"the result needs more than {MAX_POINTS:,} points at tolerance "
-                                f"{tolerance:g}; use a larger tolerance or a smaller width",
-                                "tolerance")
+        count = int(bad.sum())
+        charge(3 * count, "points", "tolerance", f"refining edges to tolerance {tolerance:g}; "
+                                                 "use a larger tolerance or a smaller width")
         out_e.append(ce[bad])
         out_t.append(tm[bad])
         out_q.append(qm[bad])
@@ -132,6 +128,8 @@ def partition_cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, *,
     k0 = np.searchsorted(partitions, lo, side="left" if at_ends else "right")
     k1 = np.searchsorted(partitions, hi, side="right" if at_ends else "left")
     cnt = np.maximum(k1 - k0, 0)
+    charge(int(cnt.sum()), "points", "tolerance", "splitting edges at the path's vertices; "
+                                                  "use a larger tolerance")
     rep = np.repeat(np.arange(len(xa)), cnt)
     kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -15,13 +15,12 @@ import numpy as np
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.bezier import end_directions, uniform_piece_counts
 from skeletal.geometry.path import LINE, Subpath
+from skeletal.limits import charge
 
 #: Junctions whose tangent directions differ by more than this (radians) are corners.
 CORNER_ANGLE = 1e-4
 #: Control-point differences below this fraction of the coordinates' magnitude are rounding noise.
 DEGENERATE = 1e-13
-#: Most points one subpath may flatten to (a guard against absurd tolerances).
-MAX_POINTS = 10_000_000
 
 
 def check_tolerance(tolerance) -> float:
@@ -61,9 +60,8 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
 
     pieces = np.where(kinds == LINE, 1, uniform_piece_counts(cub, tol))
     total = int(pieces.sum())
-    if total > MAX_POINTS:
-        raise GeometryError(f"flattening to tolerance {tol:g} needs {total} points "
-                            f"(more than {MAX_POINTS}); use a larger tolerance", "tolerance")
+    charge(total, "points", "tolerance", f"flattening to tolerance {tol:g}; use a larger "
+                                         "tolerance")
     first = np.cumsum(pieces) - pieces
     seg = np.repeat(np.arange(len(cub)), pieces)
     t = ((np.arange(total) - first[seg]) / pieces[seg])[:, None]

@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterable
 import numpy as np
 
 from skeletal.errors import InputError
+from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE
 from skeletal.model.colour import parse_colour
 
 
@@ -38,10 +39,23 @@ def invalid(*values) -> bool:
 
 
 class NonFinite:
-    """A ``NaN``/``Infinity`` literal read from JSON text, kept so that it is reported."""
+    """A ``NaN``/``Infinity`` literal, or an integer literal too long to be a number of
+    the document (past :data:`LONGEST_INTEGER` digits), read from JSON text and kept so
+    that it is reported."""
 
     def __init__(self, text: str):
-        self.text = text
+        self.text = text if len(text) <= 40 else f"{text[:20]}… ({len(text)} digits)"
+
+
+#: Integer literals longer than this many characters are read as :class:`NonFinite`.
+LONGEST_INTEGER = 40
+
+
+def parse_int(text: str):
+    """The JSON reader's integer hook: an ``int``, or :class:`NonFinite` for a literal of
+    more than :data:`LONGEST_INTEGER` characters (Python refuses to convert past 4300
+    digits, and no such number is within the magnitude bound)."""
+    return int(text) if len(text) <= LONGEST_INTEGER else NonFinite(text)
 
     def __repr__(self) -> str:
         return self.text
@@ -87,6 +101,9 @@ def describe(value) -> str:
     """A short JSON-like rendering of ``value`` for messages."""
     if isinstance(value, NonFinite):
         return value.text
+    if isinstance(value, int) and not isinstance(value, bool) and not bounded(value):
+        digits = int(abs(value).bit_length() * math.log10(2)) + 1
+        return f"{'a negative' if value < 0 else 'an'} integer of about {digits} digits"
     if isinstance(value, float) and not math.isfinite(value):
         return "NaN" if math.isnan(value) else ("Infinity" if value > 0 else "-Infinity")
     if isinstance(value, dict):
@@ -111,10 +128,25 @@ def is_number(value) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def bounded(value) -> bool:
+    """Whether the number ``value`` is finite and within ``±MAX_MAGNITUDE`` (integers
+    of any size are compared exactly, never converted to an overflowing float)."""
+    if isinstance(value, int):
+        return -MAX_MAGNITUDE <= value <= MAX_MAGNITUDE
+    return math.isfinite(value) and abs(value) <= MAX_MAGNITUDE
+
+
 def number(value, pointer: str, expected: str = "a number",
            ok: Callable[[float], bool] = lambda v: True) -> float:
-    """A finite number for which ``ok`` holds; ``expected`` names what is wanted."""
-    if not is_number(value) or not math.isfinite(value) or not ok(float(value)):
+    """A finite number within ``±MAX_MAGNITUDE`` (DESIGN §9) for which ``ok`` holds;
+    ``expected`` names what is wanted."""
+    huge = isinstance(value, NonFinite) and value.text.lstrip("-")[:1].isdigit()
+    if not huge and (not is_number(value) or not math.isfinite(value)):
+        raise Problem(pointer, f"expected {expected}, got {describe(value)}")
+    if huge or not bounded(value):
+        raise Problem(pointer, f"expected {expected} of magnitude at most {MAX_MAGNITUDE:.0e}, "
+                               f"got {describe(value)}")
+    if not ok(float(value)):
         raise Problem(pointer, f"expected {expected}, got {describe(value)}")
     return float(value)
 
@@ -124,7 +156,12 @@ def finite(value, pointer: str) -> float:
 
 
 def positive(value, pointer: str) -> float:
-    return number(value, pointer, "a positive number", lambda v: v > 0)
+    """A size: at least ``MIN_SIZE`` (so that ratios of sizes stay finite)."""
+    v = number(value, pointer, "a positive number", lambda v: v > 0)
+    if v < MIN_SIZE:
+        raise Problem(pointer, f"expected a positive number of at least {MIN_SIZE:g}, got "
+                               f"{describe(value)}")
+    return v
 
 
 def nonnegative(value, pointer: str) -> float:
@@ -132,7 +169,12 @@ def nonnegative(value, pointer: str) -> float:
 
 
 def nonzero(value, pointer: str) -> float:
-    return number(value, pointer, "a non-zero number", lambda v: v != 0)
+    """A signed size: at least ``MIN_SIZE`` in magnitude."""
+    v = number(value, pointer, "a non-zero number", lambda v: v != 0)
+    if abs(v) < MIN_SIZE:
+        raise Problem(pointer, f"expected a non-zero number of magnitude at least {MIN_SIZE:g}, "
+                               f"got {describe(value)}")
+    return v
 
 
 def unit_interval(value, pointer: str) -> float:
@@ -140,11 +182,14 @@ def unit_interval(value, pointer: str) -> float:
 
 
 def integer(value, pointer: str, minimum: int | None = None) -> int:
-    """An integer (not a boolean, not a float) of at least ``minimum``."""
-    ok = isinstance(value, int) and not isinstance(value, bool)
+    """An integer (not a boolean, not a float) of at least ``minimum`` and at most
+    ``MAX_MAGNITUDE``."""
+    ok = isinstance(value, int) and not isinstance(value, bool) and bounded(value)
     if ok and (minimum is None or value >= minimum):
         return int(value)
     what = "an integer" if minimum is None else f"an integer ≥ {minimum}"
+    if isinstance(value, NonFinite) or (isinstance(value, int) and not bounded(value)):
+        what += f" of magnitude at most {MAX_MAGNITUDE:.0e}"
     raise Problem(pointer, f"expected {what}, got {describe(value)}")
 
 

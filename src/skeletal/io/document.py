@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from skeletal.deform.apply import apply
-from skeletal.errors import GeometryError, InputError, PathDataError, ValidationError
+from skeletal.errors import GeometryError, InputError, LimitError, PathDataError, ValidationError
 from skeletal.io.checks import (
     INVALID,
     Problem,
@@ -33,6 +33,7 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
+from skeletal.limits import check_magnitude
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
@@ -69,9 +70,11 @@ class Document:
                 if isinstance(item, Application):
                     if i not in self.fixed_tolerance:
                         item = replace(item, tolerance=tolerance)
-                    parts.append(apply(item))
+                    part = apply(item)
                 else:
-                    parts.append(shapes_picture([item], tolerance))
+                    part = shapes_picture([item], tolerance)
+                check_magnitude(part.coords, None)
+                parts.append(part)
             except InputError as e:
                 raise located(e, f"/items/{i}", self.source) from e
         return Picture.concat(parts)
@@ -83,7 +86,8 @@ def located(error: InputError, pointer: str, source: str | None = None) -> Input
         return error
     message = f"{error.where}: {error.message}" if error.where else error.message
     where = f"{source}: {pointer}" if source else pointer
-    cls = type(error) if type(error) in (InputError, GeometryError, PathDataError) else InputError
+    kept = (InputError, GeometryError, PathDataError, LimitError)
+    cls = type(error) if type(error) in kept else InputError
     return cls(message, where)
 
 

@@ -10,7 +10,10 @@ from pathlib import Path
 import numpy as np
 import skia
 
+from skeletal.errors import InputError
 from skeletal.io.checks import Problem
+from skeletal.io.files import read_input, resolve
+from skeletal.limits import charge
 
 #: Largest decoded image accepted (pixels).
 MAX_IMAGE_PIXELS = 64_000_000
@@ -31,11 +34,11 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
             raise Problem(pointer, "expected base64 data in the data: URL") from None
         name = "data: URL"
     else:
-        path = Path(href) if base_dir is None else Path(base_dir) / href
+        path = resolve(href, base_dir)
         try:
-            data = path.read_bytes()
-        except OSError as e:
-            raise Problem(pointer, f'cannot read image file "{path}": {e.strerror}') from None
+            data = read_input(path, "image")
+        except InputError as e:
+            raise Problem(pointer, f'"{path}": {e.message}') from None
         name = f'"{path}"'
     encoded = skia.Data.MakeWithCopy(data)  # must outlive the codec, which reads it lazily
     try:
@@ -48,6 +51,10 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
     if w * h > MAX_IMAGE_PIXELS:
         raise Problem(pointer, f"expected an image of at most {MAX_IMAGE_PIXELS:,} pixels, "
                                f"{name} has {w}×{h}")
+    try:
+        charge(w * h, "pixels", pointer, f"decoding {name}")
+    except InputError as e:
+        raise Problem(pointer, e.message) from None
     info = skia.ImageInfo.Make(w, h, skia.kRGBA_8888_ColorType, skia.kUnpremul_AlphaType)
     pixels = np.zeros((h, w, 4), np.uint8)
     result = codec.getPixels(info, pixels, 4 * w)

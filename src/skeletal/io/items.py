@@ -37,6 +37,7 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.images import load_image
+from skeletal.limits import check_magnitude
 from skeletal.model.application import JOINTS, METHODS, STYLES
 from skeletal.model.shapes import ImageShape, PathShape, PointsShape
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
@@ -298,8 +299,11 @@ def path_data(d, pointer: str) -> tuple[Subpath, ...]:
     if not subpaths:
         raise Problem(pointer, f"expected path data with at least one segment, got {describe(d)}")
     for sp in subpaths:
-        if not (np.all(np.isfinite(sp.start)) and np.all(np.isfinite(sp.ctrl))):
-            raise Problem(pointer, "expected finite coordinates in path data")
+        try:
+            check_magnitude(np.concatenate([sp.start[None], sp.ctrl.reshape(-1, 2)]), pointer,
+                            "the path data")
+        except InputError as e:
+            raise Problem(pointer, e.message) from None
     return subpaths
 
 

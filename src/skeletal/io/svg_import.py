@@ -51,6 +51,7 @@ import svgelements as se
 from skeletal.errors import InputError
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 from skeletal.geometry.svgpath import arc_piece_counts, parse_path
+from skeletal.io.files import read_input
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.shapes import PathShape
 from skeletal.model.stroke import Anchor, Stroke
@@ -93,10 +94,7 @@ def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
     """
     path = Path(path)
     where = str(path)
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise InputError(f"cannot read the SVG file: {e.strerror or e}", where) from None
+    data = read_input(path, "SVG")
     return parse_svg_stroke(data, where, backbone=backbone, thickness=thickness,
                             name=name or path.stem)
 

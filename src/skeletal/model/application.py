@@ -5,9 +5,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from skeletal.errors import InputError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.path_input import to_subpath
+from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE, check_magnitude
 from skeletal.model.profile import Profile
 from skeletal.model.stroke import Stroke
 
@@ -42,10 +45,14 @@ class Application:
         object.__setattr__(self, "path", to_subpath(self.path))
         object.__setattr__(self, "width_profile", Profile.of(self.width_profile, "width_profile"))
         object.__setattr__(self, "shear_profile", Profile.of(self.shear_profile, "shear_profile"))
+        check_magnitude(np.concatenate([self.path.start[None], self.path.ctrl.reshape(-1, 2)]),
+                        "path", "the path")
         if self.width is not None:
             w = self.width
-            if not isinstance(w, int | float) or not math.isfinite(w) or w == 0:
-                raise InputError(f"width must be a non-zero finite number, got {w!r}", "width")
+            if not isinstance(w, int | float) or isinstance(w, bool) or not math.isfinite(w) \
+                    or not MIN_SIZE <= abs(w) <= MAX_MAGNITUDE:
+                raise InputError(f"width must be a non-zero number of magnitude from {MIN_SIZE:g} "
+                                 f"to {MAX_MAGNITUDE:g}, got {w!r}", "width")
         for name in ("shear", "mitre_limit", "tolerance"):
             value = getattr(self, name)
             if not isinstance(value, int | float) or not math.isfinite(value):
@@ -56,8 +63,9 @@ class Application:
         if self.mitre_limit < 1:
             raise InputError(f"mitre_limit must be at least 1, got {self.mitre_limit}",
                              "mitre_limit")
-        if self.tolerance <= 0:
-            raise InputError(f"tolerance must be positive, got {self.tolerance}", "tolerance")
+        if not MIN_SIZE <= self.tolerance <= MAX_MAGNITUDE:
+            raise InputError(f"tolerance must be a positive number from {MIN_SIZE:g} to "
+                             f"{MAX_MAGNITUDE:g}, got {self.tolerance}", "tolerance")
         if self.style not in STYLES:
             raise InputError(f"style must be one of {', '.join(STYLES)}, got {self.style!r}",
                              "style")

@@ -15,8 +15,9 @@ Settings read from ``stroke.recursion`` (``"mode": "expand"``):
   opacity is kept.
 
 Before expanding, the output is estimated as ``vertices(C) × Σ_{k≤depth} mᵏ``
-(``m`` self-applications); past :data:`MAX_VERTICES` (or if refinement makes
-the real count pass it) ``RecursionLimitError`` names the depth and the figure.
+(``m`` self-applications) and charged to the document's work budget
+(:mod:`skeletal.limits`); past it, ``LimitError`` names the depth and the figure.
+Refinement of each level is charged as it is done.
 
 Tolerance: with ``ρ`` the largest stretch of the self-applications, every
 mapping (and the flattening of ``C``) gets ``tolerance / Σ_{k≤depth} ρᵏ``, so
@@ -26,6 +27,7 @@ most ``tolerance`` (definition units).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 from skeletal.deform.higher import (
@@ -34,7 +36,8 @@ from skeletal.deform.higher import (
     map_picture,
     self_applications,
 )
-from skeletal.errors import InputError, RecursionLimitError
+from skeletal.errors import InputError
+from skeletal.limits import charge
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
@@ -42,8 +45,6 @@ from skeletal.model.style import Style
 
 DEFAULT_DEPTH = 5
 DEFAULT_FADE = 0.0
-#: Largest number of vertices an expansion may produce.
-MAX_VERTICES = 2_000_000
 
 
 def settings(stroke: Stroke) -> dict:
@@ -57,9 +58,32 @@ def settings(stroke: Stroke) -> dict:
     return {"depth": depth, "fade": fade}
 
 
+#: Estimates are exact up to this many vertices, and only said to be larger past it.
+_ESTIMATE_CAP = 10**18
+
+
 def estimate_vertices(base_vertices: int, maps: int, depth: int) -> int:
-    """``base_vertices × Σ_{k=0}^{depth} mapsᵏ`` (exact integers)."""
-    return base_vertices * sum(maps**k for k in range(depth + 1))
+    """``base_vertices × Σ_{k=0}^{depth} mapsᵏ`` (exact integers), or the first partial
+    sum past ``10¹⁸`` (so that an absurd depth costs no time)."""
+    if maps <= 1:
+        return base_vertices * (depth + 1 if maps == 1 else 1)
+    total, term = 0, base_vertices
+    for _ in range(depth + 1):
+        total += term
+        if total > _ESTIMATE_CAP:
+            break
+        term *= maps
+    return total
+
+
+def geometric_sum(rho: float, depth: int) -> float:
+    """``Σ_{k=0}^{depth} ρᵏ`` in closed form (``inf`` on overflow)."""
+    if abs(rho - 1.0) < 1e-12:
+        return float(depth + 1)
+    try:
+        return (rho ** (depth + 1) - 1.0) / (rho - 1.0)
+    except OverflowError:
+        return math.inf
 
 
 def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
@@ -69,32 +93,22 @@ def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
     depth, fade = cfg["depth"], cfg["fade"]
     apps = self_applications(stroke, tolerance)
     rho = max((application_scale(a) for a in apps), default=0.0)
-    tau = tolerance / sum(rho**k for k in range(depth + 1))
+    tau = tolerance / geometric_sum(rho, depth)
     base = condensation_picture(stroke, tau)
     if base.shape_count == 0:
         raise InputError(f"stroke {stroke.name or '(unnamed)'} has no flesh besides its "
                          "applications of itself; expand draws that flesh (the condensation "
                          'set) at every level — add some, or use {"mode": "ifs"}', "recursion")
     estimate = estimate_vertices(len(base.coords), len(apps), depth)
-    if estimate > MAX_VERTICES:
-        raise _too_big(depth, f"about {estimate:,}")
+    charge(estimate, "points", "recursion/depth",
+           f"expanding to depth {depth} would draw about {estimate:,} vertices; lower the "
+           "depth or simplify the flesh")
     apps = [replace(a, tolerance=tau) for a in apps]
     levels = [base]
-    total = len(base.coords)
     for _ in range(depth):
-        level = Picture.concat([map_picture(a, levels[-1]) for a in apps])
-        total += len(level.coords)
-        if total > MAX_VERTICES:
-            raise _too_big(depth, f"more than {total:,} (with refinement)")
-        levels.append(level)
+        levels.append(Picture.concat([map_picture(a, levels[-1]) for a in apps]))
     return Picture.concat([faded(levels[k], 1.0 - (1.0 - fade) ** k)
                            for k in range(depth, -1, -1)])
-
-
-def _too_big(depth: int, figure: str) -> RecursionLimitError:
-    return RecursionLimitError(
-        f"expanding to depth {depth} would draw {figure} vertices (limit {MAX_VERTICES:,}); "
-        "lower the depth or simplify the flesh", "recursion/depth")
 
 
 def faded(picture: Picture, amount: float) -> Picture:

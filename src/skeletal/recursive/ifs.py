@@ -43,6 +43,7 @@ from skeletal.deform.higher import (
     self_applications,
 )
 from skeletal.errors import GeometryError, InputError, RecursionLimitError
+from skeletal.limits import charge
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
@@ -262,6 +263,9 @@ def ifs_points(stroke: Stroke) -> np.ndarray:
         return pts
     cfg = settings(stroke)
     maps = parametric_maps(stroke)
+    charge(cfg["points"], "points", "recursion/points", f"{cfg['points']:,} chaos-game points")
+    charge(cfg["points"] + cfg["burn_in"] * min(cfg["points"], CHAINS), "iterations",
+           "recursion/points", f"{cfg['points']:,} chaos-game points")
     par = chaos_game(maps, weights(maps), cfg["points"], seed=cfg["seed"],
                      burn_in=cfg["burn_in"])
     to_def, _ = frame_matrices(stroke)

@@ -27,13 +27,15 @@ import numpy as np
 import skia
 
 from skeletal.errors import InputError
+from skeletal.limits import charge
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import Style
 from skeletal.render.texture import draw_mesh, draw_mesh_vector, mesh_of
 
 MAX_PIXELS = 100_000_000
-"""Largest output accepted, ``width · height · scale²`` (pixels or pt²)."""
+"""Largest PDF page accepted, ``width · height · scale²`` (pt²); a PNG's pixels are charged
+to the document's work budget instead (:mod:`skeletal.limits`)."""
 
 MARGIN = 0.02
 """Margin around the picture bounds when no canvas is given, as a fraction of the larger side."""
@@ -86,7 +88,7 @@ def _stroke_reach(style: Style) -> float:
     return 0.5 * style.stroke_width * factor
 
 
-def _page(picture: Picture, canvas: dict | None, scale: float):
+def _page(picture: Picture, canvas: dict | None, scale: float, vector: bool = False):
     """``(x0, y0, width, height, background, scale)``: page origin and size, checked."""
     scale = _number(scale, "scale")
     if canvas is None:
@@ -121,7 +123,10 @@ def _page(picture: Picture, canvas: dict | None, scale: float):
         if background is not None:
             background = parse_colour(background)
     size = width * height * scale * scale
-    if size > MAX_PIXELS:
+    if not vector:
+        charge(size, "pixels", "canvas", f"a PNG of {width:g} × {height:g} at scale {scale:g}; "
+                                         "use a smaller scale")
+    elif size > MAX_PIXELS:
         raise InputError(
             f"output of {width:g} × {height:g} at scale {scale:g} is {size / 1e6:.0f} "
             f"megapixels; at most {MAX_PIXELS / 1e6:.0f} are allowed",
@@ -337,7 +342,7 @@ def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = 1
 
 def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0) -> bytes:
     """One-page PDF bytes of ``picture``; one page unit is ``scale`` points."""
-    x0, y0, width, height, background, scale = _page(picture, canvas, scale)
+    x0, y0, width, height, background, scale = _page(picture, canvas, scale, vector=True)
     stream = skia.DynamicMemoryWStream()
     document = skia.PDF.MakeDocument(stream, Creator="skeletal", Producer="skeletal")
     sk = document.beginPage(width * scale, height * scale)

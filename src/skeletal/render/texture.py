@@ -44,6 +44,7 @@ import numpy as np
 import skia
 
 from skeletal.deform.image import WarpedImage, rectangle_uv
+from skeletal.limits import charge
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ImageShape
 
@@ -327,6 +328,7 @@ def mesh_raster(mesh: WarpedImage) -> tuple[skia.Image, tuple[float, float, floa
     x0, y0 = float(lo[0]) - pad, float(lo[1]) - pad
     pw = max(1, min(MAX_RASTER_SIDE + 8, math.ceil((float(hi[0]) + pad - x0) * density)))
     ph = max(1, min(MAX_RASTER_SIDE + 8, math.ceil((float(hi[1]) + pad - y0) * density)))
+    charge(pw * ph, "pixels", None, "the raster of a bent image")
     surface = skia.Surface(pw, ph)
     sk = surface.getCanvas()
     sk.clear(skia.ColorTRANSPARENT)

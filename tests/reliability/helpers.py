@@ -1,0 +1,87 @@
+"""Running the command line in a child process and classifying the outcome.
+
+A case ends in one of: ``"ok"`` (exit 0, output written), ``"refused"``
+(exit 2, one line ``skeletal: error: …`` on stderr, no output file) or a
+failure class (``"crash"`` — a signal or another exit status —, ``"traceback"``,
+``"hang"``, ``"bad refusal"``, ``"bad output"``). Peak memory is read with
+``resource.getrusage(RUSAGE_CHILDREN)`` in a fresh interpreter, so that each
+measurement is the child's own.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "examples"
+
+_RUNNER = r"""
+import json, resource, subprocess, sys
+argv, timeout = json.loads(sys.argv[1])
+try:
+    p = subprocess.run(argv, capture_output=True, timeout=timeout)
+    code = p.returncode
+    out, err = p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
+except subprocess.TimeoutExpired:
+    code, out, err = None, "", ""
+peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+print(json.dumps({"code": code, "out": out, "err": err, "peak": peak}))
+"""
+
+
+@dataclass(frozen=True)
+class Outcome:
+    kind: str
+    code: int | None
+    err: str
+    peak_bytes: int
+
+    def __str__(self) -> str:
+        return f"{self.kind} (exit {self.code}, {self.peak_bytes / 2**20:.0f} MB): {self.err[:400]}"
+
+
+def env() -> dict:
+    e = dict(os.environ)
+    e["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + e.get("PYTHONPATH", "")
+    return e
+
+
+def run_cli(args: list, output: Path | None = None, timeout: float = 60.0) -> Outcome:
+    """``skeletal ARGS`` in a child process, classified; ``output`` is the file it writes."""
+    argv = [sys.executable, "-m", "skeletal", *map(str, args)]
+    p = subprocess.run([sys.executable, "-c", _RUNNER, json.dumps([argv, timeout])],
+                       capture_output=True, text=True, env=env(), timeout=timeout + 30)
+    r = json.loads(p.stdout)
+    return Outcome(classify(r["code"], r["err"], output), r["code"], r["err"], r["peak"])
+
+
+def classify(code: int | None, err: str, output: Path | None) -> str:
+    if code is None:
+        return "hang"
+    if "Traceback" in err:
+        return "traceback"
+    if code == 0:
+        if output is not None and not output.is_file():
+            return "bad output"
+        return "ok"
+    if code == 2:
+        lines = err.splitlines()
+        if len(lines) == 1 and lines[0].startswith("skeletal: error: ") and (
+                output is None or not output.exists()):
+            return "refused"
+        return "bad refusal"
+    return "crash"
+
+
+def write_doc(path: Path, doc: dict) -> Path:
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def example(name: str) -> dict:
+    return json.loads((EXAMPLES / name).read_text())
