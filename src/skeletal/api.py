@@ -7,6 +7,7 @@ import math
 import os
 from pathlib import Path
 
+from skeletal.defaults import SCALE, TOLERANCE
 from skeletal.errors import InputError
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite
@@ -90,8 +91,9 @@ def _pick(strokes: dict[str, Stroke], name: str | None, where: str | None) -> St
     return next(iter(strokes.values()))
 
 
-def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True, tolerance: float = 0.05,
-           scale: float = 1.0, canvas: dict | None = None) -> bytes:
+def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
+                 tolerance: float = TOLERANCE, scale: float = SCALE,
+                 canvas: dict | None = None) -> bytes:
     """The bytes of ``obj`` as ``fmt`` (``.svg``, ``.json``, ``.png`` or ``.pdf``).
 
     A Document is drawn on its own canvas unless ``canvas`` is given; a
@@ -128,7 +130,7 @@ def _positive(value, name: str) -> None:
 
 
 def save(obj: Document | Picture, path: str | os.PathLike, *, fit: bool = True,
-         tolerance: float = 0.05, scale: float = 1.0, canvas: dict | None = None) -> None:
+         tolerance: float = TOLERANCE, scale: float = SCALE, canvas: dict | None = None) -> None:
     """Write ``obj`` to ``path`` in the format its extension names (see :func:`render_bytes`).
 
     The file is written atomically: on any error it is left as it was.

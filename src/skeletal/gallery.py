@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from skeletal.api import load, render_bytes
+from skeletal.defaults import TOLERANCE
 from skeletal.io.atomic import write_atomic
 
 #: Where the gallery documents are, relative to the repository root.
@@ -68,7 +69,7 @@ def documents(source: str | os.PathLike | None = None) -> list[Path]:
     return paths
 
 
-def render_figure(path: str | os.PathLike, *, scale: float = 1.0, tolerance: float = 0.05,
+def render_figure(path: str | os.PathLike, *, scale: float = 1.0, tolerance: float = TOLERANCE,
                   formats=FORMATS) -> Figure:
     """One gallery document rendered to ``formats`` (bytes, nothing written).
 
@@ -86,7 +87,7 @@ def render_figure(path: str | os.PathLike, *, scale: float = 1.0, tolerance: flo
 
 
 def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = None, *,
-                   scale: float = 1.0, tolerance: float = 0.05) -> list[Path]:
+                   scale: float = 1.0, tolerance: float = TOLERANCE) -> list[Path]:
     """Every gallery document to ``out/NAME.svg`` and ``out/NAME.png``, then
     ``out/index.html``; the paths written, the index last."""
     figures = [render_figure(p, scale=scale, tolerance=tolerance) for p in documents(source)]

@@ -11,13 +11,14 @@ import skia
 import skeletal
 from skeletal.deform.apply import apply, bend_path
 from skeletal.deform.bend import prepare
-from skeletal.deform.image import WarpedImage, grid_mesh
+from skeletal.deform.image import grid_mesh
 from skeletal.errors import InputError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.path_input import to_subpath
 from skeletal.io.geometry_json import picture_to_geometry
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.shapes import ApplicationShape, ImageShape
+from skeletal.model.warped_image import WarpedImage
 
 W_PX, H_PX = 64, 16
 BACKBONE = ((0.0, 0.0), (100.0, 0.0))

@@ -211,7 +211,7 @@ def test_read_only_and_empty():
 
 
 @pytest.mark.parametrize(("kwargs", "where"), [
-    ({"join": "mitre"}, "join"), ({"cap": "flat"}, "cap"), ({"miterlimit": 0.5}, "miterlimit"),
+    ({"join": "sharp"}, "join"), ({"cap": "flat"}, "cap"), ({"miterlimit": 0.5}, "miterlimit"),
     ({"width": -1.0}, "width"), ({"tolerance": 0.0}, "tolerance"),
 ])
 def test_bad_parameters(kwargs, where):

@@ -14,12 +14,12 @@ import resvg_py
 import skia
 
 from skeletal.deform.apply import apply
-from skeletal.deform.image import WarpedImage
 from skeletal.geometry.path_input import to_subpath
 from skeletal.model import Application, Stroke
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 from skeletal.model.style import Style
+from skeletal.model.warped_image import WarpedImage
 from skeletal.render.raster import render_pdf, render_png
 from skeletal.render.svg import picture_to_svg
 from skeletal.render.texture import MAX_RASTER_SIDE, mesh_of, mesh_raster

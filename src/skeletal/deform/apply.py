@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from skeletal.defaults import Method
 from skeletal.deform.bend import BendPath, naive, prepare
 from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
 from skeletal.deform.higher import flesh_picture
@@ -40,7 +41,7 @@ def _scale(pts: np.ndarray) -> float:
 
 def bend_kernel(app: Application):
     """The bend of ``app.method``: the skeletal model, or naive normal offsets."""
-    return naive if app.method == "naive" else bend_many
+    return naive if app.method == Method.NAIVE else bend_many
 
 
 def normal_angle(bp: BendPath):

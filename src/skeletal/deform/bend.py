@@ -13,10 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import GeometryError
 
 SMOOTH, MITRE, BEVEL, ROUND = 0, 1, 2, 3
-JOINT_CODES = {"mitre": MITRE, "bevel": BEVEL, "round": ROUND}
+JOINT_CODES = {Joint.MITRE: MITRE, Joint.BEVEL: BEVEL, Joint.ROUND: ROUND}
 
 #: Relative length below which a segment counts as zero-length and is dropped.
 _ZERO = 1e-12
@@ -78,8 +79,8 @@ class BendPath:
         return j, (X - self.S[j]) / self.L[j]
 
 
-def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "mitre",
-            mitre_limit: float = 4.0, end_tangents=None) -> BendPath:
+def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = JOINT,
+            mitre_limit: float = MITRE_LIMIT, end_tangents=None) -> BendPath:
     """Frames for the polyline ``points`` ``(m, 2)``.
 
     ``end_tangents`` (the path's own unit tangents at its two ends, e.g. of the
@@ -134,7 +135,7 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = "
     c[0] = c[-1] = False
     if M > 1:
         bis = b1[:-1]  # cos(turn/2) at each interior vertex; 0 at a cusp
-        kind = np.full(M - 1, JOINT_CODES[joint], np.int8)
+        kind = np.full(M - 1, JOINT_CODES[Joint.of(joint, "joint")], np.int8)
         past = bis * mitre_limit < 1.0 - 1e-12
         kind = np.where((kind == MITRE) & past, BEVEL, kind)
         code[1:-1] = np.where(c[1:-1], kind, SMOOTH)

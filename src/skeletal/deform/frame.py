@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skeletal.defaults import StrokeStyle
 from skeletal.model.application import Application
 from skeletal.model.stroke import Stroke
 
@@ -116,7 +117,7 @@ def width_shear(app: Application, sec: Sections, theta, X, Y, g):
 
     ``theta(X)`` gives the normal's page angle (radians) for the ribbon style.
     """
-    if app.width_profile is None and app.shear_profile is None and app.style == "sausage":
+    if app.width_profile is None and app.shear_profile is None and app.style == StrokeStyle.SAUSAGE:
         phi = np.radians(app.shear)
         return X + Y * np.sin(phi), Y * np.cos(phi)
     s = sec.R[-1]
@@ -126,7 +127,7 @@ def width_shear(app: Application, sec: Sections, theta, X, Y, g):
     phi = np.full_like(X, np.radians(app.shear))
     if app.shear_profile is not None:
         phi = phi + np.radians(app.shear_profile(u))
-    if app.style == "ribbon":
+    if app.style == StrokeStyle.RIBBON:
         # The width arrow keeps the page direction it has at the start.
         phi = phi + (theta(X) - theta(np.zeros(1))[0])
     lat = Y * fe

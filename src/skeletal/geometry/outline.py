@@ -15,11 +15,12 @@ import math
 
 import numpy as np
 
+from skeletal.defaults import Cap, Joint
 from skeletal.errors import InputError
 from skeletal.geometry.flatten import check_tolerance, drop_repeats
 
-JOINS = ("miter", "round", "bevel")
-CAPS = ("butt", "round", "square")
+JOINS = Joint.accepted()
+CAPS = Cap.accepted()
 
 # ring slots, in drawing order (right side forward, end, left side back, start)
 _A_RIGHT, _B_RIGHT, _ARC_RIGHT, _B_RIGHT_NEXT, _CENTRE, _B_LEFT_NEXT, _ARC_LEFT, _B_LEFT, \
@@ -34,8 +35,9 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
 
     ``points`` ``(m, 2)`` is the polyline (``closed``: the last point joins the
     first; a repeated first point is ignored), ``width`` the full stroke width,
-    ``join`` ``'miter' | 'round' | 'bevel'``, ``cap`` ``'butt' | 'round' |
-    'square'``, ``miterlimit`` the SVG ratio of mitre length to width (≥ 1;
+    ``join`` a :class:`~skeletal.defaults.Joint` (``'mitre'``, also spelt
+    ``'miter'``, ``'round'``, ``'bevel'``), ``cap`` ``'butt' | 'round' | 'square'``,
+    ``miterlimit`` the SVG ratio of mitre length to width (≥ 1;
     beyond it the join is bevelled). Round joins and caps are flattened to
     ``tolerance``. Every ring has positive shoelace area. Optional ``corners``
     ``(m,)`` bool marks the vertices that are true corners: the others (the
@@ -44,10 +46,7 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
     (square cap) or nothing (butt cap). Rings are read-only views of one array.
     """
     tol = check_tolerance(tolerance)
-    if join not in JOINS:
-        raise InputError(f"expected one of {', '.join(JOINS)}, got {join!r}", "join")
-    if cap not in CAPS:
-        raise InputError(f"expected one of {', '.join(CAPS)}, got {cap!r}", "cap")
+    join, cap = Joint.of(join, "join"), Cap.of(cap, "cap")
     miterlimit = _number(miterlimit, 1.0, "miterlimit", "a number ≥ 1")
     width = _number(width, 0.0, "width", "a non-negative number")
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
@@ -85,7 +84,7 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
     is_round = np.full(nseg, join == "round")
     if corners is not None:
         is_round |= ~flags[nxt]
-    mitre = (join == "miter") & ~is_round & (np.cos(0.5 * turn) * miterlimit >= 1.0)
+    mitre = (join == Joint.MITRE) & ~is_round & (np.cos(0.5 * turn) * miterlimit >= 1.0)
     mitre &= left | right
     round_join = is_round & has_join
     start_cap = np.zeros(nseg, bool)

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
+from skeletal.defaults import Choice
 from skeletal.errors import InputError
 from skeletal.model.colour import parse_colour
 
@@ -160,7 +161,13 @@ def string(value, pointer: str, expected: str = "a string") -> str:
     return value
 
 
-def choice(value, pointer: str, options: Iterable[str]) -> str:
+def choice(value, pointer: str, options: Iterable[str] | type[Choice]) -> str:
+    """``value`` if it is one of ``options``; for a :class:`~skeletal.defaults.Choice`
+    its member (aliases accepted, only the proper names listed in the problem)."""
+    if isinstance(options, type) and issubclass(options, Choice):
+        if isinstance(value, str) and value in options.accepted():
+            return options(value)
+        options = options.names()
     options = tuple(options)
     if value not in options:
         raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from skeletal.defaults import TOLERANCE, RecursionMode
 from skeletal.deform.apply import apply
 from skeletal.errors import GeometryError, InputError, PathDataError, ValidationError
 from skeletal.io.checks import (
@@ -60,7 +61,7 @@ class Document:
     title: str | None = None
     caption: str | None = None
 
-    def picture(self, tolerance: float = 0.05) -> Picture:
+    def picture(self, tolerance: float = TOLERANCE) -> Picture:
         """Every item drawn in order, in page units; curves and bends are within
         ``tolerance`` page units (an application's own ``tolerance`` wins)."""
         parts = []
@@ -492,7 +493,7 @@ def parse_recursion(p: Problems, value, pointer: str):
     if not isinstance(value, dict) or "mode" not in value:
         raise Problem(pointer, 'expected {"mode": "ifs", …} or {"mode": "expand", …}, '
                                f"got {describe(value)}")
-    mode = choice(value["mode"], child(pointer, "mode"), ("ifs", "expand"))
+    mode = choice(value["mode"], child(pointer, "mode"), RecursionMode)
     checks = {
         "ifs": {"points": lambda v, w: integer(v, w, 1), "seed": lambda v, w: integer(v, w, 0),
                 "burn_in": lambda v, w: integer(v, w, 0), "radius": positive, "fill": colour},

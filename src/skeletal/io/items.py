@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from skeletal.defaults import Cap, FillRule, Joint, Method, StrokeMode, StrokeStyle
 from skeletal.errors import InputError
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.path_input import to_subpath
@@ -37,9 +38,8 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.images import load_image
-from skeletal.model.application import JOINTS, METHODS, STYLES
 from skeletal.model.shapes import ImageShape, PathShape, PointsShape
-from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
+from skeletal.model.style import Style
 
 # -- items ------------------------------------------------------------------
 
@@ -211,8 +211,8 @@ def parse_style(ctx: ItemContext, value: dict, pointer: str, closed: bool) -> St
         "opacity": unit_interval, "stroke_miterlimit": _at_least_one,
     }
     choices = {
-        "fill_rule": FILL_RULES, "stroke_mode": STROKE_MODES,
-        "stroke_linejoin": LINE_JOINS, "stroke_linecap": LINE_CAPS,
+        "fill_rule": FillRule, "stroke_mode": StrokeMode,
+        "stroke_linejoin": Joint, "stroke_linecap": Cap,
     }
     for key in STYLE_KEYS:
         if key not in value:
@@ -374,11 +374,11 @@ def application_params(problems: Problems, value: dict, pointer: str) -> dict:
         if key in value:
             out[key] = problems.check(fn, value[key], child(pointer, key))
     if "style" in value:
-        out["style"] = problems.check(choice, value["style"], child(pointer, "style"), STYLES)
+        out["style"] = problems.check(choice, value["style"], child(pointer, "style"), StrokeStyle)
     if "joint" in value:
-        out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), JOINTS)
+        out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), Joint)
     if "method" in value:
-        out["method"] = problems.check(choice, value["method"], child(pointer, "method"), METHODS)
+        out["method"] = problems.check(choice, value["method"], child(pointer, "method"), Method)
     if "width_profile" in value:
         out["width_profile"] = pairs(problems, value["width_profile"],
                                      child(pointer, "width_profile"), "[u, factor]")

@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 import svgelements as se
 
+from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import InputError
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 from skeletal.geometry.svgpath import arc_piece_counts, parse_path
@@ -66,8 +67,8 @@ XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
 INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
 ROLES = ("backbone", "thickness")
 
-_LINEJOINS = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round": "round",
-              "bevel": "bevel"}
+_LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
+              "round": Joint.ROUND, "bevel": Joint.BEVEL}
 _LINECAPS = ("butt", "round", "square")
 _URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
 _SPLIT = re.compile(r"[\s,]+")
@@ -470,7 +471,7 @@ class _Reader:
                     self.warn(f"element {label}: markers are not supported and are left out")
                     break
         rule = str(values.get("fill-rule", "nonzero")).strip()
-        join = _LINEJOINS.get(str(values.get("stroke-linejoin", "miter")).strip(), "miter")
+        join = _LINEJOINS.get(str(values.get("stroke-linejoin", "miter")).strip(), JOINT)
         cap = str(values.get("stroke-linecap", "butt")).strip()
         return Style(
             fill=fill,
@@ -481,7 +482,7 @@ class _Reader:
             stroke_mode=mode,
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
-            stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), 4.0), 1.0),
+            stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
         )
 
     def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:

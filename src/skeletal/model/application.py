@@ -5,17 +5,25 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from skeletal.defaults import (
+    JOINT,
+    METHOD,
+    MITRE_LIMIT,
+    STYLE,
+    TOLERANCE,
+    Joint,
+    Method,
+    StrokeStyle,
+)
 from skeletal.errors import InputError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.path_input import to_subpath
 from skeletal.model.profile import Profile
 from skeletal.model.stroke import Stroke
 
-STYLES = ("sausage", "ribbon")
-JOINTS = ("mitre", "bevel", "round")
-#: ``skeletal``: the paper's deformation model; ``naive``: offsets along interpolated
-#: normals (the paper's Fig. 9b), kept to show what the model avoids.
-METHODS = ("skeletal", "naive")
+STYLES = StrokeStyle.names()
+JOINTS = Joint.names()
+METHODS = Method.names()
 
 
 @dataclass(frozen=True, eq=False)
@@ -29,14 +37,14 @@ class Application:
     path: Subpath
     width: float | None = None
     shear: float = 0.0
-    style: str = "sausage"
-    joint: str = "mitre"
-    mitre_limit: float = 4.0
+    style: str = STYLE
+    joint: str = JOINT
+    mitre_limit: float = MITRE_LIMIT
     width_profile: Profile | None = None
     shear_profile: Profile | None = None
     reference_points: tuple[tuple[float, float], ...] = ()
-    tolerance: float = 0.05
-    method: str = "skeletal"
+    tolerance: float = TOLERANCE
+    method: str = METHOD
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -58,15 +66,8 @@ class Application:
                              "mitre_limit")
         if self.tolerance <= 0:
             raise InputError(f"tolerance must be positive, got {self.tolerance}", "tolerance")
-        if self.style not in STYLES:
-            raise InputError(f"style must be one of {', '.join(STYLES)}, got {self.style!r}",
-                             "style")
-        if self.method not in METHODS:
-            raise InputError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}",
-                             "method")
-        if self.joint not in JOINTS:
-            raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
-                             "joint")
+        for name, kind in (("style", StrokeStyle), ("method", Method), ("joint", Joint)):
+            object.__setattr__(self, name, kind.of(getattr(self, name), name))
         refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
         object.__setattr__(self, "reference_points", refs)
         _check_reference_points(refs)

@@ -4,17 +4,31 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-FILL_RULES = ("nonzero", "evenodd")
-STROKE_MODES = ("outline", "hairline")
-LINE_JOINS = ("miter", "round", "bevel")
-LINE_CAPS = ("butt", "round", "square")
+from skeletal.defaults import (
+    CAP,
+    FILL_RULE,
+    JOINT,
+    MITRE_LIMIT,
+    STROKE_MODE,
+    Cap,
+    FillRule,
+    Joint,
+    StrokeMode,
+)
+
+#: Accepted spellings of each choice (``"miter"`` is read as ``"mitre"``).
+FILL_RULES = FillRule.accepted()
+STROKE_MODES = StrokeMode.accepted()
+LINE_JOINS = Joint.accepted()
+LINE_CAPS = Cap.accepted()
 
 
 @dataclass(frozen=True)
 class Style:
     """``fill``/``stroke`` are CSS colour strings or ``None`` (no paint).
 
-    ``stroke_width`` is in the shape's own units. With ``stroke_mode ==
+    ``stroke_width`` is in the shape's own units; ``stroke_linejoin`` is a
+    :class:`~skeletal.defaults.Joint` (``"miter"`` is read as ``"mitre"``). With ``stroke_mode ==
     "outline"`` a stroked shape is turned into its filled outline before
     deformation; ``"hairline"`` keeps a line of constant on-page width.
     """
@@ -23,11 +37,16 @@ class Style:
     stroke: str | None = None
     stroke_width: float = 1.0
     opacity: float = 1.0
-    fill_rule: str = "nonzero"
-    stroke_mode: str = "outline"
-    stroke_linejoin: str = "miter"
-    stroke_linecap: str = "butt"
-    stroke_miterlimit: float = 4.0
+    fill_rule: str = FILL_RULE
+    stroke_mode: str = STROKE_MODE
+    stroke_linejoin: str = JOINT
+    stroke_linecap: str = CAP
+    stroke_miterlimit: float = MITRE_LIMIT
+
+    def __post_init__(self):
+        for name, kind in (("fill_rule", FillRule), ("stroke_mode", StrokeMode),
+                           ("stroke_linejoin", Joint), ("stroke_linecap", Cap)):
+            object.__setattr__(self, name, kind.of(getattr(self, name), name))
 
     def with_(self, **changes) -> Style:
         """A copy with some fields changed."""

@@ -8,13 +8,14 @@ flesh in definition coordinates; ``apply`` then bends it like any flesh.
 
 from __future__ import annotations
 
+from skeletal.defaults import RecursionMode
 from skeletal.errors import InputError
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
 from skeletal.recursive.expand import expand_picture
 from skeletal.recursive.ifs import chaos_game, ifs_picture, parametric_maps, straight_application
 
-MODES = ("ifs", "expand")
+MODES = RecursionMode.names()
 
 
 def recursive_flesh(stroke: Stroke, tolerance: float) -> Picture:

@@ -1,10 +1,8 @@
 """PNG and PDF output through skia; both draw with the same ``draw``.
 
-Page geometry: with a ``canvas`` (``{"width", "height", "background"?}``)
-the page shows page coordinates ``0..width`` × ``0..height``; without one it
-shows the picture's bounds (dot radii and stroke reach included) plus a
-margin of 2 % of the larger side. ``scale`` multiplies the output size: PNG
-pixels are ``ceil(width·scale)`` × ``ceil(height·scale)``, PDF pages are
+Page geometry is :func:`skeletal.render.page.page_of` (shared with SVG).
+``scale`` multiplies the output size: PNG pixels are ``ceil(width·scale)`` ×
+``ceil(height·scale)``, PDF pages are
 ``width·scale`` × ``height·scale`` points.
 
 Painting follows SVG: a ``path`` shape is one path of all its rings (fill
@@ -26,17 +24,15 @@ from numbers import Real
 import numpy as np
 import skia
 
+from skeletal.defaults import Joint
 from skeletal.errors import InputError
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
-from skeletal.model.style import Style
+from skeletal.render.page import page_of, paint_reach
 from skeletal.render.texture import draw_mesh, draw_mesh_vector, mesh_of
 
 MAX_PIXELS = 100_000_000
 """Largest output accepted, ``width · height · scale²`` (pixels or pt²)."""
-
-MARGIN = 0.02
-"""Margin around the picture bounds when no canvas is given, as a fraction of the larger side."""
 
 MANY_POINTS = 10_000
 """From this many dots in one shape on, dots are drawn fast rather than precisely."""
@@ -51,9 +47,9 @@ _POINT_CHUNK = 1 << 16
 
 _FILL_TYPES = {"nonzero": skia.PathFillType.kWinding, "evenodd": skia.PathFillType.kEvenOdd}
 _JOINS = {
-    "miter": skia.Paint.kMiter_Join,
-    "round": skia.Paint.kRound_Join,
-    "bevel": skia.Paint.kBevel_Join,
+    Joint.MITRE: skia.Paint.kMiter_Join,
+    Joint.ROUND: skia.Paint.kRound_Join,
+    Joint.BEVEL: skia.Paint.kBevel_Join,
 }
 _CAPS = {
     "butt": skia.Paint.kButt_Cap,
@@ -74,52 +70,13 @@ def _number(value, where: str) -> float:
     return value
 
 
-def _stroke_reach(style: Style) -> float:
-    """How far a stroke's paint can reach from the path, in shape units."""
-    if style.stroke is None or style.stroke_width <= 0:
-        return 0.0
-    factor = 1.0
-    if style.stroke_linejoin == "miter":
-        factor = max(factor, style.stroke_miterlimit)
-    if style.stroke_linecap == "square":
-        factor = max(factor, math.sqrt(2.0))
-    return 0.5 * style.stroke_width * factor
-
-
 def _page(picture: Picture, canvas: dict | None, scale: float):
-    """``(x0, y0, width, height, background, scale)``: page origin and size, checked."""
+    """``(x0, y0, width, height, background, scale)``: the page (see
+    :mod:`skeletal.render.page`) with its background parsed, checked."""
     scale = _number(scale, "scale")
-    if canvas is None:
-        if picture.shape_count and len(picture.coords):
-            xmin, ymin, xmax, ymax = (float(v) for v in picture.bounds())
-            reach = max(
-                (_stroke_reach(s.style) for s in picture.shapes if s.kind == "path"), default=0.0
-            )
-        else:
-            xmin = ymin = xmax = ymax = reach = 0.0
-        pad = reach + MARGIN * max(xmax - xmin, ymax - ymin)
-        if not all(math.isfinite(v) for v in (xmin, ymin, xmax, ymax, pad)):
-            raise InputError("picture has non-finite coordinates", "picture")
-        x0, y0 = xmin - pad, ymin - pad
-        width, height = max(xmax - xmin + 2 * pad, 1.0), max(ymax - ymin + 2 * pad, 1.0)
-        background = None
-    else:
-        if not isinstance(canvas, dict):
-            raise InputError(f"expected a dict with width and height, got {canvas!r}", "canvas")
-        unknown = set(canvas) - {"width", "height", "background"}
-        if unknown:
-            raise InputError(f"unknown keys {sorted(unknown)}", "canvas")
-        for key in ("width", "height"):
-            if key not in canvas:
-                raise InputError(f"missing {key!r}", "canvas")
-        width = _number(canvas["width"], "canvas/width")
-        height = _number(canvas["height"], "canvas/height")
-        x0 = y0 = 0.0
-        background = canvas.get("background")
-        if isinstance(background, str) and background.strip().lower() == "none":
-            background = None
-        if background is not None:
-            background = parse_colour(background)
+    page = page_of(picture, canvas)
+    x0, y0, width, height = page.box
+    background = None if page.background is None else parse_colour(page.background)
     size = width * height * scale * scale
     if size > MAX_PIXELS:
         raise InputError(
@@ -186,7 +143,7 @@ def _draw_path(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vecto
     if grouped:
         _layer(
             sk,
-            path.computeTightBounds().makeOutset(*(2 * [_stroke_reach(style) + 1])),
+            path.computeTightBounds().makeOutset(*(2 * [paint_reach(style) + 1])),
             style.opacity,
         )
     if fill is not None:

@@ -23,12 +23,14 @@ import re
 
 import numpy as np
 
+from skeletal.defaults import MITRE_LIMIT, TOLERANCE, Joint
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
+from skeletal.render.page import page_of
 from skeletal.render.texture import mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).
@@ -38,32 +40,33 @@ _XML_INVALID = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
 def picture_to_svg(
-    picture: Picture, canvas: dict | None = None, *, fit: bool = True, tolerance: float = 0.05
+    picture: Picture, canvas: dict | None = None, *, fit: bool = True, tolerance: float = TOLERANCE
 ) -> str:
     """The SVG document text of ``picture``.
 
     ``canvas`` is ``{"width": w, "height": h, "background": css?}`` (page
-    units; the background becomes a full-size rectangle); without it the
-    viewBox is the picture's bounds (stroke half-widths included) plus a 2 %
-    margin. ``tolerance`` (page units) bounds the distance between the written
-    outlines and the picture's rings; it also sets how many decimals are written.
+    units; the background becomes a full-size rectangle); the viewBox is the
+    page of :func:`skeletal.render.page.page_of`, shared with PNG and PDF.
+    ``tolerance`` (page units) bounds the distance between the written outlines
+    and the picture's rings; it also sets how many decimals are written.
     """
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
     if not np.all(np.isfinite(picture.coords)):
         raise GeometryError("the picture has non-finite coordinates")
     fmt = _Formatter(tolerance)
-    x, y, w, h = _view_box(picture, canvas)
+    page = page_of(picture, canvas)
+    x, y, w, h = page.box
     box = " ".join(fmt.strings([x, y, w, h]))
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>\n',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{fmt.join([w])}" '
         f'height="{fmt.join([h])}" viewBox="{box}">\n',
     ]
-    if canvas and canvas.get("background") not in (None, "none"):
+    if page.background is not None:
         out.append(
             f'<rect x="{fmt.join([x])}" y="{fmt.join([y])}" width="{fmt.join([w])}" '
-            f'height="{fmt.join([h])}"{_paint("fill", canvas["background"])}/>\n'
+            f'height="{fmt.join([h])}"{_paint("fill", page.background)}/>\n'
         )
     fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
     for s, info in enumerate(picture.shapes):
@@ -121,27 +124,6 @@ def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
 # -- geometry -------------------------------------------------------------------
 
 
-def _view_box(picture: Picture, canvas: dict | None) -> tuple[float, float, float, float]:
-    if canvas is not None:
-        try:
-            w, h = float(canvas["width"]), float(canvas["height"])
-        except (KeyError, TypeError, ValueError):
-            raise InputError("canvas needs numeric width and height", "canvas") from None
-        if not (math.isfinite(w) and math.isfinite(h) and w > 0 and h > 0):
-            raise InputError(f"canvas size must be positive, got {w!r} x {h!r}", "canvas")
-        return 0.0, 0.0, w, h
-    lo, hi = picture.bounds().reshape(2, 2)
-    pad = max(
-        (s.style.stroke_width / 2 for s in picture.shapes
-         if s.kind == "path" and s.style.stroke is not None),
-        default=0.0,
-    )
-    lo, hi = lo - pad, hi + pad
-    margin = 0.02 * float(max(hi - lo)) or 1.0
-    lo, hi = lo - margin, hi + margin
-    return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
-
-
 def _subpath_data(sp: Subpath, fmt: _Formatter) -> str:
     """Path data of a fitted subpath; a closed one drops a final straight segment for ``Z``."""
     kinds, ctrl = sp.kinds, sp.ctrl
@@ -191,9 +173,9 @@ def _style_attributes(style: Style) -> str:
     if style.stroke is not None:
         out.append(_paint("stroke", style.stroke))
         out.append(f' stroke-width="{_number(style.stroke_width)}"')
-        out.append(f' stroke-linejoin="{_escape(style.stroke_linejoin)}"')
+        out.append(f' stroke-linejoin="{Joint(style.stroke_linejoin).svg}"')
         out.append(f' stroke-linecap="{_escape(style.stroke_linecap)}"')
-        if style.stroke_linejoin == "miter" and style.stroke_miterlimit != 4.0:
+        if style.stroke_linejoin == Joint.MITRE and style.stroke_miterlimit != MITRE_LIMIT:
             out.append(f' stroke-miterlimit="{_number(style.stroke_miterlimit)}"')
     if style.opacity != 1.0:
         out.append(f' opacity="{_number(style.opacity)}"')

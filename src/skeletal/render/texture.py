@@ -43,9 +43,9 @@ import weakref
 import numpy as np
 import skia
 
-from skeletal.deform.image import WarpedImage, rectangle_uv
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ImageShape
+from skeletal.model.warped_image import WarpedImage, rectangle_uv
 
 #: Filtering of every image draw: bilinear, and linear between mipmap levels.
 SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
