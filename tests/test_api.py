@@ -50,7 +50,7 @@ def test_public_names():
     for name in ("load", "save", "Stroke", "Application", "Picture", "apply", "SkeletalError",
                  "Document"):
         assert hasattr(skeletal, name), name
-    assert skeletal.apply.__module__ == "skeletal.deform.apply"
+    assert skeletal.apply.__module__ == "skeletal.api"
 
 
 def test_there_are_examples():

@@ -27,12 +27,17 @@ import pytest
 import skia
 
 from skeletal import gallery
-from skeletal.api import load, render_bytes
+from skeletal.api import apply, load, render_bytes
 from skeletal.cli import main
-from skeletal.deform.apply import apply
-from skeletal.deform.higher import flesh_picture
+from skeletal.deform.apply import flesh_picture as _flesh_picture
 from skeletal.errors import ValidationError
 from skeletal.model.application import Application
+from skeletal.recursive import evaluation
+
+
+def flesh_picture(stroke, tolerance):
+    """The flesh drawn with an evaluation that has the recursion renderer."""
+    return _flesh_picture(stroke, tolerance, evaluation())
 
 ROOT = Path(__file__).parent.parent
 GALLERY = ROOT / "examples" / "gallery"

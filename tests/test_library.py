@@ -7,9 +7,8 @@ import pytest
 import skia
 
 from skeletal import library
-from skeletal.api import load, save
+from skeletal.api import apply, load, save
 from skeletal.cli import main
-from skeletal.deform.apply import apply
 from skeletal.errors import InputError, ValidationError
 from skeletal.io.svg_import import parse_xml
 from skeletal.library.sheet import sheet, text_shape

@@ -6,10 +6,8 @@ sheared and twisted along paths.
 >>> skeletal.save(doc, "joints.svg")                # doctest: +SKIP
 """
 
-from skeletal.api import load, load_stroke, render_bytes, save
-from skeletal.deform.apply import apply
+from skeletal.api import Document, apply, load, load_stroke, picture, render_bytes, save
 from skeletal.errors import SkeletalError
-from skeletal.io.document import Document
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
@@ -23,6 +21,7 @@ __all__ = [
     "apply",
     "load",
     "load_stroke",
+    "picture",
     "render_bytes",
     "save",
 ]

@@ -1,24 +1,100 @@
-"""The public entry points: load documents and strokes, save pictures."""
+"""The public entry points: load documents and strokes, draw them, save pictures.
+
+This is the one place where documents are evaluated: :func:`picture` draws a
+document's items with an :class:`~skeletal.deform.evaluation.Evaluation` that
+has the recursion renderer of :mod:`skeletal.recursive`, and documents and
+strokes are parsed with the built-in library as their ``library:NAME`` resolver.
+"""
 
 from __future__ import annotations
 
 import json
 import math
 import os
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
+from skeletal import library
 from skeletal.defaults import SCALE, TOLERANCE
+from skeletal.deform import apply as _deform
+from skeletal.deform.evaluation import Evaluation
 from skeletal.errors import InputError
+from skeletal.io import document as _document
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite
-from skeletal.io.document import Document, load_svg_definition, parse_definition, parse_document
+from skeletal.io.document import load_svg_definition, located, parse_definition, parse_document
 from skeletal.io.geometry_json import picture_to_geometry
+from skeletal.library.sheet import sheet as library_sheet
+from skeletal.model.application import Application
+from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
+from skeletal.recursive import evaluation
+from skeletal.render.page import framed
 from skeletal.render.raster import render_pdf, render_png
 from skeletal.render.svg import picture_to_svg
 
 FORMATS = (".svg", ".json", ".png", ".pdf")
+
+__all__ = [
+    "FORMATS", "Application", "Document", "Picture", "Stroke", "apply", "evaluation", "framed",
+    "library_sheet", "library_strokes", "load", "load_stroke", "picture", "read_json",
+    "render_bytes", "save",
+]
+
+
+# -- drawing ----------------------------------------------------------------------------
+
+
+def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
+    """One application drawn on the page (:func:`skeletal.deform.apply.apply`), recursive
+    strokes included; ``evaluation`` (default: a fresh one) holds the memo."""
+    return _deform.apply(app, _evaluation(evaluation))
+
+
+def picture(document: _document.Document, tolerance: float = TOLERANCE, *,
+            evaluation: Evaluation | None = None) -> Picture:
+    """Every item of ``document`` drawn in order, in page units; curves and bends are
+    within ``tolerance`` page units (an application's own ``tolerance`` wins). One
+    evaluation (default: a fresh one) serves all items, so strokes applied several
+    times are flattened once."""
+    ev = _evaluation(evaluation)
+    parts = []
+    for i, item in enumerate(document.items):
+        try:
+            if isinstance(item, Application):
+                if i not in document.fixed_tolerance:
+                    item = replace(item, tolerance=tolerance)
+                parts.append(_deform.apply(item, ev))
+            else:
+                parts.append(shapes_picture([item], tolerance))
+        except InputError as e:
+            raise located(e, f"/items/{i}", document.source) from e
+    return Picture.concat(parts)
+
+
+def _evaluation(given: Evaluation | None) -> Evaluation:
+    return evaluation() if given is None else given
+
+
+@dataclass(frozen=True, eq=False)
+class Document(_document.Document):
+    """A checked document (:class:`skeletal.io.document.Document`) that can draw itself."""
+
+    @classmethod
+    def of(cls, document: _document.Document) -> Document:
+        """``document`` as a drawable Document (the same fields)."""
+        if isinstance(document, cls):
+            return document
+        return cls(**{f.name: getattr(document, f.name) for f in fields(document) if f.init})
+
+    def picture(self, tolerance: float = TOLERANCE, *,
+                evaluation: Evaluation | None = None) -> Picture:
+        """Every item drawn in order (see :func:`skeletal.api.picture`)."""
+        return picture(self, tolerance, evaluation=evaluation)
+
+
+# -- loading ----------------------------------------------------------------------------
 
 
 def read_json(path: str | os.PathLike):
@@ -53,30 +129,52 @@ def load(source) -> Document:
     JSON and ``OSError`` for unreadable files.
     """
     if isinstance(source, dict):
-        return parse_document(source)
+        return Document.of(parse_document(source, resolve=library.resolve))
     if not isinstance(source, str | os.PathLike):
         raise InputError(f"expected a file name or a dict, got {type(source).__name__}", "load")
     path = Path(source)
-    return parse_document(read_json(path), base_dir=path.parent, source=str(path))
+    return Document.of(parse_document(read_json(path), base_dir=path.parent, source=str(path),
+                                      resolve=library.resolve))
 
 
-def load_stroke(source, name: str | None = None) -> Stroke:
-    """One stroke from a definition file (or dict), or from a document's strokes.
+def load_stroke(source, name: str | None = None, *, backbone=None,
+                thickness: float | None = None) -> Stroke:
+    """One stroke: ``library:NAME``, an SVG definition, a JSON definition file (or
+    dict), or one of a document's strokes.
 
     A document must hold exactly one stroke unless ``name`` picks one.
+    ``backbone`` (``[[x0, y0], [x1, y1]]``) and ``thickness`` override those of
+    a library or SVG stroke, in its file's user units; a JSON definition gives
+    its own (``InputError`` at ``backbone``/``thickness``).
     """
+    overrides = {k: v for k, v in (("backbone", backbone), ("thickness", thickness))
+                 if v is not None}
+    if isinstance(source, str) and source.startswith(library.PREFIX):
+        try:
+            return library.load(source[len(library.PREFIX):], **overrides)
+        except InputError as e:
+            raise InputError(e.message, e.where or source) from None
+    if not isinstance(source, dict) and Path(source).suffix.lower() == ".svg":
+        return load_svg_definition(Path(source), overrides, str(source))
+    if overrides:
+        raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
+                         next(iter(overrides)))
     if isinstance(source, dict):
         data, base, where = source, None, None
     else:
         path = Path(source)
-        if path.suffix.lower() == ".svg":
-            return load_svg_definition(path, {}, str(path))
         data, base, where = read_json(path), path.parent, str(path)
     if isinstance(data, dict) and "skeletal" in data:
-        doc = parse_document(data, base_dir=base, source=where)
+        doc = parse_document(data, base_dir=base, source=where, resolve=library.resolve)
         return _pick(doc.strokes, name, where)
     stem = Path(where).stem if where else "stroke"
-    return parse_definition(data, name=name or stem, base_dir=base, source=where)
+    return parse_definition(data, name=name or stem, base_dir=base, source=where,
+                            resolve=library.resolve)
+
+
+def library_strokes() -> list[tuple[str, str]]:
+    """``(name, one-line description)`` of every built-in stroke, sorted by name."""
+    return [(name, library.describe(name)) for name in library.names()]
 
 
 def _pick(strokes: dict[str, Stroke], name: str | None, where: str | None) -> Stroke:
@@ -108,19 +206,19 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
     if fmt not in FORMATS:
         raise InputError(f"expected an output name ending in {', '.join(FORMATS)}, got "
                          f"{fmt or 'no extension'}", "output")
-    if isinstance(obj, Document):
-        picture = obj.picture(tolerance)
+    if isinstance(obj, _document.Document):
+        drawn = picture(obj, tolerance)
         canvas = obj.canvas if canvas is None else canvas
     elif isinstance(obj, Picture):
-        picture = obj
+        drawn = obj
     else:
         raise InputError(f"expected a Document or a Picture, got {type(obj).__name__}", "save")
     if fmt == ".svg":
-        return picture_to_svg(picture, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
+        return picture_to_svg(drawn, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":
-        text = json.dumps(picture_to_geometry(picture, canvas), allow_nan=False)
+        text = json.dumps(picture_to_geometry(drawn, canvas), allow_nan=False)
         return (text + "\n").encode("utf-8")
-    return (render_png if fmt == ".png" else render_pdf)(picture, canvas, scale=scale)
+    return (render_png if fmt == ".png" else render_pdf)(drawn, canvas, scale=scale)
 
 
 def _positive(value, name: str) -> None:

@@ -12,18 +12,21 @@ import argparse
 import math
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 
-from skeletal.api import load, load_stroke, save
-from skeletal.deform.apply import apply
+from skeletal.api import (
+    Application,
+    apply,
+    framed,
+    library_sheet,
+    library_strokes,
+    load,
+    load_stroke,
+    save,
+)
+from skeletal.defaults import JOINT, MITRE_LIMIT, SCALE, STYLE, TOLERANCE, Joint, StrokeStyle
 from skeletal.errors import InputError, SkeletalError, ValidationError
-from skeletal.geometry.path_input import to_subpath
-from skeletal.io.document import load_svg_definition
-from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.model.application import JOINTS, STYLES, Application
-from skeletal.model.picture import Picture
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05
@@ -42,6 +45,10 @@ def _number(text: str, positive: bool = False) -> float:
 
 def _positive(text: str) -> float:
     return _number(text, positive=True)
+
+
+def _joint(text: str) -> str:
+    return Joint.of(text) if text in Joint.accepted() else text  # argparse lists the choices
 
 
 def _backbone(text: str) -> np.ndarray:
@@ -88,9 +95,9 @@ def _parser() -> argparse.ArgumentParser:
     app.add_argument("--width", type=_number, help="page width of the stroke (default: its "
                                                  "thickness; negative flips it)")
     app.add_argument("--shear", type=_number, default=0.0, help="shear angle in degrees")
-    app.add_argument("--style", choices=STYLES, default="sausage")
-    app.add_argument("--joint", choices=JOINTS, default="mitre")
-    app.add_argument("--mitre-limit", type=_number, default=4.0,
+    app.add_argument("--style", choices=StrokeStyle.names(), default=STYLE)
+    app.add_argument("--joint", type=_joint, choices=Joint.names(), default=JOINT)
+    app.add_argument("--mitre-limit", type=_number, default=MITRE_LIMIT,
                      help="longest mitre, in widths, before a joint is bevelled")
     _output_options(app)
     app.set_defaults(run=_apply)
@@ -99,7 +106,7 @@ def _parser() -> argparse.ArgumentParser:
                                              "draw a preview sheet of them")
     strokes.add_argument("--sheet", metavar="OUT",
                          help="also write a preview sheet: .png, .svg, .pdf or .json")
-    strokes.add_argument("--scale", type=_positive, default=1.0,
+    strokes.add_argument("--scale", type=_positive, default=SCALE,
                          help="PNG pixels / PDF points per page unit of the sheet")
     strokes.set_defaults(run=_strokes)
 
@@ -109,9 +116,9 @@ def _parser() -> argparse.ArgumentParser:
                          help="folder for NAME.svg, NAME.png and index.html")
     gallery.add_argument("--source", metavar="DIR",
                          help="folder of gallery documents (default: examples/gallery)")
-    gallery.add_argument("--scale", type=_positive, default=1.0,
+    gallery.add_argument("--scale", type=_positive, default=SCALE,
                          help="PNG pixels per page unit")
-    gallery.add_argument("--tolerance", type=_positive, default=0.05,
+    gallery.add_argument("--tolerance", type=_positive, default=TOLERANCE,
                          help="largest geometric error, in page units")
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
@@ -122,9 +129,9 @@ def _parser() -> argparse.ArgumentParser:
 def _output_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", required=True,
                         help="output file: .svg, .png, .pdf or .json (geometry)")
-    parser.add_argument("--scale", type=_positive, default=1.0,
+    parser.add_argument("--scale", type=_positive, default=SCALE,
                         help="PNG pixels / PDF points per page unit")
-    parser.add_argument("--tolerance", type=_positive, default=0.05,
+    parser.add_argument("--tolerance", type=_positive, default=TOLERANCE,
                         help="largest geometric error, in page units")
     parser.add_argument("--no-fit", dest="fit", action="store_false",
                         help="write polylines to SVG instead of fitted curves")
@@ -135,52 +142,34 @@ def _render(args) -> None:
     save(document, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale)
 
 
-def _load_apply_stroke(args):
-    name = args.stroke_file
-    overrides = {k: v for k, v in (("backbone", args.backbone), ("thickness", args.thickness))
-                 if v is not None}
-    if name.startswith(LIBRARY_PREFIX):
-        from skeletal import library
-
-        try:
-            return library.load(name[len(LIBRARY_PREFIX):], **overrides)
-        except InputError as e:
-            raise InputError(e.message, e.where or name) from None
-    if Path(name).suffix.lower() == ".svg":
-        return load_svg_definition(Path(name), overrides, name)
-    if overrides:
-        option = "--backbone" if "backbone" in overrides else "--thickness"
-        raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
-                         option)
-    return load_stroke(name, args.stroke)
-
-
 def _apply(args) -> None:
-    stroke = _load_apply_stroke(args)
+    try:
+        stroke = load_stroke(args.stroke_file, args.stroke, backbone=args.backbone,
+                             thickness=args.thickness)
+    except InputError as e:
+        if e.where not in ("backbone", "thickness"):
+            raise
+        raise InputError(e.message, "--" + e.where) from None
     params = {"width": args.width, "shear": args.shear, "style": args.style,
               "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance}
     try:
-        app = Application(stroke, to_subpath(args.path, "--path"), **params)
+        app = Application(stroke, args.path, **params)
     except InputError as e:
-        where = e.where if e.where in (None, "--path") else "--" + e.where.replace("_", "-")
+        where = "--path" if e.where in (None, "path") else "--" + e.where.replace("_", "-")
         raise InputError(e.message, where) from None
-    picture, canvas = framed(apply(app))
+    picture, canvas = framed(apply(app), margin=APPLY_MARGIN)
     save(picture, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale,
          canvas=canvas)
 
 
 def _strokes(args) -> None:
-    from skeletal import library
-
-    names = library.names()
-    pad = max(len(n) for n in names)
+    strokes = library_strokes()
+    pad = max(len(n) for n, _ in strokes)
     if args.sheet is not None:
-        from skeletal.library.sheet import sheet
-
-        picture, canvas = sheet(names)
+        picture, canvas = library_sheet([n for n, _ in strokes])
         save(picture, args.sheet, canvas=canvas, scale=args.scale)
-    for name in names:
-        print(f"{name.ljust(pad)}  {library.describe(name)}")
+    for name, description in strokes:
+        print(f"{name.ljust(pad)}  {description}")
 
 
 def _gallery(args) -> None:
@@ -193,15 +182,6 @@ def _gallery(args) -> None:
     written = gallery.render_gallery(args.output, args.source, scale=args.scale,
                                      tolerance=args.tolerance)
     print(written[-1])
-
-
-def framed(picture: Picture) -> tuple[Picture, dict]:
-    """``picture`` moved onto a canvas of its bounds plus a margin."""
-    xmin, ymin, xmax, ymax = (float(v) for v in picture.bounds())
-    reach = max((0.5 * s.style.stroke_width for s in picture.shapes if s.style.stroke), default=0)
-    margin = max(APPLY_MARGIN * max(xmax - xmin, ymax - ymin), 1.0) + reach
-    moved = picture.transformed([[1.0, 0.0, margin - xmin], [0.0, 1.0, margin - ymin]])
-    return moved, {"width": xmax - xmin + 2 * margin, "height": ymax - ymin + 2 * margin}
 
 
 def error_line(error: BaseException) -> str:

@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
-from skeletal.deform.apply import apply
-from skeletal.deform.higher import affine_matrix, flesh_picture, point_map
+from skeletal.deform.apply import apply, flesh_picture
+from skeletal.deform.mapping import affine_matrix, point_map
 from skeletal.errors import InputError, RecursionLimitError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path

@@ -6,8 +6,9 @@ import copy
 import numpy as np
 import pytest
 
+from skeletal import api
+from skeletal.deform import apply as deform_apply
 from skeletal.errors import InputError, ValidationError
-from skeletal.io import document as document_module
 from skeletal.io.document import Document, parse_definition, parse_document
 from skeletal.model.application import Application
 from skeletal.model.shapes import ApplicationShape, ImageShape, PathShape, PointsShape
@@ -73,7 +74,7 @@ def test_base_document_builds():
 
 
 def test_picture_draws_every_item_in_order():
-    pic = parse_document(base()).picture()
+    pic = api.picture(parse_document(base()))
     assert pic.shape_count == 2
     first = pic.coords[: pic.ring_offsets[1]]  # the polyline's outline comes first
     assert np.all(np.abs(first[:, 0] - first[:, 1]) < 1.0)
@@ -88,17 +89,17 @@ def test_picture_tolerance_reaches_applications_without_their_own():
     d = parse_document(doc)
     assert d.fixed_tolerance == frozenset({2})
     seen = []
-    original = document_module.apply
+    original = deform_apply.apply
 
-    def spy(a):
+    def spy(a, evaluation=None):
         seen.append(a.tolerance)
-        return original(a)
+        return original(a, evaluation)
 
-    document_module.apply = spy
+    deform_apply.apply = spy
     try:
-        d.picture(tolerance=0.01)
+        api.picture(d, tolerance=0.01)
     finally:
-        document_module.apply = original
+        deform_apply.apply = original
     assert seen == [0.01, 0.5]
 
 
@@ -460,12 +461,12 @@ def test_pointer_escapes_keys():
 def test_picture_errors_name_the_item(monkeypatch):
     d = parse_document(base(), source="doc.json")
 
-    def fail(application):
+    def fail(application, evaluation=None):
         raise InputError("went wrong", "width")
 
-    monkeypatch.setattr(document_module, "apply", fail)
+    monkeypatch.setattr(deform_apply, "apply", fail)
     with pytest.raises(InputError, match=r"^doc.json: /items/1: width: went wrong$"):
-        d.picture()
+        api.picture(d)
 
 
 def test_a_flesh_of_applications_takes_its_default_thickness_from_the_applied_stroke():

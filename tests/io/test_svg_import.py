@@ -11,8 +11,8 @@ import resvg_py
 import skia
 
 from skeletal import api
+from skeletal.api import apply
 from skeletal.cli import main
-from skeletal.deform.apply import apply
 from skeletal.errors import InputError, ValidationError
 from skeletal.io.document import parse_document
 from skeletal.io.svg_import import (
@@ -154,7 +154,7 @@ def test_document_overrides_in_user_units(tmp_path):
     assert stroke.thickness == 8
     assert np.allclose(stroke.backbone, [[10, 20], [60, 20]])
     assert {a.name: a.at for a in stroke.anchors}["head"] == pytest.approx((60, 20))
-    assert document.picture().shape_count == 3
+    assert api.picture(document).shape_count == 3
 
 
 def test_document_svg_errors_name_the_pointer_and_file():

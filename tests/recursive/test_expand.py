@@ -11,16 +11,22 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
-from skeletal.deform.apply import apply
-from skeletal.deform.higher import flesh_picture
+from skeletal.api import apply
+from skeletal.deform.apply import flesh_picture as _flesh_picture
 from skeletal.errors import InputError, RecursionLimitError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.shapes import ApplicationShape
+from skeletal.recursive import evaluation
 from skeletal.recursive.expand import MAX_VERTICES, mix_white
 from skeletal.recursive.ifs import frame_matrices
 from tests.recursive.helpers import compose, recursive_stroke
+
+
+def flesh_picture(stroke, tolerance):
+    """The flesh drawn with an evaluation that has the recursion renderer."""
+    return _flesh_picture(stroke, tolerance, evaluation())
 
 TWIG = np.array([[8.0, 20.0], [12.0, 20.0], [11.0, -20.0], [9.0, -20.0]])  # up the backbone
 

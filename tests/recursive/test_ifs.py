@@ -12,13 +12,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from skeletal.deform.apply import apply
-from skeletal.deform.higher import affine_matrix, flesh_picture
+from skeletal.api import apply
+from skeletal.deform.apply import flesh_picture as _flesh_picture
+from skeletal.deform.mapping import affine_matrix
 from skeletal.errors import RecursionLimitError
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke
 from skeletal.model.shapes import ApplicationShape
+from skeletal.recursive import evaluation
 from skeletal.recursive.ifs import (
     RADIUS_FRACTION,
     chaos_game,
@@ -42,6 +44,11 @@ from tests.recursive.helpers import (
     recursive_stroke,
     to_parametric,
 )
+
+
+def flesh_picture(stroke, tolerance):
+    """The flesh drawn with an evaluation that has the recursion renderer."""
+    return _flesh_picture(stroke, tolerance, evaluation())
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -1,96 +1,58 @@
-"""``apply``: one application of a stroke along a path, to a page Picture."""
+"""``apply``: one application of a stroke along a path, to a page Picture; and the
+evaluation of a definition's flesh (its nested applications included) that it bends.
+
+Both take an :class:`~skeletal.deform.evaluation.Evaluation`: its cache
+memoises flattened flesh and condensation sets for the duration of one drawing,
+and its ``recursion`` renderer draws strokes that apply themselves.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
-from skeletal.defaults import Method
-from skeletal.deform.bend import BendPath, naive, prepare
-from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
-from skeletal.deform.higher import flesh_picture
+from skeletal.deform.evaluation import Evaluation, evaluation_or_new
+from skeletal.deform.frame import anchored_frame, sections, width_shear
+from skeletal.deform.higher import (
+    applications,
+    check_cycles,
+    is_recursive,
+    label,
+    nested_application,
+    target_stroke,
+)
 from skeletal.deform.image import warp_images
-from skeletal.deform.kernel import bend_many
+from skeletal.deform.mapping import (
+    PATH_SHARE,
+    bend_kernel,
+    bend_path,
+    definition_tolerance,
+    normal_angle,
+)
 from skeletal.deform.refine import refine
-from skeletal.geometry.bezier import end_directions
-from skeletal.geometry.flatten import flatten
+from skeletal.errors import RecursionLimitError
 from skeletal.model.application import Application
+from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
-
-#: Share of the tolerance spent on flattening the path; the rest bounds refinement.
-_PATH_SHARE = 0.5
-#: Samples of a profile used to bound its largest magnitude.
-_PROFILE_SAMPLES = 257
+from skeletal.model.shapes import ApplicationShape
+from skeletal.model.stroke import Stroke
 
 
-def bend_path(app: Application) -> BendPath:
-    """The application path flattened (to half the tolerance) and framed for bending.
-
-    The free ends take the curve's own end normals, not the first and last
-    flattened segments' (which lag by half a segment's turn: an error that grows
-    with the lateral offset).
-    """
-    pts, corner = flatten(app.path, _PATH_SHARE * app.tolerance)
-    start, _ = end_directions(app.path.cubics()[:1], 1e-12 * _scale(pts))
-    _, end = end_directions(app.path.cubics()[-1:], 1e-12 * _scale(pts))
-    return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[0]))
-
-
-def _scale(pts: np.ndarray) -> float:
-    return max(float(np.abs(pts).max()), 1.0)
-
-
-def bend_kernel(app: Application):
-    """The bend of ``app.method``: the skeletal model, or naive normal offsets."""
-    return naive if app.method == Method.NAIVE else bend_many
-
-
-def normal_angle(bp: BendPath):
-    """θ(X): the path normal's page angle (radians, unwrapped), continuous along smooth
-    stretches; at corners it jumps from one segment's normal to the next."""
-    theta = np.unwrap(np.arctan2(bp.N[:, 1], bp.N[:, 0]))
-    M = len(theta)
-    vert = np.empty(M + 1)
-    vert[0], vert[-1] = theta[0], theta[-1]
-    vert[1:-1] = 0.5 * (theta[:-1] + theta[1:])
-    smooth = ~bp.corner
-    t_start = np.where(smooth[:-1], vert[:-1], theta)
-    t_end = np.where(smooth[1:], vert[1:], theta)
-    t_start[0], t_end[-1] = theta[0], theta[-1]
-    # the free ends take the end normals B (the curve's own, see bend_path)
-    for k, seg, out in ((0, 0, t_start), (-1, -1, t_end)):
-        n, b = bp.N[seg], bp.B[k]
-        out[k] = theta[seg] + np.arctan2(n[0] * b[1] - n[1] * b[0], n @ b)
-
-    def angle(X):
-        j, xi = bp.locate(np.asarray(X, dtype=np.float64))
-        xi = np.clip(xi, 0.0, 1.0)
-        return (1.0 - xi) * t_start[j] + xi * t_end[j]
-
-    return angle
-
-
-def _definition_tolerance(app: Application, sec: Sections) -> float:
-    """Definition-unit tolerance so that flattened flesh stays within the page tolerance."""
-    K = abs(app.nominal_width / app.stroke.thickness)
-    fmax = 1.0
-    if app.width_profile is not None:
-        fmax = max(1.0, float(np.abs(app.width_profile(np.linspace(0, 1, _PROFILE_SAMPLES))).max()))
-    scale = max(K * fmax, float(sec.scale_x.max()), 1e-9)
-    return (1.0 - _PATH_SHARE) * app.tolerance / scale
-
-
-def apply(app: Application) -> Picture:
+def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     """The stroke's flesh bent, stretched, sheared and twisted along the path (page units).
 
     Output error against the exact mapping of the flesh is bounded by
     ``app.tolerance`` (half for path flattening, half for flesh flattening and
     refinement). Shapes with ``backface == "hide"`` whose rings reverse
-    orientation are dropped.
+    orientation are dropped. Without an ``evaluation`` a fresh one is used (it has
+    no recursion renderer: :func:`skeletal.api.apply` supplies one).
     """
+    evaluation = evaluation_or_new(evaluation)
     stroke = app.stroke
     bp = bend_path(app)
     sec = sections(stroke, app, bp.length)
-    flesh = flesh_picture(stroke, _definition_tolerance(app, sec))
+    flesh = flesh_picture(stroke, definition_tolerance(app, sec), evaluation)
     if flesh.shape_count == 0:
         return flesh
     px, py = stroke.local(flesh.coords)
@@ -109,11 +71,11 @@ def apply(app: Application) -> Picture:
     kinds = np.array([s.kind for s in flesh.shapes])
     ring_refine = (kinds[flesh.ring_shape()] != "points") if flesh.ring_count else np.zeros(0, bool)
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine, mapping,
-                             lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance)
+                             lambda r: sheared(r)[0], bp.S[1:-1], (1 - PATH_SHARE) * app.tolerance)
     shapes = _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness))
     coords, offsets, shapes = warp_images(
         flesh, rows, coords, offsets, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1],
-        (1 - _PATH_SHARE) * app.tolerance,
+        (1 - PATH_SHARE) * app.tolerance,
         frame=lambda xy, ids: np.stack(
             anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1))
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
@@ -139,3 +101,81 @@ def _hide_backfaces(before: Picture, after: Picture) -> Picture:
     reversed_ = np.zeros(after.shape_count, bool)
     np.logical_or.at(reversed_, shape_of, flipped)
     return after.select(~(hide & reversed_))
+
+
+# -- flesh ----------------------------------------------------------------------------
+
+
+def flesh_picture(stroke: Stroke, tolerance: float,
+                  evaluation: Evaluation | None = None) -> Picture:
+    """The stroke's flesh as a Picture in definition coordinates, applications evaluated.
+
+    ``tolerance`` is in definition units: every curve, nested application and
+    recursive expansion is within it of its exact shape. Shapes keep their
+    drawing order; vertices of nested results have anchor -1. A stroke that
+    applies itself is drawn by ``evaluation.recursion``; strokes applying
+    each other in a cycle raise ``InputError`` naming the cycle.
+    """
+    if isinstance(stroke, _GivenFlesh):
+        return stroke.picture
+    evaluation = evaluation_or_new(evaluation)
+    key = (stroke, float(tolerance))
+    if not applications(stroke):
+        return evaluation.cache.get("flesh", key, lambda: stroke.flesh(tolerance))
+    check_cycles(stroke, evaluation)
+    if not is_recursive(stroke):
+        return condensation_picture(stroke, tolerance, evaluation)
+    if stroke.recursion is None:
+        raise RecursionLimitError(
+            f"stroke {label(stroke)} applies itself but has no recursion setting "
+            '(give {"mode": "ifs"} or {"mode": "expand"})', "recursion")
+    if evaluation.recursion is None:
+        raise RecursionLimitError(
+            f"stroke {label(stroke)} applies itself; draw it with skeletal.apply (or an "
+            "evaluation that has a recursion renderer)", "recursion")
+    return evaluation.recursion(stroke, tolerance, evaluation)
+
+
+def condensation_picture(stroke: Stroke, tolerance: float,
+                         evaluation: Evaluation | None = None) -> Picture:
+    """Every flesh object except the stroke's applications of itself, applications
+    of other strokes evaluated (definition coordinates, within ``tolerance``)."""
+    evaluation = evaluation_or_new(evaluation)
+
+    def make() -> Picture:
+        parts, run = [], []
+        for shape in stroke.shapes:
+            if not isinstance(shape, ApplicationShape):
+                run.append(shape)
+                continue
+            target = target_stroke(stroke, shape)
+            if target is stroke:
+                continue
+            if run:
+                parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+                run = []
+            nested = nested_application(stroke, shape, target, tolerance)
+            parts.append(apply(nested, evaluation))  # its vertices carry no anchors (-1)
+        if run:
+            parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+        return Picture.concat(parts)
+
+    return evaluation.cache.get("condensation", (stroke, float(tolerance)), make)
+
+
+def map_picture(app: Application, picture: Picture,
+                evaluation: Evaluation | None = None) -> Picture:
+    """``picture`` (in ``app.stroke``'s definition coordinates, already flattened) mapped
+    through ``app`` by :func:`apply`: refined and bent within ``app.tolerance``.
+    Vertex anchors of ``picture`` refer to ``app.stroke``'s anchors."""
+    s = app.stroke
+    given = _GivenFlesh(s.backbone, s.thickness, s.shapes, s.anchors, (), None, s.name, s.scope,
+                        picture=picture)
+    return apply(replace(app, stroke=given), evaluation)
+
+
+@dataclass(frozen=True, eq=False)
+class _GivenFlesh(Stroke):
+    """A stroke whose flesh is a ready Picture (for :func:`map_picture`)."""
+
+    picture: Picture | None = None

@@ -8,13 +8,13 @@ and applications are checked in :mod:`skeletal.io.items`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from skeletal.defaults import TOLERANCE, RecursionMode
-from skeletal.deform.apply import apply
+from skeletal.defaults import RecursionMode
 from skeletal.errors import GeometryError, InputError, PathDataError, ValidationError
 from skeletal.io.checks import (
     INVALID,
@@ -34,9 +34,8 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
+from skeletal.io.svg_import import load_svg_stroke
 from skeletal.model.application import Application
-from skeletal.model.drawing import shapes_picture
-from skeletal.model.picture import Picture
 from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Anchor, Stroke
 
@@ -46,12 +45,22 @@ DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "re
 TEXT_KEYS = ("title", "caption")
 
 
+#: Finds a library stroke: ``resolve(name, pointer)`` for ``name`` = ``"library:NAME"``;
+#: raises ``InputError`` at ``pointer`` if there is no such stroke.
+Resolver = Callable[[str, str], Stroke]
+
+
 @dataclass(frozen=True, eq=False)
 class Document:
     """A checked document: ``canvas`` (``width``, ``height``, optional ``background``),
     its ``strokes`` by name, and page ``items`` (shapes and ``Application`` objects)
     in drawing order. ``source`` names the file it came from, if any; ``title`` and
-    ``caption`` are the document's optional texts (e.g. for a gallery)."""
+    ``caption`` are the document's optional texts (e.g. for a gallery).
+
+    This is data only; drawing it is :func:`skeletal.api.picture` (and the
+    ``picture()`` method of the documents :func:`skeletal.load` returns).
+    ``fixed_tolerance`` holds the item numbers whose application gave its own
+    ``tolerance``."""
 
     canvas: dict
     strokes: dict[str, Stroke]
@@ -60,22 +69,6 @@ class Document:
     fixed_tolerance: frozenset[int] = field(default=frozenset(), repr=False)
     title: str | None = None
     caption: str | None = None
-
-    def picture(self, tolerance: float = TOLERANCE) -> Picture:
-        """Every item drawn in order, in page units; curves and bends are within
-        ``tolerance`` page units (an application's own ``tolerance`` wins)."""
-        parts = []
-        for i, item in enumerate(self.items):
-            try:
-                if isinstance(item, Application):
-                    if i not in self.fixed_tolerance:
-                        item = replace(item, tolerance=tolerance)
-                    parts.append(apply(item))
-                else:
-                    parts.append(shapes_picture([item], tolerance))
-            except InputError as e:
-                raise located(e, f"/items/{i}", self.source) from e
-        return Picture.concat(parts)
 
 
 def located(error: InputError, pointer: str, source: str | None = None) -> InputError:
@@ -91,19 +84,9 @@ def located(error: InputError, pointer: str, source: str | None = None) -> Input
 # -- hooks filled by other parts --------------------------------------------
 
 
-def resolve_library(name: str, pointer: str) -> Stroke:
-    """The stroke ``library:NAME`` (or plain ``NAME``) of the built-in brush library."""
-    from skeletal import library
-
-    short = name[len(LIBRARY_PREFIX):] if name.startswith(LIBRARY_PREFIX) else name
-    if short not in library.names():
-        raise InputError(f'unknown library stroke "{name}"; known: '
-                         f'{", ".join(library.names())}', pointer)
-    try:
-        return library.load(short)
-    except InputError as e:
-        raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
-                         pointer) from None
+def no_library(name: str, pointer: str) -> Stroke:
+    """The resolver used when none is given: every library name is unknown."""
+    raise InputError(f'unknown library stroke "{name}" (no stroke library given)', pointer)
 
 
 def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
@@ -113,8 +96,6 @@ def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     Errors are raised at ``pointer``; their message names the file (unless
     ``pointer`` is the file's name) and the element at fault.
     """
-    from skeletal.io.svg_import import load_svg_stroke
-
     try:
         return load_svg_stroke(path, backbone=overrides.get("backbone"),
                                thickness=overrides.get("thickness"))
@@ -126,12 +107,13 @@ def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
 # -- the document -------------------------------------------------------------
 
 
-def parse_document(data, *, base_dir=None, source: str | None = None) -> Document:
+def parse_document(data, *, base_dir=None, source: str | None = None,
+                   resolve: Resolver = no_library) -> Document:
     """Check a document (parsed JSON) whole and build it.
 
     Relative file names (images, SVG definitions) are read from ``base_dir``
-    (default: the working directory). Raises ``ValidationError`` listing every
-    problem found.
+    (default: the working directory); ``library:NAME`` strokes come from
+    ``resolve``. Raises ``ValidationError`` listing every problem found.
     """
     p = Problems()
     base = None if base_dir is None else Path(base_dir)
@@ -146,21 +128,21 @@ def parse_document(data, *, base_dir=None, source: str | None = None) -> Documen
     if not isinstance(strokes_json, dict):
         p.add("/strokes", f"expected an object of stroke definitions, got {describe(strokes_json)}")
         strokes_json = {}
-    strokes = build_strokes(p, strokes_json, lambda n: child("/strokes", n), base)
+    strokes = build_strokes(p, strokes_json, lambda n: child("/strokes", n), base, resolve)
     names = frozenset(strokes_json)
-    items, fixed = _page_items(p, data.get("items", []), strokes, names, base)
+    items, fixed = _page_items(p, data.get("items", []), strokes, names, base, resolve)
     if p.items:
         raise ValidationError(p.items, source)
     return Document(canvas, strokes, tuple(items), source, frozenset(fixed), **texts)
 
 
 def parse_definition(data, *, name: str = "stroke", base_dir=None,
-                     source: str | None = None) -> Stroke:
+                     source: str | None = None, resolve: Resolver = no_library) -> Stroke:
     """One stroke definition on its own (pointers start at its root); its flesh may
     apply it by ``name``."""
     p = Problems()
     base = None if base_dir is None else Path(base_dir)
-    strokes = build_strokes(p, {name: data}, lambda n: "", base)
+    strokes = build_strokes(p, {name: data}, lambda n: "", base, resolve)
     if p.items:
         raise ValidationError(p.items, source)
     return strokes[name]
@@ -194,7 +176,8 @@ def parse_canvas(p: Problems, value, pointer: str) -> dict:
     return out
 
 
-def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None):
+def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None,
+                resolve: Resolver):
     ctx = ItemContext(p, base, None, names)
     items, fixed = [], set()
     for item in parse_items(ctx, value, "/items"):
@@ -203,7 +186,7 @@ def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path 
             continue
         stroke = strokes.get(item.stroke)
         if stroke is None and item.stroke.startswith(LIBRARY_PREFIX):
-            stroke = _library(p, item.stroke, child(item.pointer, "stroke"))
+            stroke = _library(p, resolve, item.stroke, child(item.pointer, "stroke"))
         if stroke is None:
             items.append(INVALID)  # its definition's problems are already reported
             continue
@@ -217,9 +200,9 @@ def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path 
     return items, fixed
 
 
-def _library(p: Problems, name: str, pointer: str) -> Stroke | None:
+def _library(p: Problems, resolve: Resolver, name: str, pointer: str) -> Stroke | None:
     try:
-        return resolve_library(name, pointer)
+        return resolve(name, pointer)
     except InputError as e:
         p.add(e.where or pointer, e.message)
         return None
@@ -243,9 +226,11 @@ class _Definition:
     svg: Path | None = None
 
 
-def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None) -> dict[str, Stroke]:
+def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None,
+                  resolve: Resolver = no_library) -> dict[str, Stroke]:
     """Strokes of every valid definition, sharing one scope so that they can
-    apply each other (and recursive ones themselves)."""
+    apply each other (and recursive ones themselves); ``library:NAME`` strokes
+    come from ``resolve``."""
     names = frozenset(defs)
     parsed = {}
     for name, value in defs.items():
@@ -270,7 +255,7 @@ def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None) -> dic
     for d in parsed.values():
         for target, pointer in d.refs:
             if target.startswith(LIBRARY_PREFIX) and target not in scope:
-                stroke = _library(p, target, pointer)
+                stroke = _library(p, resolve, target, pointer)
                 if stroke is not None:
                     scope[target] = stroke
     return strokes

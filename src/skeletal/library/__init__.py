@@ -14,10 +14,13 @@ from functools import cache, lru_cache
 from importlib import resources
 
 from skeletal.errors import InputError
+from skeletal.io.items import LIBRARY_PREFIX
 from skeletal.io.svg_import import parse_svg_stroke, svg_metadata
 from skeletal.model.stroke import Stroke
 
 SUFFIX = ".svg"
+#: How documents and the command line name a library stroke: ``library:NAME``.
+PREFIX = LIBRARY_PREFIX
 
 
 def _folder():
@@ -78,3 +81,17 @@ def _metadata(name: str) -> tuple[str, str]:
 def title(name: str) -> str:
     """The stroke's ``<title>`` (its name if it has none)."""
     return _metadata(_check(name))[0] or name
+
+
+def resolve(name: str, pointer: str) -> Stroke:
+    """The stroke ``library:NAME`` (or plain ``NAME``), raising ``InputError`` at
+    ``pointer``: the library resolver that documents are parsed with."""
+    short = name[len(PREFIX):] if name.startswith(PREFIX) else name
+    if short not in _names():
+        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}',
+                         pointer)
+    try:
+        return load(short)
+    except InputError as e:
+        raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
+                         pointer) from None

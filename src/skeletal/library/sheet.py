@@ -18,6 +18,7 @@ from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import PathShape
 from skeletal.model.style import Style
+from skeletal.recursive import evaluation
 
 #: The test path of one cell (cell coordinates): an S-curve, 300 × 170 cell.
 S_CURVE = "M 28 112 C 100 8 180 176 272 58"
@@ -107,12 +108,13 @@ def sheet(names=None, *, columns: int = 3, tolerance: float = 0.1) -> tuple[Pict
     cw, ch = CELL
     rows = max(1, -(-len(names) // columns))
     parts = []
+    ev = evaluation()
     for k, name in enumerate(names):
         ox, oy = (k % columns) * cw, (k // columns) * ch
         stroke = library.load(name)
         width = WIDTH * stroke.thickness / _extent(stroke)
         app = Application(stroke, S_CURVE, width=width, tolerance=tolerance)
-        parts.append(apply(app).transformed([[1.0, 0.0, ox], [0.0, 1.0, oy]]))
+        parts.append(apply(app, ev).transformed([[1.0, 0.0, ox], [0.0, 1.0, oy]]))
         label = text_shape(name, ox + (cw - text_width(name)) / 2, oy + ch - 8.0)
         if label is not None:
             parts.append(shapes_picture([label], tolerance))

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
@@ -49,7 +51,11 @@ class Stroke:
     recursion: dict | None = None
     name: str = ""
     scope: dict = field(default_factory=dict, repr=False, compare=False)
-    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+    _anchor_index: Mapping[str, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        index = {a.name: i for i, a in enumerate(self.anchors)}
+        object.__setattr__(self, "_anchor_index", MappingProxyType(index))
 
     @staticmethod
     def create(backbone, shapes, thickness: float | None = None, anchors=(), keyframes=(),
@@ -128,12 +134,11 @@ class Stroke:
         return d @ u, d @ v
 
     def anchor_index(self, name: str) -> int:
-        index = self._cache.get("anchor_index")
+        """The index of the anchor called ``name``; raises ``InputError`` if there is none."""
+        index = self._anchor_index.get(name)
         if index is None:
-            index = self._cache["anchor_index"] = {a.name: i for i, a in enumerate(self.anchors)}
-        if name not in index:
             raise InputError(f"unknown anchor {name!r}", "anchor")
-        return index[name]
+        return index
 
     def anchor_tree(self) -> tuple[np.ndarray, np.ndarray]:
         """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
@@ -162,16 +167,10 @@ class Stroke:
         Curves are flattened to ``tolerance`` (definition units); shapes with a
         visible stroke in ``outline`` mode gain their stroke's filled outline
         (nonzero union of same-orientation rings) drawn after their fill.
-        Results are memoised per tolerance.
+        Nothing is memoised here: an evaluation's cache holds results
+        (:mod:`skeletal.deform.evaluation`).
         """
-        key = float(tolerance)
-        pic = self._cache.get(key)
-        if pic is None:
-            pic = shapes_picture(self.shapes, key, self.anchor_index)
-            if len(self._cache) > 16:
-                self._cache.clear()  # memo only: recomputed on demand
-            self._cache[key] = pic
-        return pic
+        return shapes_picture(self.shapes, float(tolerance), self.anchor_index)
 
 
 def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:

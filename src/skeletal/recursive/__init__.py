@@ -9,6 +9,7 @@ flesh in definition coordinates; ``apply`` then bends it like any flesh.
 from __future__ import annotations
 
 from skeletal.defaults import RecursionMode
+from skeletal.deform.evaluation import Evaluation, evaluation_or_new
 from skeletal.errors import InputError
 from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
@@ -18,24 +19,31 @@ from skeletal.recursive.ifs import chaos_game, ifs_picture, parametric_maps, str
 MODES = RecursionMode.names()
 
 
-def recursive_flesh(stroke: Stroke, tolerance: float) -> Picture:
+def evaluation() -> Evaluation:
+    """A fresh evaluation that draws recursive strokes with :func:`recursive_flesh`."""
+    return Evaluation(recursion=recursive_flesh)
+
+
+def recursive_flesh(stroke: Stroke, tolerance: float,
+                    evaluation: Evaluation | None = None) -> Picture:
     """The flesh of a recursive stroke (definition coordinates, within ``tolerance``
-    definition units), drawn by the mode of ``stroke.recursion``."""
+    definition units), drawn by the mode of ``stroke.recursion``; results are
+    memoised in ``evaluation``'s cache. This is the ``recursion`` renderer of
+    :func:`evaluation`."""
+    evaluation = evaluation_or_new(evaluation)
     mode = (stroke.recursion or {}).get("mode")
     if mode == "ifs":
-        return ifs_picture(stroke, tolerance)
+        return ifs_picture(stroke, tolerance, evaluation)
     if mode == "expand":
-        key = ("expand", float(tolerance))
-        pic = stroke._cache.get(key)
-        if pic is None:
-            pic = stroke._cache[key] = expand_picture(stroke, tolerance)
-        return pic
+        return evaluation.cache.get("expand", (stroke, float(tolerance)),
+                                    lambda: expand_picture(stroke, tolerance, evaluation))
     raise InputError(f"recursion mode must be one of {', '.join(MODES)}, got {mode!r}",
                      "recursion/mode")
 
 
 __all__ = [
     "chaos_game",
+    "evaluation",
     "expand_picture",
     "ifs_picture",
     "parametric_maps",

@@ -28,12 +28,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from skeletal.deform.higher import (
-    application_scale,
-    condensation_picture,
-    map_picture,
-    self_applications,
-)
+from skeletal.deform.apply import condensation_picture, map_picture
+from skeletal.deform.evaluation import Evaluation
+from skeletal.deform.higher import self_applications
+from skeletal.deform.mapping import application_scale
 from skeletal.errors import InputError, RecursionLimitError
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture, ShapeInfo
@@ -62,7 +60,8 @@ def estimate_vertices(base_vertices: int, maps: int, depth: int) -> int:
     return base_vertices * sum(maps**k for k in range(depth + 1))
 
 
-def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
+def expand_picture(stroke: Stroke, tolerance: float,
+                   evaluation: Evaluation | None = None) -> Picture:
     """The stroke's flesh expanded to its ``depth`` (definition coordinates, within
     ``tolerance`` definition units), faded per level, deepest level first."""
     cfg = settings(stroke)
@@ -70,7 +69,7 @@ def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
     apps = self_applications(stroke, tolerance)
     rho = max((application_scale(a) for a in apps), default=0.0)
     tau = tolerance / sum(rho**k for k in range(depth + 1))
-    base = condensation_picture(stroke, tau)
+    base = condensation_picture(stroke, tau, evaluation)
     if base.shape_count == 0:
         raise InputError(f"stroke {stroke.name or '(unnamed)'} has no flesh besides its "
                          "applications of itself; expand draws that flesh (the condensation "
@@ -82,7 +81,7 @@ def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
     levels = [base]
     total = len(base.coords)
     for _ in range(depth):
-        level = Picture.concat([map_picture(a, levels[-1]) for a in apps])
+        level = Picture.concat([map_picture(a, levels[-1], evaluation) for a in apps])
         total += len(level.coords)
         if total > MAX_VERTICES:
             raise _too_big(depth, f"more than {total:,} (with refinement)")

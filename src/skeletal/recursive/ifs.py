@@ -36,12 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skeletal.deform.higher import (
-    affine_matrix,
-    condensation_picture,
-    point_map,
-    self_applications,
-)
+from skeletal.deform.apply import condensation_picture
+from skeletal.deform.evaluation import Evaluation, evaluation_or_new
+from skeletal.deform.higher import self_applications
+from skeletal.deform.mapping import affine_matrix, point_map
 from skeletal.errors import GeometryError, InputError, RecursionLimitError
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo
@@ -255,11 +253,14 @@ def settings(stroke: Stroke) -> dict:
     return out
 
 
-def ifs_points(stroke: Stroke) -> np.ndarray:
-    """The attractor's sample points in definition coordinates (memoised per stroke)."""
-    pts = stroke._cache.get("ifs_points")
-    if pts is not None:
-        return pts
+def ifs_points(stroke: Stroke, evaluation: Evaluation | None = None) -> np.ndarray:
+    """The attractor's sample points in definition coordinates (memoised per stroke in
+    ``evaluation``'s cache)."""
+    return evaluation_or_new(evaluation).cache.get("ifs_points", stroke,
+                                                   lambda: _ifs_points(stroke))
+
+
+def _ifs_points(stroke: Stroke) -> np.ndarray:
     cfg = settings(stroke)
     maps = parametric_maps(stroke)
     par = chaos_game(maps, weights(maps), cfg["points"], seed=cfg["seed"],
@@ -267,17 +268,16 @@ def ifs_points(stroke: Stroke) -> np.ndarray:
     to_def, _ = frame_matrices(stroke)
     pts = par @ to_def[:, :2].T + to_def[:, 2]
     pts.setflags(write=False)
-    stroke._cache["ifs_points"] = pts
     return pts
 
 
-def ifs_picture(stroke: Stroke, tolerance: float) -> Picture:
+def ifs_picture(stroke: Stroke, tolerance: float, evaluation: Evaluation | None = None) -> Picture:
     """The stroke's flesh by random iteration: one ``points`` shape (definition
     coordinates), then the non-recursive flesh within ``tolerance`` definition units."""
     cfg = settings(stroke)
     dots = Picture.build([(ShapeInfo("points", Style(fill=cfg["fill"]), cfg["radius"]),
-                           [(ifs_points(stroke), False)])])
-    return Picture.concat([dots, condensation_picture(stroke, tolerance)])
+                           [(ifs_points(stroke, evaluation), False)])])
+    return Picture.concat([dots, condensation_picture(stroke, tolerance, evaluation)])
 
 
 def straight_application(backbone, thickness: float, matrix) -> dict:
