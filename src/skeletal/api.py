@@ -43,16 +43,18 @@ def read_json(path: str | os.PathLike):
         raise InputError("invalid JSON: nested too deeply", str(path)) from None
 
 
-def load(source) -> Document:
+def load(source, *, base_dir: str | os.PathLike | None = None,
+         name: str | None = None) -> Document:
     """A checked :class:`Document` from a file name or an already parsed dict.
 
     Relative file names inside a document file are resolved against its
-    folder (for a dict: against the working directory). Raises
+    folder (for a dict: against ``base_dir``, default the working directory;
+    ``name`` then names the dict in messages). Raises
     ``ValidationError`` listing every problem, ``InputError`` for malformed
     JSON and ``OSError`` for unreadable files.
     """
     if isinstance(source, dict):
-        return parse_document(source)
+        return parse_document(source, base_dir=base_dir, source=name)
     if not isinstance(source, str | os.PathLike):
         raise InputError(f"expected a file name or a dict, got {type(source).__name__}", "load")
     path = Path(source)

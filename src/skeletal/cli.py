@@ -116,7 +116,49 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
+    _animate_parser(sub)
     return parser
+
+
+def _animate_parser(sub) -> None:
+    anim = sub.add_parser("animate", help="render an animated document (with a timeline) to "
+                                          "GIF, MP4, WebM, animated SVG or a folder of PNGs")
+    anim.add_argument("document", help="the document (.json) with a \"timeline\"")
+    anim.add_argument("-o", "--output", required=True, metavar="OUT",
+                      help="OUT.gif, OUT.mp4, OUT.webm, OUT.svg, or DIR/ for numbered PNGs")
+    anim.add_argument("--fps", type=_positive, help="frames per second (default: the "
+                                                    "timeline's)")
+    anim.add_argument("--from", dest="start", type=_number, metavar="T",
+                      help="first time to render, in seconds (default 0)")
+    anim.add_argument("--to", dest="stop", type=_number, metavar="T",
+                      help="render frames before this time, in seconds (default: the end)")
+    anim.add_argument("--scale", type=_positive, default=1.0, help="pixels per page unit")
+    anim.add_argument("--tolerance", type=_positive, default=0.05,
+                      help="largest geometric error, in page units")
+    where = anim.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_count, metavar="N",
+                       help="render frames on a local Dask cluster of N processes")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="render frames on an existing Dask cluster (e.g. tcp://host:8786)")
+    anim.set_defaults(run=_animate)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
+    return value
+
+
+def _animate(args) -> None:
+    from skeletal.animate.render import animate
+
+    animate(args.document, args.output, fps=args.fps, start=args.start, stop=args.stop,
+            scale=args.scale, tolerance=args.tolerance, workers=args.workers,
+            scheduler=args.scheduler)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:

@@ -54,6 +54,11 @@ def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
     return builder.finish()
 
 
+def command_runs(d: str, where: str = "path") -> list[tuple[str, np.ndarray]]:
+    """The ``(letter, values (k, arity))`` runs of ``d`` as written (not made absolute),
+    checking the grammar like :func:`parse_path`."""
+    return [(letter, values) for letter, _, values in _scan(d, where)]
+
 def _error(where: str, pos: int, message: str) -> PathDataError:
     err = PathDataError(f"at character {pos}: {message}", where)
     err.position = pos

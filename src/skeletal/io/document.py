@@ -14,7 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from skeletal.deform.apply import apply
+from skeletal.deform.attach import attachment_order, resolve_attachments
+from skeletal.deform.landing import anchor_names
 from skeletal.errors import GeometryError, InputError, PathDataError, ValidationError
+from skeletal.io.animated import ANIMATE_KEY, TIMELINE_KEY, parse_animate, parse_timeline
 from skeletal.io.checks import (
     INVALID,
     Problem,
@@ -34,10 +37,12 @@ from skeletal.io.checks import (
 )
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
 from skeletal.model.application import Application
+from skeletal.model.attachment import Attachment
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Anchor, Stroke
+from skeletal.model.timeline import Timeline
 
 FORMAT_VERSION = 1
 DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion")
@@ -59,6 +64,7 @@ class Document:
     fixed_tolerance: frozenset[int] = field(default=frozenset(), repr=False)
     title: str | None = None
     caption: str | None = None
+    timeline: Timeline | None = None
 
     def picture(self, tolerance: float = 0.05) -> Picture:
         """Every item drawn in order, in page units; curves and bends are within
@@ -134,13 +140,15 @@ def parse_document(data, *, base_dir=None, source: str | None = None) -> Documen
     """
     p = Problems()
     base = None if base_dir is None else Path(base_dir)
-    if not obj(p, data, "", ("skeletal", "canvas"), ("strokes", "items") + TEXT_KEYS,
-               "a document object"):
+    if not obj(p, data, "", ("skeletal", "canvas"),
+               ("strokes", "items") + TEXT_KEYS + (TIMELINE_KEY,), "a document object"):
         raise ValidationError(p.items, source)
     if "skeletal" in data:
         p.check(_version, data["skeletal"], "/skeletal")
     texts = {key: p.check(_text, data[key], f"/{key}") for key in TEXT_KEYS if key in data}
     canvas = parse_canvas(p, data["canvas"], "/canvas") if "canvas" in data else {}
+    if TIMELINE_KEY in data:
+        texts["timeline"] = parse_timeline(p, data[TIMELINE_KEY], "/" + TIMELINE_KEY)
     strokes_json = data.get("strokes", {})
     if not isinstance(strokes_json, dict):
         p.add("/strokes", f"expected an object of stroke definitions, got {describe(strokes_json)}")
@@ -195,8 +203,10 @@ def parse_canvas(p: Problems, value, pointer: str) -> dict:
 
 def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None):
     ctx = ItemContext(p, base, None, names)
-    items, fixed = [], set()
+    items, fixed, specs = [], set(), {}
     for item in parse_items(ctx, value, "/items"):
+        if isinstance(item, ApplicationSpec):
+            specs[len(items)] = item
         if not isinstance(item, ApplicationSpec):
             items.append(item)
             continue
@@ -213,7 +223,55 @@ def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path 
             continue
         if "tolerance" in item.params:
             fixed.add(len(items) - 1)
-    return items, fixed
+    return _attached(p, items, specs), fixed
+
+
+def _attached(p: Problems, items: list, specs: dict[int, ApplicationSpec]) -> list:
+    """``items`` with attached applications moved onto their parents (DESIGN §7)."""
+    ids: dict[str, int] = {}
+    for i, spec in specs.items():
+        if spec.ident is not None:
+            if spec.ident in ids:
+                first = specs[ids[spec.ident]].pointer
+                p.add(child(spec.pointer, "id"),
+                      f'expected a unique id, got "{spec.ident}" again (first at {first})')
+            ids.setdefault(spec.ident, i)
+    links = {}
+    for i, spec in specs.items():
+        if spec.attach is not None:
+            link = _link(p, spec, ids, items)
+            if link is not None:
+                links[i] = link
+    if p.items or not links:
+        return items
+    try:
+        attachment_order(links)
+    except InputError as e:
+        p.add(child(specs[int(e.where)].pointer, "attach"), e.message)
+        return items
+    return resolve_attachments(items, links)
+
+
+def _link(p: Problems, spec: ApplicationSpec, ids: dict, items: list) -> Attachment | None:
+    where = child(spec.pointer, "attach")
+    parent = ids.get(spec.attach["to"])
+    if parent is None:
+        if p.items:
+            return None  # the parent may be an item with problems of its own
+        known = ", ".join(f'"{n}"' for n in ids) or "no application has an id"
+        p.add(child(where, "to"), f'unknown application id "{spec.attach["to"]}"; known: {known}')
+        return None
+    if not isinstance(items[parent], Application):
+        return None
+    anchor = spec.attach.get("anchor")
+    if anchor is not None and anchor not in anchor_names(items[parent]):
+        have = ", ".join(f'"{n}"' for n in anchor_names(items[parent])) or "none"
+        p.add(child(where, "anchor"), f'unknown anchor "{anchor}" of stroke '
+                                      f'"{items[parent].stroke.name}"; it has {have}')
+        return None
+    return Attachment(parent, anchor, spec.attach.get("at"), spec.attach["move"])
+
+
 
 
 def _library(p: Problems, name: str, pointer: str) -> Stroke | None:
@@ -450,7 +508,8 @@ def parse_keyframes(ctx: ItemContext, value, pointer: str, flesh: tuple, refs: l
     flesh_pointer = pointer.rsplit("/", 1)[0] + "/flesh"
     for k, key in enumerate(value):
         where = child(pointer, k)
-        if not obj(p, key, where, ("delta", "flesh"), (), "a keyframe object"):
+        key = _animated_delta(p, key, where)
+        if not obj(p, key, where, ("delta", "flesh"), (ANIMATE_KEY,), "a keyframe object"):
             continue
         delta = INVALID
         if "delta" in key:
@@ -464,6 +523,18 @@ def parse_keyframes(ctx: ItemContext, value, pointer: str, flesh: tuple, refs: l
             _same_topology(p, flesh, shapes, flesh_pointer, child(where, "flesh"))
         out.append((delta, shapes))
     return tuple(out)
+
+
+def _animated_delta(p: Problems, key, pointer: str):
+    """A keyframe with ``animate: {"delta": track}`` takes the track's first delta."""
+    if not isinstance(key, dict) or ANIMATE_KEY not in key:
+        return key
+    first = parse_animate(p, key[ANIMATE_KEY], child(pointer, ANIMATE_KEY),
+                          {"delta": lambda pr, v, w: pr.check(nonzero, v, w)})
+    if "delta" in first and "delta" in key:
+        p.add(child(pointer, "delta"), f"given both here and in "
+                                       f"{child(child(pointer, ANIMATE_KEY), 'delta')}; give one")
+    return {**key, **first}
 
 
 def _same_topology(p: Problems, flesh: tuple, shapes: tuple, flesh_pointer: str,

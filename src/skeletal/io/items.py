@@ -13,6 +13,7 @@ from skeletal.errors import InputError
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.path_input import to_subpath
 from skeletal.geometry.svgpath import parse_path
+from skeletal.io.animated import ANIMATE_KEY, parse_animate, parse_attach
 from skeletal.io.checks import (
     INVALID,
     Problem,
@@ -50,6 +51,8 @@ STYLE_KEYS = ("fill", "stroke", "stroke_width", "opacity", "fill_rule", "stroke_
 APPLICATION_KEYS = ("width", "shear", "style", "joint", "mitre_limit", "width_profile",
                     "shear_profile", "reference_points", "tolerance", "method")
 LIBRARY_PREFIX = "library:"
+#: Keys of page applications that join them into 2-D models (DESIGN §7).
+MODEL_KEYS = ("id", "attach")
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,8 @@ class ApplicationSpec:
     path: Subpath
     params: dict
     pointer: str
+    ident: str | None = None
+    attach: dict | None = None
 
 
 def parse_items(ctx: ItemContext, value, pointer: str, *, non_empty: bool = False) -> list:
@@ -338,15 +343,36 @@ def application_path(problems: Problems, value, pointer: str):
 
 def _application(ctx: ItemContext, value: dict, pointer: str):
     p = ctx.problems
-    obj(p, value, pointer, ("type", "stroke", "path"), APPLICATION_KEYS)
+    value = _animated(ctx, value, pointer)
+    model = MODEL_KEYS if ctx.anchors is None else ()
+    obj(p, value, pointer, ("type", "stroke", "path"), APPLICATION_KEYS + model + (ANIMATE_KEY,))
     name = INVALID
     if "stroke" in value:
         name = p.check(_stroke_name, ctx, value["stroke"], child(pointer, "stroke"))
     path = _field(ctx, value, pointer, "path", application_path)
     params = application_params(p, value, pointer)
-    if invalid(name, path):
+    ident = None
+    if "id" in value:
+        ident = p.check(string, value["id"], child(pointer, "id"), "an application id")
+    attach = None
+    if "attach" in value:
+        attach = parse_attach(p, value["attach"], child(pointer, "attach"))
+    if invalid(name, path, ident):
         return INVALID
-    return ApplicationSpec(name, path, params, pointer)
+    return ApplicationSpec(name, path, params, pointer, ident or None, attach)
+
+
+def _animated(ctx: ItemContext, value: dict, pointer: str) -> dict:
+    """``value`` with every animated parameter set to its first key's value (DESIGN §7)."""
+    if ANIMATE_KEY not in value:
+        return value
+    where = child(pointer, ANIMATE_KEY)
+    first = parse_animate(ctx.problems, value[ANIMATE_KEY], where, ANIMATABLE)
+    for key in first:
+        if key in value:
+            ctx.problems.add(child(pointer, key), f"given both here and in {child(where, key)}; "
+                                                  "give one")
+    return {**value, **first}
 
 
 def _stroke_name(ctx: ItemContext, value, pointer: str) -> str:
@@ -422,6 +448,17 @@ def reference_points(problems: Problems, value, pointer: str):
                                        f"{R:g} after {samples[i - 1][1]:g}")
     return samples
 
+
+#: Checks of one value of every animatable application parameter, as
+#: ``check(problems, value, pointer)``.
+ANIMATABLE = {
+    "path": application_path,
+    "width": _checked(nonzero),
+    "shear": _checked(_shear),
+    "width_profile": lambda p, v, w: pairs(p, v, w, "[u, factor]"),
+    "shear_profile": lambda p, v, w: pairs(p, v, w, "[u, degrees]"),
+    "reference_points": reference_points,
+}
 
 _PARSERS = {
     "polygon": _polygon, "polyline": _polyline, "path": _path, "points": _points,

@@ -1,0 +1,96 @@
+"""Rendering frames serially or on a Dask cluster (DESIGN §7).
+
+Both ways call :func:`~skeletal.animate.frames.render_frame` on the same
+:class:`~skeletal.animate.frames.FrameJob` objects and hand the bytes back in
+frame order, so the output does not depend on where frames were drawn. The
+animation is sent to the cluster once (scattered), not with every frame.
+A remote cluster's workers must have skeletal installed and see the files a
+document names (images, SVG definitions) at the same paths.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import replace
+
+from skeletal.animate.frames import FrameJob, render_frame
+from skeletal.errors import InputError
+
+#: Seconds to wait for a scheduler before giving up.
+CONNECT_TIMEOUT = 3.0
+
+
+def render_serial(jobs: list[FrameJob]) -> Iterator[tuple[FrameJob, bytes]]:
+    """Every job's bytes, in order, in this process."""
+    for job in jobs:
+        yield job, render_frame(job)
+
+
+@contextmanager
+def dask_client(workers: int | None = None, scheduler: str | None = None):
+    """A ``distributed.Client``: on a new local cluster of ``workers`` processes (one
+    thread each), or connected to ``scheduler``; closed (and the local cluster shut
+    down) on exit. An unreachable scheduler raises ``InputError`` at ``--scheduler``
+    after :data:`CONNECT_TIMEOUT` seconds."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    with dask.config.set({"distributed.comm.timeouts.connect": f"{CONNECT_TIMEOUT}s",
+                          "distributed.worker.daemon": False}):
+        if scheduler is not None:
+            try:
+                client = Client(scheduler, timeout=CONNECT_TIMEOUT, set_as_default=False)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise InputError(f"cannot reach the Dask scheduler at {scheduler!r}: "
+                                 f"{' '.join(str(e).split()) or type(e).__name__}",
+                                 "--scheduler") from None
+            try:
+                yield client
+            finally:
+                client.close()
+            return
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=50)
+        client = Client(cluster, set_as_default=False)
+        try:
+            yield client
+        finally:
+            client.close()
+            cluster.close()
+
+
+def render_on(client, jobs: list[FrameJob]) -> Iterator[tuple[FrameJob, bytes]]:
+    """Every job's bytes, in order, rendered by the workers of ``client``."""
+    if not jobs:
+        return
+    shared = client.scatter(jobs[0].animation, broadcast=True)
+    futures = [client.submit(_render_with, shared, replace(job, animation=None),
+                             key=f"skeletal-frame-{job.k}-{id(jobs)}", pure=False)
+               for job in jobs]
+    try:
+        for job, future in zip(jobs, futures, strict=True):
+            yield job, future.result()
+    finally:
+        client.cancel(futures)
+
+
+def _render_with(animation, job: FrameJob) -> bytes:
+    return render_frame(replace(job, animation=animation))
+
+
+def render_frames(jobs: list[FrameJob], *, workers: int | None = None,
+                  scheduler: str | None = None,
+                  on_frame: Callable[[FrameJob, bytes], None] | None = None) -> None:
+    """Render ``jobs`` (serially, or on Dask with ``workers`` / ``scheduler``) and hand
+    each frame's bytes to ``on_frame`` in frame order."""
+    def consume(results):
+        for job, data in results:
+            if on_frame is not None:
+                on_frame(job, data)
+
+    if workers is None and scheduler is None:
+        consume(render_serial(jobs))
+        return
+    with dask_client(workers, scheduler) as client:
+        consume(render_on(client, jobs))
