@@ -5,15 +5,26 @@ from __future__ import annotations
 import numpy as np
 
 from skeletal.deform.bend import BendPath, naive, prepare
-from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
+from skeletal.deform.frame import (
+    Sections,
+    anchored_frame,
+    flipped,
+    mirrors,
+    sections,
+    width_shear,
+)
 from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.refine import refine
+from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
+from skeletal.deform.tile import Piece, layout
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
+from skeletal.model.stroke import Stroke
+from skeletal.model.tint import tinted
 
 #: Share of the tolerance spent on flattening the path; the rest bounds refinement.
 _PATH_SHARE = 0.5
@@ -68,14 +79,90 @@ def normal_angle(bp: BendPath):
     return angle
 
 
-def _definition_tolerance(app: Application, sec: Sections) -> float:
+def _definition_tolerance(app: Application, stroke: Stroke, sec: Sections) -> float:
     """Definition-unit tolerance so that flattened flesh stays within the page tolerance."""
-    K = abs(app.nominal_width / app.stroke.thickness)
+    K = abs(app.nominal_width / stroke.thickness)
     fmax = 1.0
     if app.width_profile is not None:
         fmax = max(1.0, float(np.abs(app.width_profile(np.linspace(0, 1, _PROFILE_SAMPLES))).max()))
     scale = max(K * fmax, float(sec.scale_x.max()), 1e-9)
     return (1.0 - _PATH_SHARE) * app.tolerance / scale
+
+
+def pieces(app: Application, bp: BendPath) -> list[Piece]:
+    """The straight-frame pieces of ``app``: the whole path, or its tiles."""
+    if app.brush_mode == "tile":
+        return layout(app, bp.length, bp.S[bp.corner])
+    return [Piece(app.stroke, 0.0, bp.length)]
+
+
+class _Straight:
+    """The straight frame of every piece of an application, and its page mapping.
+
+    Rows are ``(X, Y, g, Dx, Dy)``: arc length and lateral offset before width
+    and shear, the width-profile weight ``g`` and the rigid correction ``D``
+    (page units; :mod:`skeletal.deform.rigid`).
+    """
+
+    def __init__(self, app: Application, bp: BendPath):
+        self.app, self.bp = app, bp
+        self.whole = sections(app.stroke, app, bp.length)
+        self.theta = normal_angle(bp)
+        self.kernel = bend_kernel(app)
+        self.pieces = pieces(app, bp)
+        self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
+
+    def sheared(self, rows: np.ndarray):
+        return width_shear(self.app, self.whole, self.theta, rows[:, 0], rows[:, 1], rows[:, 2])
+
+    def page(self, rows: np.ndarray) -> np.ndarray:
+        """Rows ``(n, 3+)`` to page points (rigid correction added when present)."""
+        Xs, Ys = self.sheared(rows)
+        out = self.kernel(self.bp, Xs, Ys)
+        return out + rows[:, 3:5] if rows.shape[1] >= 5 else out
+
+    def frame(self, k: int, xy: np.ndarray, ids: np.ndarray) -> np.ndarray:
+        """Rows ``(n, 3)`` of definition points ``xy`` with anchors ``ids`` in piece ``k``,
+        flipped as the application says."""
+        piece = self.pieces[k]
+        px, py = piece.stroke.local(xy)
+        X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
+                                 piece.offset, self.bp.length)
+        X, Y = flipped(self.app, self.bp.length, X, Y)
+        return np.stack([X, Y, g], axis=1)
+
+    def rows(self, k: int, xy: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Full rows ``(n, 5)`` of points in piece ``k``, and which of them are rigid."""
+        stroke = self.pieces[k].stroke
+        base = self.frame(k, xy, ids)
+        rigid = rigid_flags(stroke, ids)
+        origins = base
+        if rigid.any():
+            ox, oy = anchor_origins(stroke, np.where(rigid, ids, 0))
+            u, v = stroke.axes
+            oxy = stroke.backbone[0] + ox[:, None] * u + oy[:, None] * v
+            origins = self.frame(k, oxy, ids)
+        D = rigid_correction(rigid, base, origins, self.page, self.theta)
+        return np.concatenate([base, D], axis=1), rigid
+
+    def flesh(self) -> tuple[Picture, np.ndarray, np.ndarray, list[int]]:
+        """The flesh of every piece in one Picture (definition coordinates), its rows,
+        which vertices are rigid, and the piece of every shape."""
+        tol: dict[int, float] = {}
+        for piece, sec in zip(self.pieces, self.secs, strict=True):
+            t = _definition_tolerance(self.app, piece.stroke, sec)
+            tol[id(piece.stroke)] = min(t, tol.get(id(piece.stroke), t))
+        pics, rows, rigid, owner = [], [], [], []
+        for k, piece in enumerate(self.pieces):
+            pic = flesh_picture(piece.stroke, tol[id(piece.stroke)])
+            r, rg = self.rows(k, pic.coords, pic.anchors)
+            pics.append(pic)
+            rows.append(r)
+            rigid.append(rg)
+            owner.extend([k] * pic.shape_count)
+        if not pics:
+            return Picture.empty(), np.zeros((0, 5)), np.zeros(0, bool), []
+        return (Picture.concat(pics), np.concatenate(rows), np.concatenate(rigid), owner)
 
 
 def apply(app: Application) -> Picture:
@@ -84,57 +171,57 @@ def apply(app: Application) -> Picture:
     Output error against the exact mapping of the flesh is bounded by
     ``app.tolerance`` (half for path flattening, half for flesh flattening and
     refinement). Shapes with ``backface == "hide"`` whose rings reverse
-    orientation are dropped.
+    orientation are dropped. In tile mode the flesh of every copy is anchored
+    in its own piece of the straight frame and all are bent at once; ``flip``
+    mirrors the straight frame; ``tint`` recolours the result.
     """
-    stroke = app.stroke
     bp = bend_path(app)
-    sec = sections(stroke, app, bp.length)
-    flesh = flesh_picture(stroke, _definition_tolerance(app, sec))
+    frame = _Straight(app, bp)
+    flesh, rows, rigid, owner = frame.flesh()
     if flesh.shape_count == 0:
         return flesh
-    px, py = stroke.local(flesh.coords)
-    X, Y, g = anchored_frame(stroke, app, sec, px, py, flesh.anchors)
-    theta = normal_angle(bp)
-    kernel = bend_kernel(app)
-
-    def sheared(rows):
-        return width_shear(app, sec, theta, rows[:, 0], rows[:, 1], rows[:, 2])
-
-    def mapping(rows):
-        Xs, Ys = sheared(rows)
-        return kernel(bp, Xs, Ys)
-
-    rows = np.stack([X, Y, g], axis=1)
     kinds = np.array([s.kind for s in flesh.shapes])
-    ring_refine = (kinds[flesh.ring_shape()] != "points") if flesh.ring_count else np.zeros(0, bool)
-    coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine, mapping,
-                             lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance)
-    shapes = _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness))
+    ring_refine = np.zeros(0, bool)
+    if flesh.ring_count:
+        vring = flesh.vertex_ring()
+        all_rigid = np.ones(flesh.ring_count, bool)
+        np.logical_and.at(all_rigid, vring, rigid)
+        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~all_rigid
+    tolerance = (1 - _PATH_SHARE) * app.tolerance
+
+    def split_x(r):
+        return frame.sheared(r)[0]
+
+    coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine,
+                             frame.page, split_x, bp.S[1:-1], tolerance)
+    shapes = _scaled_shapes(flesh, [abs(app.nominal_width / frame.pieces[k].stroke.thickness)
+                                    for k in owner])
     coords, offsets, shapes = warp_images(
-        flesh, rows, coords, offsets, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1],
-        (1 - _PATH_SHARE) * app.tolerance,
-        frame=lambda xy, ids: np.stack(
-            anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1))
+        flesh, rows, coords, offsets, shapes, frame.page, split_x, bp.S[1:-1], tolerance,
+        frame=lambda xy, ids, s: frame.rows(owner[s], xy, ids)[0])
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
-    return _hide_backfaces(flesh, out)
+    out = _hide_backfaces(flesh, out, mirrors(app))
+    return out if app.tint is None else tinted(out, app.tint)
 
 
-def _scaled_shapes(flesh: Picture, k: float) -> tuple[ShapeInfo, ...]:
+def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:
     return tuple(
-        ShapeInfo(s.kind, s.style, s.radius * k, s.image, s.hide_backface)
+        ShapeInfo(s.kind, s.style, s.radius * ks, s.image, s.hide_backface)
         if s.kind == "points" else s
-        for s in flesh.shapes
+        for s, ks in zip(flesh.shapes, k, strict=True)
     )
 
 
-def _hide_backfaces(before: Picture, after: Picture) -> Picture:
+def _hide_backfaces(before: Picture, after: Picture, mirrored: bool = False) -> Picture:
+    """Drop hidden-backface shapes whose rings reversed (relative to the definition,
+    mirrored by a flip if ``mirrored``)."""
     hide = np.array([s.hide_backface for s in after.shapes])
     if not hide.any():
         return after
     a0 = ring_signed_areas(before.coords, before.ring_offsets)
     a1 = ring_signed_areas(after.coords, after.ring_offsets)
-    flipped = (np.sign(a0) * np.sign(a1)) < 0
+    turned = np.sign(a0) * np.sign(a1) * (-1.0 if mirrored else 1.0) < 0
     shape_of = after.ring_shape()
     reversed_ = np.zeros(after.shape_count, bool)
-    np.logical_or.at(reversed_, shape_of, flipped)
+    np.logical_or.at(reversed_, shape_of, turned)
     return after.select(~(hide & reversed_))

@@ -71,7 +71,8 @@ def _anchor_local(stroke: Stroke) -> np.ndarray:
 
 
 def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarray,
-                   py: np.ndarray, anchors: np.ndarray):
+                   py: np.ndarray, anchors: np.ndarray, offset: float = 0.0,
+                   length: float | None = None):
     """Straight-frame ``X``, ``Y`` before width/shear, and per-point weight ``g``.
 
     Plain points: ``X = x·s``, ``Y = y·t·K`` within their section. Anchored
@@ -81,7 +82,9 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
     ``p − aⁿ`` from it and the whole lateral offset; ``|K|`` along the path,
     signed ``K`` across it (negative widths flip, never reverse).
     ``g`` is 1 where the width profile still has to act, 0 where it is
-    already inside the anchored point's ``K``.
+    already inside the anchored point's ``K``. ``offset`` shifts ``X`` (a tile's
+    place on the path) and ``length`` is the whole path's (default: the
+    sections'), along which the width profile runs.
     """
     K = app.nominal_width / stroke.thickness
     plain = anchors < 0
@@ -104,11 +107,26 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
         place = sec.R[i] + abs(K) * (key_x - sec.r[i] + abar[:, 0] * d)
         k = np.full(len(ids), K)
         if app.width_profile is not None:
-            k = K * app.width_profile(place / sec.R[-1])
+            k = K * app.width_profile((offset + place) / (length or sec.R[-1]))
         # the anchor-origin keeps its place; the local width scales distances from it
         X[~plain] = place + np.abs(k) * (px[~plain] - key_x)
         Y[~plain] = k * (py[~plain] + abar[:, 1] * d)
-    return X, Y, plain.astype(np.float64)
+    return X + offset, Y, plain.astype(np.float64)
+
+
+def flipped(app: Application, length: float, X: np.ndarray, Y: np.ndarray):
+    """``X``, ``Y`` mirrored as ``app.flip`` says: ``along`` maps ``X`` to ``length − X``,
+    ``across`` ``Y`` to ``−Y``, ``both`` does both (a half turn: the reversed path)."""
+    if app.flip in ("along", "both"):
+        X = length - X
+    if app.flip in ("across", "both"):
+        Y = -Y
+    return X, Y
+
+
+def mirrors(app: Application) -> bool:
+    """Whether ``app.flip`` is a reflection (it reverses every ring's orientation)."""
+    return app.flip in ("along", "across")
 
 
 def width_shear(app: Application, sec: Sections, theta, X, Y, g):

@@ -198,8 +198,8 @@ def map_picture(app: Application, picture: Picture) -> Picture:
     through ``app`` by :func:`~skeletal.deform.apply.apply`: refined and bent within
     ``app.tolerance``. Vertex anchors of ``picture`` refer to ``app.stroke``'s anchors."""
     s = app.stroke
-    given = _GivenFlesh(s.backbone, s.thickness, s.shapes, s.anchors, (), None, s.name, s.scope,
-                        {}, picture)
+    given = _GivenFlesh(s.backbone, s.thickness, s.shapes, s.anchors, (), None, s.name,
+                        scope=s.scope, picture=picture)
     return _apply_picture(replace(app, stroke=given))
 
 

@@ -379,7 +379,7 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
                 shapes: tuple[ShapeInfo, ...], mapping: Callable[[np.ndarray], np.ndarray],
                 split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
                 tolerance: float,
-                frame: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None):
+                frame: Callable[[np.ndarray, np.ndarray, int], np.ndarray] | None = None):
     """Replace the refined rings of ``flesh``'s image shapes by warped meshes.
 
     ``rows`` are the straight-frame rows of ``flesh.coords``; ``coords`` and
@@ -387,7 +387,7 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
     output shape infos. An image shape's ring becomes its mesh's outline and
     its payload a :class:`WarpedImage`. A payload that is already a
     ``WarpedImage`` (an application's result used as flesh) is bent again,
-    its vertices taken to the straight frame by ``frame(xy, anchor_ids)``.
+    its vertices taken to the straight frame by ``frame(xy, anchor_ids, shape)``.
     Returns new ``coords``, ``offsets`` and ``shapes``; drawing order is kept.
     """
     images = [s for s, info in enumerate(shapes) if info.kind == "image"]
@@ -409,7 +409,7 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
         elif isinstance(image, WarpedImage) and frame is not None:
             image = image.fitted(flesh.coords[lo:hi])
             ids = np.full(len(image.vertices), flesh.anchors[lo] if hi > lo else -1, np.int32)
-            P, uv, tri, outline = subdivided_mesh(frame(image.vertices, ids), image.uv,
+            P, uv, tri, outline = subdivided_mesh(frame(image.vertices, ids, s), image.uv,
                                                   image.triangles, image.outline, mapping,
                                                   tolerance)
             warped = WarpedImage(image.pixels, P, uv, tri, outline, image.source)

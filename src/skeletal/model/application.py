@@ -6,16 +6,23 @@ import math
 from dataclasses import dataclass
 
 from skeletal.errors import InputError
+from skeletal.suggest import did_you_mean
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.path_input import to_subpath
+from skeletal.model.colour import parse_colour
 from skeletal.model.profile import Profile
-from skeletal.model.stroke import Stroke
+from skeletal.model.stroke import STROKE_MODES, Stroke
 
 STYLES = ("sausage", "ribbon")
 JOINTS = ("mitre", "bevel", "round")
 #: ``skeletal``: the paper's deformation model; ``naive``: offsets along interpolated
 #: normals (the paper's Fig. 9b), kept to show what the model avoids.
 METHODS = ("skeletal", "naive")
+#: ``stretch``: one copy of the flesh spans the path (the paper); ``tile``: copies at the
+#: stroke's own aspect laid end to end (DESIGN §8).
+MODES = STROKE_MODES
+#: Mirror images of the application in its straight frame: along the path, across it, both.
+FLIPS = ("none", "along", "across", "both")
 
 
 @dataclass(frozen=True, eq=False)
@@ -23,7 +30,16 @@ class Application:
     """``width`` (page units; ``None`` = the stroke's thickness), ``shear`` in degrees,
     ``tolerance`` the page-unit bound on flattening and refinement error;
     ``method="naive"`` replaces the bend by offsets along interpolated normals
-    (for comparison only: it folds)."""
+    (for comparison only: it folds).
+
+    Brush settings (DESIGN §8): ``mode`` ``"stretch"`` or ``"tile"`` (``None``: the
+    stroke's own :attr:`~skeletal.model.stroke.Stroke.mode`); in tile mode
+    ``spacing`` (``None``: copies stretched to fit; a number ≥ 0: copies keep their
+    length and the least gap between them is ``spacing`` copy lengths, the rest of
+    the path spread evenly over the gaps) and the optional ``start_tile``,
+    ``end_tile`` and ``corner_tile`` strokes; ``flip`` mirrors the application
+    (``"along"``, ``"across"``, ``"both"``); ``tint`` (a CSS colour) replaces every
+    colour of the flesh by a tint of it by luminance."""
 
     stroke: Stroke
     path: Subpath
@@ -37,6 +53,13 @@ class Application:
     reference_points: tuple[tuple[float, float], ...] = ()
     tolerance: float = 0.05
     method: str = "skeletal"
+    mode: str | None = None
+    spacing: float | None = None
+    start_tile: Stroke | None = None
+    end_tile: Stroke | None = None
+    corner_tile: Stroke | None = None
+    flip: str = "none"
+    tint: str | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -67,6 +90,7 @@ class Application:
         if self.joint not in JOINTS:
             raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
                              "joint")
+        _check_brush(self)
         refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
         object.__setattr__(self, "reference_points", refs)
         _check_reference_points(refs)
@@ -74,6 +98,34 @@ class Application:
     @property
     def nominal_width(self) -> float:
         return float(self.stroke.thickness if self.width is None else self.width)
+
+    @property
+    def brush_mode(self) -> str:
+        """The mode in effect: ``mode``, else the stroke's own."""
+        return self.stroke.mode if self.mode is None else self.mode
+
+
+def _check_brush(app: Application) -> None:
+    for name, options in (("mode", MODES), ("flip", FLIPS)):
+        value = getattr(app, name)
+        if value is not None and value not in options:
+            raise InputError(f"{name} must be one of {', '.join(options)}, got {value!r}"
+                             f"{did_you_mean(value, options)}", name)
+    if app.spacing is not None:
+        sp = app.spacing
+        if not isinstance(sp, int | float) or isinstance(sp, bool) or not math.isfinite(sp) \
+                or sp < 0:
+            raise InputError(f"spacing must be a number ≥ 0 (copy lengths), got {sp!r}",
+                             "spacing")
+    for name in ("start_tile", "end_tile", "corner_tile"):
+        tile = getattr(app, name)
+        if tile is not None and not isinstance(tile, Stroke):
+            raise InputError(f"expected a Stroke, got {type(tile).__name__}", name)
+    if app.tint is not None:
+        try:
+            parse_colour(app.tint)
+        except (InputError, AttributeError, TypeError):
+            raise InputError(f"tint must be a CSS colour, got {app.tint!r}", "tint") from None
 
 
 def _check_reference_points(refs) -> None:

@@ -11,6 +11,10 @@ from skeletal.geometry.path_input import to_subpath
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ApplicationShape, Shape
+from skeletal.suggest import did_you_mean
+
+#: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
+STROKE_MODES = ("stretch", "tile")
 
 #: Flesh curves are flattened to this fraction of the backbone length when the
 #: default thickness is measured.
@@ -22,13 +26,16 @@ class Anchor:
     """An anchor-origin: ``at`` in definition coordinates; ``parent`` an index or ``None``.
 
     A ``relative`` anchor holds a polynomial coefficient (from keyframes)
-    rather than a place: reference-point sections do not shift it.
+    rather than a place: reference-point sections do not shift it. A ``rigid``
+    anchor's part follows the path's frame at its anchor-origin (rotation by the
+    tangent there and the uniform scale ``K``) instead of bending (DESIGN §8).
     """
 
     name: str
     at: tuple[float, float]
     parent: int | None = None
     relative: bool = False
+    rigid: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,7 +45,8 @@ class Stroke:
     Build with :meth:`Stroke.create`, which checks the geometry and fills in
     the default thickness (the flesh's full lateral extent, DESIGN §2.1).
     ``anchors`` is a tuple of :class:`Anchor`; ``keyframes`` a tuple of
-    ``(delta, shapes)``; ``recursion`` a mapping of recursion settings or ``None``.
+    ``(delta, shapes)``; ``recursion`` a mapping of recursion settings or ``None``;
+    ``mode`` the brush mode applications use unless they name one (DESIGN §8).
     """
 
     backbone: np.ndarray
@@ -48,12 +56,14 @@ class Stroke:
     keyframes: tuple = ()
     recursion: dict | None = None
     name: str = ""
+    mode: str = "stretch"
     scope: dict = field(default_factory=dict, repr=False, compare=False)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     @staticmethod
     def create(backbone, shapes, thickness: float | None = None, anchors=(), keyframes=(),
-               recursion=None, name: str = "", scope: dict | None = None) -> Stroke:
+               recursion=None, name: str = "", scope: dict | None = None,
+               mode: str = "stretch") -> Stroke:
         """Check and build a definition.
 
         ``scope`` maps stroke names to strokes for applications inside the
@@ -76,7 +86,10 @@ class Stroke:
         for a in anchors:
             if a.parent is not None and not 0 <= a.parent < len(anchors):
                 raise InputError(f"anchor {a.name!r} has no parent number {a.parent}", "anchors")
-        stroke = Stroke(bb, 1.0, shapes, anchors, tuple(keyframes), recursion, name,
+        if mode not in STROKE_MODES:
+            raise InputError(f"mode must be one of {', '.join(STROKE_MODES)}, got {mode!r}"
+                             f"{did_you_mean(mode, STROKE_MODES)}", "mode")
+        stroke = Stroke(bb, 1.0, shapes, anchors, tuple(keyframes), recursion, name, mode,
                         {} if scope is None else scope)
         if thickness is None:
             b = stroke.backbone_length

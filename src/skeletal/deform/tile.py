@@ -1,0 +1,90 @@
+"""Tile mode (DESIGN §8): copies of a stroke laid end to end along the path.
+
+Like Illustrator's pattern brush. Each copy keeps the stroke's own aspect
+at the application's width: its length along the path is ``b·|w|/t`` (page
+units; ``b`` backbone length, ``t`` thickness). A run of path of length ``R``
+holds ``n = max(1, round(R / c))`` copies stretched (or squeezed) slightly to
+``R / n`` each; with ``spacing`` the copies keep their length ``c`` and the
+run holds as many as fit with gaps of at least ``spacing·c``, the rest of the
+run spread evenly over the gaps. Optional start and end tiles take the ends
+of the path; a corner tile is centred on every corner of the path (a vertex
+without a continuous tangent), and the runs between are filled with copies.
+
+A copy is a piece of the straight frame ``[offset, offset + length]``; the
+caller anchors each copy's flesh in its piece and bends all of them in one
+kernel call, so neighbours that meet in the straight frame meet on the page.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from skeletal.model.application import Application
+from skeletal.model.stroke import Stroke
+
+#: Runs shorter than this (page units) hold no copy.
+_EMPTY = 1e-9
+
+
+@dataclass(frozen=True)
+class Piece:
+    """``stroke`` applied straight along the arc lengths ``offset … offset + length``."""
+
+    stroke: Stroke
+    offset: float
+    length: float
+
+
+def copy_length(stroke: Stroke, width: float) -> float:
+    """The page length of one copy at its own aspect: ``b·|width|/t``."""
+    return stroke.backbone_length * abs(width) / stroke.thickness
+
+
+def fill(start: float, end: float, c: float, spacing: float | None) -> list[tuple[float, float]]:
+    """``(offset, length)`` of the copies of length ``c`` that fill ``[start, end]``."""
+    run = end - start
+    if run <= _EMPTY:
+        return []
+    if spacing is None:
+        n = max(1, round(run / c))
+        step = run / n
+        return [(start + i * step, step) for i in range(n)]
+    gap = spacing * c
+    n = max(1, math.floor((run + gap) / (c + gap) * (1 + 1e-12)))
+    if n == 1:
+        return [(start + 0.5 * (run - c), c)]
+    gap = (run - n * c) / (n - 1)
+    return [(start + i * (c + gap), c) for i in range(n)]
+
+
+def layout(app: Application, length: float, corners: np.ndarray) -> list[Piece]:
+    """The pieces of ``app`` in tile mode along a path of ``length`` page units whose
+    corners are at the arc lengths ``corners`` (sorted, interior)."""
+    w = app.nominal_width
+    c = copy_length(app.stroke, w)
+    ends = [0.0 if t is None else copy_length(t, w) for t in (app.start_tile, app.end_tile)]
+    if sum(ends) > length:  # end tiles longer than the path share it
+        ends = [e * length / sum(ends) for e in ends]
+    lo, hi = ends[0], length - ends[1]
+    pieces = []
+    if app.start_tile is not None:
+        pieces.append(Piece(app.start_tile, 0.0, lo))
+    bounds = [(lo, lo)]
+    if app.corner_tile is not None:
+        half = 0.5 * copy_length(app.corner_tile, w)
+        at = [float(x) for x in corners if lo < x < hi]
+        for k, x in enumerate(at):
+            prev = at[k - 1] if k else lo
+            nxt = at[k + 1] if k + 1 < len(at) else hi
+            h = min(half, x - lo, hi - x, 0.5 * (x - prev), 0.5 * (nxt - x))
+            bounds.append((x - h, x + h))
+            pieces.append(Piece(app.corner_tile, x - h, 2 * h))
+    bounds.append((hi, hi))
+    for (_, a), (b, _) in zip(bounds[:-1], bounds[1:], strict=True):
+        pieces.extend(Piece(app.stroke, o, ln) for o, ln in fill(a, b, c, app.spacing))
+    if app.end_tile is not None:
+        pieces.append(Piece(app.end_tile, hi, length - hi))
+    return sorted((p for p in pieces if p.length > _EMPTY), key=lambda p: p.offset)
