@@ -6,12 +6,12 @@ import math
 from dataclasses import dataclass
 
 from skeletal.errors import InputError
-from skeletal.suggest import did_you_mean
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.path_input import to_subpath
 from skeletal.model.colour import parse_colour
 from skeletal.model.profile import Profile
 from skeletal.model.stroke import STROKE_MODES, Stroke
+from skeletal.suggest import did_you_mean
 
 STYLES = ("sausage", "ribbon")
 JOINTS = ("mitre", "bevel", "round")
