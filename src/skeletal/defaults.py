@@ -12,6 +12,7 @@ from __future__ import annotations
 from enum import StrEnum
 
 from skeletal.errors import InputError
+from skeletal.suggest import did_you_mean
 
 #: Largest geometric error (page units) of flattening, bending, refinement and curve fitting.
 TOLERANCE = 0.05
@@ -39,8 +40,8 @@ class Choice(StrEnum):
         try:
             return cls(value)
         except ValueError:
-            raise InputError(f"expected one of {', '.join(cls.names())}, got {value!r}",
-                             where) from None
+            raise InputError(f"expected one of {', '.join(cls.names())}, got {value!r}"
+                             f"{did_you_mean(value, cls.names())}", where) from None
 
     @classmethod
     def names(cls) -> tuple[str, ...]:

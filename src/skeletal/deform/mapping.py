@@ -19,6 +19,7 @@ from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.path import LINE
 from skeletal.model.application import Application
+from skeletal.model.stroke import Stroke
 
 #: Share of the tolerance spent on flattening the path; the rest bounds refinement.
 PATH_SHARE = 0.5
@@ -73,9 +74,10 @@ def normal_angle(bp: BendPath):
     return angle
 
 
-def definition_tolerance(app: Application, sec: Sections) -> float:
-    """Definition-unit tolerance so that flattened flesh stays within the page tolerance."""
-    K = abs(app.nominal_width / app.stroke.thickness)
+def definition_tolerance(app: Application, stroke: Stroke, sec: Sections) -> float:
+    """Definition-unit tolerance of ``stroke`` (the application's or one of its tiles)
+    so that its flattened flesh stays within the page tolerance."""
+    K = abs(app.nominal_width / stroke.thickness)
     scale = max(K * width_peak(app), float(sec.scale_x.max()), 1e-9)
     return (1.0 - PATH_SHARE) * app.tolerance / scale
 
