@@ -116,7 +116,35 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
+    _font_parser(sub)
     return parser
+
+
+# -- skeletal font -------------------------------------------------------------------
+
+
+def _font_parser(sub) -> None:
+    font = sub.add_parser("font", help="build a font (UFO, OTF, TTF or variable TTF) from a "
+                                       "font design")
+    font.add_argument("design", help="the font design (.json, see docs/fonts.md)")
+    font.add_argument("-o", "--output", required=True,
+                      help="output: NAME.ufo (folder), NAME.otf or NAME.ttf")
+    font.add_argument("--variable", action="store_true",
+                      help="a variable TTF from the design's masters (with .ufo: one UFO "
+                           "per master)")
+    font.add_argument("--tolerance", type=_positive, default=None,
+                      help="largest outline error before rounding, in font units "
+                           "(default 0.25)")
+    font.set_defaults(run=_font)
+
+
+def _font(args) -> None:
+    from skeletal.font import build, load_design
+    from skeletal.font.glyphs import TOLERANCE
+
+    design = load_design(args.design)
+    tolerance = TOLERANCE if args.tolerance is None else args.tolerance
+    build(design, args.output, variable=args.variable, tolerance=tolerance)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:

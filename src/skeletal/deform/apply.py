@@ -108,7 +108,8 @@ def apply(app: Application) -> Picture:
     kinds = np.array([s.kind for s in flesh.shapes])
     ring_refine = (kinds[flesh.ring_shape()] != "points") if flesh.ring_count else np.zeros(0, bool)
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine, mapping,
-                             lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance)
+                             lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance,
+                             pieces=app.subdivision, length=bp.length)
     shapes = _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness))
     coords, offsets, shapes = warp_images(
         flesh, rows, coords, offsets, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1],

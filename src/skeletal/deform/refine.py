@@ -23,8 +23,14 @@ MAX_POINTS = 20_000_000
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
            ring_refine: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
            split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
-           tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+           tolerance: float, *, pieces: int | None = None,
+           length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
+
+    With ``pieces``, edges are instead cut into equal pieces (see :func:`fixed_cuts`;
+    ``length`` is the path's) besides the partition cuts, and not halved further:
+    the point structure then depends only on the flesh's topology and arc lengths
+    in the straight frame, not on the bend.
 
     ``pts`` ``(N, k)`` are straight-frame points (columns beyond the first two
     are interpolated too); ``mapping`` takes such rows to the page.
@@ -49,6 +55,9 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
 
     # 1. partition boundaries crossed by each edge
     rep, tcut = partition_cuts(split_x(a), split_x(b), partitions)
+    if pieces is not None:
+        frep, ft = fixed_cuts(split_x(a), split_x(b), pieces, length)
+        rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
     # pieces: sorted breakpoints per edge including 0 and 1
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
     tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
@@ -81,7 +90,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     out_e, out_t, out_q = [pe], [t0], [q0]
     cur = (pe, t0, t1, q0, q1)
     total = len(pe)
-    for _ in range(MAX_DEPTH):
+    for _ in range(0 if pieces is not None else MAX_DEPTH):
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
             break
@@ -114,6 +123,25 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     qq = qq[_order(vert, tt)]
     counts = np.bincount(ring[vert], minlength=len(sizes))
     return qq, np.concatenate([[0], np.cumsum(counts)])
+
+
+def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,
+               length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Equal cuts of the straight pieces ``xa[i] → xb[i]``: ``1 + ⌊pieces·f⌋`` pieces
+    (at most ``pieces``), ``f`` the share of ``[0, length]`` (the bent part of the
+    path) the piece spans. Returns piece indices and fractions, as
+    :func:`partition_cuts` does."""
+    lo = np.clip(np.minimum(xa, xb), 0.0, length)
+    hi = np.clip(np.maximum(xa, xb), 0.0, length)
+    share = (hi - lo) / length if length > 0 else np.zeros(len(xa))
+    cnt = np.minimum(1 + np.floor(pieces * share).astype(np.int64), pieces)
+    extra = cnt - 1
+    if extra.sum() > MAX_POINTS:
+        raise GeometryError(f"a fixed subdivision of {pieces} needs more than {MAX_POINTS:,} "
+                            "points; use a smaller subdivision", "subdivision")
+    rep = np.repeat(np.arange(len(xa)), extra)
+    k = np.arange(extra.sum()) - np.repeat(np.cumsum(extra) - extra, extra) + 1
+    return rep, k / cnt[rep]
 
 
 def _order(major: np.ndarray, t: np.ndarray) -> np.ndarray:

@@ -147,7 +147,7 @@ def parse_document(data, *, base_dir=None, source: str | None = None) -> Documen
         strokes_json = {}
     strokes = build_strokes(p, strokes_json, lambda n: child("/strokes", n), base)
     names = frozenset(strokes_json)
-    items, fixed = _page_items(p, data.get("items", []), strokes, names, base)
+    items, fixed = page_items(p, data.get("items", []), strokes, names, base)
     if p.items:
         raise ValidationError(p.items, source)
     return Document(canvas, strokes, tuple(items), source, frozenset(fixed), **texts)
@@ -193,10 +193,15 @@ def parse_canvas(p: Problems, value, pointer: str) -> dict:
     return out
 
 
-def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None):
+def page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None,
+               pointer: str = "/items") -> tuple[list, set[int]]:
+    """Page items (shapes and ``Application`` objects) of the list ``value`` at ``pointer``,
+    with applications bound to ``strokes``; problems are collected in ``p`` (``names``
+    are the stroke names that may be applied, built or not). Also returns the
+    indices of applications that give their own ``tolerance``."""
     ctx = ItemContext(p, base, None, names)
     items, fixed = [], set()
-    for item in parse_items(ctx, value, "/items"):
+    for item in parse_items(ctx, value, pointer):
         if not isinstance(item, ApplicationSpec):
             items.append(item)
             continue

@@ -16,6 +16,8 @@ JOINTS = ("mitre", "bevel", "round")
 #: ``skeletal``: the paper's deformation model; ``naive``: offsets along interpolated
 #: normals (the paper's Fig. 9b), kept to show what the model avoids.
 METHODS = ("skeletal", "naive")
+#: Largest fixed number of pieces per flesh edge.
+MAX_SUBDIVISION = 4096
 
 
 @dataclass(frozen=True, eq=False)
@@ -23,7 +25,9 @@ class Application:
     """``width`` (page units; ``None`` = the stroke's thickness), ``shear`` in degrees,
     ``tolerance`` the page-unit bound on flattening and refinement error;
     ``method="naive"`` replaces the bend by offsets along interpolated normals
-    (for comparison only: it folds)."""
+    (for comparison only: it folds). ``subdivision`` replaces adaptive refinement by
+    that many equal pieces per flesh edge (plus the partition cuts), so that strokes
+    of the same topology give the same point structure (interpolatable masters)."""
 
     stroke: Stroke
     path: Subpath
@@ -37,6 +41,7 @@ class Application:
     reference_points: tuple[tuple[float, float], ...] = ()
     tolerance: float = 0.05
     method: str = "skeletal"
+    subdivision: int | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -67,6 +72,11 @@ class Application:
         if self.joint not in JOINTS:
             raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
                              "joint")
+        n = self.subdivision
+        if n is not None and (not isinstance(n, int) or isinstance(n, bool)
+                              or not 1 <= n <= MAX_SUBDIVISION):
+            raise InputError(f"subdivision must be an integer from 1 to {MAX_SUBDIVISION}, "
+                             f"got {n!r}", "subdivision")
         refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
         object.__setattr__(self, "reference_points", refs)
         _check_reference_points(refs)
