@@ -26,6 +26,8 @@ from skeletal.suggest import did_you_mean
 STYLES = StrokeStyle.names()
 JOINTS = Joint.names()
 METHODS = Method.names()
+#: Largest fixed number of pieces per flesh edge.
+MAX_SUBDIVISION = 4096
 #: ``stretch``: one copy of the flesh spans the path (the paper); ``tile``: copies at the
 #: stroke's own aspect laid end to end (DESIGN §8).
 MODES = STROKE_MODES
@@ -47,7 +49,11 @@ class Application:
     the path spread evenly over the gaps) and the optional ``start_tile``,
     ``end_tile`` and ``corner_tile`` strokes; ``flip`` mirrors the application
     (``"along"``, ``"across"``, ``"both"``); ``tint`` (a CSS colour) replaces every
-    colour of the flesh by a tint of it by luminance."""
+    colour of the flesh by a tint of it by luminance.
+
+    ``subdivision`` replaces adaptive refinement by equal pieces per flesh edge (see
+    :func:`skeletal.deform.refine.fixed_cuts`; plus the partition cuts), so that strokes
+    of the same topology give the same point structure (interpolatable masters)."""
 
     stroke: Stroke
     path: Subpath
@@ -68,6 +74,7 @@ class Application:
     corner_tile: Stroke | None = None
     flip: str = "none"
     tint: str | None = None
+    subdivision: int | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -91,6 +98,11 @@ class Application:
             raise InputError(f"tolerance must be positive, got {self.tolerance}", "tolerance")
         for name, kind in (("style", StrokeStyle), ("method", Method), ("joint", Joint)):
             object.__setattr__(self, name, kind.of(getattr(self, name), name))
+        n = self.subdivision
+        if n is not None and (not isinstance(n, int) or isinstance(n, bool)
+                              or not 1 <= n <= MAX_SUBDIVISION):
+            raise InputError(f"subdivision must be an integer from 1 to {MAX_SUBDIVISION}, "
+                             f"got {n!r}", "subdivision")
         _check_brush(self)
         refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
         object.__setattr__(self, "reference_points", refs)
