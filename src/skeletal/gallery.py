@@ -15,6 +15,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from skeletal.animate.render import animate
 from skeletal.api import load, render_bytes
 from skeletal.io.atomic import write_atomic
 
@@ -26,6 +27,11 @@ FORMATS = (".svg", ".png")
 INDEX = "index.html"
 #: Size budget of one thumbnail PNG, in bytes.
 THUMBNAIL_BYTES = 30_000
+#: Subfolder of the gallery holding animated documents (``figNN_*.json`` with a
+#: ``timeline``), drawn as GIFs.
+ANIMATIONS = "animations"
+#: Frames per second of animated thumbnails (fewer frames, smaller files).
+THUMBNAIL_FPS = 6
 
 
 @dataclass(frozen=True)
@@ -68,6 +74,13 @@ def documents(source: str | os.PathLike | None = None) -> list[Path]:
     return paths
 
 
+def animation_documents(source: str | os.PathLike | None = None) -> list[Path]:
+    """The animated gallery documents (``animations/*.json`` of the gallery folder),
+    sorted by file name; none if there is no such folder."""
+    folder = (gallery_dir() if source is None else Path(source)) / ANIMATIONS
+    return sorted(folder.glob("*.json"), key=lambda p: p.name) if folder.is_dir() else []
+
+
 def render_figure(path: str | os.PathLike, *, scale: float = 1.0, tolerance: float = 0.05,
                   formats=FORMATS) -> Figure:
     """One gallery document rendered to ``formats`` (bytes, nothing written).
@@ -96,7 +109,15 @@ def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = No
     for figure in figures:
         for fmt, data in figure.files.items():
             written.append(_write(out / (figure.name + fmt), data))
-    written.append(_write(out / INDEX, index_html(figures).encode("utf-8")))
+    animations = []
+    for path in animation_documents(source):
+        animate(path, out / (path.stem + ".gif"), scale=scale, tolerance=tolerance)
+        written.append(out / (path.stem + ".gif"))
+        document = load(path)
+        animations.append(Figure(path.stem, document.title or path.stem, document.caption or "",
+                                 dict(document.canvas), path.read_text(encoding="utf-8-sig"),
+                                 {".gif": b""}))
+    written.append(_write(out / INDEX, index_html(figures, animations).encode("utf-8")))
     return written
 
 
@@ -116,7 +137,13 @@ def write_thumbnails(out: str | os.PathLike, source: str | os.PathLike | None = 
         thumbs.append((fig.name, _within(fig.files[".png"], max_bytes)))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    return [_write(out / (name + ".png"), data) for name, data in thumbs]
+    written = [_write(out / (name + ".png"), data) for name, data in thumbs]
+    for path in animation_documents(source):
+        scale = width / float(load(path).canvas.get("width", width))
+        animate(path, out / (path.stem + ".gif"), scale=scale, tolerance=tolerance,
+                fps=THUMBNAIL_FPS)
+        written.append(out / (path.stem + ".gif"))
+    return written
 
 
 def _within(png: bytes, max_bytes: int) -> bytes:
@@ -166,8 +193,9 @@ pre { background: #f3f2ee; padding: .8em; overflow: auto; max-height: 28em;
 """
 
 
-def index_html(figures: list[Figure]) -> str:
-    """The gallery page: every figure's PNG with its title, caption, files and document."""
+def index_html(figures: list[Figure], animations: list[Figure] = ()) -> str:
+    """The gallery page: every figure's PNG with its title, caption, files and document,
+    then every animation's GIF likewise."""
     e = html.escape
     toc = "\n".join(f'<li><a href="#{e(f.name)}">{e(f.title)}</a></li>' for f in figures)
     parts = [
@@ -195,5 +223,23 @@ def index_html(figures: list[Figure]) -> str:
             f"<details><summary>The document: {e(f.name)}.json</summary>\n"
             f"<pre><code>{e(f.source_text)}</code></pre>\n</details>\n</figure>\n"
         )
+    if animations:
+        parts.append("<h1 id=\"animations\">Animations</h1>\n<p>Documents with a "
+                     "<code>timeline</code> in <code>examples/gallery/animations/</code>, "
+                     "rendered by <code>skeletal animate</code>.</p>\n")
+    for f in animations:
+        parts.append(
+            f'<figure id="{e(f.name)}">\n<h2>{e(f.title)}</h2>\n'
+            f'<img src="{e(f.name)}.gif"{_size(f)} alt="{e(f.title)}">\n'
+            f"<figcaption>{e(f.caption)}</figcaption>\n"
+            f'<div class="files"><a href="{e(f.name)}.gif">{e(f.name)}.gif</a></div>\n'
+            f"<details><summary>The document: {e(f.name)}.json</summary>\n"
+            f"<pre><code>{e(f.source_text)}</code></pre>\n</details>\n</figure>\n"
+        )
     parts.append("</body>\n</html>\n")
     return "".join(parts)
+
+
+def _size(f: Figure) -> str:
+    width, height = f.canvas.get("width"), f.canvas.get("height")
+    return f' width="{width:g}" height="{height:g}"' if width and height else ""

@@ -1,5 +1,6 @@
 """``skeletal animate`` outputs: every format's frame k is the static document at k/fps."""
 
+import io
 import json
 import re
 import xml.etree.ElementTree as ET
@@ -49,20 +50,41 @@ def test_frames_folder_holds_each_static_frame(doc, tmp_path):
         assert files[k].read_bytes() == _static_png(doc, k / FPS)
 
 
-@pytest.mark.parametrize("ext, bound", [(".gif", 2 / 255), (".mp4", 2 / 255), (".webm", 3 / 255)])
+def _gif_frames(data: bytes, delay_ms: int) -> list[np.ndarray]:
+    """A GIF's pictures, each repeated for as many frame delays as it is shown (the
+    encoder merges identical neighbours into one longer picture)."""
+    from PIL import Image, ImageSequence
+
+    out = []
+    with Image.open(io.BytesIO(data)) as image:
+        for frame in ImageSequence.Iterator(image):
+            repeat = frame.info["duration"] / delay_ms
+            assert repeat == int(repeat)
+            out += [np.asarray(frame.convert("RGB"))] * int(repeat)
+    return out
+
+
+# stated bounds: GIF is palette-exact on these flat colours; H.264 at crf 18 and VP9 at
+# crf 24 (yuv420p) stay under 2/255 mean error on them
+@pytest.mark.parametrize("ext, bound", [(".gif", 2 / 255), (".mp4", 2 / 255), (".webm", 2 / 255)])
 def test_video_frames_match_static_frames(doc, tmp_path, ext, bound):
+    # a held pose from 0.4 s to 0.6 s: identical frames must still count as frames
+    doc["items"][0]["animate"]["width"] = [[0, 10], [0.4, 30], [0.6, 30], [1, 10]]
     out = tmp_path / f"anim{ext}"
     animate(doc, out, start=0.2, stop=0.8)
-    frames = list(iio.imiter(out.read_bytes(), extension=ext,
-                             plugin="pillow" if ext == ".gif" else "pyav"))
+    if ext == ".gif":
+        frames = _gif_frames(out.read_bytes(), 100)
+    else:
+        frames = list(iio.imiter(out.read_bytes(), extension=ext, plugin="pyav"))
     assert len(frames) == 6
     for k, frame in zip(range(2, 8), frames, strict=True):
         want = rgb_frame(_static_png(doc, k / FPS))
         got = np.asarray(frame)[: want.shape[0], : want.shape[1], :3]
         error = _mean_error(got, want)
         assert error <= bound, (ext, k)
-        # and it is this frame, not a neighbour: the animation moves
-        assert _mean_error(got, rgb_frame(_static_png(doc, (k + 1) / FPS))) > 2 * error
+        # and it is this frame, not a neighbour (outside the held pose)
+        if k not in (3, 4, 5):
+            assert _mean_error(got, rgb_frame(_static_png(doc, (k + 1) / FPS))) > 2 * error
 
 
 def _svg_at(root: ET.Element, k: int) -> str:

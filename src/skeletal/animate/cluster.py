@@ -33,8 +33,12 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
     thread each), or connected to ``scheduler``; closed (and the local cluster shut
     down) on exit. An unreachable scheduler raises ``InputError`` at ``--scheduler``
     after :data:`CONNECT_TIMEOUT` seconds."""
-    import dask
-    from distributed import Client, LocalCluster
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("needs Dask: pip install 'skeletal[cluster]'",
+                         "--scheduler" if scheduler else "--workers") from None
 
     with dask.config.set({"distributed.comm.timeouts.connect": f"{CONNECT_TIMEOUT}s",
                           "distributed.worker.daemon": False}):
