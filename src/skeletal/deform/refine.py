@@ -21,8 +21,14 @@ MAX_DEPTH = 16
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
            ring_refine: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
            split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
-           tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+           tolerance: float, *, pieces: int | None = None,
+           length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
+
+    With ``pieces``, edges are instead cut into equal pieces (see :func:`fixed_cuts`;
+    ``length`` is the path's) besides the partition cuts, and not halved further:
+    the point structure then depends only on the flesh's topology and arc lengths
+    in the straight frame, not on the bend.
 
     ``pts`` ``(N, k)`` are straight-frame points (columns beyond the first two
     are interpolated too); ``mapping`` takes such rows to the page.
@@ -42,12 +48,15 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     # Every vertex starts an edge; the last vertex of an open ring (and dots) start none.
     has_edge = ring_refine[ring] & ~(last & ~ring_closed[ring]) & (sizes[ring] > 1)
     e = np.flatnonzero(has_edge)
-    a, b = pts[e], pts[nxt[e]]
     charge(n + len(e), "points", "tolerance", "mapping the flesh")
+    a, b = pts[e], pts[nxt[e]]
     mapped = mapping(pts)
 
     # 1. partition boundaries crossed by each edge
     rep, tcut = partition_cuts(split_x(a), split_x(b), partitions)
+    if pieces is not None:
+        frep, ft = fixed_cuts(split_x(a), split_x(b), pieces, length)
+        rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
     # pieces: sorted breakpoints per edge including 0 and 1
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
     tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
@@ -79,7 +88,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     # 2. halve until the mapped midpoint is within tolerance of the chord
     out_e, out_t, out_q = [pe], [t0], [q0]
     cur = (pe, t0, t1, q0, q1)
-    for _ in range(MAX_DEPTH):
+    for _ in range(0 if pieces is not None else MAX_DEPTH):
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
             break
@@ -89,9 +98,9 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
         bad = err > tolerance
         if not bad.any():
             break
-        count = int(bad.sum())
-        charge(3 * count, "points", "tolerance", f"refining edges to tolerance {tolerance:g}; "
-                                                 "use a larger tolerance or a smaller width")
+        charge(3 * int(bad.sum()), "points", "tolerance", f"refining edges to tolerance "
+                                                          f"{tolerance:g}; use a larger tolerance "
+                                                          "or a smaller width")
         out_e.append(ce[bad])
         out_t.append(tm[bad])
         out_q.append(qm[bad])
@@ -110,6 +119,24 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     qq = qq[_order(vert, tt)]
     counts = np.bincount(ring[vert], minlength=len(sizes))
     return qq, np.concatenate([[0], np.cumsum(counts)])
+
+
+def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,
+               length: float) -> tuple[np.ndarray, np.ndarray]:
+    """Equal cuts of the straight pieces ``xa[i] → xb[i]``: ``1 + ⌊pieces·f⌋`` pieces
+    (at most ``pieces``), ``f`` the share of ``[0, length]`` (the bent part of the
+    path) the piece spans. Returns piece indices and fractions, as
+    :func:`partition_cuts` does."""
+    lo = np.clip(np.minimum(xa, xb), 0.0, length)
+    hi = np.clip(np.maximum(xa, xb), 0.0, length)
+    share = (hi - lo) / length if length > 0 else np.zeros(len(xa))
+    cnt = np.minimum(1 + np.floor(pieces * share).astype(np.int64), pieces)
+    extra = cnt - 1
+    charge(int(extra.sum()), "points", "subdivision", f"a fixed subdivision of {pieces}; use a "
+                                                      "smaller subdivision")
+    rep = np.repeat(np.arange(len(xa)), extra)
+    k = np.arange(extra.sum()) - np.repeat(np.cumsum(extra) - extra, extra) + 1
+    return rep, k / cnt[rep]
 
 
 def _order(major: np.ndarray, t: np.ndarray) -> np.ndarray:

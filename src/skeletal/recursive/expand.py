@@ -30,12 +30,10 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from skeletal.deform.higher import (
-    application_scale,
-    condensation_picture,
-    map_picture,
-    self_applications,
-)
+from skeletal.deform.apply import condensation_picture, map_picture
+from skeletal.deform.evaluation import Evaluation
+from skeletal.deform.higher import self_applications
+from skeletal.deform.mapping import application_scale
 from skeletal.errors import InputError
 from skeletal.limits import charge
 from skeletal.model.colour import parse_colour
@@ -86,7 +84,8 @@ def geometric_sum(rho: float, depth: int) -> float:
         return math.inf
 
 
-def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
+def expand_picture(stroke: Stroke, tolerance: float,
+                   evaluation: Evaluation | None = None) -> Picture:
     """The stroke's flesh expanded to its ``depth`` (definition coordinates, within
     ``tolerance`` definition units), faded per level, deepest level first."""
     cfg = settings(stroke)
@@ -94,7 +93,7 @@ def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
     apps = self_applications(stroke, tolerance)
     rho = max((application_scale(a) for a in apps), default=0.0)
     tau = tolerance / geometric_sum(rho, depth)
-    base = condensation_picture(stroke, tau)
+    base = condensation_picture(stroke, tau, evaluation)
     if base.shape_count == 0:
         raise InputError(f"stroke {stroke.name or '(unnamed)'} has no flesh besides its "
                          "applications of itself; expand draws that flesh (the condensation "
@@ -106,7 +105,7 @@ def expand_picture(stroke: Stroke, tolerance: float) -> Picture:
     apps = [replace(a, tolerance=tau) for a in apps]
     levels = [base]
     for _ in range(depth):
-        levels.append(Picture.concat([map_picture(a, levels[-1]) for a in apps]))
+        levels.append(Picture.concat([map_picture(a, levels[-1], evaluation) for a in apps]))
     return Picture.concat([faded(levels[k], 1.0 - (1.0 - fade) ** k)
                            for k in range(depth, -1, -1)])
 

@@ -43,10 +43,10 @@ import weakref
 import numpy as np
 import skia
 
-from skeletal.deform.image import WarpedImage, rectangle_uv
 from skeletal.limits import charge
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ImageShape
+from skeletal.model.warped_image import WarpedImage, rectangle_uv
 
 #: Filtering of every image draw: bilinear, and linear between mipmap levels.
 SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
