@@ -28,7 +28,7 @@ from skeletal.io.document import load_svg_definition, located, parse_definition,
 from skeletal.io.files import read_input
 from skeletal.io.geometry_json import picture_to_geometry
 from skeletal.library.sheet import sheet as library_sheet
-from skeletal.limits import check_magnitude, work_budget
+from skeletal.limits import DEFAULT_LIMIT, check_magnitude, format_bytes, parse_limit, work_budget
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
@@ -43,7 +43,7 @@ FORMATS = (".svg", ".json", ".png", ".pdf")
 __all__ = [
     "FORMATS", "Application", "Document", "Picture", "Stroke", "apply", "evaluation", "framed",
     "library_sheet", "library_strokes", "load", "load_stroke", "picture", "read_json",
-    "render_bytes", "save",
+    "render_bytes", "save", "DEFAULT_LIMIT", "format_bytes", "parse_limit", "work_budget",
 ]
 
 

@@ -16,18 +16,21 @@ import warnings
 import numpy as np
 
 from skeletal.api import (
+    DEFAULT_LIMIT,
     Application,
     apply,
+    format_bytes,
     framed,
     library_sheet,
     library_strokes,
     load,
     load_stroke,
+    parse_limit,
     save,
+    work_budget,
 )
 from skeletal.defaults import JOINT, MITRE_LIMIT, SCALE, STYLE, TOLERANCE, Joint, StrokeStyle
 from skeletal.errors import InputError, SkeletalError, ValidationError
-from skeletal.limits import DEFAULT_LIMIT, format_bytes, parse_limit, work_budget
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05

@@ -159,15 +159,26 @@ def test_ten_million_ifs_points_in_three_items(tmp_path):
     _budget_refused(tmp_path, doc, "/items/0", "recursion/points")
 
 
-def test_limit_raises_the_budget(tmp_path):
-    doc = example("circle_ifs.json")
-    doc["strokes"]["circle"]["recursion"]["points"] = 2_000_000
-    path = write_doc(tmp_path / "doc.json", doc)
-    out = tmp_path / "out.png"
-    default = run_cli(["render", path, "-o", out], out)
-    assert default.kind == "refused" and "of 1.0 GB" in default.err, str(default)
-    large = run_cli(["render", path, "-o", out, "--limit", "2.5G"], out)
-    assert large.kind == "ok", str(large)
+def test_limit_sets_the_budget(tmp_path):
+    path = write_doc(tmp_path / "doc.json", example("joints.json"))
+    out = tmp_path / "out.svg"
+    small = run_cli(["render", path, "-o", out, "--limit", "100k"], out)
+    assert small.kind == "refused" and "of 100.0 kB" in small.err and "/items/" in small.err, \
+        str(small)
+    assert run_cli(["render", path, "-o", out, "--limit", "3G"], out).kind == "ok"
+    other = tmp_path / "other.svg"
+    bad = run_cli(["render", path, "-o", other, "--limit", "lots"], other)
+    assert bad.kind == "refused" and "--limit" in bad.err, str(bad)
+
+
+def test_the_api_takes_a_limit(tmp_path):
+    import skeletal
+    from skeletal.errors import LimitError
+
+    doc = skeletal.load(EXAMPLES / "joints.json")
+    with pytest.raises(LimitError, match="joints.json: /items/"):
+        skeletal.render_bytes(doc, ".svg", limit="100k")
+    assert skeletal.render_bytes(doc, ".svg", limit=3 * 2**30).startswith(b"<")
 
 
 # -- input files ------------------------------------------------------------------
