@@ -9,6 +9,7 @@ from skeletal.deform.frame import Sections, anchored_frame, sections, width_shea
 from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
 from skeletal.deform.kernel import bend_many
+from skeletal.deform.paint import bend_paints, relayered
 from skeletal.deform.refine import refine
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
@@ -109,14 +110,20 @@ def apply(app: Application) -> Picture:
     ring_refine = (kinds[flesh.ring_shape()] != "points") if flesh.ring_count else np.zeros(0, bool)
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine, mapping,
                              lambda r: sheared(r)[0], bp.S[1:-1], (1 - _PATH_SHARE) * app.tolerance)
-    shapes = _scaled_shapes(flesh, abs(app.nominal_width / stroke.thickness))
+    K = abs(app.nominal_width / stroke.thickness)
+    shapes = _scaled_shapes(flesh, K)
+
+    def frame(xy, ids):
+        return np.stack(anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1)
+
+    tol = (1 - _PATH_SHARE) * app.tolerance
     coords, offsets, shapes = warp_images(
         flesh, rows, coords, offsets, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1],
-        (1 - _PATH_SHARE) * app.tolerance,
-        frame=lambda xy, ids: np.stack(
-            anchored_frame(stroke, app, sec, *stroke.local(xy), ids), axis=1))
+        tol, frame=frame)
+    shapes = bend_paints(flesh, shapes, mapping, lambda r: sheared(r)[0], bp.S[1:-1], tol,
+                         frame)
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
-    return _hide_backfaces(flesh, out)
+    return _hide_backfaces(flesh, relayered(flesh, out, K))
 
 
 def _scaled_shapes(flesh: Picture, k: float) -> tuple[ShapeInfo, ...]:

@@ -7,7 +7,9 @@ SVG/CSS named colours plus ``rebeccapurple`` and ``transparent``; ``#rgb``,
 ``hsl()``/``hsla()`` with the hue in degrees (optionally with a ``deg``,
 ``rad``, ``grad`` or ``turn`` unit). Both the comma form ``rgb(1, 2, 3)`` and
 the space form ``rgb(1 2 3 / 50%)`` are read. Out-of-range components are
-clamped, as CSS does.
+clamped, as CSS does. ``currentColor`` is the inherited ``color`` (black by
+default). This is the one colour parser: JSON documents, SVG import and every
+renderer read colours through it.
 """
 
 from __future__ import annotations
@@ -289,11 +291,25 @@ def _parse(key: str, text: str) -> RGBA:
     raise _bad(text, "unknown colour name")
 
 
-def parse_colour(text: str) -> RGBA:
+def parse_colour(text: str, current: str | None = None) -> RGBA:
     """``(r, g, b, a)``, each in 0..1, of a CSS colour string.
 
-    Raises ``InputError`` naming the text if it is not a colour.
+    ``currentColor`` is the colour ``current`` (the inherited ``color``
+    property; black, its initial value, when not given). Raises
+    ``InputError`` naming the text if it is not a colour.
     """
     if not isinstance(text, str):
         raise InputError(f"not a colour: {text!r} (expected a CSS colour string)")
-    return _parse(text.strip().lower(), text)
+    key = text.strip().lower()
+    if key == "currentcolor":
+        return (0.0, 0.0, 0.0, 1.0) if current is None else parse_colour(current)
+    return _parse(key, text)
+
+
+def rgba_text(rgba) -> str:
+    """``#rrggbb`` for an opaque colour, ``rgba(r, g, b, a)`` otherwise (components 0..1)."""
+    r, g, b, a = (min(1.0, max(0.0, float(c))) for c in rgba)
+    rgb = [round(255 * c) for c in (r, g, b)]
+    if a >= 1.0:
+        return "#{:02x}{:02x}{:02x}".format(*rgb)
+    return f"rgba({rgb[0]}, {rgb[1]}, {rgb[2]}, {a:.6g})"

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import numpy as np
 
 from skeletal.errors import InputError
+from skeletal.geometry.dash import dash_polyline
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.outline import stroke_outline
 from skeletal.model.picture import Picture, ShapeInfo
@@ -19,7 +20,8 @@ def shapes_picture(shapes, tolerance: float,
 
     Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
     outline (a nonzero union of same-orientation rings) drawn after their
-    fill. Application shapes are skipped (the deform layer evaluates them).
+    fill; a dashed stroke is cut into its dashes first (each outlined with
+    its caps). Application shapes are skipped (the deform layer evaluates them).
     ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
     """
     parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
@@ -80,10 +82,16 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
                              "use \"stroke_mode\": \"hairline\"", "anchor")
         out_rings, out_ids = [], []
         for (pts, closed), vid in zip(rings, ids, strict=True):
-            for ring in stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
-                                       style.stroke_linecap, style.stroke_miterlimit, tolerance):
-                out_rings.append((ring, True))
-                out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
+            pieces = [(pts, closed)]
+            if style.dash:
+                pieces = [(d, False) for d in dash_polyline(pts, closed, style.dash,
+                                                            style.dash_offset)]
+            for piece, piece_closed in pieces:
+                for ring in stroke_outline(piece, piece_closed, style.stroke_width,
+                                           style.stroke_linejoin, style.stroke_linecap,
+                                           style.stroke_miterlimit, tolerance):
+                    out_rings.append((ring, True))
+                    out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
         info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
                          hide_backface=hide)
         ids_all = np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)

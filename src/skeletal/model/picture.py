@@ -13,10 +13,11 @@ index into the owning stroke's anchor table, or -1.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from skeletal.model.paint import Layer, transformed_paint
 from skeletal.model.style import Style
 
 KINDS = ("path", "points", "image")
@@ -151,10 +152,10 @@ class Picture:
         """Apply a 2x3 affine matrix ``[[a, c, e], [b, d, f]]`` to every vertex."""
         m = np.asarray(matrix, dtype=np.float64)
         scale = float(np.sqrt(abs(np.linalg.det(m[:, :2]))))
+        layers = new_layers(self.shapes, lambda layer: scale)
         shapes = tuple(
-            ShapeInfo(s.kind, s.style, s.radius * scale, s.image, s.hide_backface)
-            if s.kind == "points"
-            else s
+            replace(s, radius=s.radius * scale if s.kind == "points" else s.radius,
+                    style=_moved_style(s.style, m, layers))
             for s in self.shapes
         )
         return Picture(
@@ -177,6 +178,26 @@ class Picture:
         pic = Picture.build(parts)
         vkeep = keep[self.ring_shape()][self.vertex_ring()] if self.ring_count else keep[:0]
         return pic.with_geometry(pic.coords, anchors=self.anchors[vkeep])
+
+
+def new_layers(shapes, factor) -> dict[int, Layer]:
+    """A fresh copy of every layer of ``shapes``, by ``id`` of the old one, its blur
+    scaled by ``factor(layer)``."""
+    out: dict[int, Layer] = {}
+    for info in shapes:
+        for layer in info.style.layers:
+            if id(layer) not in out:
+                out[id(layer)] = layer.scaled(factor(layer))
+    return out
+
+
+def _moved_style(style: Style, m: np.ndarray, layers: dict[int, Layer]) -> Style:
+    """``style`` of a shape moved by the affine map ``m``: paints and blurs follow it."""
+    fill, stroke = transformed_paint(style.fill, m), transformed_paint(style.stroke, m)
+    moved = tuple(layers.get(id(layer), layer) for layer in style.layers)
+    if fill is style.fill and stroke is style.stroke and not moved:
+        return style
+    return style.with_(fill=fill, stroke=stroke, layers=moved)
 
 
 def ring_signed_areas(coords: np.ndarray, offsets: np.ndarray) -> np.ndarray:

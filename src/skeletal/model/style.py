@@ -4,23 +4,34 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from skeletal.model.paint import Layer, Paint
+
 FILL_RULES = ("nonzero", "evenodd")
 STROKE_MODES = ("outline", "hairline")
 LINE_JOINS = ("miter", "round", "bevel")
 LINE_CAPS = ("butt", "round", "square")
+ROLES = ("paint", "clip", "mask")
 
 
 @dataclass(frozen=True)
 class Style:
-    """``fill``/``stroke`` are CSS colour strings or ``None`` (no paint).
+    """``fill``/``stroke`` are paints: CSS colour strings, gradients, or ``None`` (no paint).
 
     ``stroke_width`` is in the shape's own units. With ``stroke_mode ==
     "outline"`` a stroked shape is turned into its filled outline before
     deformation; ``"hairline"`` keeps a line of constant on-page width.
+    ``dash`` (SVG ``stroke-dasharray``, lengths in the shape's units, an even
+    count) and ``dash_offset`` cut the stroke into dashes; outlined strokes
+    are cut before deformation, so the dashes bend.
+
+    ``layers`` are the groups the shape is drawn in, outermost first
+    (:class:`~skeletal.model.paint.Layer`). ``role`` ``"clip"`` or ``"mask"``
+    makes the shape part of the clip or mask of its innermost layer instead
+    of being drawn.
     """
 
-    fill: str | None = "black"
-    stroke: str | None = None
+    fill: Paint = "black"
+    stroke: Paint = None
     stroke_width: float = 1.0
     opacity: float = 1.0
     fill_rule: str = "nonzero"
@@ -28,6 +39,10 @@ class Style:
     stroke_linejoin: str = "miter"
     stroke_linecap: str = "butt"
     stroke_miterlimit: float = 4.0
+    dash: tuple[float, ...] = ()
+    dash_offset: float = 0.0
+    layers: tuple[Layer, ...] = ()
+    role: str = "paint"
 
     def with_(self, **changes) -> Style:
         """A copy with some fields changed."""

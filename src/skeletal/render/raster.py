@@ -28,9 +28,20 @@ import skia
 
 from skeletal.errors import InputError
 from skeletal.model.colour import parse_colour
+from skeletal.model.paint import Gradient, Layer, MeshPaint
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import Style
-from skeletal.render.texture import draw_mesh, draw_mesh_vector, mesh_of
+from skeletal.render.layers import Extras, extras, walk
+from skeletal.render.shaders import fill_paint
+from skeletal.render.texture import (
+    MIN_DENSITY,
+    SAMPLING,
+    draw_mesh,
+    draw_mesh_vector,
+    gradient_image,
+    mesh_of,
+    mesh_raster,
+)
 
 MAX_PIXELS = 100_000_000
 """Largest output accepted, ``width · height · scale²`` (pixels or pt²)."""
@@ -142,6 +153,11 @@ def _begin(sk: skia.Canvas, x0: float, y0: float, scale: float, background) -> N
 # -- drawing ----------------------------------------------------------------
 
 
+def _device_scale(sk: skia.Canvas) -> float:
+    m = sk.getTotalMatrix()
+    return math.sqrt(abs(m.getScaleX() * m.getScaleY() - m.getSkewX() * m.getSkewY())) or 1.0
+
+
 def _paint(rgba, alpha: float) -> skia.Paint:
     paint = skia.Paint(AntiAlias=True)
     r, g, b, a = rgba
@@ -170,13 +186,11 @@ def _layer(sk: skia.Canvas, bounds: skia.Rect, opacity: float) -> None:
 
 def _draw_path(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
     style = info.style
-    fill = parse_colour(style.fill) if style.fill is not None else None
-    stroke = None
-    if style.stroke is not None and style.stroke_width > 0:
-        stroke = parse_colour(style.stroke)
-    if fill is not None and fill[3] <= 0:
+    fill = style.fill
+    stroke = style.stroke if style.stroke_width > 0 else None
+    if isinstance(fill, str) and parse_colour(fill)[3] <= 0:
         fill = None
-    if stroke is not None and stroke[3] <= 0:
+    if isinstance(stroke, str) and parse_colour(stroke)[3] <= 0:
         stroke = None
     if fill is None and stroke is None:
         return
@@ -189,18 +203,53 @@ def _draw_path(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vecto
             path.computeTightBounds().makeOutset(*(2 * [_stroke_reach(style) + 1])),
             style.opacity,
         )
-    if fill is not None:
-        sk.drawPath(path, _paint(fill, alpha))
-    if stroke is not None:
-        paint = _paint(stroke, alpha)
+    if isinstance(fill, MeshPaint):
+        _draw_mesh_paint(sk, path, fill, alpha, vector)
+    elif fill is not None:
+        paint = fill_paint(fill, alpha)
+        if paint is not None:
+            sk.drawPath(path, paint)
+    if isinstance(stroke, MeshPaint):  # a hairline: its gradient under the mesh's mean map
+        stroke = stroke.gradient.transformed(_mean_map(stroke))
+    paint = fill_paint(stroke, alpha) if stroke is not None else None
+    if paint is not None:
         paint.setStyle(skia.Paint.kStroke_Style)
         paint.setStrokeWidth(style.stroke_width)
         paint.setStrokeJoin(_JOINS.get(style.stroke_linejoin, skia.Paint.kMiter_Join))
         paint.setStrokeCap(_CAPS.get(style.stroke_linecap, skia.Paint.kButt_Cap))
         paint.setStrokeMiter(style.stroke_miterlimit)
+        if style.dash and style.stroke_mode == "hairline":
+            paint.setPathEffect(skia.DashPathEffect.Make(list(style.dash), style.dash_offset))
         sk.drawPath(path, paint)
     if grouped:
         sk.restore()
+
+
+def _mean_map(paint: MeshPaint) -> np.ndarray:
+    """The least-squares affine map (2×3) from a mesh's source to its page vertices."""
+    src = np.column_stack([paint.source, np.ones(len(paint.source))])
+    m, *_ = np.linalg.lstsq(src, paint.vertices, rcond=None)
+    return m.T
+
+
+def _draw_mesh_paint(sk: skia.Canvas, path: skia.Path, paint: MeshPaint, alpha: float,
+                     vector: bool) -> None:
+    """A bent gradient: the gradient's raster warped through the mesh, clipped
+    (anti-aliased) to the shape's path."""
+    if not len(paint.triangles) or not np.isfinite(paint.vertices).all():
+        return
+    density = _device_scale(sk)
+    image = gradient_image(paint, density if not vector else max(density, MIN_DENSITY))
+    sk.save()
+    sk.clipPath(path, skia.ClipOp.kIntersect, True)
+    if vector:
+        raster, (x, y, w, h) = mesh_raster(image)
+        layer = skia.Paint(AntiAlias=True)
+        layer.setAlphaf(alpha)
+        sk.drawImageRect(raster, skia.Rect.MakeXYWH(x, y, w, h), SAMPLING, layer)
+    else:
+        draw_mesh(sk, image, alpha, clip=False)
+    sk.restore()
 
 
 def _dot_sides(radius_px: float) -> int:
@@ -240,7 +289,13 @@ def _draw_points(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vec
     style = info.style
     if style.fill is None or info.radius <= 0:
         return
-    r, g, b, a = parse_colour(style.fill)
+    fill = style.fill
+    if isinstance(fill, MeshPaint):
+        fill = fill.gradient.transformed(_mean_map(fill))
+    if isinstance(fill, Gradient):
+        r, g, b, a = fill.mean_colour()
+    else:
+        r, g, b, a = parse_colour(fill)
     alpha = a * style.opacity
     if alpha <= 0:
         return
@@ -301,19 +356,71 @@ _DRAWERS = {"path": _draw_path, "points": _draw_points, "image": _draw_image}
 def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) -> None:
     """Paint every visible shape of ``picture`` in order, in the canvas's current coordinates.
 
+    Layers (group opacity, clip, mask, blur) are drawn as skia layers: the
+    content, blurred (``ImageFilters.Blur``, its deviation in page units
+    under the canvas's matrix), then kept where the clip's shapes cover
+    (``dst-in`` with their union) and by the mask's luminance (``dst-in``
+    through a luma colour filter), then composited with the opacity.
     ``vector`` is for devices whose output is rasterised later, at any zoom
     (PDF): curves are then kept as curves instead of being fitted to the
     device's pixel grid.
     """
-    for s, info in enumerate(picture.shapes):
-        if info.style.opacity <= 0:
-            continue
-        drawer = _DRAWERS.get(info.kind)
-        if drawer is None:
-            raise InputError(f"unknown shape kind {info.kind!r}", f"shape {s}")
-        skia_canvas.save()
-        drawer(skia_canvas, picture, s, info, vector)
-        skia_canvas.restore()
+    table = extras(picture)
+    for event, value in walk(picture):
+        if event == "open":
+            _open_layer(skia_canvas, value)
+        elif event == "close":
+            _close_layer(skia_canvas, picture, value, table, vector)
+        else:
+            _draw_shape(skia_canvas, picture, value, vector)
+
+
+def _draw_shape(sk: skia.Canvas, picture: Picture, s: int, vector: bool) -> None:
+    info = picture.shapes[s]
+    if info.style.opacity <= 0:
+        return
+    drawer = _DRAWERS.get(info.kind)
+    if drawer is None:
+        raise InputError(f"unknown shape kind {info.kind!r}", f"shape {s}")
+    sk.save()
+    drawer(sk, picture, s, info, vector)
+    sk.restore()
+
+
+def _open_layer(sk: skia.Canvas, layer: Layer) -> None:
+    paint = skia.Paint()
+    paint.setAlphaf(min(max(layer.opacity, 0.0), 1.0))
+    sk.saveLayer(None, paint)
+    if layer.blurred:
+        blur = skia.Paint()
+        blur.setImageFilter(skia.ImageFilters.Blur(*(max(v, 0.0) for v in layer.blur)))
+        sk.saveLayer(None, blur)
+
+
+def _close_layer(sk: skia.Canvas, picture: Picture, layer: Layer, table: Extras,
+                 vector: bool) -> None:
+    if layer.blurred:
+        sk.restore()
+    clip = table.clip_of(layer)
+    if clip:
+        keep = skia.Paint()
+        keep.setBlendMode(skia.BlendMode.kDstIn)
+        sk.saveLayer(None, keep)
+        white = skia.Paint(AntiAlias=True)
+        white.setColor(skia.ColorWHITE)
+        for s in clip:
+            sk.drawPath(_path(picture, s, picture.shapes[s].style.fill_rule), white)
+        sk.restore()
+    mask = table.mask_of(layer)
+    if mask:
+        keep = skia.Paint()
+        keep.setBlendMode(skia.BlendMode.kDstIn)
+        keep.setColorFilter(skia.LumaColorFilter.Make())
+        sk.saveLayer(None, keep)
+        for s in mask:
+            _draw_shape(sk, picture, s, vector)
+        sk.restore()
+    sk.restore()
 
 
 # -- output -----------------------------------------------------------------

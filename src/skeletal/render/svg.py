@@ -27,9 +27,11 @@ from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.colour import parse_colour
+from skeletal.model.paint import Gradient, Layer, MeshPaint
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
-from skeletal.render.texture import mesh_of, mesh_raster
+from skeletal.render.layers import extras, walk
+from skeletal.render.texture import MIN_DENSITY, gradient_image, mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).
 MAX_ROUND_DOTS = 20_000
@@ -66,27 +68,164 @@ def picture_to_svg(
             f'height="{fmt.join([h])}"{_paint("fill", canvas["background"])}/>\n'
         )
     fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
-    for s, info in enumerate(picture.shapes):
-        if info.kind == "image":  # an image is its own paint: fill/stroke do not apply
-            if info.style.opacity > 0:
-                out.append(_image_element(picture, s, fmt))
-            continue
-        if not info.style.visible:
-            continue
+    writer = _Writer(picture, fitted, fmt, (x, y, w, h))
+    for event, value in walk(picture):
+        if event == "open":
+            out.append(writer.open(value))
+        elif event == "close":
+            out.append("</g>\n")
+        else:
+            out.append(writer.shape(value))
+    out.append("</svg>\n")
+    return "".join(out)
+
+
+class _Writer:
+    """Elements of one picture's shapes and layers; ids numbered in writing order."""
+
+    def __init__(self, picture: Picture, fitted, fmt: _Formatter, box):
+        self.picture, self.fitted, self.fmt, self.box = picture, fitted, fmt, box
+        self.extras = extras(picture)
+        self.count = 0
+
+    def ident(self, kind: str) -> str:
+        self.count += 1
+        return f"skeletal-{kind}-{self.count}"
+
+    def path_data(self, s: int) -> str:
+        picture, fmt = self.picture, self.fmt
+        info = picture.shapes[s]
         first = int(picture.shape_offsets[s])
         rings = [(k, r, c) for k, (r, c) in enumerate(picture.rings_of(s), first) if len(r)]
         if not rings:
-            continue
+            return ""
         if info.kind == "points":
-            d = _dots_data(np.concatenate([r for _, r, _ in rings]), info.radius, fmt)
-        elif fitted is not None:
-            d = "".join(_subpath_data(fitted[k], fmt) for k, _, _ in rings)
-        else:
-            d = "".join(_polyline_data(r, c, fmt) for _, r, c in rings)
-        if d:
-            out.append(f'<path d="{d}"{_style_attributes(info.style)}/>\n')
-    out.append("</svg>\n")
-    return "".join(out)
+            return _dots_data(np.concatenate([r for _, r, _ in rings]), info.radius, fmt)
+        if self.fitted is not None:
+            return "".join(_subpath_data(self.fitted[k], fmt) for k, _, _ in rings)
+        return "".join(_polyline_data(r, c, fmt) for _, r, c in rings)
+
+    def shape(self, s: int) -> str:
+        picture = self.picture
+        info = picture.shapes[s]
+        if info.kind == "image":  # an image is its own paint: fill/stroke do not apply
+            return _image_element(picture, s, self.fmt) if info.style.opacity > 0 else ""
+        if not info.style.visible:
+            return ""
+        d = self.path_data(s)
+        if not d:
+            return ""
+        style = info.style
+        if isinstance(style.fill, MeshPaint):
+            return self.mesh_paint(s, d)
+        defs, fill = self.paint_server(style.fill)
+        defs2, stroke = self.paint_server(style.stroke)
+        return f'{defs}{defs2}<path d="{d}"{_style_attributes(style, fill, stroke)}/>\n'
+
+    def paint_server(self, paint) -> tuple[str, str | None]:
+        """Definitions and the paint attribute value for a gradient (``None`` otherwise)."""
+        if isinstance(paint, MeshPaint):  # a hairline stroke: its mean affine map
+            paint = paint.gradient.transformed(_mean_map(paint))
+        if not isinstance(paint, Gradient):
+            return "", None
+        ident = self.ident("gradient")
+        return f"<defs>{_gradient_element(paint, ident)}</defs>\n", f"url(#{ident})"
+
+    def mesh_paint(self, s: int, d: str) -> str:
+        """A bent gradient: its warped raster embedded, clipped by the shape's path
+        (:func:`skeletal.render.texture.gradient_image`, at ``MIN_DENSITY`` pixels per
+        page unit at least)."""
+        style = self.picture.shapes[s].style
+        image, (x, y, w, h) = mesh_raster(gradient_image(style.fill, MIN_DENSITY))
+        data = image.encodeToData()
+        out = []
+        if data is not None:
+            href = "data:image/png;base64," + base64.b64encode(bytes(data)).decode("ascii")
+            ident, fmt = self.ident("clip"), self.fmt
+            rule = ""
+            if style.fill_rule != "nonzero":
+                rule = f' clip-rule="{_escape(style.fill_rule)}"'
+
+            extra = f' opacity="{_number(style.opacity)}"' if style.opacity != 1.0 else ""
+            out.append(
+                f'<defs><clipPath id="{ident}"><path d="{d}"{rule}/></clipPath></defs>\n'
+                f'<image xmlns:xlink="http://www.w3.org/1999/xlink" x="{fmt.join([x])}" '
+                f'y="{fmt.join([y])}" width="{fmt.join([w])}" height="{fmt.join([h])}" '
+                f'preserveAspectRatio="none" clip-path="url(#{ident})"{extra} '
+                f'xlink:href="{href}"/>\n')
+        if style.stroke is not None:
+            defs, stroke = self.paint_server(style.stroke)
+            kept = style.with_(fill=None)
+            out.append(f'{defs}<path d="{d}"{_style_attributes(kept, None, stroke)}/>\n')
+        return "".join(out)
+
+    def open(self, layer: Layer) -> str:
+        """``<defs>`` of the layer's clip, mask and blur, then its opening ``<g>``."""
+        fmt = self.fmt
+        x, y, w, h = self.box
+        defs, attrs = [], []
+        if layer.blurred:
+            pad = 3.0 * max(layer.blur)
+            region = [x - pad, y - pad, w + 2 * pad, h + 2 * pad]
+            ident = self.ident("blur")
+            defs.append(f'<filter id="{ident}" filterUnits="userSpaceOnUse" '
+                        f'{_region(region, fmt)}><feGaussianBlur stdDeviation="'
+                        f'{_number(layer.blur[0])} {_number(layer.blur[1])}"/></filter>')
+            attrs.append(f' filter="url(#{ident})"')
+        clip = self.extras.clip_of(layer)
+        if clip:
+            ident = self.ident("clip")
+            paths = []
+            for s in clip:
+                rule = self.picture.shapes[s].style.fill_rule
+                extra = f' clip-rule="{_escape(rule)}"' if rule != "nonzero" else ""
+                paths.append(f'<path d="{self.path_data(s)}"{extra}/>')
+            defs.append(f'<clipPath id="{ident}" clipPathUnits="userSpaceOnUse">'
+                        f'{"".join(paths)}</clipPath>')
+            attrs.append(f' clip-path="url(#{ident})"')
+        mask = self.extras.mask_of(layer)
+        if mask:
+            ident = self.ident("mask")
+            body = "".join(self.shape(s) for s in mask)
+            defs.append(f'<mask id="{ident}" maskUnits="userSpaceOnUse" '
+                        f'{_region([x, y, w, h], fmt)}>\n{body}</mask>')
+            attrs.append(f' mask="url(#{ident})"')
+        if layer.opacity != 1.0:
+            attrs.append(f' opacity="{_number(layer.opacity)}"')
+        head = f"<defs>{''.join(defs)}</defs>\n" if defs else ""
+        return f"{head}<g{''.join(attrs)}>\n"
+
+
+def _region(box, fmt: _Formatter) -> str:
+    x, y, w, h = box
+    return (f'x="{fmt.join([x])}" y="{fmt.join([y])}" width="{fmt.join([w])}" '
+            f'height="{fmt.join([h])}"')
+
+
+def _mean_map(paint: MeshPaint) -> np.ndarray:
+    """The least-squares affine map (2×3) from a mesh's source to its page vertices."""
+    src = np.column_stack([paint.source, np.ones(len(paint.source))])
+    m, *_ = np.linalg.lstsq(src, paint.vertices, rcond=None)
+    return m.T
+
+
+def _gradient_element(gradient: Gradient, ident: str) -> str:
+    """A ``<linearGradient>`` or ``<radialGradient>`` in user space."""
+    matrix = " ".join(_strip(f"{v:.12g}") for v in gradient.matrix)
+    names = ("x1", "y1", "x2", "y2") if gradient.kind == "linear" else (
+        "cx", "cy", "r", "fx", "fy", "fr")
+    geometry = " ".join(f'{k}="{_number(v)}"' for k, v in zip(names, gradient.geometry,
+                                                              strict=True))
+    stops = []
+    for offset, r, g, b, a in gradient.stops:
+        hexa = "#{:02x}{:02x}{:02x}".format(*(round(255 * min(1.0, max(0.0, c)))
+                                              for c in (r, g, b)))
+        extra = f' stop-opacity="{_number(a)}"' if a < 1.0 else ""
+        stops.append(f'<stop offset="{_number(offset)}" stop-color="{hexa}"{extra}/>')
+    tag = "linearGradient" if gradient.kind == "linear" else "radialGradient"
+    spread = f' spreadMethod="{gradient.spread}"' if gradient.spread != "pad" else ""
+    return (f'<{tag} id="{ident}" gradientUnits="userSpaceOnUse" {geometry} '
+            f'gradientTransform="matrix({matrix})"{spread}>{"".join(stops)}</{tag}>')
 
 
 def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
@@ -184,12 +323,18 @@ def _dots_data(centres: np.ndarray, radius: float, fmt: _Formatter) -> str:
 # -- style ------------------------------------------------------------------------
 
 
-def _style_attributes(style: Style) -> str:
-    out = [_paint("fill", style.fill)]
+def _style_attributes(style: Style, fill: str | None = None, stroke: str | None = None) -> str:
+    """Style attributes; ``fill``/``stroke`` are paint-server references replacing the
+    style's gradients."""
+    out = [f' fill="{fill}"' if fill else _paint("fill", style.fill)]
     if style.fill is not None and style.fill_rule != "nonzero":
         out.append(f' fill-rule="{_escape(style.fill_rule)}"')
     if style.stroke is not None:
-        out.append(_paint("stroke", style.stroke))
+        out.append(f' stroke="{stroke}"' if stroke else _paint("stroke", style.stroke))
+        if style.dash and style.stroke_mode == "hairline":
+            out.append(f' stroke-dasharray="{" ".join(_number(v) for v in style.dash)}"')
+            if style.dash_offset:
+                out.append(f' stroke-dashoffset="{_number(style.dash_offset)}"')
         out.append(f' stroke-width="{_number(style.stroke_width)}"')
         out.append(f' stroke-linejoin="{_escape(style.stroke_linejoin)}"')
         out.append(f' stroke-linecap="{_escape(style.stroke_linecap)}"')

@@ -44,8 +44,10 @@ import numpy as np
 import skia
 
 from skeletal.deform.image import WarpedImage, rectangle_uv
+from skeletal.model.paint import MeshPaint
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ImageShape
+from skeletal.render.shaders import gradient_shader
 
 #: Filtering of every image draw: bilinear, and linear between mipmap levels.
 SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kLinear)
@@ -70,6 +72,9 @@ _CACHE_SIZE = 8
 #: Vertices per ``drawVertices`` call (three per triangle).
 _VERTEX_CHUNK = 3 << 14
 _images: dict[int, tuple[weakref.ref, skia.Image]] = {}
+
+#: Largest side (pixels) of the raster a bent gradient is sampled from.
+MAX_GRADIENT_SIDE = 2048
 
 
 def mesh_of(picture: Picture, s: int) -> WarpedImage | None:
@@ -345,3 +350,41 @@ def draw_mesh_vector(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0) -
     sk.clipPath(outline_path(mesh), skia.ClipOp.kIntersect, True)
     sk.drawImageRect(image, skia.Rect.MakeXYWH(x, y, w, h), SAMPLING, paint)
     sk.restore()
+
+
+# -- bent gradients ----------------------------------------------------------------
+
+
+def gradient_image(paint: MeshPaint, density: float) -> WarpedImage:
+    """The bent gradient as a warped image: the gradient rasterised in its source
+    coordinates at ``density`` pixels per page unit (mean, over the mesh), at most
+    ``MAX_GRADIENT_SIDE`` pixels a side, and drawn through the mesh.
+
+    Colour error: bilinear sampling of the exact gradient at least as fine as
+    the page pixels, so within 8-bit rounding along straight ramps (about
+    1/255); at most one pixel's colour change at stop kinks and for radial
+    gradients.
+    """
+    src = paint.source
+    lo, hi = src.min(axis=0), src.max(axis=0)
+    p, q = paint.vertices[paint.triangles], src[paint.triangles]
+
+    def area(t):
+        d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+        return float(np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]).sum())
+
+    stretch = math.sqrt(area(p) / area(q)) if area(q) > 0 else 1.0
+    per_unit = max(density * stretch, 1e-9)
+    size = np.maximum(hi - lo, 1e-12)
+    per_unit = min(per_unit, MAX_GRADIENT_SIDE / float(size.max()))
+    pw, ph = (max(2, math.ceil(float(v) * per_unit) + 2) for v in size)
+    surface = skia.Surface(pw, ph)
+    sk = surface.getCanvas()
+    sk.scale(per_unit, per_unit)
+    sk.translate(-float(lo[0]) + 1.0 / per_unit, -float(lo[1]) + 1.0 / per_unit)
+    sk.drawPaint(skia.Paint(Shader=gradient_shader(paint.gradient)))
+    pixels = surface.makeImageSnapshot().toarray(colorType=skia.kRGBA_8888_ColorType,
+                                                 alphaType=skia.kUnpremul_AlphaType)
+    uv = (src - lo) * per_unit + 1.0
+    return WarpedImage(np.ascontiguousarray(pixels), paint.vertices, uv, paint.triangles,
+                       paint.outline)
