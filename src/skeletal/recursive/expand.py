@@ -36,6 +36,7 @@ from skeletal.deform.higher import (
 )
 from skeletal.errors import InputError, RecursionLimitError
 from skeletal.model.colour import parse_colour
+from skeletal.model.paint import paint_colours
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
 from skeletal.model.style import Style
@@ -111,10 +112,13 @@ def _faded_style(style: Style, amount: float) -> Style:
     return style.with_(fill=mix_white(style.fill, amount), stroke=mix_white(style.stroke, amount))
 
 
-def mix_white(colour: str | None, amount: float) -> str | None:
-    """A CSS colour mixed toward white by ``amount``, alpha kept (``None`` stays ``None``)."""
+def mix_white(colour, amount: float):
+    """A paint mixed toward white by ``amount``, alpha kept (``None`` stays ``None``;
+    a gradient has every stop mixed)."""
     if colour is None:
         return None
+    if not isinstance(colour, str):
+        return paint_colours(colour, lambda c: (*(v + (1.0 - v) * amount for v in c[:3]), c[3]))
     r, g, b, a = parse_colour(colour)
     rgb = [round(255 * (c + (1.0 - c) * amount)) for c in (r, g, b)]
     if a >= 1.0:
