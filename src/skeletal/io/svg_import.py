@@ -40,7 +40,6 @@ from __future__ import annotations
 import io
 import math
 import re
-import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -49,9 +48,16 @@ import numpy as np
 import svgelements as se
 
 from skeletal.errors import InputError
+from skeletal.geometry.flatten import flatten
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 from skeletal.geometry.svgpath import arc_piece_counts, parse_path
+from skeletal.io.svg_effects import read_filter
+from skeletal.io.svg_gradients import GradientTable
+from skeletal.io.svg_text import outline_texts
+from skeletal.io.svg_warnings import SVGImportWarning, WarningLog
+from skeletal.model.colour import parse_colour, rgba_text
 from skeletal.model.drawing import shapes_picture
+from skeletal.model.paint import Layer
 from skeletal.model.shapes import PathShape
 from skeletal.model.stroke import Anchor, Stroke
 from skeletal.model.style import Style
@@ -73,8 +79,8 @@ _URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
 _SPLIT = re.compile(r"[\s,]+")
 
 
-class SVGImportWarning(UserWarning):
-    """Something in an SVG stroke definition was approximated or left out."""
+__all__ = ["SVGImportWarning", "load_svg_stroke", "parse_svg_stroke", "parse_xml",
+           "svg_metadata"]
 
 
 def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
@@ -108,15 +114,31 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     See :func:`load_svg_stroke`.
     """
     root = parse_xml(data, where)
+    log = WarningLog(where)
     try:
         _check_references(root, where)
-        gradients = _paint_servers(root)
-        doc = _svgelements(root, data, where)
-        reader = _Reader(where, gradients, _inverse_viewport(doc))
+        changed = outline_texts(root, log)
+        gradients = GradientTable(root, _viewport_size(root))
+        filters = {el.get("id"): el for el in root.iter()
+                   if _local(el.tag) == "filter" and el.get("id")}
+        doc = _svgelements(root, data, where, changed)
+        reader = _Reader(where, gradients, filters, _inverse_viewport(doc), log)
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
-    return reader.stroke(backbone, thickness, name)
+    try:
+        return reader.stroke(backbone, thickness, name)
+    finally:
+        log.emit()
+
+
+def _viewport_size(root: ET.Element) -> tuple[float, float]:
+    """Width and height of the root viewBox (100 × 100 without one): what
+    user-space percentages refer to."""
+    box = [_float(v, 0.0) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
+    if len(box) == 4 and box[2] > 0 and box[3] > 0:
+        return box[2], box[3]
+    return 100.0, 100.0
 
 
 def parse_xml(data: bytes, where: str) -> ET.Element:
@@ -190,48 +212,21 @@ def _check_references(root: ET.Element, where: str) -> None:
     expanded(root)
 
 
-def _paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
-    """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
-    None if none can be read) and patterns (None)."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    out: dict[str, tuple[str, str | None]] = {}
-    for pid, el in by_id.items():
-        tag = _local(el.tag)
-        if tag not in ("linearGradient", "radialGradient", "pattern"):
-            continue
-        colour, seen = None, set()
-        while el is not None and id(el) not in seen and _local(el.tag).endswith("Gradient"):
-            seen.add(id(el))
-            stops = [s for s in el if _local(s.tag) == "stop"]
-            if stops:
-                colour = _stop_colour(stops[0])
-                break
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            el = by_id.get(href[1:]) if href.startswith("#") else None
-        out[pid] = ("pattern" if tag == "pattern" else "gradient", colour)
-    return out
-
-
-def _stop_colour(stop: ET.Element) -> str | None:
-    value = _style_value(stop, "stop-color") or "black"
-    colour = se.Color(value)
-    if colour.value is None:
-        return None
-    opacity = _float(_style_value(stop, "stop-opacity"), 1.0)
-    colour.opacity = colour.opacity * max(0.0, min(1.0, opacity))
-    return _colour_text(colour)
-
-
-def _svgelements(root: ET.Element, data: bytes, where: str) -> se.SVG:
+def _svgelements(root: ET.Element, data: bytes, where: str, moved: bool = False) -> se.SVG:
     """The svgelements tree. Elements that are only drawn where they are used
     (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
-    symbols become groups: svgelements would draw them in place."""
+    symbols become groups: svgelements would draw them in place. Masks become
+    clip paths marked ``data-skeletal-mask`` (svgelements reads the content of
+    clip paths, with their styles, but not of masks)."""
     parents = {c: p for p in root.iter() for c in p}
-    moved = False
     for el in list(root.iter()):
         tag = _local(el.tag)
         if tag not in ("symbol", "marker", "mask"):
             continue
+        if tag == "mask":
+            el.tag = el.tag[: -len("mask")] + "clipPath"
+            el.set("data-skeletal-mask", "1")
+            moved = True
         if tag == "symbol":
             el.tag = el.tag[: -len("symbol")] + "g"
             for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
@@ -307,11 +302,6 @@ def _inverse_viewport(doc: se.SVG) -> np.ndarray:
     return np.linalg.inv(m)
 
 
-def _colour_text(colour: se.Color) -> str:
-    r, g, b, a = colour.red, colour.green, colour.blue, colour.alpha
-    return f"#{r:02x}{g:02x}{b:02x}" if a == 255 else f"#{r:02x}{g:02x}{b:02x}{a:02x}"
-
-
 # -- svgelements tree -----------------------------------------------------------------
 
 
@@ -321,6 +311,9 @@ class _Context:
     hidden: bool = False
     anchor: int | None = None  # index into _Reader.anchor_specs
     role: str | None = None
+    layers: tuple = ()  # Layer objects the content is drawn in, outermost first
+    content: str = "paint"  # "clip" or "mask" inside a clip path's or mask's content
+    base: np.ndarray | None = None  # user space → definition for clip and mask content
 
 
 @dataclass
@@ -334,15 +327,20 @@ class _AnchorSpec:
 @dataclass
 class _Reader:
     where: str
-    gradients: dict
+    gradients: GradientTable
+    filters: dict
     inverse_viewport: np.ndarray
+    log: WarningLog
     shapes: list = field(default_factory=list)
     roles: dict = field(default_factory=lambda: {r: [] for r in ROLES})
     anchor_specs: list = field(default_factory=list)
     tags: dict = field(default_factory=dict)
+    doc: se.SVG | None = None
 
     # -- walking --
     def walk(self, node, ctx: _Context) -> None:
+        if isinstance(node, se.SVG):
+            self.doc = node
         for child in node:
             if not isinstance(child, list | se.Shape | se.Text | se.Image):
                 continue
@@ -351,21 +349,18 @@ class _Reader:
             sub = self.context(child, attrs, label, ctx)
             if isinstance(child, list):
                 self.walk(child, sub)
-            elif isinstance(child, se.Text):
-                if sub.hidden or not (child.text or "").strip():
-                    continue
-                raise InputError(f"element {label}: text is not supported; convert text to "
-                                 "paths (Inkscape: Path ▸ Object to Path)", self.where)
+            elif isinstance(child, se.Text):  # text left after outlining: no glyphs drawn
+                continue
             elif isinstance(child, se.Image):
                 if not sub.hidden:
-                    self.warn(f"element {label}: images in SVG stroke definitions are left out")
+                    self.warn("image", "images are left out of SVG stroke definitions", label)
             elif isinstance(child, se.Shape):
                 self.shape(child, attrs, label, sub)
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
-        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role)
-        opacity = _float(attrs.get("opacity"), 1.0)
-        sub.opacity *= min(max(opacity, 0.0), 1.0)
+        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.layers, ctx.content,
+                       ctx.base)
+        opacity = min(max(_float(attrs.get("opacity"), 1.0), 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
         role = _role(attrs)
@@ -377,11 +372,65 @@ class _Reader:
             name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
             self.anchor_specs.append(_AnchorSpec(name, str(anchor), label, ctx.anchor))
             sub.anchor = len(self.anchor_specs) - 1
-        for key in ("clip-path", "mask", "filter"):
-            value = str(attrs.get(key, "none")).strip()
-            if value and value != "none" and not sub.hidden and sub.role is None:
-                self.warn(f"element {label}: {key} is not supported and is left out")
+        if sub.hidden or sub.role is not None or isinstance(node, se.SVG):
+            sub.opacity *= opacity
+            return sub
+        if ctx.content != "paint":  # inside a clip or mask: opacity multiplies, no layers
+            sub.opacity *= opacity
+            return sub
+        effects = {k: _url(attrs.get(k)) for k in ("clip-path", "mask", "filter")}
+        blur, bbox_blur = (0.0, 0.0), False
+        if effects["filter"]:
+            blur, bbox_blur = self.filter(effects["filter"], label)
+        group = isinstance(node, list)
+        if not (group and opacity < 1) and not any(effects.values()) and blur == (0.0, 0.0):
+            sub.opacity *= opacity
+            return sub
+        if not group and opacity < 1 and not any(effects.values()) and not blur[0] + blur[1]:
+            sub.opacity *= opacity
+            return sub
+        to_def = self.inverse_viewport @ _matrix(node.transform)
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
+        if bbox_blur:
+            self.warn("filter-units", "filter primitive units of the bounding box are read "
+                      "as user units", label)
+        layer = Layer(opacity, (blur[0] * scale, blur[1] * scale), label)
+        sub.layers = (*ctx.layers, layer)
+        for key, kind in (("clip-path", "clip"), ("mask", "mask")):
+            if effects[key]:
+                self.content(effects[key], kind, node, label, sub)
         return sub
+
+    def filter(self, ident: str, label: str) -> tuple[tuple[float, float], bool]:
+        el = self.filters.get(ident)
+        if el is None:
+            self.warn("filter-missing", "a filter that does not exist is ignored", label,
+                      f"filter #{ident} does not exist")
+            return (0.0, 0.0), False
+        effect = read_filter(el)
+        for name in dict.fromkeys(effect.others):
+            self.warn(f"filter-{name}", f"filter primitive {name} is left out", label)
+        return effect.blur, effect.bbox_units
+
+    def content(self, ident: str, kind: str, node, label: str, ctx: _Context) -> None:
+        """Read the clip path or mask ``ident`` as role shapes of ``ctx``'s innermost layer."""
+        target = self.doc.get_element_by_id(ident) if self.doc is not None else None
+        if not isinstance(target, se.ClipPath):
+            self.warn(f"{kind}-missing", f"a {kind.replace('clip', 'clip path')} that does not "
+                      "exist is ignored", label, f"#{ident} does not exist")
+            return
+        is_mask = _own(target).get("data-skeletal-mask") == "1"
+        if is_mask != (kind == "mask"):
+            self.warn(f"{kind}-kind", f"a {kind} refers to the wrong kind of element", label)
+            return
+        units = "maskContentUnits" if is_mask else "clipPathUnits"
+        if str(_own(target).get(units, "userSpaceOnUse")).strip() == "objectBoundingBox":
+            self.warn(f"{kind}-units", f"{units}=\"objectBoundingBox\" is not supported; the "
+                      f"{kind} is left out", label)
+            return
+        base = self.inverse_viewport @ _matrix(node.transform) @ self.inverse_viewport
+        inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
+        self.walk(target, inner)
 
     def unique(self, name: str) -> str:
         taken = {a.name for a in self.anchor_specs}
@@ -400,30 +449,36 @@ class _Reader:
         self.tags[tag] = n = self.tags.get(tag, 0) + 1
         return f"<{tag}> number {n} (without an id)"
 
-    def warn(self, message: str) -> None:
-        warnings.warn(f"{self.where}: {message}", SVGImportWarning, stacklevel=4)
+    def warn(self, kind: str, message: str, label: str, detail: str = "") -> None:
+        self.log.add(kind, message, label, detail)
 
     # -- shapes --
     def shape(self, node: se.Shape, attrs: dict, label: str, ctx: _Context) -> None:
         values = node.values
-        subpaths = self.geometry(node, attrs, label)
+        subpaths, local_box, to_def = self.geometry(node, attrs, label, ctx)
         if ctx.role is not None:
             self.roles[ctx.role].append((label, subpaths))
             return
         visibility = str(values.get("visibility", "visible")).strip().lower()
         if ctx.hidden or visibility in ("hidden", "collapse") or not subpaths:
             return
-        style = self.style(node, label, ctx)
-        if not style.visible:
+        style = self.style(node, label, ctx, local_box, to_def)
+        if ctx.content == "clip":
+            rule = str(values.get("clip-rule", "nonzero")).strip()
+            style = Style(fill="black", fill_rule=rule if rule in ("nonzero", "evenodd")
+                          else "nonzero", layers=ctx.layers, role="clip")
+        elif not style.visible:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
         self.shapes.append(PathShape(subpaths, style, anchor))
 
-    def geometry(self, node: se.Shape, attrs: dict, label: str) -> tuple[Subpath, ...]:
+    def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
+        """Subpaths in definition coordinates, the bounding box in the element's user
+        space (``None`` if empty) and the user space → definition matrix."""
         if isinstance(node, se.Path):
             d = attrs.get("d", "")
             if not str(d).strip():
-                return ()
+                return (), None, np.eye(3)
             try:
                 subpaths = parse_path(str(d), where=f"element {label}: d")
             except InputError as e:
@@ -431,47 +486,50 @@ class _Reader:
         else:
             with np.errstate(all="ignore"):
                 subpaths = _segments_to_subpaths(node.segments(transformed=False))
-        m = self.inverse_viewport @ _matrix(node.transform)
+        base = self.inverse_viewport if ctx is None or ctx.base is None else ctx.base
+        m = base @ _matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
+        subpaths = tuple(sp for sp in subpaths if sp.segment_count)
         with np.errstate(all="ignore"):
-            out = tuple(sp.transformed(m[:2]) for sp in subpaths if sp.segment_count)
+            out = tuple(sp.transformed(m[:2]) for sp in subpaths)
         finite = all(np.all(np.isfinite(sp.ctrl)) and np.all(np.isfinite(sp.start))
                      for sp in out)
         if not finite:
             raise InputError(f"element {label}: coordinates are out of range", self.where)
-        return out
+        return out, _bounding_box(subpaths), m
 
-    def style(self, node: se.Shape, label: str, ctx: _Context) -> Style:
+    def style(self, node: se.Shape, label: str, ctx: _Context, box=None,
+              to_def: np.ndarray | None = None) -> Style:
         values = node.values
         current = values.get("color")
-        fill = self.paint(node.fill, values.get("fill"), values.get("fill-opacity"), label,
-                          "fill", current)
-        stroke = self.paint(node.stroke, values.get("stroke"), values.get("stroke-opacity"),
-                            label, "stroke", current)
+        to_def = self.inverse_viewport if to_def is None else to_def
+        fill = self.paint(values.get("fill", "black"), values.get("fill-opacity"), label,
+                          "fill", current, box, to_def)
+        stroke = self.paint(values.get("stroke"), values.get("stroke-opacity"), label,
+                            "stroke", current, box, to_def)
         width, mode = 0.0, "outline"
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
             if "non-scaling-stroke" in effect:
                 width, mode = _float(node.stroke_width, 1.0), "hairline"
             else:
-                det = abs(np.linalg.det(self.inverse_viewport))
-                width = _float(node.implicit_stroke_width, 1.0) * math.sqrt(det)
+                width = _float(node.stroke_width, 1.0) * scale
             if not width > 0:
                 stroke = None
-            dash = str(values.get("stroke-dasharray", "none")).strip()
-            if stroke is not None and dash not in ("none", ""):
-                self.warn(f"element {label}: stroke-dasharray is not supported; the stroke "
-                          "is drawn solid")
+        dash, offset = (), 0.0
         if stroke is not None:
+            dash, offset = self.dashes(values, label, 1.0 if mode == "hairline" else scale)
             for key in ("marker-start", "marker-mid", "marker-end", "marker"):
                 value = str(values.get(key, "none")).strip()
                 if value not in ("none", ""):
-                    self.warn(f"element {label}: markers are not supported and are left out")
+                    self.warn("marker", "markers are left out", label)
                     break
         rule = str(values.get("fill-rule", "nonzero")).strip()
         join = _LINEJOINS.get(str(values.get("stroke-linejoin", "miter")).strip(), "miter")
         cap = str(values.get("stroke-linecap", "butt")).strip()
+        role = "mask" if ctx.content == "mask" else "paint"
         return Style(
             fill=fill,
             stroke=stroke,
@@ -482,35 +540,58 @@ class _Reader:
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
             stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), 4.0), 1.0),
+            dash=dash,
+            dash_offset=offset,
+            layers=ctx.layers,
+            role=role,
         )
 
-    def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:
+    def dashes(self, values: dict, label: str, scale: float) -> tuple[tuple[float, ...], float]:
+        """``stroke-dasharray`` and ``stroke-dashoffset`` in definition units."""
+        text = str(values.get("stroke-dasharray", "none")).strip()
+        if text in ("none", "", "inherit"):
+            return (), 0.0
+        parts = [p for p in _SPLIT.split(text) if p]
+        try:
+            pattern = [_length(p) for p in parts]
+        except ValueError:
+            self.warn("dasharray", "an unreadable stroke-dasharray is drawn solid", label,
+                      f"stroke-dasharray {text!r} is drawn solid")
+            return (), 0.0
+        if any(v < 0 for v in pattern) or sum(pattern) <= 0:
+            return (), 0.0
+        try:
+            offset = _length(str(values.get("stroke-dashoffset", "0")))
+        except ValueError:
+            offset = 0.0
+        return tuple(v * scale for v in pattern), offset * scale
+
+    def paint(self, raw, opacity, label: str, what: str, current, box, to_def):
+        """A fill or stroke: a colour string, a gradient or ``None``."""
         raw = "" if raw is None else str(raw).strip()
+        alpha = min(max(_float(opacity, 1.0), 0.0), 1.0)
         m = _URL.match(raw)
         if m is not None:
             server = m.group(1)
-            kind, flat = self.gradients.get(server, ("", None))
-            if not kind:  # a missing paint server: the fallback colour after the url, if any
-                colour = se.Color(raw[m.end():].strip() or "none")
-            else:
-                colour = se.Color(flat or FALLBACK_COLOUR)
-            if colour.value is None:
-                return None
-            alpha = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
-            colour.opacity = alpha
-            text = _colour_text(colour)
-            if kind:
-                self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
-                          f"{text}")
-            return text
-        if raw.lower() == "currentcolor":
-            raw = str(current or "black")
-        if raw:  # svgelements replaces a colour's own alpha by the opacity: multiply instead
-            colour = se.Color(raw)
-        if colour is None or colour.value is None:
+            kind = self.gradients.kind(server)
+            if kind == "gradient":
+                gradient = self.gradients.gradient(server, to_def, box)
+                return None if gradient is None else gradient.with_alpha(alpha)
+            if kind == "pattern":
+                self.warn("pattern", f"pattern paints are drawn flat in {FALLBACK_COLOUR}",
+                          label, f"{what} is a pattern (#{server}); drawn flat")
+                raw = FALLBACK_COLOUR
+            else:  # a missing paint server: the fallback colour after the url, if any
+                raw = raw[m.end():].strip() or "none"
+        if raw.lower() in ("none", ""):
             return None
-        colour.opacity = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
-        return _colour_text(colour)
+        try:
+            r, g, b, a = parse_colour(raw, None if current is None else str(current))
+        except InputError:
+            self.warn("colour", "unreadable colours are not painted", label,
+                      f"{what} {raw!r} is not a colour")
+            return None
+        return rgba_text((r, g, b, a * alpha)) if a * alpha > 0 else None
 
     # -- the stroke --
     def guide(self, role: str) -> np.ndarray | None:
@@ -535,7 +616,7 @@ class _Reader:
 
     def stroke(self, backbone, thickness, name: str) -> Stroke:
         own_bb, own_t = self.guide("backbone"), self.guide("thickness")
-        if not self.shapes:
+        if not any(s.style.role == "paint" for s in self.shapes):
             raise InputError("expected drawable elements (paths or shapes besides the "
                              "backbone and thickness), found none", self.where)
         if backbone is not None:
@@ -557,10 +638,11 @@ class _Reader:
             raise InputError(message, self.where) from None
 
     def default_backbone(self) -> np.ndarray:
+        drawn = [s for s in self.shapes if s.style.role == "paint"]
         ctrl = np.concatenate([np.vstack([sp.start[None], sp.ctrl.reshape(-1, 2)])
-                               for s in self.shapes for sp in s.subpaths])
+                               for s in drawn for sp in s.subpaths])
         size = float(np.max(ctrl.max(axis=0) - ctrl.min(axis=0)))
-        pic = shapes_picture(self.shapes, max(size, 1e-9) * 1e-3)
+        pic = shapes_picture(drawn, max(size, 1e-9) * 1e-3)
         xmin, ymin, xmax, ymax = (float(v) for v in pic.bounds())
         if not xmax - xmin > 0:
             raise InputError("the flesh has no width and there is no backbone element; "
@@ -591,6 +673,42 @@ def _role(attrs: dict) -> str | None:
         if value in ROLES:
             return value
     return None
+
+
+def _url(value) -> str | None:
+    """The id in a ``url(#id)`` value, or ``None``."""
+    m = _URL.match(str(value or "").strip())
+    return m.group(1) if m else None
+
+
+def _length(text: str) -> float:
+    """A length (number with an optional absolute unit) in user units; ``ValueError``
+    for anything else (percentages included)."""
+    text = text.strip()
+    try:
+        value = float(text)
+    except ValueError:
+        if text.endswith("%"):
+            raise
+        try:
+            value = float(se.Length(text).value())
+        except (TypeError, ValueError):
+            raise ValueError(text) from None
+    if not math.isfinite(value):
+        raise ValueError(text)
+    return value
+
+
+def _bounding_box(subpaths) -> tuple[float, float, float, float] | None:
+    """The bounding box of curves (flattened to 1e-6 of their control box)."""
+    if not subpaths:
+        return None
+    ctrl = np.concatenate([np.vstack([sp.start[None], sp.ctrl.reshape(-1, 2)])
+                           for sp in subpaths])
+    size = float(np.max(ctrl.max(axis=0) - ctrl.min(axis=0)))
+    pts = np.concatenate([flatten(sp, max(size, 1e-12) * 1e-6)[0] for sp in subpaths])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
 
 
 def _float(value, default: float) -> float:

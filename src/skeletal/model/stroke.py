@@ -81,6 +81,7 @@ class Stroke:
         if thickness is None:
             b = stroke.backbone_length
             pic = stroke.flesh(_MEASURE_TOLERANCE * b)
+            pic = pic.select([s.style.role == "paint" for s in pic.shapes])  # no clips, masks
             _, py = stroke.local(pic.coords)
             py = np.concatenate([py, *(_application_reach(stroke, sh) for sh in shapes
                                        if isinstance(sh, ApplicationShape))])
