@@ -233,7 +233,8 @@ def _anchor_chunks(runs: list[_Run]) -> None:
 def _path_data(subpaths) -> str:
     parts = []
     for sp in subpaths:
-        parts.append(f"M{sp.start[0]!r} {sp.start[1]!r}")
+        x, y = sp.start.tolist()
+        parts.append(f"M{x!r} {y!r}")
         for kind, (c1, c2, end) in zip(sp.kinds.tolist(), sp.ctrl.tolist(), strict=True):
             if kind == LINE:
                 parts.append(f"L{end[0]!r} {end[1]!r}")

@@ -48,6 +48,8 @@ class WarningLog:
         ``detail`` is this element's own description (the message if empty).
         """
         entry = self.kinds.setdefault(kind, _Kind(message))
+        if element in entry.elements:
+            return
         entry.elements.append(element)
         entry.details.append(detail or message)
 
