@@ -116,7 +116,62 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
+    _animate_parser(sub)
+    _warning_options(parser, argparse.SUPPRESS)
+    for command in sub.choices.values():
+        _warning_options(command, argparse.SUPPRESS)
+    parser.set_defaults(quiet=False, verbose=False)
     return parser
+
+
+def _warning_options(parser: argparse.ArgumentParser, default) -> None:
+    """``--quiet`` / ``--verbose``, accepted before or after the subcommand."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("-q", "--quiet", action="store_true", default=default,
+                       help="print no warnings")
+    group.add_argument("-v", "--verbose", action="store_true", default=default,
+                       help="print every element of grouped warnings on its own line")
+
+
+def _animate_parser(sub) -> None:
+    anim = sub.add_parser("animate", help="render an animated document (with a timeline) to "
+                                          "GIF, MP4, WebM, animated SVG or a folder of PNGs")
+    anim.add_argument("document", help="the document (.json) with a \"timeline\"")
+    anim.add_argument("-o", "--output", required=True, metavar="OUT",
+                      help="OUT.gif, OUT.mp4, OUT.webm, OUT.svg, or DIR/ for numbered PNGs")
+    anim.add_argument("--fps", type=_positive, help="frames per second (default: the "
+                                                    "timeline's)")
+    anim.add_argument("--from", dest="start", type=_number, metavar="T",
+                      help="first time to render, in seconds (default 0)")
+    anim.add_argument("--to", dest="stop", type=_number, metavar="T",
+                      help="render frames before this time, in seconds (default: the end)")
+    anim.add_argument("--scale", type=_positive, default=1.0, help="pixels per page unit")
+    anim.add_argument("--tolerance", type=_positive, default=0.05,
+                      help="largest geometric error, in page units")
+    where = anim.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_count, metavar="N",
+                       help="render frames on a local Dask cluster of N processes")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="render frames on an existing Dask cluster (e.g. tcp://host:8786)")
+    anim.set_defaults(run=_animate)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
+    return value
+
+
+def _animate(args) -> None:
+    from skeletal.animate.render import animate
+
+    animate(args.document, args.output, fps=args.fps, start=args.start, stop=args.stop,
+            scale=args.scale, tolerance=args.tolerance, workers=args.workers,
+            scheduler=args.scheduler)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:
@@ -217,6 +272,17 @@ def error_line(error: BaseException) -> str:
     return " ".join(str(error).split())
 
 
+def _print_warnings(caught, quiet: bool, verbose: bool) -> None:
+    """One ``skeletal: warning:`` line per warning (grouped SVG import warnings count
+    their elements); with ``verbose`` one per element; none with ``quiet``."""
+    if quiet:
+        return
+    for w in caught:
+        lines = getattr(w.message, "lines", None) if verbose else None
+        for line in lines or (str(w.message),):
+            print(f"skeletal: warning: {' '.join(str(line).split())}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status."""
     try:
@@ -224,8 +290,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             args.run(args)
-        for w in caught:
-            print(f"skeletal: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
+        _print_warnings(caught, args.quiet, args.verbose)
     except SystemExit as e:  # --help
         return int(e.code or 0)
     except _UsageError as e:

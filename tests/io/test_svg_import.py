@@ -23,6 +23,7 @@ from skeletal.io.svg_import import (
     parse_xml,
 )
 from skeletal.model.application import Application
+from skeletal.model.paint import Gradient
 from skeletal.render.raster import render_png
 
 DATA = Path(__file__).parent.parent / "data"
@@ -109,7 +110,13 @@ def test_css_use_and_group_opacity():
     fills = [s.style.fill for s in stroke.shapes]
     assert fills[0] == "#3050c0"  # rect.bar
     assert fills[1:4] == ["#2a7d3b"] * 3  # .leaf through <use class>
-    assert [s.style.opacity for s in stroke.shapes[1:4]] == pytest.approx([0.6, 0.6, 0.3])
+    # group opacity is a layer per group (composited once), not folded into the shapes
+    layers = [s.style.layers for s in stroke.shapes[1:4]]
+    assert [len(chain) for chain in layers] == [1, 1, 2]
+    assert layers[0][0] is layers[1][0] is layers[2][0]
+    assert [np.prod([g.opacity for g in chain]) for chain in layers] == pytest.approx(
+        [0.6, 0.6, 0.3])
+    assert all(s.style.opacity == 1.0 for s in stroke.shapes[1:4])
     outlined = stroke.shapes[4]
     assert outlined.style.stroke == "#0b3d17"
     assert outlined.style.stroke_width == pytest.approx(1.5 * 1.2)  # scaled by its <use>
@@ -260,28 +267,30 @@ def test_units_and_styles():
         "evenodd", "round", 7)
 
 
-def test_gradient_falls_back_to_its_first_stop():
+def test_gradients_are_read_and_patterns_drawn_flat():
     body = ('<defs><linearGradient id="base"><stop offset="0" style="stop-color:#336699"/>'
-            '<stop offset="1" stop-color="white"/></linearGradient>'
-            '<linearGradient id="g" xlink:href="#base" x1="0" x2="1"/>'
+            '<stop offset="1" stop-color="white" stop-opacity="0.5"/></linearGradient>'
+            '<linearGradient id="g" xlink:href="#base" x1="0" x2="1" spreadMethod="reflect"/>'
             '<radialGradient id="empty"/><pattern id="p" width="4" height="4"/></defs>'
-            '<rect id="a" width="10" height="10" fill="url(#g)"/>'
+            '<rect id="a" x="5" width="10" height="20" fill="url(#g)"/>'
             '<rect id="b" y="20" width="10" height="10" fill="url(#empty)"/>'
             '<rect id="c" y="40" width="10" height="10" style="fill:url(#p)" '
             'fill-opacity="0.5"/>'
             '<rect id="d" y="60" width="10" height="10" fill="url(#nothing) green"/>')
     with pytest.warns(SVGImportWarning) as record:
         stroke = stroke_of(body)
-    assert [s.style.fill for s in stroke.shapes] == [
-        "#336699", FALLBACK_COLOUR, FALLBACK_COLOUR + "80", "#008000"]
+    gradient, *flat = [s.style.fill for s in stroke.shapes]  # 'b' paints nothing
+    assert isinstance(gradient, Gradient) and gradient.spread == "reflect"
+    np.testing.assert_allclose(gradient.stops, [[0, 0.2, 0.4, 0.6, 1], [1, 1, 1, 1, 0.5]])
+    # bounding-box units: the unit square onto the rectangle
+    assert gradient.matrix == pytest.approx((10, 0, 0, 20, 5, 0))
+    assert flat == [FALLBACK_COLOUR + "80", "#008000"]
     messages = [str(w.message) for w in record]
-    assert len(messages) == 3
-    assert "'a'" in messages[0] and "gradient (#g)" in messages[0]
-    assert "'c'" in messages[2] and "pattern (#p)" in messages[2]
+    assert len(messages) == 1 and "pattern" in messages[0] and "'c'" in messages[0]
 
 
 def test_images_are_left_out_with_a_warning():
-    with pytest.warns(SVGImportWarning, match="'pic': images"):
+    with pytest.warns(SVGImportWarning, match="images are left out.*'pic'"):
         stroke = stroke_of('<image id="pic" href="x.png" width="5" height="5"/>'
                            '<rect width="10" height="10"/>')
     assert len(stroke.shapes) == 1
@@ -309,8 +318,6 @@ def test_missing_file():
     ("", b'<html xmlns="http://www.w3.org/1999/xhtml"/>', "expected an <svg> root element"),
     ('<line id="backbone" x1="0" y1="0" x2="9" y2="0"/>', None, "expected drawable elements"),
     ('<rect width="5" height="5" fill="none"/>', None, "expected drawable elements"),
-    ('<text id="t1" x="0" y="10">Hi</text><rect width="5" height="5"/>', None,
-     "element 't1': text is not supported; convert text to paths"),
     ('<path id="backbone" d="M 0 0 C 1 1 2 1 3 0"/><rect width="5" height="5"/>', None,
      "element 'backbone' (backbone): expected a line or a two-point path, got a curve"),
     ('<polyline id="thickness" points="0 0 1 1 2 0"/><rect width="5" height="5"/>', None,
@@ -361,15 +368,25 @@ def test_cli_backbone_option(capsys, tmp_path):
     assert xs.max() > 150
 
 
-def test_cli_prints_import_warnings(capsys, tmp_path):
+def test_cli_prints_import_warnings_grouped(capsys, tmp_path):
     source = tmp_path / "g.svg"
-    source.write_bytes(svg('<defs><linearGradient id="g"><stop stop-color="red"/>'
-                           '</linearGradient></defs><rect width="40" height="10" '
-                           'fill="url(#g)"/>'))
-    code, _, err = run(capsys, "apply", source, "--path", "M 0 0 L 100 0", "-o",
-                       tmp_path / "g.svg.png")
+    source.write_bytes(svg('<defs><pattern id="p" width="4" height="4"/></defs>'
+                           + "".join(f'<rect id="r{k}" x="{5 * k}" width="4" height="10" '
+                                     'fill="url(#p)"/>' for k in range(5))
+                           + '<path id="m" d="M0 0H9" stroke="red" marker-end="url(#x)"/>'))
+    out = tmp_path / "g.svg.png"
+    code, _, err = run(capsys, "apply", source, "--path", "M 0 0 L 100 0", "-o", out)
     assert code == 0
-    assert err.startswith("skeletal: warning: ") and "drawn flat in #ff0000" in err
+    lines = err.splitlines()
+    assert len(lines) == 2 and all(line.startswith("skeletal: warning: ") for line in lines)
+    assert "pattern" in lines[0] and "5 elements: 'r0', 'r1', 'r2', … (2 more)" in lines[0]
+    assert "markers" in lines[1] and "1 element: 'm'" in lines[1]
+    code, _, err = run(capsys, "apply", source, "--path", "M 0 0 L 100 0", "-o", out,
+                       "--verbose")
+    assert code == 0 and len(err.splitlines()) == 6
+    assert "element 'r4': fill is a pattern" in err
+    code, _, err = run(capsys, "--quiet", "apply", source, "--path", "M 0 0 L 100 0", "-o", out)
+    assert (code, err) == (0, "")
 
 
 @pytest.mark.parametrize("argv, fragment", [

@@ -43,18 +43,18 @@ def _affine_fit(source: np.ndarray, page: np.ndarray) -> np.ndarray | None:
     return m.T
 
 
-def _bent(paint, corners, ids, mapping, split_x, partitions, tolerance, frame):
+def _bent(paint, corners, ids, s, mapping, split_x, partitions, tolerance, frame):
     """``paint`` after the application; ``corners`` is the shape's definition bounding box
     (ring order) and ``ids`` the anchor of its vertices."""
     if isinstance(paint, Gradient):
-        rows = frame(corners, np.full(4, ids, np.int32))
+        rows = frame(corners, np.full(4, ids, np.int32), s)
         P, st, tri, outline = grid_mesh(rows, mapping, split_x, partitions, tolerance)
         s, t = st[:, :1], st[:, 1:]
         source = ((1 - s) * (1 - t) * corners[0] + s * (1 - t) * corners[1]
                   + s * t * corners[2] + (1 - s) * t * corners[3])
     elif isinstance(paint, MeshPaint):
         vid = np.full(len(paint.vertices), ids, np.int32)
-        P, source, tri, outline = subdivided_mesh(frame(paint.vertices, vid), paint.source,
+        P, source, tri, outline = subdivided_mesh(frame(paint.vertices, vid, s), paint.source,
                                                   paint.triangles, paint.outline, mapping,
                                                   tolerance)
         paint = paint.gradient
@@ -69,12 +69,12 @@ def _bent(paint, corners, ids, mapping, split_x, partitions, tolerance, frame):
 def bend_paints(flesh: Picture, shapes: tuple[ShapeInfo, ...],
                 mapping: Callable[[np.ndarray], np.ndarray],
                 split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
-                tolerance: float, frame: Callable[[np.ndarray, np.ndarray], np.ndarray]
+                tolerance: float, frame: Callable[[np.ndarray, np.ndarray, int], np.ndarray]
                 ) -> tuple[ShapeInfo, ...]:
     """``shapes`` (the output infos of ``flesh``'s shapes) with their gradient paints bent.
 
-    ``mapping`` takes straight-frame rows to the page, ``frame(xy, anchor_ids)``
-    definition points to straight-frame rows; ``tolerance`` in page units.
+    ``mapping`` takes straight-frame rows to the page, ``frame(xy, anchor_ids, s)``
+    definition points of shape ``s`` to straight-frame rows; ``tolerance`` in page units.
     """
     out = list(shapes)
     for s, info in enumerate(shapes):
@@ -92,7 +92,7 @@ def bend_paints(flesh: Picture, shapes: tuple[ShapeInfo, ...],
         x0, y0, x1, y1 = x0 - pad, y0 - pad, x1 + pad, y1 + pad
         corners = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
         ids = int(flesh.anchors[lo])
-        args = (corners, ids, mapping, split_x, partitions, tolerance, frame)
+        args = (corners, ids, s, mapping, split_x, partitions, tolerance, frame)
         out[s] = replace(info, style=style.with_(fill=_bent(style.fill, *args),
                                                  stroke=_bent(style.stroke, *args)))
     return tuple(out)

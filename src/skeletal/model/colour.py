@@ -307,9 +307,8 @@ def parse_colour(text: str, current: str | None = None) -> RGBA:
 
 
 def rgba_text(rgba) -> str:
-    """``#rrggbb`` for an opaque colour, ``rgba(r, g, b, a)`` otherwise (components 0..1)."""
-    r, g, b, a = (min(1.0, max(0.0, float(c))) for c in rgba)
-    rgb = [round(255 * c) for c in (r, g, b)]
-    if a >= 1.0:
-        return "#{:02x}{:02x}{:02x}".format(*rgb)
-    return f"rgba({rgb[0]}, {rgb[1]}, {rgb[2]}, {a:.6g})"
+    """``#rrggbb`` for an opaque colour, ``#rrggbbaa`` otherwise (components 0..1, each
+    rounded to the nearest of 256 levels)."""
+    levels = [round(255 * min(1.0, max(0.0, float(c)))) for c in rgba]
+    text = "#{:02x}{:02x}{:02x}".format(*levels[:3])
+    return text if levels[3] == 255 else text + f"{levels[3]:02x}"
