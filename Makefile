@@ -11,12 +11,15 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
-# (poppler-utils). Install what is missing (CI runs as root).
+# (poppler-utils); SVG text is outlined in fonts fontconfig finds, and the tests
+# compare it with resvg drawing DejaVu Sans (fonts-dejavu-core). Install what is missing (CI runs as root).
 system-deps:
 	@missing=""; \
 	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
 	ldconfig -p | grep -q libGL.so.1 || missing="$$missing libgl1"; \
 	command -v pdftoppm >/dev/null || missing="$$missing poppler-utils"; \
+	command -v fc-match >/dev/null || missing="$$missing fontconfig"; \
+	[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || missing="$$missing fonts-dejavu-core"; \
 	if [ -n "$$missing" ]; then \
 		if [ "$$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq $$missing >/dev/null; \
 		else echo "please install:$$missing"; fi; fi

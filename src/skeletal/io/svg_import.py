@@ -118,6 +118,7 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     try:
         _check_references(root, where)
         changed = outline_texts(root, log)
+        changed = _normal_colours(root) or changed
         gradients = GradientTable(root, _viewport_size(root))
         filters = {el.get("id"): el for el in root.iter()
                    if _local(el.tag) == "filter" and el.get("id")}
@@ -130,6 +131,45 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
         return reader.stroke(backbone, thickness, name)
     finally:
         log.emit()
+
+
+_COLOUR_KEYS = ("fill", "stroke", "stop-color", "color", "flood-color", "lighting-color")
+
+
+def _normal_colours(root: ET.Element) -> bool:
+    """Colour values in attributes and ``style`` rewritten as ``#rrggbb[aa]`` where
+    :func:`~skeletal.model.colour.parse_colour` reads them (svgelements drops elements
+    whose colours it cannot read, e.g. ``rgb(1.5, 2, 3)``); whether any changed."""
+    changed = False
+
+    def normal(value: str) -> str:
+        text = value.strip()
+        if not text or text.lower() in ("none", "currentcolor", "inherit") or "(" in text \
+                and text.lower().startswith("url"):
+            return value
+        try:
+            return rgba_text(parse_colour(text))
+        except InputError:
+            return value
+
+    for el in root.iter():
+        for key in _COLOUR_KEYS:
+            if key in el.attrib:
+                new = normal(el.attrib[key])
+                changed |= new != el.attrib[key]
+                el.attrib[key] = new
+        style = el.get("style")
+        if style and any(key in style for key in _COLOUR_KEYS):
+            items = []
+            for item in style.split(";"):
+                k, sep, v = item.partition(":")
+                if sep and k.strip() in _COLOUR_KEYS:
+                    item = f"{k}:{normal(v)}"
+                items.append(item)
+            new = ";".join(items)
+            changed |= new != style
+            el.set("style", new)
+    return changed
 
 
 def _viewport_size(root: ET.Element) -> tuple[float, float]:
