@@ -9,7 +9,9 @@
        {"type": "points", "points": [[x, y], ...], "radius": r, "fill": c, ...},
        {"type": "image", "subpaths": [...], "href": h, "x": , "y": , "width": , "height": , ...}]}
 
-Colours are CSS strings or ``"none"``. Every shape carries the five style
+Colours are CSS strings or ``"none"``; gradient paints are objects, and shapes
+drawn in layers (group opacity, clips, masks, blur) name them in ``"layers"``
+(:mod:`skeletal.io.paint_json`). Every shape carries the five style
 fields above; ``stroke_mode``, ``stroke_linejoin``, ``stroke_linecap``,
 ``stroke_miterlimit`` and ``"backface": "hide"`` appear only when they differ
 from the defaults, so that a picture survives the round trip exactly.
@@ -26,13 +28,20 @@ import math
 import numpy as np
 
 from skeletal.errors import InputError, ValidationError
+from skeletal.io.paint_json import (
+    layers_from_json,
+    layers_to_json,
+    paint_from_json,
+    paint_to_json,
+)
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
 
 VERSION = 1
 _DEFAULT = Style()
 _STYLE_KEYS = ("fill", "stroke", "stroke_width", "opacity", "fill_rule")
-_EXTRA_KEYS = ("stroke_mode", "stroke_linejoin", "stroke_linecap", "stroke_miterlimit")
+_EXTRA_KEYS = ("stroke_mode", "stroke_linejoin", "stroke_linecap", "stroke_miterlimit",
+               "dash", "dash_offset", "layers", "role")
 _SHAPE_KEYS = {
     "path": {"type", "subpaths", *_STYLE_KEYS, *_EXTRA_KEYS, "backface"},
     "points": {"type", "points", "radius", *_STYLE_KEYS, *_EXTRA_KEYS, "backface"},
@@ -44,6 +53,7 @@ _SHAPE_KEYS = {
 def picture_to_geometry(picture: Picture, canvas: dict | None = None) -> dict:
     """The §3.3 dictionary of ``picture`` (page coordinates, drawing order), JSON-ready."""
     shapes = []
+    layers, index = layers_to_json(picture.shapes)
     for s, info in enumerate(picture.shapes):
         rings = list(picture.rings_of(s))
         item: dict = {"type": info.kind}
@@ -58,11 +68,14 @@ def picture_to_geometry(picture: Picture, canvas: dict | None = None) -> dict:
                 value = getattr(info.image, key, None)
                 if value is not None:
                     item[key] = value if key == "href" else float(value)
-        item.update(_style_dict(info.style))
+        item.update(_style_dict(info.style, index))
         if info.hide_backface:
             item["backface"] = "hide"
         shapes.append(item)
-    return {"skeletal_geometry": VERSION, "canvas": _canvas_dict(canvas), "shapes": shapes}
+    out = {"skeletal_geometry": VERSION, "canvas": _canvas_dict(canvas), "shapes": shapes}
+    if layers:
+        out["layers"] = layers
+    return out
 
 
 def geometry_to_picture(data: dict) -> Picture:
@@ -83,10 +96,10 @@ def geometry_to_picture(data: dict) -> Picture:
 # -- writing ----------------------------------------------------------------------
 
 
-def _style_dict(style: Style) -> dict:
+def _style_dict(style: Style, layer_index: dict[int, int]) -> dict:
     out = {
-        "fill": "none" if style.fill is None else style.fill,
-        "stroke": "none" if style.stroke is None else style.stroke,
+        "fill": paint_to_json(style.fill),
+        "stroke": paint_to_json(style.stroke),
         "stroke_width": float(style.stroke_width),
         "opacity": float(style.opacity),
         "fill_rule": style.fill_rule,
@@ -95,6 +108,10 @@ def _style_dict(style: Style) -> dict:
         value = getattr(style, key)
         if value != getattr(_DEFAULT, key):
             out[key] = value
+    if style.dash:
+        out["dash"] = [float(v) for v in style.dash]
+    if style.layers:
+        out["layers"] = [layer_index[id(layer)] for layer in style.layers]
     return out
 
 
@@ -117,7 +134,8 @@ def _read(data, problems):
     if not isinstance(data, dict):
         problems.append(("", f"expected a JSON object, got {_kind(data)}"))
         return []
-    _unknown(data, {"skeletal_geometry", "canvas", "shapes"}, "", problems)
+    _unknown(data, {"skeletal_geometry", "canvas", "shapes", "layers"}, "", problems)
+    layers = layers_from_json(data.get("layers"), problems)
     if data.get("skeletal_geometry") != VERSION:
         problems.append(("/skeletal_geometry",
                          f"expected {VERSION}, got {data.get('skeletal_geometry')!r}"))
@@ -128,7 +146,7 @@ def _read(data, problems):
         return []
     parts = []
     for i, item in enumerate(shapes):
-        part = _read_shape(item, f"/shapes/{i}", problems)
+        part = _read_shape(item, f"/shapes/{i}", problems, layers)
         if part is not None:
             parts.append(part)
     return parts
@@ -148,7 +166,7 @@ def _read_canvas(canvas, problems):
                          f"expected a colour string, got {_kind(canvas['background'])}"))
 
 
-def _read_shape(item, where, problems):
+def _read_shape(item, where, problems, layers=()):
     if not isinstance(item, dict):
         problems.append((where, f"expected a shape object, got {_kind(item)}"))
         return None
@@ -159,7 +177,7 @@ def _read_shape(item, where, problems):
         return None
     before = len(problems)
     _unknown(item, _SHAPE_KEYS[kind], where, problems)
-    style = _read_style(item, where, problems)
+    style = _read_style(item, where, problems, layers)
     hide = item.get("backface", "show")
     if hide not in ("show", "hide"):
         problems.append((f"{where}/backface", f"expected 'show' or 'hide', got {hide!r}"))
@@ -180,12 +198,14 @@ def _read_shape(item, where, problems):
     return ShapeInfo(kind, style, float(radius), None, hide == "hide"), rings
 
 
-def _read_style(item, where, problems) -> Style:
+def _read_style(item, where, problems, layers=()) -> Style:
     values = {}
     for key in ("fill", "stroke"):
         if key in item:
             v = item[key]
-            if v is not None and not isinstance(v, str):
+            if isinstance(v, dict):
+                values[key] = paint_from_json(v, f"{where}/{key}", problems)
+            elif v is not None and not isinstance(v, str):
                 problems.append((f"{where}/{key}",
                                  f"expected a colour string or 'none', got {_kind(v)}"))
             else:
@@ -207,11 +227,38 @@ def _read_style(item, where, problems) -> Style:
             else:
                 problems.append((f"{where}/{key}",
                                  f"expected one of {', '.join(allowed)}, got {item[key]!r}"))
+    _read_layers(item, where, problems, layers, values)
     try:
         return Style(**values)
     except (TypeError, ValueError) as exc:  # a field the Style itself refuses
         problems.append((where, f"invalid style: {exc}"))
         return Style()
+
+
+def _read_layers(item, where, problems, layers, values) -> None:
+    """``dash``, ``dash_offset``, ``layers`` and ``role`` of a shape into ``values``."""
+    if "dash" in item:
+        dash = item["dash"]
+        if not (isinstance(dash, list) and all(isinstance(v, (int, float)) and math.isfinite(v)
+                                               and v >= 0 for v in dash)):
+            problems.append((f"{where}/dash", "expected a list of non-negative numbers"))
+        else:
+            values["dash"] = tuple(float(v) for v in dash)
+    if "dash_offset" in item:
+        values["dash_offset"] = _number(item["dash_offset"], f"{where}/dash_offset", problems)
+    if "layers" in item:
+        ids = item["layers"]
+        if not (isinstance(ids, list) and all(isinstance(k, int) and 0 <= k < len(layers)
+                                              for k in ids)):
+            problems.append((f"{where}/layers", f"expected indices into /layers "
+                             f"(0..{len(layers) - 1})"))
+        else:
+            values["layers"] = tuple(layers[k] for k in ids)
+    if "role" in item:
+        if item["role"] not in ("paint", "clip", "mask") or not values.get("layers"):
+            problems.append((f"{where}/role", "expected 'clip' or 'mask' with layers"))
+        else:
+            values["role"] = item["role"]
 
 
 def _subpaths(value, where, problems):

@@ -14,25 +14,31 @@ Roles of elements, by ``id``, ``inkscape:label`` or Illustrator's ``data-name``:
 Everything is read in the file's own user units: the coordinates of the root
 ``viewBox``, without the root's ``width``/``height`` scaling. Transforms,
 ``<use>``, CSS (``style`` attributes and ``<style>`` sheets, as far as
-svgelements reads them), units and group opacity (multiplied down to each
-shape) are applied. Lines, quadratics and cubics are kept exactly; arcs
-become cubics within ``1e-9`` of their radius (our own SVG path reader for
-``<path>``, the same construction for the arcs of rounded rectangles, circles
-and ellipses), and the element's transform is applied to the control points,
-which is exact. A transformed stroke width is scaled by ``sqrt|det|`` of its
-transform (svgelements' ``implicit_stroke_width``); ``vector-effect:
+svgelements reads them) and units are applied. Every shape goes through one
+path grammar: ``<path>`` data as written, basic shapes as their SVG 2
+equivalent paths (:mod:`skeletal.io.svg_shapes`); lines, quadratics and
+cubics are kept exactly, arcs become cubics within ``1e-9`` of their radius
+(one conversion, :mod:`skeletal.geometry.svgpath`), and the element's
+transform is applied to the control points, which is exact. A transformed
+stroke width is scaled by ``sqrt|det|`` of its transform; ``vector-effect:
 non-scaling-stroke`` keeps it as written and draws the stroke as a hairline.
+Colours are read by :func:`skeletal.model.colour.parse_colour` (CSS Color 4
+forms; ``currentColor`` through ``color``).
 
-What cannot be carried over is reported: a gradient or pattern paint is drawn
-flat in its first stop's colour (mid-grey, :data:`FALLBACK_COLOUR`, when none
-can be read) with a :class:`SVGImportWarning`; images, clip paths, masks,
-filters and markers are left out and dashed strokes drawn solid, each with a
-warning; text is an error (convert it to paths first). Group opacity is
-multiplied into each shape's opacity, so shapes that overlap inside a
-translucent group show through each other (in SVG the group is composited
-once). Hidden elements (``display: none``,
-``visibility: hidden``) are not flesh, but a hidden backbone or thickness
-guide still counts.
+Paints and effects: linear and radial gradients become
+:class:`~skeletal.model.paint.Gradient` paints (:mod:`skeletal.io.svg_gradients`);
+``stroke-dasharray``/``stroke-dashoffset`` become dashes cut before
+deformation; a group with ``opacity`` below 1, and any element with
+``clip-path``, ``mask`` or a ``filter`` with a Gaussian blur, becomes a
+:class:`~skeletal.model.paint.Layer` (composited once), the clip path's and
+mask's content read as shapes of that layer; ``<text>`` becomes outlines
+(:mod:`skeletal.io.svg_text`). What cannot be carried over is reported, one
+grouped :class:`SVGImportWarning` per kind (:mod:`skeletal.io.svg_warnings`):
+patterns are drawn flat in mid-grey (:data:`FALLBACK_COLOUR`); images,
+markers and filter primitives other than the blur are left out; masks and
+clips in bounding-box units are left out; a substituted font is named.
+Hidden elements (``display: none``, ``visibility: hidden``) are not flesh,
+but a hidden backbone or thickness guide still counts.
 """
 
 from __future__ import annotations
@@ -49,10 +55,11 @@ import svgelements as se
 
 from skeletal.errors import InputError
 from skeletal.geometry.flatten import flatten
-from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
-from skeletal.geometry.svgpath import arc_piece_counts, parse_path
+from skeletal.geometry.path import LINE
+from skeletal.geometry.svgpath import parse_path
 from skeletal.io.svg_effects import read_filter
 from skeletal.io.svg_gradients import GradientTable
+from skeletal.io.svg_shapes import shape_data
 from skeletal.io.svg_text import outline_texts
 from skeletal.io.svg_warnings import SVGImportWarning, WarningLog
 from skeletal.model.colour import parse_colour, rgba_text
@@ -515,17 +522,13 @@ class _Reader:
     def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
         """Subpaths in definition coordinates, the bounding box in the element's user
         space (``None`` if empty) and the user space → definition matrix."""
-        if isinstance(node, se.Path):
-            d = attrs.get("d", "")
-            if not str(d).strip():
-                return (), None, np.eye(3)
-            try:
-                subpaths = parse_path(str(d), where=f"element {label}: d")
-            except InputError as e:
-                raise InputError(str(e), self.where) from None
-        else:
-            with np.errstate(all="ignore"):
-                subpaths = _segments_to_subpaths(node.segments(transformed=False))
+        d = attrs.get("d", "") if isinstance(node, se.Path) else shape_data(node)
+        if not str(d or "").strip():
+            return (), None, np.eye(3)
+        try:
+            subpaths = parse_path(str(d), where=f"element {label}: d")
+        except InputError as e:
+            raise InputError(str(e), self.where) from None
         base = self.inverse_viewport if ctx is None or ctx.base is None else ctx.base
         m = base @ _matrix(node.transform)
         if not np.all(np.isfinite(m)):
@@ -777,85 +780,3 @@ def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
         f = nums[0]
     x, y = bb[0] + f * (bb[1] - bb[0])
     return (float(x), float(y))
-
-
-# -- svgelements segments ----------------------------------------------------------------
-
-
-def _segments_to_subpaths(segments) -> tuple[Subpath, ...]:
-    """svgelements path segments (untransformed) as our subpaths, arcs as cubics."""
-    out: list[Subpath] = []
-    start = cur = None
-    kinds: list[np.ndarray] = []
-    ctrl: list[np.ndarray] = []
-
-    def finish(closed: bool) -> None:
-        if start is not None:
-            k = np.concatenate(kinds) if kinds else np.zeros(0, np.int8)
-            c = np.concatenate(ctrl) if ctrl else np.zeros((0, 3, 2))
-            out.append(Subpath(start, k, c, closed))
-
-    for seg in segments:
-        if isinstance(seg, se.Move):
-            finish(False)
-            start = cur = _pt(seg.end)
-            kinds, ctrl = [], []
-            continue
-        if start is None:
-            start = cur = _pt(seg.start)
-        if isinstance(seg, se.Close):
-            if not np.array_equal(cur, start):
-                kinds.append(np.array([LINE], np.int8))
-                ctrl.append(line_ctrl(cur[None], start[None]))
-            finish(True)
-            cur, start, kinds, ctrl = start, None, [], []
-            continue
-        end = _pt(seg.end)
-        if isinstance(seg, se.Line):
-            k, c = np.array([LINE], np.int8), line_ctrl(cur[None], end[None])
-        elif isinstance(seg, se.QuadraticBezier):
-            q = _pt(seg.control)
-            c = np.array([[cur + 2 / 3 * (q - cur), end + 2 / 3 * (q - end), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.CubicBezier):
-            c = np.array([[_pt(seg.control1), _pt(seg.control2), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.Arc):
-            k, c = _arc(cur, end, seg)
-        else:
-            continue
-        kinds.append(k)
-        ctrl.append(c)
-        cur = end
-    finish(False)
-    return tuple(out)
-
-
-def _pt(p) -> np.ndarray:
-    return np.array([float(p[0]), float(p[1])])
-
-
-def _arc(start: np.ndarray, end: np.ndarray, arc: se.Arc) -> tuple[np.ndarray, np.ndarray]:
-    """An svgelements arc ``centre + cos t·A + sin t·B`` (A, B: centre to prx, pry) as cubics.
-
-    The standard circular-arc cubic pieces mapped through ``[A B]`` (an affine
-    map, exact on control points); pieces as :func:`arc_piece_counts`.
-    """
-    centre = _pt(arc.center)
-    basis = np.column_stack([_pt(arc.prx) - centre, _pt(arc.pry) - centre])
-    sweep = float(arc.sweep)
-    if abs(np.linalg.det(basis)) < 1e-300 or sweep == 0:
-        return np.array([LINE], np.int8), line_ctrl(start[None], end[None])
-    u = np.linalg.solve(basis, start - centre)
-    t0 = math.atan2(u[1], u[0])
-    n = int(arc_piece_counts(sweep))
-    step = sweep / n
-    k = 4.0 / 3.0 * math.tan(step / 4.0)
-    a = t0 + step * np.arange(n)
-    b = a + step
-    p1 = np.column_stack([np.cos(b), np.sin(b)])
-    c1 = np.column_stack([np.cos(a), np.sin(a)]) + k * np.column_stack([-np.sin(a), np.cos(a)])
-    c2 = p1 - k * np.column_stack([-np.sin(b), np.cos(b)])
-    pts = np.stack([c1, c2, p1], axis=1) @ basis.T + centre
-    pts[-1, 2] = end
-    return np.full(n, CUBIC, np.int8), pts
