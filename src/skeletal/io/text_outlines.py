@@ -14,6 +14,7 @@ baseline through the run's origin.
 
 from __future__ import annotations
 
+import io
 import shutil
 import subprocess
 from dataclasses import dataclass
@@ -127,7 +128,7 @@ class _SubpathPen(BasePen):
 @lru_cache(maxsize=16)
 def _font(path: str):
     data = Path(path).read_bytes()
-    return TTFont(path, lazy=True), hb.Font(hb.Face(data)), data
+    return TTFont(io.BytesIO(data), lazy=True), hb.Font(hb.Face(data)), data
 
 
 def text_run(text: str, font_path: str, size: float, x: float, y: float,
