@@ -72,10 +72,10 @@ class GradientTable:
             el = self.by_id.get(href[1:]) if href.startswith("#") else None
         return chain
 
-    def gradient(self, ident: str, to_definition: np.ndarray,
-                 bbox: tuple[float, float, float, float] | None) -> Gradient | None:
+    def gradient(self, ident: str, to_definition: np.ndarray, bbox) -> Gradient | None:
         """The gradient ``ident`` for a shape whose user space maps to the definition by
-        ``to_definition`` (3×3) and whose bounding box (user space) is ``bbox``.
+        ``to_definition`` (3×3) and whose bounding box (user space) ``bbox()`` gives
+        (called only for bounding-box units).
 
         ``None`` when it paints nothing: no stops, or bounding-box units on a shape
         without width or height.
@@ -107,9 +107,10 @@ class GradientTable:
             geometry.append(self._length(text if text is not None else default, name, user))
         m = np.eye(3)
         if not user:
-            if bbox is None:
+            box = bbox()
+            if box is None:
                 return None
-            x0, y0, x1, y1 = bbox
+            x0, y0, x1, y1 = box
             if not (x1 - x0 > 0 and y1 - y0 > 0):
                 return None
             m = np.array([[x1 - x0, 0.0, x0], [0.0, y1 - y0, y0], [0.0, 0.0, 1.0]])

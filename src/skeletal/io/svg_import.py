@@ -43,6 +43,7 @@ but a hidden backbone or thickness guide still counts.
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 import re
@@ -430,11 +431,11 @@ class _Reader:
         if effects["filter"]:
             blur, bbox_blur = self.filter(effects["filter"], label)
         group = isinstance(node, list)
-        if not (group and opacity < 1) and not any(effects.values()) and blur == (0.0, 0.0):
-            sub.opacity *= opacity
+        if opacity >= 1 and not any(effects.values()) and blur == (0.0, 0.0):
             return sub
-        if not group and opacity < 1 and not any(effects.values()) and not blur[0] + blur[1]:
-            sub.opacity *= opacity
+        if not group and not any(effects.values()) and not blur[0] + blur[1] \
+                and not _fills_and_strokes(node):
+            sub.opacity *= opacity  # one paint: the shape's own opacity composites it once
             return sub
         to_def = self.inverse_viewport @ _matrix(node.transform)
         scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
@@ -520,11 +521,11 @@ class _Reader:
         self.shapes.append(PathShape(subpaths, style, anchor))
 
     def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
-        """Subpaths in definition coordinates, the bounding box in the element's user
-        space (``None`` if empty) and the user space → definition matrix."""
+        """Subpaths in definition coordinates, a function giving the bounding box in the
+        element's user space (``None`` if empty) and the user space → definition matrix."""
         d = attrs.get("d", "") if isinstance(node, se.Path) else shape_data(node)
         if not str(d or "").strip():
-            return (), None, np.eye(3)
+            return (), lambda: None, np.eye(3)
         try:
             subpaths = parse_path(str(d), where=f"element {label}: d")
         except InputError as e:
@@ -540,13 +541,14 @@ class _Reader:
                      for sp in out)
         if not finite:
             raise InputError(f"element {label}: coordinates are out of range", self.where)
-        return out, _bounding_box(subpaths), m
+        return out, functools.cache(lambda: _bounding_box(subpaths)), m
 
     def style(self, node: se.Shape, label: str, ctx: _Context, box=None,
               to_def: np.ndarray | None = None) -> Style:
         values = node.values
         current = values.get("color")
         to_def = self.inverse_viewport if to_def is None else to_def
+        box = box if box is not None else (lambda: None)
         fill = self.paint(values.get("fill", "black"), values.get("fill-opacity"), label,
                           "fill", current, box, to_def)
         stroke = self.paint(values.get("stroke"), values.get("stroke-opacity"), label,
@@ -716,6 +718,17 @@ def _role(attrs: dict) -> str | None:
         if value in ROLES:
             return value
     return None
+
+
+def _fills_and_strokes(node) -> bool:
+    """Whether a shape has both a fill and a stroke (its outlined stroke is a second
+    shape, so its opacity needs a layer)."""
+    values = getattr(node, "values", None) or {}
+
+    def painted(key: str, default: str) -> bool:
+        return str(values.get(key, default)).strip().lower() not in ("none", "", "transparent")
+
+    return painted("fill", "black") and painted("stroke", "none")
 
 
 def _url(value) -> str | None:

@@ -13,16 +13,20 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from skeletal.model.paint import Layer
 from skeletal.model.picture import Picture
 
 
 @dataclass
 class Extras:
-    """The clip and mask shapes (shape indices) of every layer, by ``id(layer)``."""
+    """The clip and mask shapes (shape indices) of every layer, by ``id(layer)``, and
+    the bounds ``(xmin, ymin, xmax, ymax)`` of the vertices of all its shapes."""
 
     clips: dict[int, list[int]] = field(default_factory=dict)
     masks: dict[int, list[int]] = field(default_factory=dict)
+    bounds: dict[int, np.ndarray] = field(default_factory=dict)
 
     def clip_of(self, layer: Layer) -> list[int]:
         return self.clips.get(id(layer), [])
@@ -32,11 +36,24 @@ class Extras:
 
 
 def extras(picture: Picture) -> Extras:
-    """Clip and mask shapes of ``picture``'s layers."""
+    """Clip and mask shapes and bounds of ``picture``'s layers."""
     out = Extras()
+    if not any(info.style.layers for info in picture.shapes):
+        return out
+    v0 = picture.ring_offsets[picture.shape_offsets[:-1]]
+    v1 = picture.ring_offsets[picture.shape_offsets[1:]]
     for s, info in enumerate(picture.shapes):
         role, layers = info.style.role, info.style.layers
-        if role == "paint" or not layers:
+        if not layers:
+            continue
+        xy = picture.coords[v0[s]:v1[s]]
+        if len(xy):
+            box = np.concatenate([xy.min(axis=0), xy.max(axis=0)])
+            for layer in layers:
+                old = out.bounds.get(id(layer))
+                out.bounds[id(layer)] = box if old is None else np.concatenate(
+                    [np.minimum(old[:2], box[:2]), np.maximum(old[2:], box[2:])])
+        if role == "paint":
             continue
         table = out.clips if role == "clip" else out.masks
         table.setdefault(id(layers[-1]), []).append(s)

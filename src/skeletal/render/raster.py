@@ -368,7 +368,7 @@ def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) ->
     table = extras(picture)
     for event, value in walk(picture):
         if event == "open":
-            _open_layer(skia_canvas, value)
+            _open_layer(skia_canvas, value, _layer_bounds(picture, value, table))
         elif event == "close":
             _close_layer(skia_canvas, picture, value, table, vector)
         else:
@@ -387,14 +387,26 @@ def _draw_shape(sk: skia.Canvas, picture: Picture, s: int, vector: bool) -> None
     sk.restore()
 
 
-def _open_layer(sk: skia.Canvas, layer: Layer) -> None:
+def _layer_bounds(picture: Picture, layer: Layer, table: Extras) -> skia.Rect | None:
+    """The layer's reach: its shapes' bounds, outset by the widest stroke, dot radius
+    and three blur deviations (the Gaussian's visible tail), plus one unit."""
+    box = table.bounds.get(id(layer))
+    if box is None:
+        return None
+    reach = max((max(_stroke_reach(s.style), s.radius) for s in picture.shapes
+                 if s.style.layers and layer in s.style.layers), default=0.0)
+    pad = reach + 3.0 * max(layer.blur) + 1.0
+    return skia.Rect.MakeLTRB(box[0] - pad, box[1] - pad, box[2] + pad, box[3] + pad)
+
+
+def _open_layer(sk: skia.Canvas, layer: Layer, bounds: skia.Rect | None) -> None:
     paint = skia.Paint()
     paint.setAlphaf(min(max(layer.opacity, 0.0), 1.0))
-    sk.saveLayer(None, paint)
+    sk.saveLayer(bounds, paint)
     if layer.blurred:
         blur = skia.Paint()
         blur.setImageFilter(skia.ImageFilters.Blur(*(max(v, 0.0) for v in layer.blur)))
-        sk.saveLayer(None, blur)
+        sk.saveLayer(bounds, blur)
 
 
 def _close_layer(sk: skia.Canvas, picture: Picture, layer: Layer, table: Extras,
