@@ -4,12 +4,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from skeletal.defaults import (
+    CAP,
+    FILL_RULE,
+    JOINT,
+    MITRE_LIMIT,
+    STROKE_MODE,
+    Cap,
+    FillRule,
+    Joint,
+    StrokeMode,
+)
 from skeletal.model.paint import Layer, Paint
 
-FILL_RULES = ("nonzero", "evenodd")
-STROKE_MODES = ("outline", "hairline")
-LINE_JOINS = ("miter", "round", "bevel")
-LINE_CAPS = ("butt", "round", "square")
+#: Accepted spellings of each choice (``"miter"`` is read as ``"mitre"``).
+FILL_RULES = FillRule.accepted()
+STROKE_MODES = StrokeMode.accepted()
+LINE_JOINS = Joint.accepted()
+LINE_CAPS = Cap.accepted()
 ROLES = ("paint", "clip", "mask")
 
 
@@ -17,7 +29,8 @@ ROLES = ("paint", "clip", "mask")
 class Style:
     """``fill``/``stroke`` are paints: CSS colour strings, gradients, or ``None`` (no paint).
 
-    ``stroke_width`` is in the shape's own units. With ``stroke_mode ==
+    ``stroke_width`` is in the shape's own units; ``stroke_linejoin`` is a
+    :class:`~skeletal.defaults.Joint` (``"miter"`` is read as ``"mitre"``). With ``stroke_mode ==
     "outline"`` a stroked shape is turned into its filled outline before
     deformation; ``"hairline"`` keeps a line of constant on-page width.
     ``dash`` (SVG ``stroke-dasharray``, lengths in the shape's units, an even
@@ -34,15 +47,20 @@ class Style:
     stroke: Paint = None
     stroke_width: float = 1.0
     opacity: float = 1.0
-    fill_rule: str = "nonzero"
-    stroke_mode: str = "outline"
-    stroke_linejoin: str = "miter"
-    stroke_linecap: str = "butt"
-    stroke_miterlimit: float = 4.0
+    fill_rule: str = FILL_RULE
+    stroke_mode: str = STROKE_MODE
+    stroke_linejoin: str = JOINT
+    stroke_linecap: str = CAP
+    stroke_miterlimit: float = MITRE_LIMIT
     dash: tuple[float, ...] = ()
     dash_offset: float = 0.0
     layers: tuple[Layer, ...] = ()
     role: str = "paint"
+
+    def __post_init__(self):
+        for name, kind in (("fill_rule", FillRule), ("stroke_mode", StrokeMode),
+                           ("stroke_linejoin", Joint), ("stroke_linecap", Cap)):
+            object.__setattr__(self, name, kind.of(getattr(self, name), name))
 
     def with_(self, **changes) -> Style:
         """A copy with some fields changed."""

@@ -43,10 +43,10 @@ import weakref
 import numpy as np
 import skia
 
-from skeletal.deform.image import WarpedImage, rectangle_uv
 from skeletal.model.paint import MeshPaint
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import ImageShape
+from skeletal.model.warped_image import WarpedImage, rectangle_uv
 from skeletal.render.shaders import gradient_shader
 
 #: Filtering of every image draw: bilinear, and linear between mipmap levels.
