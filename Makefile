@@ -7,16 +7,18 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,fast]'
+	$(PY) -m pip install -q -e '.[test,fast,editor]'
 	touch $(STAMP)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
-# (poppler-utils). Install what is missing (CI runs as root).
+# (poppler-utils); the editor's browser tests drive Debian's chromium.
+# Install what is missing (CI runs as root).
 system-deps:
 	@missing=""; \
 	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
 	ldconfig -p | grep -q libGL.so.1 || missing="$$missing libgl1"; \
 	command -v pdftoppm >/dev/null || missing="$$missing poppler-utils"; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
 	if [ -n "$$missing" ]; then \
 		if [ "$$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq $$missing >/dev/null; \
 		else echo "please install:$$missing"; fi; fi

@@ -18,7 +18,7 @@ import numpy as np
 
 from skeletal.api import load, load_stroke, save
 from skeletal.deform.apply import apply
-from skeletal.errors import InputError, SkeletalError, ValidationError
+from skeletal.errors import InputError, SkeletalError, error_line
 from skeletal.geometry.path_input import to_subpath
 from skeletal.io.document import load_svg_definition
 from skeletal.io.items import LIBRARY_PREFIX
@@ -116,7 +116,34 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
+    _edit_parser(sub)
     return parser
+
+
+# -- skeletal edit (the interactive editor, DESIGN §5) -----------------------------
+
+
+def _edit_parser(sub) -> None:
+    edit = sub.add_parser("edit", help="draw with skeletal strokes in the browser, editing a "
+                                       "document in place")
+    edit.add_argument("document", nargs="?", default="drawing.json",
+                      help="the document (.json), created on the first change if missing "
+                           "(default: drawing.json)")
+    edit.add_argument("--port", type=int, help="port on 127.0.0.1 (default: any free one)")
+    edit.add_argument("--no-browser", dest="browser", action="store_false",
+                      help="do not open the page in the default browser")
+    edit.set_defaults(run=_edit)
+
+
+def _edit(args) -> None:
+    from skeletal.editor.server import run
+
+    if args.port is not None and not 0 < args.port < 65536:
+        raise InputError(f"expected a port from 1 to 65535, got {args.port}", "--port")
+    try:
+        run(args.document, args.port, args.browser)
+    except KeyboardInterrupt:
+        pass
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:
@@ -202,19 +229,6 @@ def framed(picture: Picture) -> tuple[Picture, dict]:
     margin = max(APPLY_MARGIN * max(xmax - xmin, ymax - ymin), 1.0) + reach
     moved = picture.transformed([[1.0, 0.0, margin - xmin], [0.0, 1.0, margin - ymin]])
     return moved, {"width": xmax - xmin + 2 * margin, "height": ymax - ymin + 2 * margin}
-
-
-def error_line(error: BaseException) -> str:
-    """One line that says what went wrong."""
-    if isinstance(error, ValidationError):
-        head = f"{error.source}: " if error.source else ""
-        problems = [f"{p or '/'}: {m}" for p, m in error.problems]
-        if len(problems) > 1:
-            head += f"{len(problems)} problems: "
-        return head + "; ".join(problems)
-    if isinstance(error, OSError) and error.filename is not None:
-        return f"{error.filename}: {error.strerror or error}"
-    return " ".join(str(error).split())
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -51,3 +51,16 @@ class ValidationError(InputError):
 
 class RecursionLimitError(InputError):
     """A recursive or higher-order stroke whose expansion is unbounded or too large."""
+
+
+def error_line(error: BaseException) -> str:
+    """One line that says what went wrong."""
+    if isinstance(error, ValidationError):
+        head = f"{error.source}: " if error.source else ""
+        problems = [f"{p or '/'}: {m}" for p, m in error.problems]
+        if len(problems) > 1:
+            head += f"{len(problems)} problems: "
+        return head + "; ".join(problems)
+    if isinstance(error, OSError) and error.filename is not None:
+        return f"{error.filename}: {error.strerror or error}"
+    return " ".join(str(error).split())

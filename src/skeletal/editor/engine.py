@@ -1,0 +1,259 @@
+"""Items evaluated one at a time, cached, and packed for the page.
+
+Each page item is evaluated on its own with the engine's public pieces (the
+document parser's item checks, the stroke definitions, ``Document.picture``).
+Results are cached under a key made of the item's JSON and the JSON of every
+stroke definition it depends on (transitively; a definition read from an SVG
+file adds the file's size and modification time), so an edit recomputes only
+the items it changes, and editing a definition recomputes exactly the items
+that apply it.
+
+A packed result keeps the picture's coordinates as ``float32`` page units
+(about 1e-5 relative error, far below the default 0.05 tolerance) and, per
+shape, the SVG attributes the SVG writer gives its style.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import struct
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from skeletal.errors import InputError, SkeletalError, ValidationError, error_line
+from skeletal.io.checks import Problems
+from skeletal.io.document import Document, located, parse_document, resolve_library
+from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_item
+from skeletal.model.application import Application
+from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.stroke import Stroke
+from skeletal.render.svg import picture_to_svg
+
+#: Cached item results and parsed stroke definitions kept (least recently used go).
+ITEM_CACHE_SIZE = 4096
+STROKE_CACHE_SIZE = 256
+_PATH_ELEMENT = re.compile(r'<path d="[^"]*"([^>]*?)/>')
+_TRIANGLE = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+_UNIT_CANVAS = {"width": 1.0, "height": 1.0}
+
+
+@dataclass(frozen=True, eq=False)
+class Rendered:
+    """One item's picture for the page: ``shapes`` (JSON-ready dicts whose
+    ``rings`` are ``[first, count, closed]`` into ``coords``), ``coords``
+    ``(n, 2)`` float32, ``bbox`` ``[x0, y0, x1, y1]`` or ``None``, and the
+    one-line ``error`` when the item could not be evaluated."""
+
+    key: str
+    shapes: tuple = ()
+    coords: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.float32))
+    bbox: list | None = None
+    error: str | None = None
+
+
+class _LRU(OrderedDict):
+    def __init__(self, size: int):
+        super().__init__()
+        self.size = size
+
+    def get_or(self, key, make):
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        value = make()
+        self[key] = value
+        if len(self) > self.size:
+            self.popitem(last=False)
+        return value
+
+
+def canonical(value) -> str:
+    """Stable JSON text of ``value`` (sorted keys, no spaces)."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def applied_strokes(value) -> set[str]:
+    """Names of the document strokes that JSON ``value`` applies anywhere inside."""
+    found: set[str] = set()
+    stack = [value]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, dict):
+            name = v.get("stroke")
+            if v.get("type") == "application" and isinstance(name, str):
+                if not name.startswith(LIBRARY_PREFIX):
+                    found.add(name)
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+    return found
+
+
+def dependencies(names, strokes: dict) -> dict:
+    """The definitions of ``names`` and of every stroke they apply, by name."""
+    out: dict = {}
+    todo = [n for n in names if n in strokes]
+    while todo:
+        name = todo.pop()
+        if name in out:
+            continue
+        out[name] = strokes[name]
+        todo.extend(n for n in applied_strokes(strokes[name]) if n in strokes and n not in out)
+    return out
+
+
+class Engine:
+    """Evaluates the items of documents in ``base_dir`` (where relative file
+    names are read), caching results; ``source`` names the document in errors."""
+
+    def __init__(self, base_dir: Path, source: str | None = None):
+        self.base_dir = Path(base_dir)
+        self.source = source
+        self._items = _LRU(ITEM_CACHE_SIZE)
+        self._strokes = _LRU(STROKE_CACHE_SIZE)
+        self._attrs: dict = {}
+
+    # -- keys ---------------------------------------------------------------
+    def definitions_key(self, deps: dict) -> str:
+        parts = [canonical(deps)]
+        for name in sorted(deps):
+            d = deps[name]
+            if isinstance(d, dict) and isinstance(d.get("svg"), str):
+                try:
+                    st = (self.base_dir / d["svg"]).stat()
+                    parts.append(f"{name}:{st.st_size}:{st.st_mtime_ns}")
+                except OSError:
+                    parts.append(f"{name}:missing")
+        return "\n".join(parts)
+
+    def item_key(self, item, strokes: dict, canvas: dict) -> str:
+        """The cache key of ``item`` among the document ``strokes``."""
+        deps = dependencies(applied_strokes(item), strokes)
+        text = canonical(item) + "\n" + canonical(canvas) + "\n" + self.definitions_key(deps)
+        return hashlib.blake2b(text.encode(), digest_size=10).hexdigest()
+
+    # -- evaluation ---------------------------------------------------------
+    def render(self, item, index: int, strokes: dict, canvas: dict) -> Rendered:
+        """``item`` (JSON) evaluated and packed, from the cache when it is there."""
+        try:
+            key = self.item_key(item, strokes, canvas)
+        except (TypeError, ValueError) as e:
+            return Rendered("invalid", error=f"/items/{index}: {e}")
+        return self._items.get_or(key, lambda: self._render(key, item, index, strokes, canvas))
+
+    def _render(self, key, item, index, strokes, canvas) -> Rendered:
+        try:
+            picture = self.picture(item, index, strokes, canvas)
+            return self.pack(key, picture)
+        except (SkeletalError, OSError, RecursionError) as e:
+            return Rendered(key, error=error_line(e))
+
+    def picture(self, item, index: int, strokes: dict, canvas: dict) -> Picture:
+        """The picture of one page item; raises ``SkeletalError`` as the CLI would."""
+        pointer = f"/items/{index}"
+        p = Problems()
+        ctx = ItemContext(p, self.base_dir, None, frozenset(strokes))
+        parsed = parse_item(ctx, item, pointer)
+        if p.items:
+            raise ValidationError(p.items, self.source)
+        fixed = frozenset()
+        if isinstance(parsed, ApplicationSpec):
+            stroke = self.stroke(parsed.stroke, strokes, f"{pointer}/stroke")
+            fixed = frozenset({0}) if "tolerance" in parsed.params else frozenset()
+            try:
+                parsed = Application(stroke, parsed.path, **parsed.params)
+            except InputError as e:
+                raise located(e, pointer, self.source) from None
+        doc = Document(dict(canvas), {}, (parsed,), self.source, fixed)
+        try:
+            return doc.picture()
+        except InputError as e:
+            # Document.picture names /items/0: this item's own place is wanted.
+            raise InputError(e.message, f"{self.source}: {pointer}" if self.source
+                             else pointer) from None
+
+    def stroke(self, name: str, strokes: dict, pointer: str) -> Stroke:
+        """The stroke ``name``: a library stroke or a document definition (cached)."""
+        if name.startswith(LIBRARY_PREFIX) or name not in strokes:
+            return resolve_library(name, pointer)
+        deps = dependencies([name], strokes)
+        key = name + "\n" + self.definitions_key(deps)
+        return self._strokes.get_or(key, lambda: self._parse_stroke(name, deps))
+
+    def _parse_stroke(self, name: str, deps: dict) -> Stroke:
+        data = {"skeletal": 1, "canvas": _UNIT_CANVAS, "strokes": deps}
+        return parse_document(data, base_dir=self.base_dir, source=self.source).strokes[name]
+
+    # -- packing ------------------------------------------------------------
+    def attributes(self, info: ShapeInfo) -> str | None:
+        """The SVG attributes the SVG writer gives a shape of this style (``None``:
+        not drawn)."""
+        style = info.style
+        if style not in self._attrs:
+            surrogate = Picture.build([(ShapeInfo(style=style), [(_TRIANGLE, True)])])
+            m = _PATH_ELEMENT.search(picture_to_svg(surrogate, _UNIT_CANVAS, fit=False))
+            self._attrs[style] = m.group(1).strip() if m else None
+        return self._attrs[style]
+
+    def pack(self, key: str, picture: Picture) -> Rendered:
+        """``picture`` as shapes for the page (see :class:`Rendered`)."""
+        shapes = []
+        offsets = picture.ring_offsets
+        for s, info in enumerate(picture.shapes):
+            first, last = int(picture.shape_offsets[s]), int(picture.shape_offsets[s + 1])
+            entry = {"kind": info.kind}
+            if info.kind == "image":
+                entry["svg"] = _fragment(picture.select(_only(picture, s)), key, s)
+            else:
+                attrs = self.attributes(info)
+                if attrs is None:
+                    continue
+                entry["attrs"] = attrs
+                entry["rings"] = [[int(offsets[r]), int(offsets[r + 1] - offsets[r]),
+                                   bool(picture.ring_closed[r])] for r in range(first, last)
+                                  if offsets[r + 1] > offsets[r]]
+                if info.kind == "points":
+                    entry["radius"] = float(info.radius)
+            shapes.append(entry)
+        bbox = None
+        if len(picture.coords):
+            bbox = [float(v) for v in picture.bounds()]
+        return Rendered(key, tuple(shapes), picture.coords.astype(np.float32), bbox)
+
+
+def _only(picture: Picture, s: int) -> np.ndarray:
+    keep = np.zeros(picture.shape_count, bool)
+    keep[s] = True
+    return keep
+
+
+def _fragment(picture: Picture, key: str, s: int) -> str:
+    """The SVG writer's elements for one image shape, ids made unique to the item."""
+    text = picture_to_svg(picture, None, fit=False)
+    body = text[text.index(">", text.index("<svg")) + 1: text.rindex("</svg>")]
+    return body.replace("skeletal-image-", f"skeletal-image-{key}-{s}-")
+
+
+def encode(header: dict, parts: list[Rendered]) -> bytes:
+    """One binary WebSocket message: ``uint32`` header length, the JSON header
+    (space-padded to 4 bytes), then every part's float32 coordinates.
+
+    Each part in ``header["items"]`` gets ``"base"``: its first point's index
+    in the coordinate block.
+    """
+    base = 0
+    entries = []
+    for part in parts:
+        entries.append({"key": part.key, "base": base, "shapes": list(part.shapes),
+                        "bbox": part.bbox, "error": part.error})
+        base += len(part.coords)
+    head = json.dumps({**header, "items": entries}, separators=(",", ":")).encode()
+    head += b" " * (-len(head) % 4)
+    coords = [p.coords.ravel() for p in parts if len(p.coords)]
+    block = np.concatenate(coords).astype("<f4").tobytes() if coords else b""
+    return struct.pack("<I", len(head)) + head + block

@@ -1,0 +1,50 @@
+"""The palette: every document stroke and library stroke, with thumbnails.
+
+A thumbnail is the stroke applied along one gentle S curve
+(``THUMB_PATH``, 200 × 60 page units) at a width keeping the definition's
+aspect ratio within ``[8, 40]``, written by the SVG writer. Thumbnails are
+cached by the engine's key of the stroke's definitions.
+"""
+
+from __future__ import annotations
+
+from skeletal import library
+from skeletal.api import render_bytes
+from skeletal.deform.apply import apply
+from skeletal.editor.engine import Engine, dependencies
+from skeletal.io.items import LIBRARY_PREFIX
+from skeletal.model.application import Application
+
+THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
+THUMB_LENGTH = 190.0
+THUMB_WIDTH = (8.0, 40.0)
+THUMB_TOLERANCE = 0.25
+
+
+def entries(strokes: dict) -> list[dict]:
+    """``[{"name", "title", "library"}]``: document strokes, then library strokes."""
+    out = [{"name": n, "title": n, "library": False} for n in strokes]
+    out += [{"name": LIBRARY_PREFIX + n, "title": library.title(n), "library": True,
+             "description": library.describe(n)} for n in library.names()]
+    return out
+
+
+class Thumbnails:
+    """SVG thumbnails of strokes, cached by their definitions."""
+
+    def __init__(self, engine: Engine):
+        self.engine = engine
+        self._cache: dict[str, bytes] = {}
+
+    def svg(self, name: str, strokes: dict) -> bytes:
+        """The thumbnail of stroke ``name``; raises ``SkeletalError`` for a broken one."""
+        deps = dependencies([name], strokes) if not name.startswith(LIBRARY_PREFIX) else {}
+        key = name + "\n" + self.engine.definitions_key(deps)
+        if key not in self._cache:
+            stroke = self.engine.stroke(name, strokes, "stroke")
+            b = stroke.backbone_length
+            width = min(max(stroke.thickness * THUMB_LENGTH / b, THUMB_WIDTH[0]), THUMB_WIDTH[1])
+            picture = apply(Application(stroke, THUMB_PATH, width=width,
+                                        tolerance=THUMB_TOLERANCE))
+            self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE)
+        return self._cache[key]

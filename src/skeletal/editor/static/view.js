@@ -1,0 +1,114 @@
+// Drawing what the engine sends: one <g data-item="INDEX"> per item, built from
+// float32 rings and the SVG writer's attributes for each shape.
+
+export const SVG_NS = "http://www.w3.org/2000/svg";
+const ATTR = /([\w:-]+)="([^"]*)"/g;
+
+export function el(name, attrs = {}, parent = null) {
+  const node = document.createElementNS(SVG_NS, name);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
+  if (parent) parent.appendChild(node);
+  return node;
+}
+
+function num(v) {
+  return String(Math.round(v * 100) / 100);
+}
+
+// Path data of one ring: straight segments through float32 points.
+export function ringData(coords, first, count, closed) {
+  const parts = new Array(count);
+  for (let i = 0; i < count; i++) {
+    const k = 2 * (first + i);
+    parts[i] = num(coords[k]) + " " + num(coords[k + 1]);
+  }
+  return "M" + parts.join("L") + (closed ? "Z" : "");
+}
+
+function dotsData(coords, first, count, radius) {
+  const r = num(radius), d = num(2 * radius);
+  const parts = [];
+  for (let i = 0; i < count; i++) {
+    const k = 2 * (first + i);
+    parts.push(`M${num(coords[k] - radius)} ${num(coords[k + 1])}a${r} ${r} 0 1 0 ${d} 0a${r} ${r} 0 1 0 -${d} 0Z`);
+  }
+  return parts.join("");
+}
+
+function parseAttrs(text) {
+  const out = [];
+  for (const m of text.matchAll(ATTR)) out.push([m[1], m[2]]);
+  return out;
+}
+
+// Fill group `g` with the shapes of one packed item.
+export function fillGroup(g, entry, coords) {
+  g.replaceChildren();
+  const base = entry.base;
+  for (const shape of entry.shapes) {
+    if (shape.kind === "image") {
+      const doc = new DOMParser().parseFromString(
+        `<svg xmlns="${SVG_NS}" xmlns:xlink="http://www.w3.org/1999/xlink">${shape.svg}</svg>`,
+        "image/svg+xml");
+      for (const child of [...doc.documentElement.children]) g.appendChild(document.importNode(child, true));
+      continue;
+    }
+    let d = "";
+    for (const [first, count, closed] of shape.rings) {
+      d += shape.kind === "points" ? dotsData(coords, base + first, count, shape.radius)
+        : ringData(coords, base + first, count, closed);
+    }
+    if (!d) continue;
+    const path = el("path", { d }, g);
+    for (const [k, v] of parseAttrs(shape.attrs)) path.setAttribute(k, v);
+  }
+  if (entry.error) g.dataset.error = entry.error; else delete g.dataset.error;
+}
+
+// The items layer: keeps packed pictures by key and the element of every index.
+export class ItemsView {
+  constructor(layer) {
+    this.layer = layer;
+    this.cache = new Map(); // key -> {entry, coords}
+    this.order = [];
+  }
+
+  receive(header, coords) {
+    for (const entry of header.items) this.cache.set(entry.key, { entry, coords });
+    const old = [...this.layer.children];
+    const byKey = new Map();
+    for (const g of old) {
+      if (!byKey.has(g.dataset.key)) byKey.set(g.dataset.key, []);
+      byKey.get(g.dataset.key).push(g);
+    }
+    const groups = header.order.map((key, index) => {
+      const reuse = byKey.get(key)?.shift();
+      const g = reuse || el("g", { "data-key": key });
+      if (!reuse) {
+        const hit = this.cache.get(key);
+        if (hit) fillGroup(g, hit.entry, hit.coords);
+      }
+      g.setAttribute("data-item", String(index));
+      g.style.display = "";
+      g.removeAttribute("transform");
+      return g;
+    });
+    this.layer.replaceChildren(...groups);
+    this.order = header.order;
+    for (const key of [...this.cache.keys()]) if (!header.order.includes(key)) this.cache.delete(key);
+  }
+
+  group(index) {
+    return this.layer.children[index] || null;
+  }
+
+  bbox(index) {
+    const hit = this.cache.get(this.order[index]);
+    return hit ? hit.entry.bbox : null;
+  }
+
+  error(index) {
+    const hit = this.cache.get(this.order[index]);
+    return hit ? hit.entry.error : null;
+  }
+}
