@@ -117,6 +117,8 @@ def _parser() -> argparse.ArgumentParser:
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
     _edit_parser(sub)
+    _font_parser(sub)
+    _animate_parser(sub)
     return parser
 
 
@@ -144,6 +146,74 @@ def _edit(args) -> None:
         run(args.document, args.port, args.browser)
     except KeyboardInterrupt:
         pass
+
+
+def _animate_parser(sub) -> None:
+    anim = sub.add_parser("animate", help="render an animated document (with a timeline) to "
+                                          "GIF, MP4, WebM, animated SVG or a folder of PNGs")
+    anim.add_argument("document", help="the document (.json) with a \"timeline\"")
+    anim.add_argument("-o", "--output", required=True, metavar="OUT",
+                      help="OUT.gif, OUT.mp4, OUT.webm, OUT.svg, or DIR/ for numbered PNGs")
+    anim.add_argument("--fps", type=_positive, help="frames per second (default: the "
+                                                    "timeline's)")
+    anim.add_argument("--from", dest="start", type=_number, metavar="T",
+                      help="first time to render, in seconds (default 0)")
+    anim.add_argument("--to", dest="stop", type=_number, metavar="T",
+                      help="render frames before this time, in seconds (default: the end)")
+    anim.add_argument("--scale", type=_positive, default=1.0, help="pixels per page unit")
+    anim.add_argument("--tolerance", type=_positive, default=0.05,
+                      help="largest geometric error, in page units")
+    where = anim.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_count, metavar="N",
+                       help="render frames on a local Dask cluster of N processes")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="render frames on an existing Dask cluster (e.g. tcp://host:8786)")
+    anim.set_defaults(run=_animate)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number ≥ 1, got {text!r}")
+    return value
+
+
+def _animate(args) -> None:
+    from skeletal.animate.render import animate
+
+    animate(args.document, args.output, fps=args.fps, start=args.start, stop=args.stop,
+            scale=args.scale, tolerance=args.tolerance, workers=args.workers,
+            scheduler=args.scheduler)
+
+
+# -- skeletal font -------------------------------------------------------------------
+
+
+def _font_parser(sub) -> None:
+    font = sub.add_parser("font", help="build a font (UFO, OTF, TTF or variable TTF) from a "
+                                       "font design")
+    font.add_argument("design", help="the font design (.json, see docs/fonts.md)")
+    font.add_argument("-o", "--output", required=True,
+                      help="output: NAME.ufo (folder), NAME.otf or NAME.ttf")
+    font.add_argument("--variable", action="store_true",
+                      help="a variable TTF from the design's masters (with .ufo: one UFO "
+                           "per master)")
+    font.add_argument("--tolerance", type=_positive, default=None,
+                      help="largest outline error before rounding, in font units "
+                           "(default 0.25)")
+    font.set_defaults(run=_font)
+
+
+def _font(args) -> None:
+    from skeletal.font import build, load_design
+    from skeletal.font.glyphs import TOLERANCE
+
+    design = load_design(args.design)
+    tolerance = TOLERANCE if args.tolerance is None else args.tolerance
+    build(design, args.output, variable=args.variable, tolerance=tolerance)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:
