@@ -1,7 +1,8 @@
 """Items evaluated one at a time, cached, and packed for the page.
 
-Each page item is evaluated on its own with the engine's public pieces (the
-document parser's item checks, the stroke definitions, ``Document.picture``).
+Each page item is evaluated on its own with the public API (the document
+parser's item checks, :func:`skeletal.api.load` for stroke definitions,
+:func:`skeletal.api.picture` with one evaluation memo per cached stroke).
 Results are cached under a key made of the item's JSON and the JSON of every
 stroke definition it depends on (transitively; a definition read from an SVG
 file adds the file's size and modification time), so an edit recomputes only
@@ -25,11 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
+from skeletal import api, library
+from skeletal.deform.evaluation import Evaluation
 from skeletal.errors import InputError, SkeletalError, ValidationError, error_line
 from skeletal.io.checks import Problems
-from skeletal.io.document import Document, located, parse_document, resolve_library
+from skeletal.io.document import located
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_item
-from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
 from skeletal.render.svg import picture_to_svg
@@ -161,17 +163,17 @@ class Engine:
         parsed = parse_item(ctx, item, pointer)
         if p.items:
             raise ValidationError(p.items, self.source)
-        fixed = frozenset()
+        fixed, evaluation = frozenset(), None
         if isinstance(parsed, ApplicationSpec):
-            stroke = self.stroke(parsed.stroke, strokes, f"{pointer}/stroke")
+            stroke, evaluation = self._stroke(parsed.stroke, strokes, f"{pointer}/stroke")
             fixed = frozenset({0}) if "tolerance" in parsed.params else frozenset()
             try:
-                parsed = Application(stroke, parsed.path, **parsed.params)
+                parsed = api.Application(stroke, parsed.path, **parsed.params)
             except InputError as e:
                 raise located(e, pointer, self.source) from None
-        doc = Document(dict(canvas), {}, (parsed,), self.source, fixed)
+        doc = api.Document(dict(canvas), {}, (parsed,), self.source, fixed)
         try:
-            return doc.picture()
+            return api.picture(doc, evaluation=evaluation)
         except InputError as e:
             # Document.picture names /items/0: this item's own place is wanted.
             raise InputError(e.message, f"{self.source}: {pointer}" if self.source
@@ -179,15 +181,22 @@ class Engine:
 
     def stroke(self, name: str, strokes: dict, pointer: str) -> Stroke:
         """The stroke ``name``: a library stroke or a document definition (cached)."""
+        return self._stroke(name, strokes, pointer)[0]
+
+    def _stroke(self, name: str, strokes: dict, pointer: str) -> tuple[Stroke, Evaluation]:
+        """The stroke and the evaluation that memoises what is derived from it (its
+        flattened flesh, …): both live as long as the stroke stays in the cache."""
         if name.startswith(LIBRARY_PREFIX) or name not in strokes:
-            return resolve_library(name, pointer)
+            return self._strokes.get_or(name, lambda: (library.resolve(name, pointer),
+                                                       api.evaluation()))
         deps = dependencies([name], strokes)
         key = name + "\n" + self.definitions_key(deps)
-        return self._strokes.get_or(key, lambda: self._parse_stroke(name, deps))
+        return self._strokes.get_or(key, lambda: (self._parse_stroke(name, deps),
+                                                  api.evaluation()))
 
     def _parse_stroke(self, name: str, deps: dict) -> Stroke:
         data = {"skeletal": 1, "canvas": _UNIT_CANVAS, "strokes": deps}
-        return parse_document(data, base_dir=self.base_dir, source=self.source).strokes[name]
+        return api.load(data, base_dir=self.base_dir, name=self.source).strokes[name]
 
     # -- packing ------------------------------------------------------------
     def attributes(self, info: ShapeInfo) -> str | None:

@@ -9,11 +9,9 @@ cached by the engine's key of the stroke's definitions.
 from __future__ import annotations
 
 from skeletal import library
-from skeletal.api import render_bytes
-from skeletal.deform.apply import apply
+from skeletal.api import Application, apply, render_bytes
 from skeletal.editor.engine import Engine, dependencies
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.model.application import Application
 
 THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
 THUMB_LENGTH = 190.0

@@ -27,7 +27,7 @@ from pathlib import Path
 from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse, Response
 
-from skeletal.api import render_bytes
+from skeletal.api import load, render_bytes
 from skeletal.editor import guard, palette
 from skeletal.editor.define import check_name, make_stroke
 from skeletal.editor.engine import Engine, encode
@@ -36,7 +36,6 @@ from skeletal.editor.session import Session
 from skeletal.errors import InputError, SkeletalError, error_line
 from skeletal.geometry.svgpath import parse_path
 from skeletal.io.atomic import write_atomic
-from skeletal.io.document import parse_document
 from skeletal.io.svg_import import parse_svg_stroke
 
 MEDIA = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8",
@@ -176,7 +175,7 @@ class Editor:
     # -- files ----------------------------------------------------------------
     def export(self, fmt: str) -> bytes:
         s = self.session
-        doc = parse_document(s.data, base_dir=s.base_dir, source=str(s.path))
+        doc = load(s.data, base_dir=s.base_dir, name=str(s.path))
         return render_bytes(doc, "." + fmt)
 
     def import_svg(self, name: str, data: bytes) -> dict:

@@ -20,11 +20,10 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from skeletal.api import read_json
+from skeletal.api import load, read_json
 from skeletal.editor.guard import check_references
 from skeletal.errors import InputError, SkeletalError, error_line
 from skeletal.io.atomic import write_atomic
-from skeletal.io.document import parse_document
 
 #: What a new document starts as (A4-ish landscape canvas in page units).
 NEW_DOCUMENT = {"skeletal": 1, "canvas": {"width": 800, "height": 600}, "strokes": {},
@@ -66,8 +65,8 @@ class Session:
             self.readonly, self.errors = True, [error_line(e)]
             return
         try:
-            parse_document(data, base_dir=self.base_dir, source=str(self.path))
-        except (SkeletalError, RecursionError) as e:
+            load(self.path)
+        except (SkeletalError, OSError, RecursionError) as e:
             self.readonly, self.errors = True, [error_line(e)]
         if isinstance(data, dict):
             self.data = data
@@ -120,7 +119,7 @@ class Session:
         try:
             apply_change(self.data, change)
             check_references(self.data, self.base_dir)
-            parse_document(self.data, base_dir=self.base_dir, source=str(self.path))
+            load(self.data, base_dir=self.base_dir, name=str(self.path))
         except (SkeletalError, RecursionError, KeyError, IndexError, TypeError,
                 ValueError) as e:
             self._restore(before)
