@@ -26,7 +26,7 @@ from skeletal.api import (
     save,
 )
 from skeletal.defaults import JOINT, MITRE_LIMIT, SCALE, STYLE, TOLERANCE, Joint, StrokeStyle
-from skeletal.errors import InputError, SkeletalError, ValidationError
+from skeletal.errors import InputError, SkeletalError, error_line
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05
@@ -123,6 +123,7 @@ def _parser() -> argparse.ArgumentParser:
     gallery.add_argument("--thumbnails", type=_positive, metavar="PX",
                          help="write only PNG thumbnails this many pixels wide")
     gallery.set_defaults(run=_gallery)
+    _edit_parser(sub)
     _font_parser(sub)
     _animate_parser(sub)
     _warning_options(parser, argparse.SUPPRESS)
@@ -139,6 +140,32 @@ def _warning_options(parser: argparse.ArgumentParser, default) -> None:
                        help="print no warnings")
     group.add_argument("-v", "--verbose", action="store_true", default=default,
                        help="print every element of grouped warnings on its own line")
+
+
+# -- skeletal edit (the interactive editor, DESIGN §5) -----------------------------
+
+
+def _edit_parser(sub) -> None:
+    edit = sub.add_parser("edit", help="draw with skeletal strokes in the browser, editing a "
+                                       "document in place")
+    edit.add_argument("document", nargs="?", default="drawing.json",
+                      help="the document (.json), created on the first change if missing "
+                           "(default: drawing.json)")
+    edit.add_argument("--port", type=int, help="port on 127.0.0.1 (default: any free one)")
+    edit.add_argument("--no-browser", dest="browser", action="store_false",
+                      help="do not open the page in the default browser")
+    edit.set_defaults(run=_edit)
+
+
+def _edit(args) -> None:
+    from skeletal.editor.server import run
+
+    if args.port is not None and not 0 < args.port < 65536:
+        raise InputError(f"expected a port from 1 to 65535, got {args.port}", "--port")
+    try:
+        run(args.document, args.port, args.browser)
+    except KeyboardInterrupt:
+        pass
 
 
 def _animate_parser(sub) -> None:
@@ -267,17 +294,6 @@ def _gallery(args) -> None:
     print(written[-1])
 
 
-def error_line(error: BaseException) -> str:
-    """One line that says what went wrong."""
-    if isinstance(error, ValidationError):
-        head = f"{error.source}: " if error.source else ""
-        problems = [f"{p or '/'}: {m}" for p, m in error.problems]
-        if len(problems) > 1:
-            head += f"{len(problems)} problems: "
-        return head + "; ".join(problems)
-    if isinstance(error, OSError) and error.filename is not None:
-        return f"{error.filename}: {error.strerror or error}"
-    return " ".join(str(error).split())
 
 
 def _print_warnings(caught, quiet: bool, verbose: bool) -> None:
