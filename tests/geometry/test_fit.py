@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from skeletal.errors import InputError
-from skeletal.geometry.fit import fit_picture_rings, fit_ring, polyline_distances
+from skeletal.geometry.fit import fit_picture_rings, fit_ring
+from skeletal.geometry.fit_check import polyline_distances
 from skeletal.geometry.path import CUBIC, LINE
 
 SETTINGS = settings(max_examples=40, deadline=None,
