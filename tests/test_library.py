@@ -10,7 +10,7 @@ from skeletal import library
 from skeletal.api import apply, load, save
 from skeletal.cli import main
 from skeletal.errors import InputError, ValidationError
-from skeletal.io.svg_import import parse_xml
+from skeletal.io.svg_xml import parse_xml
 from skeletal.library.sheet import sheet, text_shape
 from skeletal.model.application import Application
 from skeletal.render.raster import render_png

@@ -37,11 +37,8 @@ guide still counts.
 
 from __future__ import annotations
 
-import io
 import math
-import re
 import warnings
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -50,8 +47,20 @@ import svgelements as se
 
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import InputError
-from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
-from skeletal.geometry.svgpath import arc_piece_counts, parse_path
+from skeletal.geometry.path import LINE, Subpath
+from skeletal.geometry.svgpath import parse_path
+from skeletal.io.svg_paths import inverse_viewport, matrix, segments_to_subpaths
+from skeletal.io.svg_xml import (
+    LIST_SEPARATOR,
+    URL,
+    check_references,
+    colour_text,
+    number_or,
+    paint_servers,
+    parse_xml,
+    svg_metadata,
+    svgelements_tree,
+)
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.shapes import PathShape
 from skeletal.model.stroke import Anchor, Stroke
@@ -59,19 +68,17 @@ from skeletal.model.style import Style
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
-#: Most elements a file may hold once every ``<use>`` is expanded.
-MAX_ELEMENTS = 100_000
 
-SVG_NS = "http://www.w3.org/2000/svg"
-XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
 INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
 ROLES = ("backbone", "thickness")
 
 _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
               "round": Joint.ROUND, "bevel": Joint.BEVEL}
 _LINECAPS = ("butt", "round", "square")
-_URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
-_SPLIT = re.compile(r"[\s,]+")
+
+
+__all__ = ["FALLBACK_COLOUR", "ROLES", "SVGImportWarning", "load_svg_stroke", "parse_svg_stroke",
+           "parse_xml", "svg_metadata"]
 
 
 class SVGImportWarning(UserWarning):
@@ -110,207 +117,17 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     """
     root = parse_xml(data, where)
     try:
-        _check_references(root, where)
-        gradients = _paint_servers(root)
-        doc = _svgelements(root, data, where)
-        reader = _Reader(where, gradients, _inverse_viewport(doc))
+        check_references(root, where)
+        gradients = paint_servers(root)
+        doc = svgelements_tree(root, data, where)
+        reader = _Reader(where, gradients, inverse_viewport(doc))
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
     return reader.stroke(backbone, thickness, name)
 
 
-def parse_xml(data: bytes, where: str) -> ET.Element:
-    """The root ``<svg>`` element of ``data``; an ``InputError`` for malformed XML."""
-    try:
-        root = ET.fromstring(data)
-    except ET.ParseError as e:
-        line, column = e.position
-        message = str(e).split(":")[0]
-        raise InputError(f"malformed SVG: XML error at line {line}, column {column + 1}: "
-                         f"{message}", where) from None
-    if _local(root.tag) != "svg":
-        raise InputError(f"expected an <svg> root element, got <{_local(root.tag)}>", where)
-    return root
-
-
-def svg_metadata(data: bytes, where: str) -> tuple[str, str]:
-    """The ``(title, desc)`` texts of the root ``<svg>`` (empty strings if absent)."""
-    root = parse_xml(data, where)
-    found = {"title": "", "desc": ""}
-    for el in root:
-        tag = _local(el.tag)
-        if tag in found and not found[tag]:
-            found[tag] = " ".join("".join(el.itertext()).split())
-    return found["title"], found["desc"]
-
-
 # -- XML pass ------------------------------------------------------------------------
-
-
-def _local(tag) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
-
-
-def _style_value(el: ET.Element, key: str) -> str | None:
-    for item in el.get("style", "").split(";"):
-        k, sep, v = item.partition(":")
-        if sep and k.strip() == key:
-            return v.strip()
-    return el.get(key)
-
-
-def _check_references(root: ET.Element, where: str) -> None:
-    """``<use>`` references must not form cycles nor expand past :data:`MAX_ELEMENTS`."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    size: dict[int, int] = {}
-    active: set[int] = set()
-
-    def expanded(el: ET.Element) -> int:
-        key = id(el)
-        if key in size:
-            return size[key]
-        if key in active:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: <use> references form a cycle", where)
-        active.add(key)
-        total = 1 + sum(expanded(child) for child in el)
-        if _local(el.tag) == "use":
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            target = by_id.get(href[1:]) if href.startswith("#") else None
-            if target is not None:
-                total += expanded(target)
-        active.discard(key)
-        if total > MAX_ELEMENTS:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: expands to more than {MAX_ELEMENTS} elements "
-                             "through <use>", where)
-        size[key] = total
-        return total
-
-    expanded(root)
-
-
-def _paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
-    """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
-    None if none can be read) and patterns (None)."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    out: dict[str, tuple[str, str | None]] = {}
-    for pid, el in by_id.items():
-        tag = _local(el.tag)
-        if tag not in ("linearGradient", "radialGradient", "pattern"):
-            continue
-        colour, seen = None, set()
-        while el is not None and id(el) not in seen and _local(el.tag).endswith("Gradient"):
-            seen.add(id(el))
-            stops = [s for s in el if _local(s.tag) == "stop"]
-            if stops:
-                colour = _stop_colour(stops[0])
-                break
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            el = by_id.get(href[1:]) if href.startswith("#") else None
-        out[pid] = ("pattern" if tag == "pattern" else "gradient", colour)
-    return out
-
-
-def _stop_colour(stop: ET.Element) -> str | None:
-    value = _style_value(stop, "stop-color") or "black"
-    colour = se.Color(value)
-    if colour.value is None:
-        return None
-    opacity = _float(_style_value(stop, "stop-opacity"), 1.0)
-    colour.opacity = colour.opacity * max(0.0, min(1.0, opacity))
-    return _colour_text(colour)
-
-
-def _svgelements(root: ET.Element, data: bytes, where: str) -> se.SVG:
-    """The svgelements tree. Elements that are only drawn where they are used
-    (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
-    symbols become groups: svgelements would draw them in place."""
-    parents = {c: p for p in root.iter() for c in p}
-    moved = False
-    for el in list(root.iter()):
-        tag = _local(el.tag)
-        if tag not in ("symbol", "marker", "mask"):
-            continue
-        if tag == "symbol":
-            el.tag = el.tag[: -len("symbol")] + "g"
-            for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
-                el.attrib.pop(key, None)
-            moved = True
-        parent, up = parents[el], parents.get(el)
-        while up is not None and _local(up.tag) != "defs":
-            up = parents.get(up)
-        if up is None:
-            i = list(parent).index(el)
-            parent.remove(el)
-            defs = ET.Element(f"{{{SVG_NS}}}defs")
-            defs.append(el)
-            parent.insert(i, defs)
-            moved = True
-    for el in list(root.iter()):
-        if el is not root and _local(el.tag) == "svg":
-            _nested_svg_to_group(el, root)
-            moved = True
-    if moved:
-        data = ET.tostring(root)
-    try:
-        doc = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=True)
-    except (ValueError, KeyError, IndexError, TypeError, ZeroDivisionError, AttributeError,
-            ET.ParseError) as e:
-        raise InputError(f"cannot read the SVG (svgelements failed: {type(e).__name__}: {e}); "
-                         "check its transforms and attributes", where) from None
-    if not isinstance(doc, se.SVG):
-        raise InputError("expected an <svg> root element", where)
-    return doc
-
-
-def _nested_svg_to_group(el: ET.Element, root: ET.Element) -> None:
-    """A nested ``<svg>`` as a ``<g>`` with its viewport transform (svgelements would let
-    its ``x``/``y`` leak into its children's). Percentages are of the root viewBox."""
-    box = [float(v) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
-    size = box[2:4] if len(box) == 4 else [100.0, 100.0]
-
-    def length(key: str, default: str, whole: float) -> float:
-        text = el.attrib.pop(key, default).strip()
-        if text.endswith("%"):
-            return _float(text[:-1], 100.0) / 100.0 * whole
-        return _float(se.Length(text).value(), 0.0)
-
-    x, y = length("x", "0", size[0]), length("y", "0", size[1])
-    width, height = length("width", "100%", size[0]), length("height", "100%", size[1])
-    viewbox = [float(v) for v in _SPLIT.split(el.attrib.pop("viewBox", "").strip()) if v]
-    aspect = el.attrib.pop("preserveAspectRatio", None)
-    transform = f"translate({x!r} {y!r})"
-    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
-        transform = se.Viewbox.viewbox_transform(x, y, width, height, *viewbox, aspect)
-    if el.get("transform"):
-        transform = f"{el.get('transform')} {transform}"
-    el.set("transform", transform)
-    el.tag = el.tag[: -len("svg")] + "g"
-
-
-def _matrix(m) -> np.ndarray:
-    """A svgelements Matrix as a 3x3 numpy matrix (column vectors)."""
-    m = se.Matrix(m)
-    return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
-
-
-def _inverse_viewport(doc: se.SVG) -> np.ndarray:
-    """The inverse of the root's viewBox-to-viewport map (identity without a viewBox)."""
-    try:
-        vt = doc.viewbox_transform
-    except ZeroDivisionError:
-        vt = ""
-    m = _matrix(vt) if vt else np.eye(3)
-    if abs(np.linalg.det(m)) < 1e-300:
-        return np.eye(3)
-    return np.linalg.inv(m)
-
-
-def _colour_text(colour: se.Color) -> str:
-    r, g, b, a = colour.red, colour.green, colour.blue, colour.alpha
-    return f"#{r:02x}{g:02x}{b:02x}" if a == 255 else f"#{r:02x}{g:02x}{b:02x}{a:02x}"
 
 
 # -- svgelements tree -----------------------------------------------------------------
@@ -365,7 +182,7 @@ class _Reader:
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
         sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role)
-        opacity = _float(attrs.get("opacity"), 1.0)
+        opacity = number_or(attrs.get("opacity"), 1.0)
         sub.opacity *= min(max(opacity, 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
@@ -431,8 +248,8 @@ class _Reader:
                 raise InputError(str(e), self.where) from None
         else:
             with np.errstate(all="ignore"):
-                subpaths = _segments_to_subpaths(node.segments(transformed=False))
-        m = self.inverse_viewport @ _matrix(node.transform)
+                subpaths = segments_to_subpaths(node.segments(transformed=False))
+        m = self.inverse_viewport @ matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
         with np.errstate(all="ignore"):
@@ -454,10 +271,10 @@ class _Reader:
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
             if "non-scaling-stroke" in effect:
-                width, mode = _float(node.stroke_width, 1.0), "hairline"
+                width, mode = number_or(node.stroke_width, 1.0), "hairline"
             else:
                 det = abs(np.linalg.det(self.inverse_viewport))
-                width = _float(node.implicit_stroke_width, 1.0) * math.sqrt(det)
+                width = number_or(node.implicit_stroke_width, 1.0) * math.sqrt(det)
             if not width > 0:
                 stroke = None
             dash = str(values.get("stroke-dasharray", "none")).strip()
@@ -482,12 +299,12 @@ class _Reader:
             stroke_mode=mode,
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
-            stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
+            stroke_miterlimit=max(number_or(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
         )
 
     def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:
         raw = "" if raw is None else str(raw).strip()
-        m = _URL.match(raw)
+        m = URL.match(raw)
         if m is not None:
             server = m.group(1)
             kind, flat = self.gradients.get(server, ("", None))
@@ -497,9 +314,9 @@ class _Reader:
                 colour = se.Color(flat or FALLBACK_COLOUR)
             if colour.value is None:
                 return None
-            alpha = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
+            alpha = colour.opacity * min(max(number_or(opacity, 1.0), 0.0), 1.0)
             colour.opacity = alpha
-            text = _colour_text(colour)
+            text = colour_text(colour)
             if kind:
                 self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
                           f"{text}")
@@ -510,8 +327,8 @@ class _Reader:
             colour = se.Color(raw)
         if colour is None or colour.value is None:
             return None
-        colour.opacity = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
-        return _colour_text(colour)
+        colour.opacity = colour.opacity * min(max(number_or(opacity, 1.0), 0.0), 1.0)
+        return colour_text(colour)
 
     # -- the stroke --
     def guide(self, role: str) -> np.ndarray | None:
@@ -594,19 +411,11 @@ def _role(attrs: dict) -> str | None:
     return None
 
 
-def _float(value, default: float) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        return default
-    return out if math.isfinite(out) else default
-
-
 def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
     text = text.strip()
     f = {"start": 0.0, "end": 1.0, "middle": 0.5}.get(text.lower())
     if f is None:
-        parts = [p for p in _SPLIT.split(text) if p]
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
         try:
             nums = [float(p) for p in parts]
         except ValueError:
@@ -625,80 +434,3 @@ def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
 # -- svgelements segments ----------------------------------------------------------------
 
 
-def _segments_to_subpaths(segments) -> tuple[Subpath, ...]:
-    """svgelements path segments (untransformed) as our subpaths, arcs as cubics."""
-    out: list[Subpath] = []
-    start = cur = None
-    kinds: list[np.ndarray] = []
-    ctrl: list[np.ndarray] = []
-
-    def finish(closed: bool) -> None:
-        if start is not None:
-            k = np.concatenate(kinds) if kinds else np.zeros(0, np.int8)
-            c = np.concatenate(ctrl) if ctrl else np.zeros((0, 3, 2))
-            out.append(Subpath(start, k, c, closed))
-
-    for seg in segments:
-        if isinstance(seg, se.Move):
-            finish(False)
-            start = cur = _pt(seg.end)
-            kinds, ctrl = [], []
-            continue
-        if start is None:
-            start = cur = _pt(seg.start)
-        if isinstance(seg, se.Close):
-            if not np.array_equal(cur, start):
-                kinds.append(np.array([LINE], np.int8))
-                ctrl.append(line_ctrl(cur[None], start[None]))
-            finish(True)
-            cur, start, kinds, ctrl = start, None, [], []
-            continue
-        end = _pt(seg.end)
-        if isinstance(seg, se.Line):
-            k, c = np.array([LINE], np.int8), line_ctrl(cur[None], end[None])
-        elif isinstance(seg, se.QuadraticBezier):
-            q = _pt(seg.control)
-            c = np.array([[cur + 2 / 3 * (q - cur), end + 2 / 3 * (q - end), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.CubicBezier):
-            c = np.array([[_pt(seg.control1), _pt(seg.control2), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.Arc):
-            k, c = _arc(cur, end, seg)
-        else:
-            continue
-        kinds.append(k)
-        ctrl.append(c)
-        cur = end
-    finish(False)
-    return tuple(out)
-
-
-def _pt(p) -> np.ndarray:
-    return np.array([float(p[0]), float(p[1])])
-
-
-def _arc(start: np.ndarray, end: np.ndarray, arc: se.Arc) -> tuple[np.ndarray, np.ndarray]:
-    """An svgelements arc ``centre + cos t·A + sin t·B`` (A, B: centre to prx, pry) as cubics.
-
-    The standard circular-arc cubic pieces mapped through ``[A B]`` (an affine
-    map, exact on control points); pieces as :func:`arc_piece_counts`.
-    """
-    centre = _pt(arc.center)
-    basis = np.column_stack([_pt(arc.prx) - centre, _pt(arc.pry) - centre])
-    sweep = float(arc.sweep)
-    if abs(np.linalg.det(basis)) < 1e-300 or sweep == 0:
-        return np.array([LINE], np.int8), line_ctrl(start[None], end[None])
-    u = np.linalg.solve(basis, start - centre)
-    t0 = math.atan2(u[1], u[0])
-    n = int(arc_piece_counts(sweep))
-    step = sweep / n
-    k = 4.0 / 3.0 * math.tan(step / 4.0)
-    a = t0 + step * np.arange(n)
-    b = a + step
-    p1 = np.column_stack([np.cos(b), np.sin(b)])
-    c1 = np.column_stack([np.cos(a), np.sin(a)]) + k * np.column_stack([-np.sin(a), np.cos(a)])
-    c2 = p1 - k * np.column_stack([-np.sin(b), np.cos(b)])
-    pts = np.stack([c1, c2, p1], axis=1) @ basis.T + centre
-    pts[-1, 2] = end
-    return np.full(n, CUBIC, np.int8), pts

@@ -15,7 +15,8 @@ from importlib import resources
 
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.io.svg_import import parse_svg_stroke, svg_metadata
+from skeletal.io.svg_import import parse_svg_stroke
+from skeletal.io.svg_xml import svg_metadata
 from skeletal.model.stroke import Stroke
 
 SUFFIX = ".svg"
