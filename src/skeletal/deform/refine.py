@@ -9,6 +9,7 @@ path vertex), then halved until the mapped midpoint of each piece lies within
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,27 +39,62 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     apply); ``partitions`` are sorted arc lengths. Rings with
     ``ring_refine[r] == False`` (dots) are mapped vertex by vertex.
     """
-    n = len(pts)
-    if n == 0:
+    if len(pts) == 0:
         return np.zeros((0, 2)), np.asarray(ring_offsets)
+    edges = _edges(len(pts), ring_offsets, ring_closed, ring_refine)
+    a, b = pts[edges.e], pts[edges.nxt[edges.e]]
+    mapped = mapping(pts)
+    xa, xb = split_x(a), split_x(b)
+    rep, tcut = partition_cuts(xa, xb, partitions)
+    if pieces is not None:
+        frep, ft = fixed_cuts(xa, xb, pieces, length)
+        rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
+    start = _first_pieces(edges, a, b, mapped, mapping, rep, tcut)
+    pe, t, q = _halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
+    # refined edge points, plus vertices that start no edge, in ring order
+    lone = np.flatnonzero(~edges.has_edge)
+    vert = np.concatenate([edges.e[pe], lone])
+    qq = np.concatenate([q, mapped[lone]])[_order(vert, np.concatenate([t, np.zeros(len(lone))]))]
+    counts = np.bincount(edges.ring[vert], minlength=len(ring_offsets) - 1)
+    return qq, np.concatenate([[0], np.cumsum(counts)])
+
+
+class _Edges(NamedTuple):
+    """Every vertex's ``ring`` and next vertex ``nxt``; ``has_edge`` marks the vertices
+    that start an edge (not the last of an open ring, not dots), ``e`` their indices."""
+
+    ring: np.ndarray
+    nxt: np.ndarray
+    has_edge: np.ndarray
+    e: np.ndarray
+
+
+def _edges(n: int, ring_offsets, ring_closed, ring_refine) -> _Edges:
     sizes = np.diff(ring_offsets)
     ring = np.repeat(np.arange(len(sizes)), sizes)
     start = ring_offsets[:-1][ring]
     nxt = np.arange(n) + 1
     last = nxt == ring_offsets[1:][ring]
     nxt[last] = start[last]
-    # Every vertex starts an edge; the last vertex of an open ring (and dots) start none.
     has_edge = ring_refine[ring] & ~(last & ~ring_closed[ring]) & (sizes[ring] > 1)
-    e = np.flatnonzero(has_edge)
-    a, b = pts[e], pts[nxt[e]]
-    mapped = mapping(pts)
+    return _Edges(ring, nxt, has_edge, np.flatnonzero(has_edge))
 
-    # 1. partition boundaries crossed by each edge
-    rep, tcut = partition_cuts(split_x(a), split_x(b), partitions)
-    if pieces is not None:
-        frep, ft = fixed_cuts(split_x(a), split_x(b), pieces, length)
-        rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
-    # pieces: sorted breakpoints per edge including 0 and 1
+
+class _Pieces(NamedTuple):
+    """Pieces ``t0..t1`` of edges ``pe`` (fractions along the edge) with their mapped
+    ends ``q0``, ``q1``, sorted by edge and fraction."""
+
+    pe: np.ndarray
+    t0: np.ndarray
+    t1: np.ndarray
+    q0: np.ndarray
+    q1: np.ndarray
+
+
+def _first_pieces(edges: _Edges, a, b, mapped, mapping, rep, tcut) -> _Pieces:
+    """The edges cut at the fractions ``tcut`` of edges ``rep`` (partition boundaries,
+    fixed cuts); repeated cuts are dropped, the first piece of an edge always kept."""
+    e = edges.e
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
     tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
     order = _order(edge_id, tval)
@@ -66,38 +102,36 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     same = edge_id[1:] == edge_id[:-1]
     pe, t0, t1 = edge_id[:-1][same], tval[:-1][same], tval[1:][same]
     if len(pe):
-        ok = t1 > t0
         first = np.ones(len(pe), bool)
         first[1:] = pe[1:] != pe[:-1]
-        keep = ok | first
+        keep = (t1 > t0) | first
         pe, t0, t1 = pe[keep], t0[keep], t1[keep]
-
-    def at(edges, t):
-        return a[edges] + t[:, None] * (b[edges] - a[edges])
-
     q0 = np.where((t0 == 0)[:, None], mapped[e[pe]], 0.0)
     inner = t0 > 0
     if inner.any():
-        q0[inner] = mapping(at(pe[inner], t0[inner]))
+        q0[inner] = mapping(_at(a, b, pe[inner], t0[inner]))
     q1 = np.empty_like(q0)
     if len(pe):
         q1[:-1] = q0[1:]
         lastp = np.ones(len(pe), bool)
         lastp[:-1] = pe[1:] != pe[:-1]
-        q1[lastp] = mapped[nxt[e[pe[lastp]]]]
+        q1[lastp] = mapped[edges.nxt[e[pe[lastp]]]]
+    return _Pieces(pe, t0, t1, q0, q1)
 
-    # 2. halve until the mapped midpoint is within tolerance of the chord
-    out_e, out_t, out_q = [pe], [t0], [q0]
-    cur = (pe, t0, t1, q0, q1)
-    total = len(pe)
-    for _ in range(0 if pieces is not None else MAX_DEPTH):
+
+def _halved(cur: _Pieces, a, b, mapping, tolerance: float, depth: int):
+    """Pieces halved (up to ``depth`` times) until every mapped midpoint is within
+    ``tolerance`` of the mapped chord; returns the edge, fraction and mapped point of
+    every piece start, unsorted."""
+    out_e, out_t, out_q = [cur.pe], [cur.t0], [cur.q0]
+    total = len(cur.pe)
+    for _ in range(depth):
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
             break
         tm = 0.5 * (c0 + c1)
-        qm = mapping(at(ce, tm))
-        err = np.hypot(*(qm - 0.5 * (cq0 + cq1)).T)
-        bad = err > tolerance
+        qm = mapping(_at(a, b, ce, tm))
+        bad = np.hypot(*(qm - 0.5 * (cq0 + cq1)).T) > tolerance
         if not bad.any():
             break
         total += int(bad.sum())
@@ -108,21 +142,14 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
         out_e.append(ce[bad])
         out_t.append(tm[bad])
         out_q.append(qm[bad])
-        cur = (np.concatenate([ce[bad], ce[bad]]), np.concatenate([c0[bad], tm[bad]]),
-               np.concatenate([tm[bad], c1[bad]]), np.concatenate([cq0[bad], qm[bad]]),
-               np.concatenate([qm[bad], cq1[bad]]))
+        cur = _Pieces(np.concatenate([ce[bad], ce[bad]]), np.concatenate([c0[bad], tm[bad]]),
+                      np.concatenate([tm[bad], c1[bad]]), np.concatenate([cq0[bad], qm[bad]]),
+                      np.concatenate([qm[bad], cq1[bad]]))
+    return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
 
-    # 3. assemble: refined edge points, plus vertices that start no edge
-    fe = np.concatenate(out_e)
-    ft = np.concatenate(out_t)
-    fq = np.concatenate(out_q)
-    lone = np.flatnonzero(~has_edge)
-    vert = np.concatenate([e[fe], lone])
-    tt = np.concatenate([ft, np.zeros(len(lone))])
-    qq = np.concatenate([fq, mapped[lone]])
-    qq = qq[_order(vert, tt)]
-    counts = np.bincount(ring[vert], minlength=len(sizes))
-    return qq, np.concatenate([[0], np.cumsum(counts)])
+
+def _at(a: np.ndarray, b: np.ndarray, edges: np.ndarray, t: np.ndarray) -> np.ndarray:
+    return a[edges] + t[:, None] * (b[edges] - a[edges])
 
 
 def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,

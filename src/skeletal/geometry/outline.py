@@ -12,6 +12,7 @@ the exact stroke and misses at most ``tolerance`` (units of the points).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -63,40 +64,93 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
     if len(p) == 1:
         return _dot(p[0], h, cap, step)
 
+    seg = _segments(p, closed)
+    return _rings(seg, _joins(seg, h, tol, join, miterlimit, None if corners is None else flags),
+                  h, cap, step)
+
+
+class _Segments(NamedTuple):
+    """The polyline's segments ``A[i] → B[i]``: unit tangents ``T``, left normals ``n``,
+    the next segment's ``T1``, ``n1``, and the turn at ``B`` (its cross product with the
+    next tangent, cosine and unsigned angle in radians)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    T: np.ndarray
+    n: np.ndarray
+    T1: np.ndarray
+    n1: np.ndarray
+    cross: np.ndarray
+    cos_turn: np.ndarray
+    turn: np.ndarray
+    closed: bool
+
+
+def _segments(p: np.ndarray, closed: bool) -> _Segments:
     A = p
     B = np.roll(p, -1, axis=0)
     if not closed:
         A, B = A[:-1], B[:-1]
-    nseg = len(A)
     T = B - A
     T /= np.linalg.norm(T, axis=1)[:, None]
     n = np.stack([-T[:, 1], T[:, 0]], axis=1)
-    nxt = (np.arange(nseg) + 1) % nseg
+    nxt = (np.arange(len(A)) + 1) % len(A)
     T1, n1 = T[nxt], n[nxt]
     cross = T[:, 0] * T1[:, 1] - T[:, 1] * T1[:, 0]
     cos_turn = np.sum(T * T1, axis=1)
-    turn = np.arctan2(np.abs(cross), cos_turn)
-    has_join = np.ones(nseg, bool) if closed else np.arange(nseg) < nseg - 1
-    has_join &= h * turn > _NEGLIGIBLE * tol
-    reversal = has_join & (h * (np.pi - turn) <= _NEGLIGIBLE * tol)
-    left = has_join & ~reversal & (cross > 0)
-    right = has_join & ~reversal & (cross < 0)
-    is_round = np.full(nseg, join == "round")
-    if corners is not None:
-        is_round |= ~flags[nxt]
-    mitre = (join == Joint.MITRE) & ~is_round & (np.cos(0.5 * turn) * miterlimit >= 1.0)
+    return _Segments(A, B, T, n, T1, n1, cross, cos_turn, np.arctan2(np.abs(cross), cos_turn),
+                     closed)
+
+
+class _Joins(NamedTuple):
+    """Per segment, the join piece at its end vertex and the caps of an open line."""
+
+    left: np.ndarray  # turns left (outer side on the right)
+    right: np.ndarray
+    reversal: np.ndarray  # turns back by π: a half disc (round) or nothing
+    mitre: np.ndarray
+    round_join: np.ndarray
+    start_cap: np.ndarray
+    end_cap: np.ndarray
+
+
+def _joins(seg: _Segments, h: float, tol: float, join: Joint, miterlimit: float,
+           corner_flags: np.ndarray | None) -> _Joins:
+    """Which join each vertex gets: none where the turn is negligible (below
+    ``_NEGLIGIBLE·tol`` at half width ``h``), a mitre while ``1/cos(turn/2)`` stays
+    within ``miterlimit`` (else a bevel), round for round joins and for vertices
+    that ``corner_flags`` marks smooth."""
+    nseg = len(seg.A)
+    nxt = (np.arange(nseg) + 1) % nseg
+    has_join = np.ones(nseg, bool) if seg.closed else np.arange(nseg) < nseg - 1
+    has_join &= h * seg.turn > _NEGLIGIBLE * tol
+    reversal = has_join & (h * (np.pi - seg.turn) <= _NEGLIGIBLE * tol)
+    left = has_join & ~reversal & (seg.cross > 0)
+    right = has_join & ~reversal & (seg.cross < 0)
+    is_round = np.full(nseg, join == Joint.ROUND)
+    if corner_flags is not None:
+        is_round |= ~corner_flags[nxt]
+    mitre = (join == Joint.MITRE) & ~is_round & (np.cos(0.5 * seg.turn) * miterlimit >= 1.0)
     mitre &= left | right
-    round_join = is_round & has_join
     start_cap = np.zeros(nseg, bool)
     end_cap = np.zeros(nseg, bool)
-    if not closed:
+    if not seg.closed:
         start_cap[0] = True
         end_cap[-1] = True
+    return _Joins(left, right, reversal, mitre, is_round & has_join, start_cap, end_cap)
 
-    ext_a = np.where(start_cap[:, None] & (cap == "square"), -h * T, 0.0)
-    ext_b = np.where(end_cap[:, None] & (cap == "square"), h * T, 0.0)
+
+def _rings(seg: _Segments, joins: _Joins, h: float, cap: Cap, step: float) -> list[np.ndarray]:
+    """One ring per segment: its rectangle, join piece and caps, laid out slot by slot
+    (round parts as arcs of chord angle at most ``step``)."""
+    A, B, T, n, n1 = seg.A, seg.B, seg.T, seg.n, seg.n1
+    left, right, mitre, round_join = joins.left, joins.right, joins.mitre, joins.round_join
+    start_cap, end_cap = joins.start_cap, joins.end_cap
+    nseg = len(A)
+    ext_a = np.where(start_cap[:, None] & (cap == Cap.SQUARE), -h * T, 0.0)
+    ext_b = np.where(end_cap[:, None] & (cap == Cap.SQUARE), h * T, 0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        tip = h * (n + n1) / (1.0 + cos_turn)[:, None]  # mitre tip offset from the vertex
+        tip = h * (n + n1) / (1.0 + seg.cos_turn)[:, None]  # mitre tip offset from the vertex
     every = np.ones(nseg, bool)
     # single points: (slot, mask, point)
     fixed = [(_A_RIGHT, every, A - h * n + ext_a),
@@ -110,11 +164,11 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
              (_A_LEFT, every, A + h * n + ext_a)]
     # arc interiors: (slot, mask, centre, first unit radius, counter-clockwise sweep)
     half = np.full(nseg, np.pi)
-    arcs = [(_ARC_RIGHT, round_join & left, B, -n, turn),
-            (_ARC_RIGHT, round_join & reversal, B, -n, half),
-            (_ARC_RIGHT, end_cap & (cap == "round"), B, -n, half),
-            (_ARC_LEFT, round_join & right, B, n1, turn),
-            (_ARC_START, start_cap & (cap == "round"), A, n, half)]
+    arcs = [(_ARC_RIGHT, round_join & left, B, -n, seg.turn),
+            (_ARC_RIGHT, round_join & joins.reversal, B, -n, half),
+            (_ARC_RIGHT, end_cap & (cap == Cap.ROUND), B, -n, half),
+            (_ARC_LEFT, round_join & right, B, n1, seg.turn),
+            (_ARC_START, start_cap & (cap == Cap.ROUND), A, n, half)]
     # the entries sharing a slot exclude each other, so each slot has one source per ring
     counts = np.zeros((nseg, 10), np.int64)
     for slot, mask, _ in fixed:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import NamedTuple
 
 import numpy as np
 
@@ -308,9 +309,42 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     same = np.all(p0 == p1, axis=1)
     line = ~same & ((rx == 0) | (ry == 0))
     arc = ~same & ~line
-    cos, sin = np.cos(phi[arc]), np.sin(phi[arc])
-    a0, a1 = p0[arc], p1[arc]
-    rxa, rya = rx[arc], ry[arc]
+    e = _centre_form(p0[arc], p1[arc], rx[arc], ry[arc], phi[arc], large_arc[arc], sweep[arc])
+    pieces = arc_piece_counts(e.dtheta)
+    counts = np.zeros(len(p0), np.int64)
+    counts[line] = 1
+    counts[arc] = pieces
+    offsets = np.cumsum(counts) - counts
+    kinds = np.full(int(counts.sum()), CUBIC, np.int8)
+    ctrl = np.empty((len(kinds), 3, 2))
+    kinds[offsets[line]] = LINE
+    ctrl[offsets[line]] = line_ctrl(p0[line], p1[line])
+    which = np.repeat(np.arange(len(pieces)), pieces)
+    j = np.arange(len(which)) - (np.cumsum(pieces) - pieces)[which]
+    ctrl[offsets[arc][which] + j] = _arc_cubics(e, p0[arc], p1[arc], pieces)
+    kinds[offsets[arc][e.flat]] = LINE
+    return kinds, ctrl
+
+
+class _CentreForm(NamedTuple):
+    """Arcs in centre form (SVG F.6.5): rotation ``cos``/``sin``, radii ``rx``, ``ry``
+    (scaled up where too small, F.6.6), centre ``cx``, ``cy``, start angle ``theta1``
+    and signed sweep ``dtheta`` (radians; 0 for ``flat`` and ``bad`` arcs)."""
+
+    cos: np.ndarray
+    sin: np.ndarray
+    rx: np.ndarray
+    ry: np.ndarray
+    cx: np.ndarray
+    cy: np.ndarray
+    theta1: np.ndarray
+    dtheta: np.ndarray
+    flat: np.ndarray  # a chord below the radii's precision: drawn as its chord
+    bad: np.ndarray  # not finite: reported by the caller as out of range
+
+
+def _centre_form(a0, a1, rxa, rya, phi, large_arc, sw) -> _CentreForm:
+    cos, sin = np.cos(phi), np.sin(phi)
     # F.6.5 step 1: the half chord in the ellipse's axes
     hx, hy = (a0[:, 0] - a1[:, 0]) / 2.0, (a0[:, 1] - a1[:, 1]) / 2.0
     x1, y1 = cos * hx + sin * hy, -sin * hx + cos * hy
@@ -323,7 +357,7 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     # is 1/Λ - 1; in this form every intermediate stays bounded by the radii.
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         coef = np.sqrt(np.maximum((1.0 - root) * (1.0 + root), 0.0)) / root
-    coef *= np.where(large_arc[arc] != sweep[arc], 1.0, -1.0)
+    coef *= np.where(large_arc != sw, 1.0, -1.0)
     cxp, cyp = coef * b * rxa, -coef * a * rya
     cx = cos * cxp - sin * cyp + (a0[:, 0] + a1[:, 0]) / 2.0
     cy = sin * cxp + cos * cyp + (a0[:, 1] + a1[:, 1]) / 2.0
@@ -332,40 +366,33 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     vx, vy = -a - coef * b, -b + coef * a
     theta1 = np.arctan2(uy, ux)
     dtheta = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
-    sw = sweep[arc]
     dtheta = np.where(~sw & (dtheta > 0), dtheta - 2.0 * np.pi, dtheta)
     dtheta = np.where(sw & (dtheta < 0), dtheta + 2.0 * np.pi, dtheta)
-    # a chord below the radii's precision (root underflows): the minor arc is its chord
-    flat = (root == 0) & ~large_arc[arc]
+    flat = (root == 0) & ~large_arc
     bad = ~(np.isfinite(dtheta) & np.isfinite(cx) & np.isfinite(cy)
             & np.isfinite(rxa) & np.isfinite(rya)) & ~flat
     dtheta[bad | flat] = 0.0
+    return _CentreForm(cos, sin, rxa, rya, cx, cy, theta1, dtheta, flat, bad)
 
-    pieces = arc_piece_counts(dtheta)
-    counts = np.zeros(len(p0), np.int64)
-    counts[line] = 1
-    counts[arc] = pieces
-    offsets = np.cumsum(counts) - counts
-    kinds = np.full(int(counts.sum()), CUBIC, np.int8)
-    ctrl = np.empty((len(kinds), 3, 2))
-    kinds[offsets[line]] = LINE
-    ctrl[offsets[line]] = line_ctrl(p0[line], p1[line])
 
+def _arc_cubics(e: _CentreForm, a0, a1, pieces) -> np.ndarray:
+    """Control points ``(n, 3, 2)`` of the cubic pieces of every arc, in order; each arc
+    ends exactly at its ``a1``."""
     which = np.repeat(np.arange(len(pieces)), pieces)
     first = np.cumsum(pieces) - pieces
     j = np.arange(len(which)) - first[which]
-    step = (dtheta / pieces)[which]
-    b0 = theta1[which] + step * j
+    step = (e.dtheta / pieces)[which]
+    b0 = e.theta1[which] + step * j
     b1 = b0 + step
     k = (4.0 / 3.0) * np.tan(step / 4.0)
-    c, s = cos[which], sin[which]
-    rx_w, ry_w = rxa[which], rya[which]
+    c, s = e.cos[which], e.sin[which]
+    rx_w, ry_w = e.rx[which], e.ry[which]
 
     def page(vx, vy):  # a unit-circle vector through the ellipse's axes and rotation
         ex, ey = vx * rx_w, vy * ry_w
         return np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
 
-    ends = page(np.cos(b1), np.sin(b1)) + np.stack([cx, cy], axis=-1)[which]
+    ends = page(np.cos(b1), np.sin(b1)) + np.stack([e.cx, e.cy], axis=-1)[which]
     ends[first + pieces - 1] = a1
     starts = np.roll(ends, 1, axis=0)
     starts[first] = a0
@@ -373,8 +400,6 @@ def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray
     c1 = starts + k[:, None] * page(-np.sin(b0), np.cos(b0))
     c2 = ends - k[:, None] * page(-np.sin(b1), np.cos(b1))
     pts = np.stack([c1, c2, ends], axis=1)
-    pts[flat[which]] = line_ctrl(a0[flat], a1[flat])
-    pts[bad[which]] = np.nan  # reported by the caller as out of range
-    ctrl[offsets[arc][which] + j] = pts
-    kinds[offsets[arc][flat]] = LINE
-    return kinds, ctrl
+    pts[e.flat[which]] = line_ctrl(a0[e.flat], a1[e.flat])
+    pts[e.bad[which]] = np.nan  # reported by the caller as out of range
+    return pts
