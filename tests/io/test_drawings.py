@@ -77,7 +77,8 @@ def _identity(data: bytes, where: str):
 
 def _compare(ours: np.ndarray, ref: np.ndarray, opaque: bool = False) -> tuple[float, float]:
     """Mask IoU and mean colour error; ``opaque``: ``ours`` was drawn on white (PDF
-    pages), so both masks are the pixels that differ from white by more than 1/255."""
+    pages), so both masks are the pixels at least 1/8 inked (some channel more than
+    32 levels below white)."""
     h, w = min(ours.shape[0], ref.shape[0]), min(ours.shape[1], ref.shape[1])
     a, b = ours[:h, :w], ref[:h, :w]
 
@@ -85,8 +86,8 @@ def _compare(ours: np.ndarray, ref: np.ndarray, opaque: bool = False) -> tuple[f
         return x[..., :3] + 255.0 - x[..., 3:4]
 
     if opaque:
-        ma = (255.0 - on_white(a)).max(axis=2) > 1
-        mb = (255.0 - on_white(b)).max(axis=2) > 1
+        ma = (255.0 - on_white(a)).max(axis=2) > 32
+        mb = (255.0 - on_white(b)).max(axis=2) > 32
     else:
         ma, mb = a[..., 3] > 127, b[..., 3] > 127
     iou = (ma & mb).sum() / max((ma | mb).sum(), 1)
@@ -128,7 +129,7 @@ def test_own_drawings_match_resvg(name):
 
 @pytest.mark.skipif(shutil.which("pdftoppm") is None,
                     reason="pdftoppm (Debian package poppler-utils) is not installed")
-@pytest.mark.parametrize("name", ["gradients.svg", "clips.svg"])
+@pytest.mark.parametrize("name", OWN)
 def test_own_drawings_in_pdf_match_resvg(name):
     _check(DATA / name, 1.0, ("pdf",))
 

@@ -16,7 +16,7 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
-from skeletal.io.svg_gradients import local
+from skeletal.io.svg_xml import local_name
 
 _SPLIT = re.compile(r"[\s,]+")
 
@@ -37,7 +37,7 @@ def read_filter(el: ET.Element) -> FilterEffect:
     others: list[str] = []
     previous = None
     for child in el:
-        tag = local(child.tag)
+        tag = local_name(child.tag)
         if not tag.startswith("fe"):
             continue
         source = child.get("in")

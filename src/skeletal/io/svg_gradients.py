@@ -22,10 +22,10 @@ import numpy as np
 import svgelements as se
 
 from skeletal.errors import InputError
+from skeletal.io.svg_xml import XLINK_HREF, local_name, style_value
 from skeletal.model.colour import parse_colour
 from skeletal.model.paint import Gradient, svg_matrix
 
-XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
 _ATTRS = ("gradientUnits", "gradientTransform", "spreadMethod")
 _GEOMETRY = {
     "linear": (("x1", "0%"), ("y1", "0%"), ("x2", "100%"), ("y2", "0%")),
@@ -34,19 +34,6 @@ _GEOMETRY = {
 }
 _AXIS = {"x1": 0, "x2": 0, "cx": 0, "fx": 0, "y1": 1, "y2": 1, "cy": 1, "fy": 1, "r": 2, "fr": 2}
 _NUMBER = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(%?)\s*$")
-
-
-def local(tag) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
-
-
-def style_value(el: ET.Element, key: str) -> str | None:
-    """A presentation property from the ``style`` attribute, else the attribute."""
-    for item in el.get("style", "").split(";"):
-        k, sep, v = item.partition(":")
-        if sep and k.strip() == key:
-            return v.strip()
-    return el.get(key)
 
 
 class GradientTable:
@@ -59,14 +46,14 @@ class GradientTable:
 
     def kind(self, ident: str) -> str | None:
         """``"gradient"``, ``"pattern"`` or ``None`` (no such paint server)."""
-        tag = local(getattr(self.by_id.get(ident), "tag", ""))
+        tag = local_name(getattr(self.by_id.get(ident), "tag", ""))
         if tag in ("linearGradient", "radialGradient"):
             return "gradient"
         return "pattern" if tag == "pattern" else None
 
     def _chain(self, ident: str) -> list[ET.Element]:
         chain, el = [], self.by_id.get(ident)
-        while el is not None and el not in chain and local(el.tag).endswith("Gradient"):
+        while el is not None and el not in chain and local_name(el.tag).endswith("Gradient"):
             chain.append(el)
             href = el.get(XLINK_HREF) or el.get("href") or ""
             el = self.by_id.get(href[1:]) if href.startswith("#") else None
@@ -83,18 +70,18 @@ class GradientTable:
         chain = self._chain(ident)
         if not chain:
             return None
-        kind = "linear" if local(chain[0].tag) == "linearGradient" else "radial"
+        kind = "linear" if local_name(chain[0].tag) == "linearGradient" else "radial"
 
         def attr(name: str, same_kind: bool = False) -> str | None:
             for el in chain:
-                if same_kind and local(el.tag) != local(chain[0].tag):
+                if same_kind and local_name(el.tag) != local_name(chain[0].tag):
                     continue
                 if el.get(name) is not None:
                     return el.get(name)
             return None
 
-        stops = next(([s for s in el if local(s.tag) == "stop"] for el in chain
-                      if any(local(s.tag) == "stop" for s in el)), [])
+        stops = next(([s for s in el if local_name(s.tag) == "stop"] for el in chain
+                      if any(local_name(s.tag) == "stop" for s in el)), [])
         if not stops:
             return None
         user = (attr("gradientUnits") or "").strip() == "userSpaceOnUse"

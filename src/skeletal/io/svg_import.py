@@ -44,10 +44,7 @@ but a hidden backbone or thickness guide still counts.
 from __future__ import annotations
 
 import functools
-import io
 import math
-import re
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -56,14 +53,28 @@ import svgelements as se
 
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import InputError
-from skeletal.geometry.flatten import flatten
 from skeletal.geometry.path import LINE
 from skeletal.geometry.svgpath import parse_path
 from skeletal.io.svg_effects import read_filter
 from skeletal.io.svg_gradients import GradientTable
+from skeletal.io.svg_paths import bounding_box, inverse_viewport, length, matrix
 from skeletal.io.svg_shapes import shape_data
 from skeletal.io.svg_text import outline_texts
 from skeletal.io.svg_warnings import SVGImportWarning, WarningLog
+from skeletal.io.svg_xml import (
+    INKSCAPE_LABEL,
+    LIST_SEPARATOR,
+    MAX_ELEMENTS,
+    URL,
+    check_references,
+    local_name,
+    normal_colours,
+    number_or,
+    parse_xml,
+    svg_metadata,
+    svgelements_tree,
+    viewport_size,
+)
 from skeletal.model.colour import parse_colour, rgba_text
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.paint import Layer
@@ -73,23 +84,16 @@ from skeletal.model.style import Style
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
-#: Most elements a file may hold once every ``<use>`` is expanded.
-MAX_ELEMENTS = 100_000
 
-SVG_NS = "http://www.w3.org/2000/svg"
-XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
-INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
 ROLES = ("backbone", "thickness")
 
 _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
               "round": Joint.ROUND, "bevel": Joint.BEVEL}
 _LINECAPS = ("butt", "round", "square")
-_URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
-_SPLIT = re.compile(r"[\s,]+")
 
 
-__all__ = ["SVGImportWarning", "load_svg_stroke", "parse_svg_stroke", "parse_xml",
-           "svg_metadata"]
+__all__ = ["FALLBACK_COLOUR", "MAX_ELEMENTS", "SVGImportWarning", "load_svg_stroke",
+           "parse_svg_stroke", "parse_xml", "svg_metadata"]
 
 
 def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
@@ -125,14 +129,14 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     root = parse_xml(data, where)
     log = WarningLog(where)
     try:
-        _check_references(root, where)
+        check_references(root, where)
         changed = outline_texts(root, log)
-        changed = _normal_colours(root) or changed
-        gradients = GradientTable(root, _viewport_size(root))
+        changed = normal_colours(root) or changed
+        gradients = GradientTable(root, viewport_size(root))
         filters = {el.get("id"): el for el in root.iter()
-                   if _local(el.tag) == "filter" and el.get("id")}
-        doc = _svgelements(root, data, where, changed)
-        reader = _Reader(where, gradients, filters, _inverse_viewport(doc), log)
+                   if local_name(el.tag) == "filter" and el.get("id")}
+        doc = svgelements_tree(root, data, where, changed)
+        reader = _Reader(where, gradients, filters, inverse_viewport(doc), log)
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
@@ -142,213 +146,7 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
         log.emit()
 
 
-_COLOUR_KEYS = ("fill", "stroke", "stop-color", "color", "flood-color", "lighting-color")
-
-
-def _normal_colours(root: ET.Element) -> bool:
-    """Colour values in attributes and ``style`` rewritten as ``#rrggbb[aa]`` where
-    :func:`~skeletal.model.colour.parse_colour` reads them (svgelements drops elements
-    whose colours it cannot read, e.g. ``rgb(1.5, 2, 3)``); whether any changed."""
-    changed = False
-
-    def normal(value: str) -> str:
-        text = value.strip()
-        if not text or text.lower() in ("none", "currentcolor", "inherit") or "(" in text \
-                and text.lower().startswith("url"):
-            return value
-        try:
-            return rgba_text(parse_colour(text))
-        except InputError:
-            return value
-
-    for el in root.iter():
-        for key in _COLOUR_KEYS:
-            if key in el.attrib:
-                new = normal(el.attrib[key])
-                changed |= new != el.attrib[key]
-                el.attrib[key] = new
-        style = el.get("style")
-        if style and any(key in style for key in _COLOUR_KEYS):
-            items = []
-            for item in style.split(";"):
-                k, sep, v = item.partition(":")
-                if sep and k.strip() in _COLOUR_KEYS:
-                    item = f"{k}:{normal(v)}"
-                items.append(item)
-            new = ";".join(items)
-            changed |= new != style
-            el.set("style", new)
-    return changed
-
-
-def _viewport_size(root: ET.Element) -> tuple[float, float]:
-    """Width and height of the root viewBox (100 × 100 without one): what
-    user-space percentages refer to."""
-    box = [_float(v, 0.0) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
-    if len(box) == 4 and box[2] > 0 and box[3] > 0:
-        return box[2], box[3]
-    return 100.0, 100.0
-
-
-def parse_xml(data: bytes, where: str) -> ET.Element:
-    """The root ``<svg>`` element of ``data``; an ``InputError`` for malformed XML."""
-    try:
-        root = ET.fromstring(data)
-    except ET.ParseError as e:
-        line, column = e.position
-        message = str(e).split(":")[0]
-        raise InputError(f"malformed SVG: XML error at line {line}, column {column + 1}: "
-                         f"{message}", where) from None
-    if _local(root.tag) != "svg":
-        raise InputError(f"expected an <svg> root element, got <{_local(root.tag)}>", where)
-    return root
-
-
-def svg_metadata(data: bytes, where: str) -> tuple[str, str]:
-    """The ``(title, desc)`` texts of the root ``<svg>`` (empty strings if absent)."""
-    root = parse_xml(data, where)
-    found = {"title": "", "desc": ""}
-    for el in root:
-        tag = _local(el.tag)
-        if tag in found and not found[tag]:
-            found[tag] = " ".join("".join(el.itertext()).split())
-    return found["title"], found["desc"]
-
-
 # -- XML pass ------------------------------------------------------------------------
-
-
-def _local(tag) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
-
-
-def _style_value(el: ET.Element, key: str) -> str | None:
-    for item in el.get("style", "").split(";"):
-        k, sep, v = item.partition(":")
-        if sep and k.strip() == key:
-            return v.strip()
-    return el.get(key)
-
-
-def _check_references(root: ET.Element, where: str) -> None:
-    """``<use>`` references must not form cycles nor expand past :data:`MAX_ELEMENTS`."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    size: dict[int, int] = {}
-    active: set[int] = set()
-
-    def expanded(el: ET.Element) -> int:
-        key = id(el)
-        if key in size:
-            return size[key]
-        if key in active:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: <use> references form a cycle", where)
-        active.add(key)
-        total = 1 + sum(expanded(child) for child in el)
-        if _local(el.tag) == "use":
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            target = by_id.get(href[1:]) if href.startswith("#") else None
-            if target is not None:
-                total += expanded(target)
-        active.discard(key)
-        if total > MAX_ELEMENTS:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: expands to more than {MAX_ELEMENTS} elements "
-                             "through <use>", where)
-        size[key] = total
-        return total
-
-    expanded(root)
-
-
-def _svgelements(root: ET.Element, data: bytes, where: str, moved: bool = False) -> se.SVG:
-    """The svgelements tree. Elements that are only drawn where they are used
-    (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
-    symbols become groups: svgelements would draw them in place. Masks become
-    clip paths marked ``data-skeletal-mask`` (svgelements reads the content of
-    clip paths, with their styles, but not of masks)."""
-    parents = {c: p for p in root.iter() for c in p}
-    for el in list(root.iter()):
-        tag = _local(el.tag)
-        if tag not in ("symbol", "marker", "mask"):
-            continue
-        if tag == "mask":
-            el.tag = el.tag[: -len("mask")] + "clipPath"
-            el.set("data-skeletal-mask", "1")
-            moved = True
-        if tag == "symbol":
-            el.tag = el.tag[: -len("symbol")] + "g"
-            for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
-                el.attrib.pop(key, None)
-            moved = True
-        parent, up = parents[el], parents.get(el)
-        while up is not None and _local(up.tag) != "defs":
-            up = parents.get(up)
-        if up is None:
-            i = list(parent).index(el)
-            parent.remove(el)
-            defs = ET.Element(f"{{{SVG_NS}}}defs")
-            defs.append(el)
-            parent.insert(i, defs)
-            moved = True
-    for el in list(root.iter()):
-        if el is not root and _local(el.tag) == "svg":
-            _nested_svg_to_group(el, root)
-            moved = True
-    if moved:
-        data = ET.tostring(root)
-    try:
-        doc = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=True)
-    except (ValueError, KeyError, IndexError, TypeError, ZeroDivisionError, AttributeError,
-            ET.ParseError) as e:
-        raise InputError(f"cannot read the SVG (svgelements failed: {type(e).__name__}: {e}); "
-                         "check its transforms and attributes", where) from None
-    if not isinstance(doc, se.SVG):
-        raise InputError("expected an <svg> root element", where)
-    return doc
-
-
-def _nested_svg_to_group(el: ET.Element, root: ET.Element) -> None:
-    """A nested ``<svg>`` as a ``<g>`` with its viewport transform (svgelements would let
-    its ``x``/``y`` leak into its children's). Percentages are of the root viewBox."""
-    box = [float(v) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
-    size = box[2:4] if len(box) == 4 else [100.0, 100.0]
-
-    def length(key: str, default: str, whole: float) -> float:
-        text = el.attrib.pop(key, default).strip()
-        if text.endswith("%"):
-            return _float(text[:-1], 100.0) / 100.0 * whole
-        return _float(se.Length(text).value(), 0.0)
-
-    x, y = length("x", "0", size[0]), length("y", "0", size[1])
-    width, height = length("width", "100%", size[0]), length("height", "100%", size[1])
-    viewbox = [float(v) for v in _SPLIT.split(el.attrib.pop("viewBox", "").strip()) if v]
-    aspect = el.attrib.pop("preserveAspectRatio", None)
-    transform = f"translate({x!r} {y!r})"
-    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
-        transform = se.Viewbox.viewbox_transform(x, y, width, height, *viewbox, aspect)
-    if el.get("transform"):
-        transform = f"{el.get('transform')} {transform}"
-    el.set("transform", transform)
-    el.tag = el.tag[: -len("svg")] + "g"
-
-
-def _matrix(m) -> np.ndarray:
-    """A svgelements Matrix as a 3x3 numpy matrix (column vectors)."""
-    m = se.Matrix(m)
-    return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
-
-
-def _inverse_viewport(doc: se.SVG) -> np.ndarray:
-    """The inverse of the root's viewBox-to-viewport map (identity without a viewBox)."""
-    try:
-        vt = doc.viewbox_transform
-    except ZeroDivisionError:
-        vt = ""
-    m = _matrix(vt) if vt else np.eye(3)
-    if abs(np.linalg.det(m)) < 1e-300:
-        return np.eye(3)
-    return np.linalg.inv(m)
 
 
 # -- svgelements tree -----------------------------------------------------------------
@@ -409,7 +207,7 @@ class _Reader:
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
         sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.layers, ctx.content,
                        ctx.base)
-        opacity = min(max(_float(attrs.get("opacity"), 1.0), 0.0), 1.0)
+        opacity = min(max(number_or(attrs.get("opacity"), 1.0), 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
         role = _role(attrs)
@@ -438,7 +236,7 @@ class _Reader:
                 and not _fills_and_strokes(node):
             sub.opacity *= opacity  # one paint: the shape's own opacity composites it once
             return sub
-        to_def = self.inverse_viewport @ _matrix(node.transform)
+        to_def = self.inverse_viewport @ matrix(node.transform)
         scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
         if bbox_blur:
             self.warn("filter-units", "filter primitive units of the bounding box are read "
@@ -477,7 +275,7 @@ class _Reader:
             self.warn(f"{kind}-units", f"{units}=\"objectBoundingBox\" is not supported; the "
                       f"{kind} is left out", label)
             return
-        base = self.inverse_viewport @ _matrix(node.transform) @ self.inverse_viewport
+        base = self.inverse_viewport @ matrix(node.transform) @ self.inverse_viewport
         inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
         self.walk(target, inner)
 
@@ -532,7 +330,7 @@ class _Reader:
         except InputError as e:
             raise InputError(str(e), self.where) from None
         base = self.inverse_viewport if ctx is None or ctx.base is None else ctx.base
-        m = base @ _matrix(node.transform)
+        m = base @ matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
         subpaths = tuple(sp for sp in subpaths if sp.segment_count)
@@ -542,7 +340,7 @@ class _Reader:
                      for sp in out)
         if not finite:
             raise InputError(f"element {label}: coordinates are out of range", self.where)
-        return out, functools.cache(lambda: _bounding_box(subpaths)), m
+        return out, functools.cache(lambda: bounding_box(subpaths)), m
 
     def style(self, node: se.Shape, label: str, ctx: _Context, box=None,
               to_def: np.ndarray | None = None) -> Style:
@@ -559,9 +357,9 @@ class _Reader:
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
             if "non-scaling-stroke" in effect:
-                width, mode = _float(node.stroke_width, 1.0), "hairline"
+                width, mode = number_or(node.stroke_width, 1.0), "hairline"
             else:
-                width = _float(node.stroke_width, 1.0) * scale
+                width = number_or(node.stroke_width, 1.0) * scale
             if not width > 0:
                 stroke = None
         dash, offset = (), 0.0
@@ -585,7 +383,7 @@ class _Reader:
             stroke_mode=mode,
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
-            stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
+            stroke_miterlimit=max(number_or(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
             dash=dash,
             dash_offset=offset,
             layers=ctx.layers,
@@ -597,9 +395,9 @@ class _Reader:
         text = str(values.get("stroke-dasharray", "none")).strip()
         if text in ("none", "", "inherit"):
             return (), 0.0
-        parts = [p for p in _SPLIT.split(text) if p]
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
         try:
-            pattern = [_length(p) for p in parts]
+            pattern = [length(p) for p in parts]
         except ValueError:
             self.warn("dasharray", "an unreadable stroke-dasharray is drawn solid", label,
                       f"stroke-dasharray {text!r} is drawn solid")
@@ -607,7 +405,7 @@ class _Reader:
         if any(v < 0 for v in pattern) or sum(pattern) <= 0:
             return (), 0.0
         try:
-            offset = _length(str(values.get("stroke-dashoffset", "0")))
+            offset = length(str(values.get("stroke-dashoffset", "0")))
         except ValueError:
             offset = 0.0
         return tuple(v * scale for v in pattern), offset * scale
@@ -615,8 +413,8 @@ class _Reader:
     def paint(self, raw, opacity, label: str, what: str, current, box, to_def):
         """A fill or stroke: a colour string, a gradient or ``None``."""
         raw = "" if raw is None else str(raw).strip()
-        alpha = min(max(_float(opacity, 1.0), 0.0), 1.0)
-        m = _URL.match(raw)
+        alpha = min(max(number_or(opacity, 1.0), 0.0), 1.0)
+        m = URL.match(raw)
         if m is not None:
             server = m.group(1)
             kind = self.gradients.kind(server)
@@ -734,53 +532,15 @@ def _fills_and_strokes(node) -> bool:
 
 def _url(value) -> str | None:
     """The id in a ``url(#id)`` value, or ``None``."""
-    m = _URL.match(str(value or "").strip())
+    m = URL.match(str(value or "").strip())
     return m.group(1) if m else None
-
-
-def _length(text: str) -> float:
-    """A length (number with an optional absolute unit) in user units; ``ValueError``
-    for anything else (percentages included)."""
-    text = text.strip()
-    try:
-        value = float(text)
-    except ValueError:
-        if text.endswith("%"):
-            raise
-        try:
-            value = float(se.Length(text).value())
-        except (TypeError, ValueError):
-            raise ValueError(text) from None
-    if not math.isfinite(value):
-        raise ValueError(text)
-    return value
-
-
-def _bounding_box(subpaths) -> tuple[float, float, float, float] | None:
-    """The bounding box of curves (flattened to 1e-6 of their control box)."""
-    if not subpaths:
-        return None
-    ctrl = np.concatenate([np.vstack([sp.start[None], sp.ctrl.reshape(-1, 2)])
-                           for sp in subpaths])
-    size = float(np.max(ctrl.max(axis=0) - ctrl.min(axis=0)))
-    pts = np.concatenate([flatten(sp, max(size, 1e-12) * 1e-6)[0] for sp in subpaths])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
-
-
-def _float(value, default: float) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        return default
-    return out if math.isfinite(out) else default
 
 
 def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
     text = text.strip()
     f = {"start": 0.0, "end": 1.0, "middle": 0.5}.get(text.lower())
     if f is None:
-        parts = [p for p in _SPLIT.split(text) if p]
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
         try:
             nums = [float(p) for p in parts]
         except ValueError:

@@ -27,8 +27,8 @@ import numpy as np
 import svgelements as se
 
 from skeletal.geometry.path import LINE
-from skeletal.io.svg_gradients import local, style_value
 from skeletal.io.svg_warnings import WarningLog
+from skeletal.io.svg_xml import local_name, style_value
 from skeletal.io.text_outlines import BUNDLED_FAMILY, choose_font, text_run
 
 SVG_NS = "http://www.w3.org/2000/svg"
@@ -62,7 +62,7 @@ class _Layout:
 def outline_texts(root: ET.Element, log: WarningLog) -> bool:
     """Replace every ``<text>`` under ``root`` by outline paths; whether any was found."""
     parents = {c: p for p in root.iter() for c in p}
-    texts = [el for el in root.iter() if local(el.tag) == "text"]
+    texts = [el for el in root.iter() if local_name(el.tag) == "text"]
     for count, el in enumerate(texts, 1):
         label = repr(el.get("id")) if el.get("id") else f"<text> number {count} (without an id)"
         group = _outline(el, parents, log, label)
@@ -167,7 +167,7 @@ def _lay_out(el: ET.Element, out: ET.Element, layout: _Layout, parents: dict, lo
     if text:
         _add(layout, text, choice.path, size, spacing, anchor, out)
     for child in el:
-        tag = local(child.tag)
+        tag = local_name(child.tag)
         if tag in ("tspan", "textPath", "a"):
             if tag == "textPath":
                 log.add("textPath", "text on a path is laid out on a straight line", label)
