@@ -61,3 +61,14 @@ class LimitError(InputError):
 class InputFileError(InputError, OSError):
     """An input file that cannot be read, is not a regular file or is too large; ``where``
     is the file name. Also an ``OSError``, for callers that catch those."""
+def error_line(error: BaseException) -> str:
+    """One line that says what went wrong."""
+    if isinstance(error, ValidationError):
+        head = f"{error.source}: " if error.source else ""
+        problems = [f"{p or '/'}: {m}" for p, m in error.problems]
+        if len(problems) > 1:
+            head += f"{len(problems)} problems: "
+        return head + "; ".join(problems)
+    if isinstance(error, OSError) and error.filename is not None:
+        return f"{error.filename}: {error.strerror or error}"
+    return " ".join(str(error).split())
