@@ -53,7 +53,8 @@ __all__ = [
 def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     """One application drawn on the page (:func:`skeletal.deform.apply.apply`), recursive
     strokes included; ``evaluation`` (default: a fresh one) holds the memo."""
-    return _deform.apply(app, _evaluation(evaluation))
+    with work_budget(), np.errstate(all="ignore"):
+        return _deform.apply(app, _evaluation(evaluation))
 
 
 def picture(document: _document.Document, tolerance: float = TOLERANCE, *,
@@ -161,6 +162,11 @@ def load_stroke(source, name: str | None = None, *, backbone=None,
     a library or SVG stroke, in its file's user units; a JSON definition gives
     its own (``InputError`` at ``backbone``/``thickness``).
     """
+    with np.errstate(all="ignore"):
+        return _load_stroke(source, name, backbone, thickness)
+
+
+def _load_stroke(source, name, backbone, thickness) -> Stroke:
     overrides = {k: v for k, v in (("backbone", backbone), ("thickness", thickness))
                  if v is not None}
     if isinstance(source, str) and source.startswith(library.PREFIX):

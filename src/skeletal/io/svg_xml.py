@@ -41,6 +41,8 @@ def parse_xml(data: bytes, where: str) -> ET.Element:
         message = str(e).split(":")[0]
         raise InputError(f"malformed SVG: XML error at line {line}, column {column + 1}: "
                          f"{message}", where) from None
+    except (LookupError, ValueError) as e:  # an unknown encoding in the XML declaration
+        raise InputError(f"malformed SVG: {' '.join(str(e).split())}", where) from None
     if local_name(root.tag) != "svg":
         raise InputError(f"expected an <svg> root element, got <{local_name(root.tag)}>", where)
     return root

@@ -67,3 +67,20 @@ class ApplicationShape:
 
 
 Shape = PathShape | PointsShape | ImageShape | ApplicationShape
+
+
+def shape_numbers(shape) -> np.ndarray:
+    """Every coordinate and size of ``shape`` in one flat array (for magnitude checks)."""
+    if isinstance(shape, PathShape):
+        parts = [np.concatenate([sp.start.ravel(), sp.ctrl.ravel()]) for sp in shape.subpaths]
+        parts.append([shape.style.stroke_width])
+    elif isinstance(shape, PointsShape):
+        parts = [np.asarray(shape.points, float).ravel(), [shape.radius]]
+    elif isinstance(shape, ImageShape):
+        parts = [[shape.x, shape.y, shape.width, shape.height]]
+    else:
+        path = getattr(shape, "path", None)
+        parts = [np.concatenate([path.start.ravel(), path.ctrl.ravel()])] \
+            if hasattr(path, "ctrl") else []
+    return np.concatenate([np.asarray(p, float).ravel() for p in parts]) if parts \
+        else np.zeros(0)

@@ -10,9 +10,10 @@ import numpy as np
 
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.path_input import to_subpath
+from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE, check_magnitude
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
-from skeletal.model.shapes import ApplicationShape, Shape
+from skeletal.model.shapes import ApplicationShape, Shape, shape_numbers
 from skeletal.suggest import did_you_mean
 
 #: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
@@ -85,6 +86,9 @@ class Stroke:
         shapes = tuple(shapes)
         if not shapes:
             raise GeometryError("stroke has no flesh", "flesh")
+        check_magnitude(bb, "backbone", "the backbone")
+        for i, shape in enumerate(shapes):
+            check_magnitude(shape_numbers(shape), f"flesh/{i}", "the flesh item")
         anchors = tuple(anchors)
         if keyframes:
             shapes, anchors = _solve_keyframes(bb, shapes, anchors, keyframes)
@@ -110,7 +114,7 @@ class Stroke:
             if not extent > 0:
                 raise GeometryError("flesh has no lateral extent; give a thickness", "thickness")
             thickness = extent
-        if not (np.isfinite(thickness) and thickness > 0):
+        if not (np.isfinite(thickness) and MIN_SIZE <= thickness <= MAX_MAGNITUDE):
             raise GeometryError(f"thickness must be a positive number, got {thickness!r}",
                                 "thickness")
         object.__setattr__(stroke, "thickness", float(thickness))
