@@ -11,12 +11,14 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
-# (poppler-utils). Install what is missing (CI runs as root).
+# (poppler-utils); animated SVG is played in Chromium. Install what is missing (CI runs
+# as root).
 system-deps:
 	@missing=""; \
 	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
 	ldconfig -p | grep -q libGL.so.1 || missing="$$missing libgl1"; \
 	command -v pdftoppm >/dev/null || missing="$$missing poppler-utils"; \
+	command -v chromium >/dev/null || missing="$$missing chromium"; \
 	if [ -n "$$missing" ]; then \
 		if [ "$$(id -u)" = 0 ]; then apt-get update -qq && apt-get install -y -qq $$missing >/dev/null; \
 		else echo "please install:$$missing"; fi; fi

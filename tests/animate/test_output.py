@@ -87,16 +87,21 @@ def test_video_frames_match_static_frames(doc, tmp_path, ext, bound):
             assert _mean_error(got, rgb_frame(_static_png(doc, (k + 1) / FPS))) > 2 * error
 
 
-def _svg_at(root: ET.Element, k: int) -> str:
-    """The SMIL picture at keyTime k/n: each <animate> sets its values[k] (the spec's value
-    at a key time, for discrete and linear alike)."""
+def _svg_at(root: ET.Element, t: float) -> str:
+    """The picture of the SMIL animation at ``t`` seconds, sampled by the rules of SMIL
+    (SVG 1.1 §19.2.9): a discrete animation shows the value of the last key time at or
+    before the simple time; a linear one, at a key time, that key's value."""
     root = ET.fromstring(ET.tostring(root))
     for parent in list(root.iter()):
         for anim in [c for c in parent if c.tag == SVG + "animate"]:
-            times = anim.get("keyTimes").split(";")
-            assert float(times[k]) == pytest.approx(k / int(root.get("data-skeletal-frames", 0)
-                                                            or len(times)), abs=1e-9)
-            parent.set(anim.get("attributeName"), anim.get("values").split(";")[k])
+            times = [float(v) for v in anim.get("keyTimes").split(";")]
+            values = anim.get("values").split(";")
+            dur = float(anim.get("dur").rstrip("s"))
+            tau = (t % dur) / dur
+            i = max(j for j, kt in enumerate(times) if kt <= tau + 1e-12)
+            if anim.get("calcMode") == "linear":
+                assert times[i] == pytest.approx(tau, abs=1e-12), "sampled between keys"
+            parent.set(anim.get("attributeName"), values[i])
             parent.remove(anim)
     return ET.tostring(root, encoding="unicode")
 
@@ -117,7 +122,7 @@ def test_animated_svg_frames_match_static_frames(doc, tmp_path):
                for a in animations)
     for k in (0, 4, 9):
         want = rgb_frame(_static_png(doc, k / FPS))
-        assert _mean_error(_resvg(_svg_at(root, k)), want) <= 2 / 255
+        assert _mean_error(_resvg(_svg_at(root, k / FPS)), want) <= 2 / 255
 
 
 def test_animated_svg_switches_frames_when_shapes_come_and_go(doc, tmp_path):
@@ -132,7 +137,7 @@ def test_animated_svg_switches_frames_when_shapes_come_and_go(doc, tmp_path):
     groups = [g for g in root if g.tag == SVG + "g"]
     assert len(groups) == 10
     for k in (0, 6):
-        svg = _svg_at(root, k)
+        svg = _svg_at(root, k / FPS)
         svg = re.sub(r'<(\w+:)?g display="none".*?</(\w+:)?g>', "", svg, flags=re.S)
         want = rgb_frame(_static_png(doc, k / FPS))
         assert _mean_error(_resvg(svg), want) <= 2 / 255

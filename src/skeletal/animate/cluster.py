@@ -55,7 +55,8 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
                 client.close()
             return
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=50)
+                               dashboard_address=None, worker_dashboard_address=None,
+                               silence_logs=50)
         client = Client(cluster, set_as_default=False)
         try:
             yield client
@@ -64,19 +65,29 @@ def dask_client(workers: int | None = None, scheduler: str | None = None):
             cluster.close()
 
 
+def ordered_map(client, fn: Callable, items: list, shared=None) -> Iterator:
+    """``fn(shared, item)`` for every item, computed by the workers of ``client`` and
+    yielded in the order of ``items``; ``shared`` (e.g. a document) is sent to the
+    workers once. ``fn`` must be importable by the workers (a module-level function).
+    Any batch of independent pieces (frames, glyphs) can be spread this way."""
+    if not items:
+        return
+    common = client.scatter(shared, broadcast=True)
+    futures = [client.submit(fn, common, item, pure=False) for item in items]
+    try:
+        for future in futures:
+            yield future.result()
+    finally:
+        client.cancel(futures)
+
+
 def render_on(client, jobs: list[FrameJob]) -> Iterator[tuple[FrameJob, bytes]]:
     """Every job's bytes, in order, rendered by the workers of ``client``."""
     if not jobs:
         return
-    shared = client.scatter(jobs[0].animation, broadcast=True)
-    futures = [client.submit(_render_with, shared, replace(job, animation=None),
-                             key=f"skeletal-frame-{job.k}-{id(jobs)}", pure=False)
-               for job in jobs]
-    try:
-        for job, future in zip(jobs, futures, strict=True):
-            yield job, future.result()
-    finally:
-        client.cancel(futures)
+    light = [replace(job, animation=None) for job in jobs]  # the animation goes once
+    results = ordered_map(client, _render_with, light, jobs[0].animation)
+    yield from zip(jobs, results, strict=True)
 
 
 def _render_with(animation, job: FrameJob) -> bytes:

@@ -6,9 +6,9 @@ attribute that changes gets an ``<animate>`` with one value per frame at
 ``keyTimes`` ``k/n``: path data that keeps its commands in every frame
 interpolates linearly between frames (``calcMode="linear"``), everything else
 switches (``calcMode="discrete"``). Otherwise (shapes appear or vanish) every
-frame becomes a group shown only during its own ``1/fps`` seconds, with its
-ids prefixed ``fK-`` so they stay unique. Either way the picture at
-``t = k/fps`` is exactly frame ``k``; the animation repeats indefinitely.
+frame becomes a group shown only around its own time, with its ids prefixed
+``fK-`` so they stay unique. Either way the picture at ``t = k/fps`` is
+exactly frame ``k``; the animation repeats indefinitely.
 """
 
 from __future__ import annotations
@@ -38,16 +38,28 @@ def animated_svg(frames: list[str], fps: float) -> str:
 
 
 class _Timing:
+    """Key times of ``n`` frames in one loop of ``n / fps`` seconds.
+
+    Interpolated values sit at ``k/n`` (frame ``k`` exactly at ``t = k/fps``).
+    Switched values change half-way between frames (frame ``k`` from
+    ``(k - ½)/n`` to ``(k + ½)/n``, frame 0 again in the last half frame), so a
+    player whose clock rounds ``k/fps`` a little down still shows frame ``k``.
+    """
+
     def __init__(self, n: int, fps: float):
         self.n = n
         self.dur = f"{n / fps!r}s"
-        self.times = [format(k / n, ".12g") for k in range(n)]
 
     def attrs(self, name: str, values: list[str], mode: str) -> dict:
-        times = list(self.times)
+        n = self.n
         if mode == "linear":  # hold the last frame until the end of the loop
-            values, times = values + values[-1:], times + ["1"]
-        return {"attributeName": name, "values": ";".join(values), "keyTimes": ";".join(times),
+            times = [k / n for k in range(n)] + [1.0]
+            values = values + values[-1:]
+        else:
+            times = [0.0] + [(k - 0.5) / n for k in range(1, n)] + [(n - 0.5) / n]
+            values = values + values[:1]
+        return {"attributeName": name, "values": ";".join(values),
+                "keyTimes": ";".join(format(t, ".12g") for t in times),
                 "dur": self.dur, "calcMode": mode, "repeatCount": "indefinite"}
 
 
@@ -67,8 +79,6 @@ def _morph(roots: list[ET.Element], timing: _Timing) -> ET.Element:
                 continue
             mode = "linear" if name == "d" and _same_commands(values) else "discrete"
             ET.SubElement(element, f"{{{SVG_NS}}}animate", timing.attrs(name, values, mode))
-    if timing.n > 1:
-        base.set("data-skeletal-frames", str(timing.n))
     return base
 
 
