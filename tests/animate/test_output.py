@@ -210,6 +210,8 @@ def test_cli_errors_are_one_line_and_exit_2(doc, tmp_path, capsys):
     assert ".avi" in capsys.readouterr().err
     assert main(["animate", str(path), "-o", str(tmp_path / "a.gif"), "--from", "5"]) == 2
     assert "--from" in capsys.readouterr().err
+    assert main(["animate", str(path), "-o", str(tmp_path / "a.gif"), "--fps", "1e9"]) == 2
+    assert "more than 100000" in capsys.readouterr().err
     doc["items"][0]["animate"]["width"][1][1] = 0
     path.write_text(json.dumps(doc))
     assert main(["animate", str(path), "-o", str(tmp_path / "a.gif")]) == 2

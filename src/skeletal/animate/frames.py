@@ -88,7 +88,10 @@ def frame_jobs(animation: Animation, *, fps: float | None = None, start: float |
                stop: float | None = None, fmt: str = ".png", scale: float = 1.0,
                tolerance: float = 0.05) -> list[FrameJob]:
     """A job for every frame at ``fps`` (default the timeline's) with ``start <= t < stop``."""
-    frames = animation.timeline.frames(fps, start, stop)
+    try:
+        frames = animation.timeline.frames(fps, start, stop)
+    except ValueError as e:
+        raise InputError(str(e), "--fps") from None
     if not frames:
         raise InputError(f"expected at least one frame between --from and --to within the "
                          f"timeline (0 to {animation.timeline.duration:g} s)", "--from/--to")

@@ -30,18 +30,16 @@ class Timeline:
     def frames(self, fps: float | None = None, start: float | None = None,
                stop: float | None = None) -> list[tuple[int, float]]:
         """``(k, t)`` of every frame at ``fps`` (default the timeline's) with
-        ``start <= t < stop`` (defaults 0 and the duration)."""
+        ``start <= t < stop`` (defaults 0 and the duration). Raises ``ValueError``
+        past :data:`MAX_FRAMES` frames."""
         fps = self.fps if fps is None else fps
-        stop = self.duration if stop is None else min(stop, self.duration)
-        start = 0.0 if start is None else start
-        out = []
-        for k in range(frame_count(self.duration, fps)):
-            t = k / fps
-            if t >= stop - _COUNT_SLACK / fps:
-                break
-            if t >= start - _COUNT_SLACK / fps:
-                out.append((k, t))
-        return out
+        count = frame_count(self.duration, fps)
+        if count > MAX_FRAMES:
+            raise ValueError(f"{self.duration:g} s at {fps:g} fps is {count} frames, more "
+                             f"than {MAX_FRAMES}")
+        first = 0 if start is None else max(0, math.ceil(start * fps - _COUNT_SLACK))
+        end = count if stop is None else min(count, math.ceil(stop * fps - _COUNT_SLACK))
+        return [(k, k / fps) for k in range(first, end)]
 
 
 def frame_count(duration: float, fps: float) -> int:
