@@ -7,3 +7,7 @@ the public API, serially or on a Dask cluster
 GIF, MP4, WebM, animated SVG (:mod:`~skeletal.animate.svg_animation`) or a
 folder of numbered PNGs.
 """
+
+from skeletal.animate.render import animate
+
+__all__ = ["animate"]
