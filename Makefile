@@ -7,12 +7,12 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,fast]'
+	$(PY) -m pip install -q -e '.[test,fast,editor]'
 	touch $(STAMP)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
-# (poppler-utils); animated SVG is played in Chromium. Install what is missing (CI runs
-# as root).
+# (poppler-utils); the editor's browser tests and the animated-SVG tests drive
+# Debian's chromium. Install what is missing (CI runs as root).
 system-deps:
 	@missing=""; \
 	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
