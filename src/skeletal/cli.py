@@ -126,7 +126,20 @@ def _parser() -> argparse.ArgumentParser:
     _edit_parser(sub)
     _font_parser(sub)
     _animate_parser(sub)
+    _warning_options(parser, argparse.SUPPRESS)
+    for command in sub.choices.values():
+        _warning_options(command, argparse.SUPPRESS)
+    parser.set_defaults(quiet=False, verbose=False)
     return parser
+
+
+def _warning_options(parser: argparse.ArgumentParser, default) -> None:
+    """``--quiet`` / ``--verbose``, accepted before or after the subcommand."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("-q", "--quiet", action="store_true", default=default,
+                       help="print no warnings")
+    group.add_argument("-v", "--verbose", action="store_true", default=default,
+                       help="print every element of grouped warnings on its own line")
 
 
 # -- skeletal edit (the interactive editor, DESIGN §5) -----------------------------
@@ -283,6 +296,17 @@ def _gallery(args) -> None:
 
 
 
+def _print_warnings(caught, quiet: bool, verbose: bool) -> None:
+    """One ``skeletal: warning:`` line per warning (grouped SVG import warnings count
+    their elements); with ``verbose`` one per element; none with ``quiet``."""
+    if quiet:
+        return
+    for w in caught:
+        lines = getattr(w.message, "lines", None) if verbose else None
+        for line in lines or (str(w.message),):
+            print(f"skeletal: warning: {' '.join(str(line).split())}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line with ``argv`` (default ``sys.argv[1:]``); the exit status."""
     try:
@@ -290,8 +314,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             args.run(args)
-        for w in caught:
-            print(f"skeletal: warning: {' '.join(str(w.message).split())}", file=sys.stderr)
+        _print_warnings(caught, args.quiet, args.verbose)
     except SystemExit as e:  # --help
         return int(e.code or 0)
     except _UsageError as e:
