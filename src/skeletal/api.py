@@ -53,6 +53,8 @@ __all__ = [
 def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     """One application drawn on the page (:func:`skeletal.deform.apply.apply`), recursive
     strokes included; ``evaluation`` (default: a fresh one) holds the memo."""
+    if not isinstance(app, Application):
+        raise InputError(f"expected an Application, got {type(app).__name__}", "apply")
     with work_budget(), np.errstate(all="ignore"):
         return _deform.apply(app, _evaluation(evaluation))
 
@@ -162,6 +164,9 @@ def load_stroke(source, name: str | None = None, *, backbone=None,
     a library or SVG stroke, in its file's user units; a JSON definition gives
     its own (``InputError`` at ``backbone``/``thickness``).
     """
+    if not isinstance(source, str | os.PathLike | dict):
+        raise InputError(f"expected a file name, library:NAME or a dict, got "
+                         f"{type(source).__name__}", "load_stroke")
     with np.errstate(all="ignore"):
         return _load_stroke(source, name, backbone, thickness)
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.deform.bend import bend, naive, prepare
+from skeletal.deform.bend import naive, prepare
+from skeletal.deform.kernel import bend_many
 from skeletal.deform.refine import refine
 
 
@@ -28,8 +29,10 @@ def grid_cells(s: float, w: float, nx: int, ny: int):
     return rings.reshape(-1, 2), np.arange(0, 4 * len(x0) + 1, 4)
 
 
-def bend_rings(path, joint, coords, offsets, *, method=bend, mitre_limit=4.0, tolerance=0.01):
-    """Refine and bend closed straight-frame rings along a polyline path."""
+def bend_rings(path, joint, coords, offsets, *, method=bend_many, mitre_limit=4.0,
+               tolerance=0.01):
+    """Refine and bend closed straight-frame rings along a polyline path (by default with
+    the kernel the ``kernel`` fixture selects)."""
     bp = prepare(np.asarray(path, float), None, joint, mitre_limit)
     n = len(offsets) - 1
     rows = np.column_stack([coords, np.ones(len(coords))])

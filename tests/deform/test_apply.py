@@ -25,7 +25,7 @@ def hausdorff(a: np.ndarray, b: np.ndarray, closed=True) -> float:
     return LineString(a).hausdorff_distance(LineString(b))
 
 
-def test_identity_along_own_backbone():
+def test_identity_along_own_backbone(kernel):
     """At width == thickness along its own backbone, a stroke reproduces its flesh."""
     rng = np.random.default_rng(7)
     backbone = np.array([[10.0, 20.0], [110.0, 60.0]])

@@ -35,7 +35,7 @@ def random_polyline(rng: np.random.Generator, width: float, segments: int) -> np
 
 
 @pytest.mark.parametrize("joint", ["mitre", "bevel", "round"])
-def test_rectangle_equals_postscript_thick_stroke(joint):
+def test_rectangle_equals_postscript_thick_stroke(joint, kernel):
     """Paper's claim: a rectangular flesh bends into the thick stroke of the same joint."""
     rng = np.random.default_rng({"mitre": 1, "bevel": 2, "round": 3}[joint])
     worst = 1.0
@@ -65,7 +65,7 @@ SHARP_PATHS = {
 
 @pytest.mark.parametrize("joint", ["mitre", "bevel", "round"])
 @pytest.mark.parametrize("name", sorted(SHARP_PATHS))
-def test_no_cell_folds(name, joint):
+def test_no_cell_folds(name, joint, kernel):
     path = np.array(SHARP_PATHS[name], float)
     bp = prepare(path, None, joint, 4.0)
     cells, off = grid_cells(bp.length, 30, 160, 12)

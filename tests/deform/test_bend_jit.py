@@ -21,3 +21,43 @@ def test_same_as_numpy(joint):
     X = rng.uniform(-10, bp.length + 10, 50_000)
     Y = rng.uniform(-8, 8, 50_000)
     np.testing.assert_allclose(bend_jit(bp, X, Y), bend(bp, X, Y), rtol=0, atol=1e-9)
+
+
+def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
+    """The ``kernel`` fixture really switches: count calls of the compiled entry point."""
+    import skeletal.deform.bend_jit as jit
+    import skeletal.deform.kernel as dispatch
+
+    calls = []
+    real = jit.bend_jit
+    monkeypatch.setattr(jit, "bend_jit", lambda *a: calls.append(1) or real(*a))
+    dispatch._compiled.cache_clear()
+    bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
+    dispatch.bend_many(bp, np.array([1.0, 12.0]), np.array([0.5, -0.5]))
+    assert len(calls) == (1 if kernel == "numba" else 0)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_non_finite_input_is_refused_before_the_call(bad):
+    from skeletal.errors import GeometryError
+
+    bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "mitre", 4.0)
+    with pytest.raises(GeometryError, match="finite"):
+        bend_jit(bp, np.array([1.0, bad]), np.array([0.0, 0.0]))
+    with pytest.raises(GeometryError, match="as many"):
+        bend_jit(bp, np.array([1.0, 2.0]), np.array([0.0]))
+
+
+def test_huge_arc_lengths_stay_in_bounds():
+    """The loop clamps its bucket index before converting it: a point at 2⁶⁴ (which made
+    the float-to-int conversion wrap to a negative index) lands on the last segment."""
+    from skeletal.deform.bend_jit import _kernel
+
+    path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    bp = prepare(path, None, "bevel", 4.0)
+    X = np.array([18446744073709551616.0, 1e300, -1e300, 5.0])
+    Y = np.array([1.0, -1.0, 0.5, 0.0])
+    out = np.empty((len(X), 2))
+    _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
+            bp.limit_pos, bp.limit_neg, bp.buckets, out)
+    np.testing.assert_allclose(out, bend(bp, X, Y), rtol=1e-12)

@@ -80,6 +80,8 @@ class Application:
     subdivision: int | None = None
 
     def __post_init__(self):
+        if not isinstance(self.stroke, Stroke):
+            raise InputError(f"expected a Stroke, got {type(self.stroke).__name__}", "stroke")
         object.__setattr__(self, "path", to_subpath(self.path))
         object.__setattr__(self, "width_profile", Profile.of(self.width_profile, "width_profile"))
         object.__setattr__(self, "shear_profile", Profile.of(self.shear_profile, "shear_profile"))
@@ -112,7 +114,10 @@ class Application:
             raise InputError(f"subdivision must be an integer from 1 to {MAX_SUBDIVISION}, "
                              f"got {n!r}", "subdivision")
         _check_brush(self)
-        refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
+        try:
+            refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
+        except (TypeError, ValueError):
+            raise InputError("expected a list of [r, R] pairs", "reference_points") from None
         object.__setattr__(self, "reference_points", refs)
         _check_reference_points(refs)
 

@@ -25,7 +25,10 @@ class Profile:
 
     @staticmethod
     def linear(samples, where: str = "profile") -> Profile:
-        a = np.asarray(samples, dtype=np.float64)
+        try:
+            a = np.asarray(samples, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise InputError("expected a list of [u, value] pairs", where) from None
         if a.ndim != 2 or a.shape[1] != 2 or len(a) < 1:
             raise InputError("expected a list of [u, value] pairs", where)
         if not np.all(np.isfinite(a)):

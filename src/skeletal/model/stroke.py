@@ -13,7 +13,14 @@ from skeletal.geometry.path_input import to_subpath
 from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE, check_magnitude
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
-from skeletal.model.shapes import ApplicationShape, Shape, shape_numbers
+from skeletal.model.shapes import (
+    ApplicationShape,
+    ImageShape,
+    PathShape,
+    PointsShape,
+    Shape,
+    shape_numbers,
+)
 from skeletal.suggest import did_you_mean
 
 #: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
@@ -77,12 +84,16 @@ class Stroke:
         flesh (it may be filled in after creation, so strokes can refer to each
         other and to themselves).
         """
-        bb = np.asarray(backbone, dtype=np.float64)
+        try:
+            bb = np.asarray(backbone, dtype=np.float64)
+        except (TypeError, ValueError):
+            bb = np.full(1, np.nan)
         if bb.shape != (2, 2) or not np.all(np.isfinite(bb)):
             raise GeometryError("backbone must be two finite points [[x0, y0], [x1, y1]]",
                                 "backbone")
         if np.hypot(*(bb[1] - bb[0])) <= 1e-12:
             raise GeometryError("backbone has zero length", "backbone")
+        _check_parts(shapes, thickness, anchors, recursion, name)
         shapes = tuple(shapes)
         if not shapes:
             raise GeometryError("stroke has no flesh", "flesh")
@@ -226,3 +237,23 @@ def _solve_keyframes(bb: np.ndarray, shapes, anchors, keyframes):
         anchors.append(Anchor(name, (float(at[0]), float(at[1])),
                               None if parent is None else index[parent], relative=True))
     return tuple(new_shapes), tuple(anchors)
+
+
+def _check_parts(shapes, thickness, anchors, recursion, name) -> None:
+    """``InputError`` naming the argument for values of the wrong kind (Stroke.create)."""
+    if not isinstance(shapes, list | tuple):
+        raise InputError(f"expected a list of shapes, got {type(shapes).__name__}", "flesh")
+    for i, shape in enumerate(shapes):
+        if not isinstance(shape, PathShape | PointsShape | ImageShape | ApplicationShape):
+            raise InputError(f"expected a shape (PathShape, PointsShape, ImageShape or "
+                             f"ApplicationShape), got {type(shape).__name__}", f"flesh/{i}")
+    if thickness is not None and (not isinstance(thickness, int | float | np.floating)
+                                  or isinstance(thickness, bool)):
+        raise InputError(f"expected a number, got {type(thickness).__name__}", "thickness")
+    if not isinstance(anchors, list | tuple) or not all(isinstance(a, Anchor) for a in anchors):
+        raise InputError("expected a list of Anchor objects", "anchors")
+    if recursion is not None and not isinstance(recursion, Mapping):
+        raise InputError(f"expected a recursion setting such as {{\"mode\": \"ifs\"}}, got "
+                         f"{type(recursion).__name__}", "recursion")
+    if not isinstance(name, str):
+        raise InputError(f"expected a stroke name (a string), got {type(name).__name__}", "name")

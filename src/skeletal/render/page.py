@@ -18,6 +18,7 @@ from numbers import Real
 
 from skeletal.defaults import Cap, Joint
 from skeletal.errors import InputError
+from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
 
@@ -90,9 +91,9 @@ def _canvas_page(canvas) -> Page:
             raise InputError(f"missing {key!r}", "canvas")
         value = canvas[key]
         if isinstance(value, bool) or not isinstance(value, Real) or not (
-                math.isfinite(value) and value > 0):
-            raise InputError(f"expected a positive finite number, got {value!r}",
-                             f"canvas/{key}")
+                math.isfinite(value) and MIN_SIZE <= value <= MAX_MAGNITUDE):
+            raise InputError(f"expected a positive number from {MIN_SIZE:g} to "
+                             f"{MAX_MAGNITUDE:g}, got {value!r}", f"canvas/{key}")
         size.append(float(value))
     background = canvas.get("background")
     if isinstance(background, str) and background.strip().lower() == "none":
