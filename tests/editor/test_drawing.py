@@ -225,7 +225,7 @@ def test_define_stroke_and_apply_it(page, doc):
     shown_before = [r for i in (0, 1) for r in page_rings(page, i)]
     inp.click(150, 200)
     inp.click(150 + 450 * 0.75, 420 + 40, modifiers=8)  # shift-click the rope
-    page.wait_for_function("window.editor.selection.size === 2")
+    page.wait_for_function("() => window.editor.selection.size === 2")
     page.click("[data-testid=make-stroke]")
     page.fill("[data-testid='define:name']", "wavy pair")
     assert page.is_disabled("[data-testid='define:anchor:0']")  # applications: no anchors

@@ -2,7 +2,8 @@
 
 A thumbnail is the stroke applied along one gentle S curve
 (``THUMB_PATH``, 200 × 60 page units) at a width keeping the definition's
-aspect ratio within ``[8, 40]``, written by the SVG writer. Thumbnails are
+aspect ratio within ``[8, 40]``, written by the SVG writer as straight
+segments within ``THUMB_TOLERANCE`` (about a pixel of the palette). Thumbnails are
 cached by the engine's key of the stroke's definitions.
 """
 
@@ -16,7 +17,7 @@ from skeletal.io.items import LIBRARY_PREFIX
 THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
 THUMB_LENGTH = 190.0
 THUMB_WIDTH = (8.0, 40.0)
-THUMB_TOLERANCE = 0.25
+THUMB_TOLERANCE = 1.0
 
 
 def entries(strokes: dict) -> list[dict]:
@@ -44,5 +45,5 @@ class Thumbnails:
             width = min(max(stroke.thickness * THUMB_LENGTH / b, THUMB_WIDTH[0]), THUMB_WIDTH[1])
             picture = apply(Application(stroke, THUMB_PATH, width=width,
                                         tolerance=THUMB_TOLERANCE))
-            self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE)
+            self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE, fit=False)
         return self._cache[key]

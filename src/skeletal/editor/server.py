@@ -172,6 +172,13 @@ class Editor:
                   "channel": message.get("channel")}
         await conn.socket.send_bytes(encode(header, [part]))
 
+    def warm_up(self) -> None:
+        """Bend one small stroke so that the first drawn stroke does not pay for loading
+        the compiled kernels."""
+        item = {"type": "application", "stroke": "library:tapered-ink",
+                "path": "M 0 0 C 30 -20 60 20 90 0", "width": 10}
+        self.engine.render(item, 0, {}, {"width": 100, "height": 100})
+
     # -- files ----------------------------------------------------------------
     def export(self, fmt: str) -> bytes:
         s = self.session
@@ -338,6 +345,7 @@ def run(path: str, port: int | None = None, open_browser: bool = True) -> None:
         raise InputError(f"cannot listen on 127.0.0.1:{port}: {e.strerror}", "--port") from None
     port = sock.getsockname()[1]
     editor = Editor(doc, guard.new_token(), port)
+    editor.warm_up()
     url = f"http://127.0.0.1:{port}/?token={editor.token}"
     print(url, flush=True)
     for line in editor.session.errors:

@@ -49,7 +49,7 @@ export class Palette {
         box.append(h("div", { className: "palette-section" }, kind));
         section = kind;
       }
-      const img = h("img", { alt: "", loading: "lazy",
+      const img = h("img", { alt: "",
         src: `/thumbnail?stroke=${encodeURIComponent(entry.name)}&r=${entry.library ? 0 : ed.state.revision}` });
       const label = h("span", { className: "name" }, entry.title);
       if (entry.library) label.append(" ", h("small", {}, entry.name.slice(8)));
