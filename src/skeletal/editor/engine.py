@@ -96,8 +96,9 @@ def applied_strokes(value) -> set[str]:
     return found
 
 
-def dependencies(names, strokes: dict) -> dict:
-    """The definitions of ``names`` and of every stroke they apply, by name."""
+def dependencies(names, strokes: dict, applied=applied_strokes) -> dict:
+    """The definitions of ``names`` and of every stroke they apply, by name
+    (``applied(definition)`` names the strokes a definition applies)."""
     out: dict = {}
     todo = [n for n in names if n in strokes]
     while todo:
@@ -105,8 +106,37 @@ def dependencies(names, strokes: dict) -> dict:
         if name in out:
             continue
         out[name] = strokes[name]
-        todo.extend(n for n in applied_strokes(strokes[name]) if n in strokes and n not in out)
+        todo.extend(n for n in applied(strokes[name]) if n in strokes and n not in out)
     return out
+
+
+class _Definitions:
+    """Canonical JSON and applied strokes of definitions, remembered by identity.
+
+    The session replaces definitions whole and never changes one in place, so
+    an object seen before has the same text; the object is kept with its entry
+    so that its id cannot be reused while the entry lives.
+    """
+
+    SIZE = 1024
+
+    def __init__(self):
+        self._seen: dict[int, tuple[object, str, frozenset]] = {}
+
+    def _entry(self, definition):
+        hit = self._seen.get(id(definition))
+        if hit is None or hit[0] is not definition:
+            if len(self._seen) >= self.SIZE:
+                self._seen.clear()
+            hit = (definition, canonical(definition), frozenset(applied_strokes(definition)))
+            self._seen[id(definition)] = hit
+        return hit
+
+    def text(self, definition) -> str:
+        return self._entry(definition)[1]
+
+    def applied(self, definition) -> frozenset:
+        return self._entry(definition)[2]
 
 
 class Engine:
@@ -119,10 +149,17 @@ class Engine:
         self._items = _LRU(ITEM_CACHE_SIZE)
         self._strokes = _LRU(STROKE_CACHE_SIZE)
         self._attrs: dict = {}
+        self._defs = _Definitions()
 
     # -- keys ---------------------------------------------------------------
+    def dependencies(self, names, strokes: dict) -> dict:
+        """:func:`dependencies`, with each definition's applied strokes remembered."""
+        return dependencies(names, strokes, self._defs.applied)
+
     def definitions_key(self, deps: dict) -> str:
-        parts = [canonical(deps)]
+        """Text that changes whenever one of the definitions ``deps`` (or an SVG
+        file one of them reads) changes."""
+        parts = [f"{name}\n{self._defs.text(deps[name])}" for name in sorted(deps)]
         for name in sorted(deps):
             d = deps[name]
             if isinstance(d, dict) and isinstance(d.get("svg"), str):
@@ -133,29 +170,36 @@ class Engine:
                     parts.append(f"{name}:missing")
         return "\n".join(parts)
 
-    def item_key(self, item, strokes: dict, canvas: dict) -> str:
+    def item_key(self, item, strokes: dict, canvas: dict, tolerance: float | None = None) -> str:
         """The cache key of ``item`` among the document ``strokes``."""
-        deps = dependencies(applied_strokes(item), strokes)
-        text = canonical(item) + "\n" + canonical(canvas) + "\n" + self.definitions_key(deps)
+        deps = self.dependencies(applied_strokes(item), strokes)
+        text = "\n".join([canonical(item), canonical(canvas), repr(tolerance),
+                          self.definitions_key(deps)])
         return hashlib.blake2b(text.encode(), digest_size=10).hexdigest()
 
     # -- evaluation ---------------------------------------------------------
-    def render(self, item, index: int, strokes: dict, canvas: dict) -> Rendered:
-        """``item`` (JSON) evaluated and packed, from the cache when it is there."""
+    def render(self, item, index: int, strokes: dict, canvas: dict,
+               tolerance: float | None = None) -> Rendered:
+        """``item`` (JSON) evaluated and packed, from the cache when it is there.
+
+        ``tolerance`` (page units) replaces the document's default for a preview
+        (an application's own ``tolerance`` still wins)."""
         try:
-            key = self.item_key(item, strokes, canvas)
+            key = self.item_key(item, strokes, canvas, tolerance)
         except (TypeError, ValueError) as e:
             return Rendered("invalid", error=f"/items/{index}: {e}")
-        return self._items.get_or(key, lambda: self._render(key, item, index, strokes, canvas))
+        return self._items.get_or(key, lambda: self._render(key, item, index, strokes, canvas,
+                                                            tolerance))
 
-    def _render(self, key, item, index, strokes, canvas) -> Rendered:
+    def _render(self, key, item, index, strokes, canvas, tolerance) -> Rendered:
         try:
-            picture = self.picture(item, index, strokes, canvas)
+            picture = self.picture(item, index, strokes, canvas, tolerance)
             return self.pack(key, picture)
         except (SkeletalError, OSError, RecursionError) as e:
             return Rendered(key, error=error_line(e))
 
-    def picture(self, item, index: int, strokes: dict, canvas: dict) -> Picture:
+    def picture(self, item, index: int, strokes: dict, canvas: dict,
+                tolerance: float | None = None) -> Picture:
         """The picture of one page item; raises ``SkeletalError`` as the CLI would."""
         pointer = f"/items/{index}"
         p = Problems()
@@ -173,7 +217,9 @@ class Engine:
                 raise located(e, pointer, self.source) from None
         doc = api.Document(dict(canvas), {}, (parsed,), self.source, fixed)
         try:
-            return api.picture(doc, evaluation=evaluation)
+            if tolerance is None:
+                return api.picture(doc, evaluation=evaluation)
+            return api.picture(doc, tolerance, evaluation=evaluation)
         except InputError as e:
             # Document.picture names /items/0: this item's own place is wanted.
             raise InputError(e.message, f"{self.source}: {pointer}" if self.source
@@ -189,7 +235,7 @@ class Engine:
         if name.startswith(LIBRARY_PREFIX) or name not in strokes:
             return self._strokes.get_or(name, lambda: (library.resolve(name, pointer),
                                                        api.evaluation()))
-        deps = dependencies([name], strokes)
+        deps = self.dependencies([name], strokes)
         key = name + "\n" + self.definitions_key(deps)
         return self._strokes.get_or(key, lambda: (self._parse_stroke(name, deps),
                                                   api.evaluation()))

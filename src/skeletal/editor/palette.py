@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from skeletal import library
 from skeletal.api import Application, apply, render_bytes
-from skeletal.editor.engine import Engine, dependencies
+from skeletal.editor.engine import Engine
 from skeletal.io.items import LIBRARY_PREFIX
 
 THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
@@ -37,7 +37,7 @@ class Thumbnails:
 
     def svg(self, name: str, strokes: dict) -> bytes:
         """The thumbnail of stroke ``name``; raises ``SkeletalError`` for a broken one."""
-        deps = dependencies([name], strokes) if not name.startswith(LIBRARY_PREFIX) else {}
+        deps = {} if name.startswith(LIBRARY_PREFIX) else self.engine.dependencies([name], strokes)
         key = name + "\n" + self.engine.definitions_key(deps)
         if key not in self._cache:
             stroke = self.engine.stroke(name, strokes, "stroke")

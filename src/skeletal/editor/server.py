@@ -19,7 +19,9 @@ page does not have yet.
 from __future__ import annotations
 
 import json
+import math
 import re
+import time
 import warnings
 from importlib import resources
 from pathlib import Path
@@ -28,6 +30,7 @@ from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse, Response
 
 from skeletal.api import load, render_bytes
+from skeletal.defaults import TOLERANCE
 from skeletal.editor import guard, palette
 from skeletal.editor.define import check_name, make_stroke
 from skeletal.editor.engine import Engine, encode
@@ -40,6 +43,8 @@ from skeletal.io.svg_import import parse_svg_stroke
 
 MEDIA = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8",
          ".css": "text/css; charset=utf-8", ".svg": "image/svg+xml", ".png": "image/png"}
+#: Range of the tolerance previews may ask for, page units (the low end is the default's).
+PREVIEW_TOLERANCE = (TOLERANCE, 2.0)
 EXPORTS = {"svg": "image/svg+xml", "png": "image/png", "pdf": "application/pdf"}
 
 
@@ -48,6 +53,15 @@ def static_files() -> dict[str, bytes]:
     folder = resources.files("skeletal.editor") / "static"
     return {e.name: e.read_bytes() for e in folder.iterdir()
             if e.is_file() and Path(e.name).suffix in MEDIA}
+
+
+def preview_tolerance(message: dict) -> float | None:
+    """The tolerance a preview asks for (page units, about half a screen pixel),
+    within ``PREVIEW_TOLERANCE``; ``None`` (the document's) when it asks for none."""
+    t = message.get("render_tolerance")
+    if not isinstance(t, int | float) or isinstance(t, bool) or not math.isfinite(t):
+        return None
+    return min(max(float(t), PREVIEW_TOLERANCE[0]), PREVIEW_TOLERANCE[1])
 
 
 def item_geometry(item) -> list | None:
@@ -140,9 +154,12 @@ class Editor:
         elif op == "preview":
             index = message.get("index")
             index = index if isinstance(index, int) else len(s.items)
-            part = self.engine.render(message.get("item"), index, s.strokes, s.canvas)
+            start = time.perf_counter()
+            part = self.engine.render(message.get("item"), index, s.strokes, s.canvas,
+                                      preview_tolerance(message))
             header = {"type": "preview", "seq": message.get("seq"), "index": message.get("index"),
-                      "channel": message.get("channel")}
+                      "channel": message.get("channel"),
+                      "engine_ms": round(1e3 * (time.perf_counter() - start), 2)}
             await conn.socket.send_bytes(encode(header, [part]))
         elif op == "ink":
             await self.ink(conn, message)
@@ -167,7 +184,8 @@ class Editor:
             await conn.socket.send_text(json.dumps({"type": "added", "index": len(s.items) - 1,
                                                     "seq": message.get("seq")}))
             return
-        part = self.engine.render(item, len(s.items), s.strokes, s.canvas)
+        part = self.engine.render(item, len(s.items), s.strokes, s.canvas,
+                                  preview_tolerance(message))
         header = {"type": "preview", "seq": message.get("seq"), "index": None, "item": item,
                   "channel": message.get("channel")}
         await conn.socket.send_bytes(encode(header, [part]))

@@ -109,8 +109,10 @@ class Editor {
     this.socket.send({ op: "change", change });
   }
 
+  // A live preview is drawn within half a screen pixel; what is kept, within the
+  // document's tolerance.
   preview(index, item) {
-    this.socket.request("preview", { op: "preview", index, item });
+    this.socket.request("preview", { op: "preview", index, item, render_tolerance: 0.5 * this.pixel });
   }
 
   clearPreview() {

@@ -143,7 +143,7 @@ export class Tools {
 
   inkMessage(commit) {
     return { op: "ink", samples: this.drag.samples, stroke: this.strokeName(), width: this.width(),
-      tolerance: 0.8 * this.editor.pixel, pen: this.drag.pen, commit };
+      tolerance: 0.8 * this.editor.pixel, render_tolerance: 0.5 * this.editor.pixel, pen: this.drag.pen, commit };
   }
 
   drawTrail() {
