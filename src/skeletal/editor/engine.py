@@ -209,7 +209,14 @@ class Engine:
             raise ValidationError(p.items, self.source)
         fixed, evaluation = frozenset(), None
         if isinstance(parsed, ApplicationSpec):
-            stroke, evaluation = self._stroke(parsed.stroke, strokes, f"{pointer}/stroke")
+            try:
+                stroke, evaluation = self._stroke(parsed.stroke, strokes, f"{pointer}/stroke")
+            except ValidationError:
+                raise
+            except InputError as e:  # a library stroke: name the document as the CLI does
+                where = e.where or f"{pointer}/stroke"
+                raise InputError(e.message, f"{self.source}: {where}" if self.source
+                                 else where) from None
             fixed = frozenset({0}) if "tolerance" in parsed.params else frozenset()
             try:
                 parsed = api.Application(stroke, parsed.path, **parsed.params)

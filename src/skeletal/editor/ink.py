@@ -191,6 +191,8 @@ def ink_item(samples, stroke: str, *, width: float | None, tolerance: float,
         raise InputError("the drag is too short to make a path", "samples")
     p = smooth(a[:, :2])
     sp = fit_ring(p, False, tolerance, corner_angle=CORNER_ANGLE)
+    if sp.segment_count == 0:
+        raise InputError("the drag is too short to make a path", "samples")
     item: dict = {"type": "application", "stroke": stroke, "path": path_data(sp)}
     if width is not None:
         item["width"] = round(float(width), 3)

@@ -57,7 +57,7 @@ class Editor {
     $("status-file").textContent = m.file;
     const save = $("status-save");
     save.className = m.readonly ? "readonly" : m.saved ? "saved" : "";
-    save.textContent = m.readonly ? "read-only" : m.saved ? `saved · revision ${m.revision}`
+    save.textContent = m.readonly ? "read-only" : m.saved ? (m.revision ? `saved · ${m.revision} change${m.revision > 1 ? "s" : ""}` : "saved")
       : "new document: created on the first change";
     save.dataset.revision = String(m.revision);
     for (const i of [...this.selection]) if (i >= m.items.length) this.selection.delete(i);
