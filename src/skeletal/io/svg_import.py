@@ -14,34 +14,37 @@ Roles of elements, by ``id``, ``inkscape:label`` or Illustrator's ``data-name``:
 Everything is read in the file's own user units: the coordinates of the root
 ``viewBox``, without the root's ``width``/``height`` scaling. Transforms,
 ``<use>``, CSS (``style`` attributes and ``<style>`` sheets, as far as
-svgelements reads them), units and group opacity (multiplied down to each
-shape) are applied. Lines, quadratics and cubics are kept exactly; arcs
-become cubics within ``1e-9`` of their radius (our own SVG path reader for
-``<path>``, the same construction for the arcs of rounded rectangles, circles
-and ellipses), and the element's transform is applied to the control points,
-which is exact. A transformed stroke width is scaled by ``sqrt|det|`` of its
-transform (svgelements' ``implicit_stroke_width``); ``vector-effect:
+svgelements reads them) and units are applied. Every shape goes through one
+path grammar: ``<path>`` data as written, basic shapes as their SVG 2
+equivalent paths (:mod:`skeletal.io.svg_shapes`); lines, quadratics and
+cubics are kept exactly, arcs become cubics within ``1e-9`` of their radius
+(one conversion, :mod:`skeletal.geometry.svgpath`), and the element's
+transform is applied to the control points, which is exact. A transformed
+stroke width is scaled by ``sqrt|det|`` of its transform; ``vector-effect:
 non-scaling-stroke`` keeps it as written and draws the stroke as a hairline.
+Colours are read by :func:`skeletal.model.colour.parse_colour` (CSS Color 4
+forms; ``currentColor`` through ``color``).
 
-What cannot be carried over is reported: a gradient or pattern paint is drawn
-flat in its first stop's colour (mid-grey, :data:`FALLBACK_COLOUR`, when none
-can be read) with a :class:`SVGImportWarning`; images, clip paths, masks,
-filters and markers are left out and dashed strokes drawn solid, each with a
-warning; text is an error (convert it to paths first). Group opacity is
-multiplied into each shape's opacity, so shapes that overlap inside a
-translucent group show through each other (in SVG the group is composited
-once). Hidden elements (``display: none``,
-``visibility: hidden``) are not flesh, but a hidden backbone or thickness
-guide still counts.
+Paints and effects: linear and radial gradients become
+:class:`~skeletal.model.paint.Gradient` paints (:mod:`skeletal.io.svg_gradients`);
+``stroke-dasharray``/``stroke-dashoffset`` become dashes cut before
+deformation; a group with ``opacity`` below 1, and any element with
+``clip-path``, ``mask`` or a ``filter`` with a Gaussian blur, becomes a
+:class:`~skeletal.model.paint.Layer` (composited once), the clip path's and
+mask's content read as shapes of that layer; ``<text>`` becomes outlines
+(:mod:`skeletal.io.svg_text`). What cannot be carried over is reported, one
+grouped :class:`SVGImportWarning` per kind (:mod:`skeletal.io.svg_warnings`):
+patterns are drawn flat in mid-grey (:data:`FALLBACK_COLOUR`); images,
+markers and filter primitives other than the blur are left out; masks and
+clips in bounding-box units are left out; a substituted font is named.
+Hidden elements (``display: none``, ``visibility: hidden``) are not flesh,
+but a hidden backbone or thickness guide still counts.
 """
 
 from __future__ import annotations
 
-import io
+import functools
 import math
-import re
-import warnings
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -50,32 +53,47 @@ import svgelements as se
 
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import InputError
-from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
-from skeletal.geometry.svgpath import arc_piece_counts, parse_path
+from skeletal.geometry.path import LINE
+from skeletal.geometry.svgpath import parse_path
+from skeletal.io.svg_effects import read_filter
+from skeletal.io.svg_gradients import GradientTable
+from skeletal.io.svg_paths import bounding_box, inverse_viewport, length, matrix
+from skeletal.io.svg_shapes import shape_data
+from skeletal.io.svg_text import outline_texts
+from skeletal.io.svg_warnings import SVGImportWarning, WarningLog
+from skeletal.io.svg_xml import (
+    INKSCAPE_LABEL,
+    LIST_SEPARATOR,
+    MAX_ELEMENTS,
+    URL,
+    check_references,
+    local_name,
+    normal_colours,
+    number_or,
+    parse_xml,
+    svg_metadata,
+    svgelements_tree,
+    viewport_size,
+)
+from skeletal.model.colour import parse_colour, rgba_text
 from skeletal.model.drawing import shapes_picture
+from skeletal.model.paint import Layer
 from skeletal.model.shapes import PathShape
 from skeletal.model.stroke import Anchor, Stroke
 from skeletal.model.style import Style
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
-#: Most elements a file may hold once every ``<use>`` is expanded.
-MAX_ELEMENTS = 100_000
 
-SVG_NS = "http://www.w3.org/2000/svg"
-XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
-INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
 ROLES = ("backbone", "thickness")
 
 _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
               "round": Joint.ROUND, "bevel": Joint.BEVEL}
 _LINECAPS = ("butt", "round", "square")
-_URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
-_SPLIT = re.compile(r"[\s,]+")
 
 
-class SVGImportWarning(UserWarning):
-    """Something in an SVG stroke definition was approximated or left out."""
+__all__ = ["FALLBACK_COLOUR", "MAX_ELEMENTS", "SVGImportWarning", "load_svg_stroke",
+           "parse_svg_stroke", "parse_xml", "svg_metadata"]
 
 
 def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
@@ -109,208 +127,26 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     See :func:`load_svg_stroke`.
     """
     root = parse_xml(data, where)
+    log = WarningLog(where)
     try:
-        _check_references(root, where)
-        gradients = _paint_servers(root)
-        doc = _svgelements(root, data, where)
-        reader = _Reader(where, gradients, _inverse_viewport(doc))
+        check_references(root, where)
+        changed = outline_texts(root, log)
+        changed = normal_colours(root) or changed
+        gradients = GradientTable(root, viewport_size(root))
+        filters = {el.get("id"): el for el in root.iter()
+                   if local_name(el.tag) == "filter" and el.get("id")}
+        doc = svgelements_tree(root, data, where, changed)
+        reader = _Reader(where, gradients, filters, inverse_viewport(doc), log)
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
-    return reader.stroke(backbone, thickness, name)
-
-
-def parse_xml(data: bytes, where: str) -> ET.Element:
-    """The root ``<svg>`` element of ``data``; an ``InputError`` for malformed XML."""
     try:
-        root = ET.fromstring(data)
-    except ET.ParseError as e:
-        line, column = e.position
-        message = str(e).split(":")[0]
-        raise InputError(f"malformed SVG: XML error at line {line}, column {column + 1}: "
-                         f"{message}", where) from None
-    if _local(root.tag) != "svg":
-        raise InputError(f"expected an <svg> root element, got <{_local(root.tag)}>", where)
-    return root
-
-
-def svg_metadata(data: bytes, where: str) -> tuple[str, str]:
-    """The ``(title, desc)`` texts of the root ``<svg>`` (empty strings if absent)."""
-    root = parse_xml(data, where)
-    found = {"title": "", "desc": ""}
-    for el in root:
-        tag = _local(el.tag)
-        if tag in found and not found[tag]:
-            found[tag] = " ".join("".join(el.itertext()).split())
-    return found["title"], found["desc"]
+        return reader.stroke(backbone, thickness, name)
+    finally:
+        log.emit()
 
 
 # -- XML pass ------------------------------------------------------------------------
-
-
-def _local(tag) -> str:
-    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
-
-
-def _style_value(el: ET.Element, key: str) -> str | None:
-    for item in el.get("style", "").split(";"):
-        k, sep, v = item.partition(":")
-        if sep and k.strip() == key:
-            return v.strip()
-    return el.get(key)
-
-
-def _check_references(root: ET.Element, where: str) -> None:
-    """``<use>`` references must not form cycles nor expand past :data:`MAX_ELEMENTS`."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    size: dict[int, int] = {}
-    active: set[int] = set()
-
-    def expanded(el: ET.Element) -> int:
-        key = id(el)
-        if key in size:
-            return size[key]
-        if key in active:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: <use> references form a cycle", where)
-        active.add(key)
-        total = 1 + sum(expanded(child) for child in el)
-        if _local(el.tag) == "use":
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            target = by_id.get(href[1:]) if href.startswith("#") else None
-            if target is not None:
-                total += expanded(target)
-        active.discard(key)
-        if total > MAX_ELEMENTS:
-            name = el.get("id") or f"<{_local(el.tag)}>"
-            raise InputError(f"element {name!r}: expands to more than {MAX_ELEMENTS} elements "
-                             "through <use>", where)
-        size[key] = total
-        return total
-
-    expanded(root)
-
-
-def _paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
-    """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
-    None if none can be read) and patterns (None)."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    out: dict[str, tuple[str, str | None]] = {}
-    for pid, el in by_id.items():
-        tag = _local(el.tag)
-        if tag not in ("linearGradient", "radialGradient", "pattern"):
-            continue
-        colour, seen = None, set()
-        while el is not None and id(el) not in seen and _local(el.tag).endswith("Gradient"):
-            seen.add(id(el))
-            stops = [s for s in el if _local(s.tag) == "stop"]
-            if stops:
-                colour = _stop_colour(stops[0])
-                break
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            el = by_id.get(href[1:]) if href.startswith("#") else None
-        out[pid] = ("pattern" if tag == "pattern" else "gradient", colour)
-    return out
-
-
-def _stop_colour(stop: ET.Element) -> str | None:
-    value = _style_value(stop, "stop-color") or "black"
-    colour = se.Color(value)
-    if colour.value is None:
-        return None
-    opacity = _float(_style_value(stop, "stop-opacity"), 1.0)
-    colour.opacity = colour.opacity * max(0.0, min(1.0, opacity))
-    return _colour_text(colour)
-
-
-def _svgelements(root: ET.Element, data: bytes, where: str) -> se.SVG:
-    """The svgelements tree. Elements that are only drawn where they are used
-    (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
-    symbols become groups: svgelements would draw them in place."""
-    parents = {c: p for p in root.iter() for c in p}
-    moved = False
-    for el in list(root.iter()):
-        tag = _local(el.tag)
-        if tag not in ("symbol", "marker", "mask"):
-            continue
-        if tag == "symbol":
-            el.tag = el.tag[: -len("symbol")] + "g"
-            for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
-                el.attrib.pop(key, None)
-            moved = True
-        parent, up = parents[el], parents.get(el)
-        while up is not None and _local(up.tag) != "defs":
-            up = parents.get(up)
-        if up is None:
-            i = list(parent).index(el)
-            parent.remove(el)
-            defs = ET.Element(f"{{{SVG_NS}}}defs")
-            defs.append(el)
-            parent.insert(i, defs)
-            moved = True
-    for el in list(root.iter()):
-        if el is not root and _local(el.tag) == "svg":
-            _nested_svg_to_group(el, root)
-            moved = True
-    if moved:
-        data = ET.tostring(root)
-    try:
-        doc = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=True)
-    except (ValueError, KeyError, IndexError, TypeError, ZeroDivisionError, AttributeError,
-            ET.ParseError) as e:
-        raise InputError(f"cannot read the SVG (svgelements failed: {type(e).__name__}: {e}); "
-                         "check its transforms and attributes", where) from None
-    if not isinstance(doc, se.SVG):
-        raise InputError("expected an <svg> root element", where)
-    return doc
-
-
-def _nested_svg_to_group(el: ET.Element, root: ET.Element) -> None:
-    """A nested ``<svg>`` as a ``<g>`` with its viewport transform (svgelements would let
-    its ``x``/``y`` leak into its children's). Percentages are of the root viewBox."""
-    box = [float(v) for v in _SPLIT.split(root.get("viewBox", "").strip()) if v]
-    size = box[2:4] if len(box) == 4 else [100.0, 100.0]
-
-    def length(key: str, default: str, whole: float) -> float:
-        text = el.attrib.pop(key, default).strip()
-        if text.endswith("%"):
-            return _float(text[:-1], 100.0) / 100.0 * whole
-        return _float(se.Length(text).value(), 0.0)
-
-    x, y = length("x", "0", size[0]), length("y", "0", size[1])
-    width, height = length("width", "100%", size[0]), length("height", "100%", size[1])
-    viewbox = [float(v) for v in _SPLIT.split(el.attrib.pop("viewBox", "").strip()) if v]
-    aspect = el.attrib.pop("preserveAspectRatio", None)
-    transform = f"translate({x!r} {y!r})"
-    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
-        transform = se.Viewbox.viewbox_transform(x, y, width, height, *viewbox, aspect)
-    if el.get("transform"):
-        transform = f"{el.get('transform')} {transform}"
-    el.set("transform", transform)
-    el.tag = el.tag[: -len("svg")] + "g"
-
-
-def _matrix(m) -> np.ndarray:
-    """A svgelements Matrix as a 3x3 numpy matrix (column vectors)."""
-    m = se.Matrix(m)
-    return np.array([[m.a, m.c, m.e], [m.b, m.d, m.f], [0.0, 0.0, 1.0]])
-
-
-def _inverse_viewport(doc: se.SVG) -> np.ndarray:
-    """The inverse of the root's viewBox-to-viewport map (identity without a viewBox)."""
-    try:
-        vt = doc.viewbox_transform
-    except ZeroDivisionError:
-        vt = ""
-    m = _matrix(vt) if vt else np.eye(3)
-    if abs(np.linalg.det(m)) < 1e-300:
-        return np.eye(3)
-    return np.linalg.inv(m)
-
-
-def _colour_text(colour: se.Color) -> str:
-    r, g, b, a = colour.red, colour.green, colour.blue, colour.alpha
-    return f"#{r:02x}{g:02x}{b:02x}" if a == 255 else f"#{r:02x}{g:02x}{b:02x}{a:02x}"
 
 
 # -- svgelements tree -----------------------------------------------------------------
@@ -322,6 +158,9 @@ class _Context:
     hidden: bool = False
     anchor: int | None = None  # index into _Reader.anchor_specs
     role: str | None = None
+    layers: tuple = ()  # Layer objects the content is drawn in, outermost first
+    content: str = "paint"  # "clip" or "mask" inside a clip path's or mask's content
+    base: np.ndarray | None = None  # user space → definition for clip and mask content
 
 
 @dataclass
@@ -335,15 +174,20 @@ class _AnchorSpec:
 @dataclass
 class _Reader:
     where: str
-    gradients: dict
+    gradients: GradientTable
+    filters: dict
     inverse_viewport: np.ndarray
+    log: WarningLog
     shapes: list = field(default_factory=list)
     roles: dict = field(default_factory=lambda: {r: [] for r in ROLES})
     anchor_specs: list = field(default_factory=list)
     tags: dict = field(default_factory=dict)
+    doc: se.SVG | None = None
 
     # -- walking --
     def walk(self, node, ctx: _Context) -> None:
+        if isinstance(node, se.SVG):
+            self.doc = node
         for child in node:
             if not isinstance(child, list | se.Shape | se.Text | se.Image):
                 continue
@@ -352,21 +196,18 @@ class _Reader:
             sub = self.context(child, attrs, label, ctx)
             if isinstance(child, list):
                 self.walk(child, sub)
-            elif isinstance(child, se.Text):
-                if sub.hidden or not (child.text or "").strip():
-                    continue
-                raise InputError(f"element {label}: text is not supported; convert text to "
-                                 "paths (Inkscape: Path ▸ Object to Path)", self.where)
+            elif isinstance(child, se.Text):  # text left after outlining: no glyphs drawn
+                continue
             elif isinstance(child, se.Image):
                 if not sub.hidden:
-                    self.warn(f"element {label}: images in SVG stroke definitions are left out")
+                    self.warn("image", "images are left out of SVG stroke definitions", label)
             elif isinstance(child, se.Shape):
                 self.shape(child, attrs, label, sub)
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
-        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role)
-        opacity = _float(attrs.get("opacity"), 1.0)
-        sub.opacity *= min(max(opacity, 0.0), 1.0)
+        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.layers, ctx.content,
+                       ctx.base)
+        opacity = min(max(number_or(attrs.get("opacity"), 1.0), 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
         role = _role(attrs)
@@ -378,11 +219,65 @@ class _Reader:
             name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
             self.anchor_specs.append(_AnchorSpec(name, str(anchor), label, ctx.anchor))
             sub.anchor = len(self.anchor_specs) - 1
-        for key in ("clip-path", "mask", "filter"):
-            value = str(attrs.get(key, "none")).strip()
-            if value and value != "none" and not sub.hidden and sub.role is None:
-                self.warn(f"element {label}: {key} is not supported and is left out")
+        if sub.hidden or sub.role is not None or isinstance(node, se.SVG):
+            sub.opacity *= opacity
+            return sub
+        if ctx.content != "paint":  # inside a clip or mask: opacity multiplies, no layers
+            sub.opacity *= opacity
+            return sub
+        effects = {k: _url(attrs.get(k)) for k in ("clip-path", "mask", "filter")}
+        blur, bbox_blur = (0.0, 0.0), False
+        if effects["filter"]:
+            blur, bbox_blur = self.filter(effects["filter"], label)
+        group = isinstance(node, list)
+        if opacity >= 1 and not any(effects.values()) and blur == (0.0, 0.0):
+            return sub
+        if not group and not any(effects.values()) and not blur[0] + blur[1] \
+                and not _fills_and_strokes(node):
+            sub.opacity *= opacity  # one paint: the shape's own opacity composites it once
+            return sub
+        to_def = self.inverse_viewport @ matrix(node.transform)
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
+        if bbox_blur:
+            self.warn("filter-units", "filter primitive units of the bounding box are read "
+                      "as user units", label)
+        layer = Layer(opacity, (blur[0] * scale, blur[1] * scale), label)
+        sub.layers = (*ctx.layers, layer)
+        for key, kind in (("clip-path", "clip"), ("mask", "mask")):
+            if effects[key]:
+                self.content(effects[key], kind, node, label, sub)
         return sub
+
+    def filter(self, ident: str, label: str) -> tuple[tuple[float, float], bool]:
+        el = self.filters.get(ident)
+        if el is None:
+            self.warn("filter-missing", "a filter that does not exist is ignored", label,
+                      f"filter #{ident} does not exist")
+            return (0.0, 0.0), False
+        effect = read_filter(el)
+        for name in dict.fromkeys(effect.others):
+            self.warn(f"filter-{name}", f"filter primitive {name} is left out", label)
+        return effect.blur, effect.bbox_units
+
+    def content(self, ident: str, kind: str, node, label: str, ctx: _Context) -> None:
+        """Read the clip path or mask ``ident`` as role shapes of ``ctx``'s innermost layer."""
+        target = self.doc.get_element_by_id(ident) if self.doc is not None else None
+        if not isinstance(target, se.ClipPath):
+            self.warn(f"{kind}-missing", f"a {kind.replace('clip', 'clip path')} that does not "
+                      "exist is ignored", label, f"#{ident} does not exist")
+            return
+        is_mask = _own(target).get("data-skeletal-mask") == "1"
+        if is_mask != (kind == "mask"):
+            self.warn(f"{kind}-kind", f"a {kind} refers to the wrong kind of element", label)
+            return
+        units = "maskContentUnits" if is_mask else "clipPathUnits"
+        if str(_own(target).get(units, "userSpaceOnUse")).strip() == "objectBoundingBox":
+            self.warn(f"{kind}-units", f"{units}=\"objectBoundingBox\" is not supported; the "
+                      f"{kind} is left out", label)
+            return
+        base = self.inverse_viewport @ matrix(node.transform) @ self.inverse_viewport
+        inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
+        self.walk(target, inner)
 
     def unique(self, name: str) -> str:
         taken = {a.name for a in self.anchor_specs}
@@ -401,78 +296,84 @@ class _Reader:
         self.tags[tag] = n = self.tags.get(tag, 0) + 1
         return f"<{tag}> number {n} (without an id)"
 
-    def warn(self, message: str) -> None:
-        warnings.warn(f"{self.where}: {message}", SVGImportWarning, stacklevel=4)
+    def warn(self, kind: str, message: str, label: str, detail: str = "") -> None:
+        self.log.add(kind, message, label, detail)
 
     # -- shapes --
     def shape(self, node: se.Shape, attrs: dict, label: str, ctx: _Context) -> None:
         values = node.values
-        subpaths = self.geometry(node, attrs, label)
+        subpaths, local_box, to_def = self.geometry(node, attrs, label, ctx)
         if ctx.role is not None:
             self.roles[ctx.role].append((label, subpaths))
             return
         visibility = str(values.get("visibility", "visible")).strip().lower()
         if ctx.hidden or visibility in ("hidden", "collapse") or not subpaths:
             return
-        style = self.style(node, label, ctx)
-        if not style.visible:
+        style = self.style(node, label, ctx, local_box, to_def)
+        if ctx.content == "clip":
+            rule = str(values.get("clip-rule", "nonzero")).strip()
+            style = Style(fill="black", fill_rule=rule if rule in ("nonzero", "evenodd")
+                          else "nonzero", layers=ctx.layers, role="clip")
+        elif not style.visible:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
         self.shapes.append(PathShape(subpaths, style, anchor))
 
-    def geometry(self, node: se.Shape, attrs: dict, label: str) -> tuple[Subpath, ...]:
-        if isinstance(node, se.Path):
-            d = attrs.get("d", "")
-            if not str(d).strip():
-                return ()
-            try:
-                subpaths = parse_path(str(d), where=f"element {label}: d")
-            except InputError as e:
-                raise InputError(str(e), self.where) from None
-        else:
-            with np.errstate(all="ignore"):
-                subpaths = _segments_to_subpaths(node.segments(transformed=False))
-        m = self.inverse_viewport @ _matrix(node.transform)
+    def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
+        """Subpaths in definition coordinates, a function giving the bounding box in the
+        element's user space (``None`` if empty) and the user space → definition matrix."""
+        d = attrs.get("d", "") if isinstance(node, se.Path) else shape_data(node)
+        if not str(d or "").strip():
+            return (), lambda: None, np.eye(3)
+        try:
+            subpaths = parse_path(str(d), where=f"element {label}: d")
+        except InputError as e:
+            raise InputError(str(e), self.where) from None
+        base = self.inverse_viewport if ctx is None or ctx.base is None else ctx.base
+        m = base @ matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
+        subpaths = tuple(sp for sp in subpaths if sp.segment_count)
         with np.errstate(all="ignore"):
-            out = tuple(sp.transformed(m[:2]) for sp in subpaths if sp.segment_count)
+            out = tuple(sp.transformed(m[:2]) for sp in subpaths)
         finite = all(np.all(np.isfinite(sp.ctrl)) and np.all(np.isfinite(sp.start))
                      for sp in out)
         if not finite:
             raise InputError(f"element {label}: coordinates are out of range", self.where)
-        return out
+        return out, functools.cache(lambda: bounding_box(subpaths)), m
 
-    def style(self, node: se.Shape, label: str, ctx: _Context) -> Style:
+    def style(self, node: se.Shape, label: str, ctx: _Context, box=None,
+              to_def: np.ndarray | None = None) -> Style:
         values = node.values
         current = values.get("color")
-        fill = self.paint(node.fill, values.get("fill"), values.get("fill-opacity"), label,
-                          "fill", current)
-        stroke = self.paint(node.stroke, values.get("stroke"), values.get("stroke-opacity"),
-                            label, "stroke", current)
+        to_def = self.inverse_viewport if to_def is None else to_def
+        box = box if box is not None else (lambda: None)
+        fill = self.paint(values.get("fill", "black"), values.get("fill-opacity"), label,
+                          "fill", current, box, to_def)
+        stroke = self.paint(values.get("stroke"), values.get("stroke-opacity"), label,
+                            "stroke", current, box, to_def)
         width, mode = 0.0, "outline"
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
             if "non-scaling-stroke" in effect:
-                width, mode = _float(node.stroke_width, 1.0), "hairline"
+                width, mode = number_or(node.stroke_width, 1.0), "hairline"
             else:
-                det = abs(np.linalg.det(self.inverse_viewport))
-                width = _float(node.implicit_stroke_width, 1.0) * math.sqrt(det)
+                width = number_or(node.stroke_width, 1.0) * scale
             if not width > 0:
                 stroke = None
-            dash = str(values.get("stroke-dasharray", "none")).strip()
-            if stroke is not None and dash not in ("none", ""):
-                self.warn(f"element {label}: stroke-dasharray is not supported; the stroke "
-                          "is drawn solid")
+        dash, offset = (), 0.0
         if stroke is not None:
+            dash, offset = self.dashes(values, label, 1.0 if mode == "hairline" else scale)
             for key in ("marker-start", "marker-mid", "marker-end", "marker"):
                 value = str(values.get(key, "none")).strip()
                 if value not in ("none", ""):
-                    self.warn(f"element {label}: markers are not supported and are left out")
+                    self.warn("marker", "markers are left out", label)
                     break
         rule = str(values.get("fill-rule", "nonzero")).strip()
         join = _LINEJOINS.get(str(values.get("stroke-linejoin", "miter")).strip(), JOINT)
         cap = str(values.get("stroke-linecap", "butt")).strip()
+        role = "mask" if ctx.content == "mask" else "paint"
         return Style(
             fill=fill,
             stroke=stroke,
@@ -482,36 +383,59 @@ class _Reader:
             stroke_mode=mode,
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
-            stroke_miterlimit=max(_float(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
+            stroke_miterlimit=max(number_or(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
+            dash=dash,
+            dash_offset=offset,
+            layers=ctx.layers,
+            role=role,
         )
 
-    def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:
+    def dashes(self, values: dict, label: str, scale: float) -> tuple[tuple[float, ...], float]:
+        """``stroke-dasharray`` and ``stroke-dashoffset`` in definition units."""
+        text = str(values.get("stroke-dasharray", "none")).strip()
+        if text in ("none", "", "inherit"):
+            return (), 0.0
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
+        try:
+            pattern = [length(p) for p in parts]
+        except ValueError:
+            self.warn("dasharray", "an unreadable stroke-dasharray is drawn solid", label,
+                      f"stroke-dasharray {text!r} is drawn solid")
+            return (), 0.0
+        if any(v < 0 for v in pattern) or sum(pattern) <= 0:
+            return (), 0.0
+        try:
+            offset = length(str(values.get("stroke-dashoffset", "0")))
+        except ValueError:
+            offset = 0.0
+        return tuple(v * scale for v in pattern), offset * scale
+
+    def paint(self, raw, opacity, label: str, what: str, current, box, to_def):
+        """A fill or stroke: a colour string, a gradient or ``None``."""
         raw = "" if raw is None else str(raw).strip()
-        m = _URL.match(raw)
+        alpha = min(max(number_or(opacity, 1.0), 0.0), 1.0)
+        m = URL.match(raw)
         if m is not None:
             server = m.group(1)
-            kind, flat = self.gradients.get(server, ("", None))
-            if not kind:  # a missing paint server: the fallback colour after the url, if any
-                colour = se.Color(raw[m.end():].strip() or "none")
-            else:
-                colour = se.Color(flat or FALLBACK_COLOUR)
-            if colour.value is None:
-                return None
-            alpha = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
-            colour.opacity = alpha
-            text = _colour_text(colour)
-            if kind:
-                self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
-                          f"{text}")
-            return text
-        if raw.lower() == "currentcolor":
-            raw = str(current or "black")
-        if raw:  # svgelements replaces a colour's own alpha by the opacity: multiply instead
-            colour = se.Color(raw)
-        if colour is None or colour.value is None:
+            kind = self.gradients.kind(server)
+            if kind == "gradient":
+                gradient = self.gradients.gradient(server, to_def, box)
+                return None if gradient is None else gradient.with_alpha(alpha)
+            if kind == "pattern":
+                self.warn("pattern", f"pattern paints are drawn flat in {FALLBACK_COLOUR}",
+                          label, f"{what} is a pattern (#{server}); drawn flat")
+                raw = FALLBACK_COLOUR
+            else:  # a missing paint server: the fallback colour after the url, if any
+                raw = raw[m.end():].strip() or "none"
+        if raw.lower() in ("none", ""):
             return None
-        colour.opacity = colour.opacity * min(max(_float(opacity, 1.0), 0.0), 1.0)
-        return _colour_text(colour)
+        try:
+            r, g, b, a = parse_colour(raw, None if current is None else str(current))
+        except InputError:
+            self.warn("colour", "unreadable colours are not painted", label,
+                      f"{what} {raw!r} is not a colour")
+            return None
+        return rgba_text((r, g, b, a * alpha)) if a * alpha > 0 else None
 
     # -- the stroke --
     def guide(self, role: str) -> np.ndarray | None:
@@ -536,7 +460,7 @@ class _Reader:
 
     def stroke(self, backbone, thickness, name: str) -> Stroke:
         own_bb, own_t = self.guide("backbone"), self.guide("thickness")
-        if not self.shapes:
+        if not any(s.style.role == "paint" for s in self.shapes):
             raise InputError("expected drawable elements (paths or shapes besides the "
                              "backbone and thickness), found none", self.where)
         if backbone is not None:
@@ -558,10 +482,11 @@ class _Reader:
             raise InputError(message, self.where) from None
 
     def default_backbone(self) -> np.ndarray:
+        drawn = [s for s in self.shapes if s.style.role == "paint"]
         ctrl = np.concatenate([np.vstack([sp.start[None], sp.ctrl.reshape(-1, 2)])
-                               for s in self.shapes for sp in s.subpaths])
+                               for s in drawn for sp in s.subpaths])
         size = float(np.max(ctrl.max(axis=0) - ctrl.min(axis=0)))
-        pic = shapes_picture(self.shapes, max(size, 1e-9) * 1e-3)
+        pic = shapes_picture(drawn, max(size, 1e-9) * 1e-3)
         xmin, ymin, xmax, ymax = (float(v) for v in pic.bounds())
         if not xmax - xmin > 0:
             raise InputError("the flesh has no width and there is no backbone element; "
@@ -594,19 +519,28 @@ def _role(attrs: dict) -> str | None:
     return None
 
 
-def _float(value, default: float) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        return default
-    return out if math.isfinite(out) else default
+def _fills_and_strokes(node) -> bool:
+    """Whether a shape has both a fill and a stroke (its outlined stroke is a second
+    shape, so its opacity needs a layer)."""
+    values = getattr(node, "values", None) or {}
+
+    def painted(key: str, default: str) -> bool:
+        return str(values.get(key, default)).strip().lower() not in ("none", "", "transparent")
+
+    return painted("fill", "black") and painted("stroke", "none")
+
+
+def _url(value) -> str | None:
+    """The id in a ``url(#id)`` value, or ``None``."""
+    m = URL.match(str(value or "").strip())
+    return m.group(1) if m else None
 
 
 def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
     text = text.strip()
     f = {"start": 0.0, "end": 1.0, "middle": 0.5}.get(text.lower())
     if f is None:
-        parts = [p for p in _SPLIT.split(text) if p]
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
         try:
             nums = [float(p) for p in parts]
         except ValueError:
@@ -620,85 +554,3 @@ def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
         f = nums[0]
     x, y = bb[0] + f * (bb[1] - bb[0])
     return (float(x), float(y))
-
-
-# -- svgelements segments ----------------------------------------------------------------
-
-
-def _segments_to_subpaths(segments) -> tuple[Subpath, ...]:
-    """svgelements path segments (untransformed) as our subpaths, arcs as cubics."""
-    out: list[Subpath] = []
-    start = cur = None
-    kinds: list[np.ndarray] = []
-    ctrl: list[np.ndarray] = []
-
-    def finish(closed: bool) -> None:
-        if start is not None:
-            k = np.concatenate(kinds) if kinds else np.zeros(0, np.int8)
-            c = np.concatenate(ctrl) if ctrl else np.zeros((0, 3, 2))
-            out.append(Subpath(start, k, c, closed))
-
-    for seg in segments:
-        if isinstance(seg, se.Move):
-            finish(False)
-            start = cur = _pt(seg.end)
-            kinds, ctrl = [], []
-            continue
-        if start is None:
-            start = cur = _pt(seg.start)
-        if isinstance(seg, se.Close):
-            if not np.array_equal(cur, start):
-                kinds.append(np.array([LINE], np.int8))
-                ctrl.append(line_ctrl(cur[None], start[None]))
-            finish(True)
-            cur, start, kinds, ctrl = start, None, [], []
-            continue
-        end = _pt(seg.end)
-        if isinstance(seg, se.Line):
-            k, c = np.array([LINE], np.int8), line_ctrl(cur[None], end[None])
-        elif isinstance(seg, se.QuadraticBezier):
-            q = _pt(seg.control)
-            c = np.array([[cur + 2 / 3 * (q - cur), end + 2 / 3 * (q - end), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.CubicBezier):
-            c = np.array([[_pt(seg.control1), _pt(seg.control2), end]])
-            k = np.array([CUBIC], np.int8)
-        elif isinstance(seg, se.Arc):
-            k, c = _arc(cur, end, seg)
-        else:
-            continue
-        kinds.append(k)
-        ctrl.append(c)
-        cur = end
-    finish(False)
-    return tuple(out)
-
-
-def _pt(p) -> np.ndarray:
-    return np.array([float(p[0]), float(p[1])])
-
-
-def _arc(start: np.ndarray, end: np.ndarray, arc: se.Arc) -> tuple[np.ndarray, np.ndarray]:
-    """An svgelements arc ``centre + cos t·A + sin t·B`` (A, B: centre to prx, pry) as cubics.
-
-    The standard circular-arc cubic pieces mapped through ``[A B]`` (an affine
-    map, exact on control points); pieces as :func:`arc_piece_counts`.
-    """
-    centre = _pt(arc.center)
-    basis = np.column_stack([_pt(arc.prx) - centre, _pt(arc.pry) - centre])
-    sweep = float(arc.sweep)
-    if abs(np.linalg.det(basis)) < 1e-300 or sweep == 0:
-        return np.array([LINE], np.int8), line_ctrl(start[None], end[None])
-    u = np.linalg.solve(basis, start - centre)
-    t0 = math.atan2(u[1], u[0])
-    n = int(arc_piece_counts(sweep))
-    step = sweep / n
-    k = 4.0 / 3.0 * math.tan(step / 4.0)
-    a = t0 + step * np.arange(n)
-    b = a + step
-    p1 = np.column_stack([np.cos(b), np.sin(b)])
-    c1 = np.column_stack([np.cos(a), np.sin(a)]) + k * np.column_stack([-np.sin(a), np.cos(a)])
-    c2 = p1 - k * np.column_stack([-np.sin(b), np.cos(b)])
-    pts = np.stack([c1, c2, p1], axis=1) @ basis.T + centre
-    pts[-1, 2] = end
-    return np.full(n, CUBIC, np.int8), pts
