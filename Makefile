@@ -11,9 +11,10 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
-# (poppler-utils); the editor's browser tests drive Debian's chromium; SVG text
-# is outlined in fonts fontconfig finds, and the tests compare it with resvg
-# drawing DejaVu Sans (fonts-dejavu-core). Install what is missing (CI runs as root).
+# (poppler-utils); the editor's browser tests and the animated-SVG tests drive
+# Debian's chromium; SVG text is outlined in fonts fontconfig finds, and the tests
+# compare it with resvg drawing DejaVu Sans (fonts-dejavu-core). Install what is
+# missing (CI runs as root).
 system-deps:
 	@missing=""; \
 	ldconfig -p | grep -q libEGL.so.1 || missing="$$missing libegl1"; \
