@@ -153,3 +153,33 @@ def test_blur_follows_the_local_scale():
     (out,) = pic.shapes[0].style.layers
     assert out is not layer
     np.testing.assert_allclose(out.blur, (6.0, 6.0), rtol=1e-9)
+
+
+def test_tiles_get_layers_of_their_own():
+    from skeletal.model.paint import Layer
+
+    layer = Layer(0.5)
+    shapes = [PathShape(parse_path("M0 -10H100V10H0Z"), Style(fill="black", layers=(layer,)))]
+    stroke = Stroke.create([[0, 0], [100, 0]], shapes, thickness=20)
+    pic = apply(Application(stroke, parse_path("M0 0H400")[0], width=20, mode="tile"))
+    layers = [s.style.layers[0] for s in pic.shapes]
+    assert len(layers) == 4 and len({id(g) for g in layers}) == 4
+    assert all(g.opacity == 0.5 for g in layers)
+
+
+@pytest.mark.skipif(__import__("shutil").which("pdftoppm") is None,
+                    reason="pdftoppm (Debian package poppler-utils) is not installed")
+def test_bent_gradient_in_pdf_matches_the_gradient_at_source_points(tmp_path):
+    import subprocess
+
+    from skeletal.render.raster import render_pdf
+
+    pic = apply(Application(_band_stroke(_gradient()), parse_path(HALF_CIRCLE)[0], width=20))
+    (tmp_path / "band.pdf").write_bytes(render_pdf(pic, CANVAS, scale=2.0))
+    subprocess.run(["pdftoppm", "-png", "-r", "72", "-singlefile", str(tmp_path / "band.pdf"),
+                    str(tmp_path / "band")], check=True, capture_output=True)
+    img = _pixels((tmp_path / "band.png").read_bytes())
+    ij, x = _samples(2.0)
+    t = np.clip(x / 100.0, 0.0, 1.0)[:, None]
+    want = 255.0 * ((1 - t) * np.array(RED[:3]) + t * np.array(BLUE[:3]))
+    assert np.abs(img[ij[:, 1], ij[:, 0], :3] - want).max() <= 3.0

@@ -160,7 +160,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     shapes = bend_paints(flesh, shapes, frame.page, split_x, bp.S[1:-1], tolerance,
                          lambda xy, ids, s: frame.rows(owner[s], xy, ids)[0])
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
-    out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness))
+    out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness), owner)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
 

@@ -11,8 +11,8 @@ with constant width and shear, to ``1e-9`` relative) the paint stays an
 exact gradient, transformed by that map. An already bent paint (a nested
 application's result used as flesh) is bent again by subdividing its mesh.
 
-Layers are copied for every application (so two applications composite
-separately), their blur deviation scaled by the layer's local scale: the
+Layers are copied for every application and every tile (so two applications
+or tiles composite separately), their blur deviation scaled by the layer's local scale: the
 square root of the ratio of its shapes' ring areas on the page and in the
 definition (the nominal ``width/thickness`` when they have no area).
 """
@@ -25,8 +25,8 @@ from dataclasses import replace
 import numpy as np
 
 from skeletal.deform.image import grid_mesh, subdivided_mesh
-from skeletal.model.paint import Gradient, MeshPaint
-from skeletal.model.picture import Picture, ShapeInfo, new_layers, ring_signed_areas
+from skeletal.model.paint import Gradient, Layer, MeshPaint
+from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
 
 #: A mesh whose least-squares affine map misses a vertex by at most this (relative
 #: to the mesh's size) is affine: its gradient is transformed exactly.
@@ -98,31 +98,39 @@ def bend_paints(flesh: Picture, shapes: tuple[ShapeInfo, ...],
     return tuple(out)
 
 
-def relayered(before: Picture, after: Picture, nominal: float) -> Picture:
-    """``after`` (``before`` applied) with fresh layers whose blur follows the local scale."""
+def relayered(before: Picture, after: Picture, nominal: float, owner=None) -> Picture:
+    """``after`` (``before`` applied) with fresh layers whose blur follows the local scale.
+
+    ``owner`` gives every shape's copy of the stroke (tile mode); each copy gets
+    layers of its own, so tiles composite, clip and mask separately.
+    """
     if not any(info.style.layers for info in after.shapes):
         return after
+    owner = np.zeros(after.shape_count, np.int64) if owner is None else np.asarray(owner)
     a0 = np.abs(ring_signed_areas(before.coords, before.ring_offsets))
     a1 = np.abs(ring_signed_areas(after.coords, after.ring_offsets))
     ring_shape = after.ring_shape()
     s0 = np.bincount(ring_shape, a0, after.shape_count)
     s1 = np.bincount(ring_shape, a1, after.shape_count)
-    area: dict[int, list[float]] = {}
+    area: dict[tuple[int, int], list[float]] = {}
     for s, info in enumerate(after.shapes):
         for layer in info.style.layers:
-            acc = area.setdefault(id(layer), [0.0, 0.0])
+            acc = area.setdefault((id(layer), int(owner[s])), [0.0, 0.0])
             acc[0] += s0[s]
             acc[1] += s1[s]
+    fresh: dict[tuple[int, int], Layer] = {}
 
-    def factor(layer) -> float:
-        d, p = area[id(layer)]
-        return float(np.sqrt(p / d)) if d > 0 and p > 0 else nominal
+    def copy(layer: Layer, s: int) -> Layer:
+        key = (id(layer), int(owner[s]))
+        if key not in fresh:
+            d, p = area[key]
+            fresh[key] = layer.scaled(float(np.sqrt(p / d)) if d > 0 and p > 0 else nominal)
+        return fresh[key]
 
-    layers = new_layers(after.shapes, factor)
     shapes = tuple(
         replace(info, style=info.style.with_(
-            layers=tuple(layers[id(layer)] for layer in info.style.layers)))
+            layers=tuple(copy(layer, s) for layer in info.style.layers)))
         if info.style.layers else info
-        for info in after.shapes)
+        for s, info in enumerate(after.shapes))
     return Picture(after.coords, after.ring_offsets, after.ring_closed, after.shape_offsets,
                    shapes, after.anchors)
