@@ -62,8 +62,8 @@ def test_text_outlines_follow_the_font_metrics():
     """The run's advance is the sum of the font's advance widths and kerning (HarfBuzz);
     glyph outlines sit on the baseline at the font's scale (fontTools bounds)."""
     path = choose_font("DejaVu Sans").path
-    stroke, _ = _caught(_svg(f'<text x="10" y="50" font-family="DejaVu Sans" font-size="20">'
-                             f'H</text>'))
+    stroke, _ = _caught(_svg('<text x="10" y="50" font-family="DejaVu Sans" font-size="20">'
+                             'H</text>'))
     font = TTFont(path)
     scale = 20 / font["head"].unitsPerEm
     glyph = font["glyf"]["H"]
