@@ -46,6 +46,8 @@ def read_filter(el: ET.Element) -> FilterEffect:
             sx, sy = _deviation(child.get("stdDeviation", "0"))
             var_x += sx * sx
             var_y += sy * sy
+        elif tag == "feGaussianBlur":
+            others.append("feGaussianBlur (of another primitive's result)")
         else:
             others.append(tag)
         previous = child.get("result")

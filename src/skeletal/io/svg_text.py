@@ -82,6 +82,11 @@ def _inherited(el: ET.Element, key: str, parents: dict) -> str | None:
     return None
 
 
+def _first_family(family: str) -> str:
+    names = [f.strip().strip("'\"").strip() for f in family.split(",")]
+    return next((n for n in names if n), family)
+
+
 def _font_size(el: ET.Element, parents: dict) -> float:
     chain = []
     while el is not None:
@@ -148,7 +153,8 @@ def _lay_out(el: ET.Element, out: ET.Element, layout: _Layout, parents: dict, lo
     italic = (_inherited(el, "font-style", parents) or "normal").lower() in ("italic", "oblique")
     choice = choose_font(family, weight, italic)
     if choice.substituted:
-        log.add(f"font:{family}", f"font {family!r} is not installed; its text is drawn in the "
+        name = _first_family(family)
+        log.add(f"font:{name}", f"font {name!r} is not installed; its text is drawn in the "
                 f"bundled {BUNDLED_FAMILY}", label)
     size = _font_size(el, parents)
     spacing = _numbers(_inherited(el, "letter-spacing", parents))
