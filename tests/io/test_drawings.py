@@ -35,7 +35,7 @@ from skeletal.render.svg import picture_to_svg
 
 DATA = Path(__file__).parent.parent / "data" / "drawings"
 INKSCAPE = Path("/usr/share/inkscape/examples")
-OWN = ["gradients.svg", "clips.svg", "effects.svg"]
+OWN = ["gradients.svg", "clips.svg", "effects.svg", "bbox-units.svg"]
 #: Inkscape's examples checked when installed, with the scale they are drawn at.
 EXAMPLES = {"glass.svg": 2.0, "car.svgz": 0.5, "gallardo.svgz": 0.3}
 IOU, COLOUR = 0.97, 6.0

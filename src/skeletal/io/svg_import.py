@@ -35,8 +35,8 @@ mask's content read as shapes of that layer; ``<text>`` becomes outlines
 (:mod:`skeletal.io.svg_text`). What cannot be carried over is reported, one
 grouped :class:`SVGImportWarning` per kind (:mod:`skeletal.io.svg_warnings`):
 patterns are drawn flat in mid-grey (:data:`FALLBACK_COLOUR`); images,
-markers and filter primitives other than the blur are left out; masks and
-clips in bounding-box units are left out; a substituted font is named.
+markers and filter primitives other than the blur are left out; a substituted
+font is named.
 Hidden elements (``display: none``, ``visibility: hidden``) are not flesh,
 but a hidden backbone or thickness guide still counts.
 """
@@ -271,11 +271,14 @@ class _Reader:
             self.warn(f"{kind}-kind", f"a {kind} refers to the wrong kind of element", label)
             return
         units = "maskContentUnits" if is_mask else "clipPathUnits"
+        box = np.eye(3)
         if str(_own(target).get(units, "userSpaceOnUse")).strip() == "objectBoundingBox":
-            self.warn(f"{kind}-units", f"{units}=\"objectBoundingBox\" is not supported; the "
-                      f"{kind} is left out", label)
-            return
-        base = self.inverse_viewport @ matrix(node.transform) @ self.inverse_viewport
+            found = _user_box(node)
+            if found is None:
+                return  # SVG: an element without extent is not drawn through the clip
+            x0, y0, x1, y1 = found
+            box = np.array([[x1 - x0, 0.0, x0], [0.0, y1 - y0, y0], [0.0, 0.0, 1.0]])
+        base = self.inverse_viewport @ matrix(node.transform) @ box @ self.inverse_viewport
         inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
         self.walk(target, inner)
 
@@ -517,6 +520,28 @@ def _role(attrs: dict) -> str | None:
         if value in ROLES:
             return value
     return None
+
+
+def _user_box(node) -> tuple[float, float, float, float] | None:
+    """The bounding box of an element (shape or group) in its own user space, from
+    svgelements (a group's is its content's box mapped back; ``None`` when empty)."""
+    try:
+        if isinstance(node, se.Shape):
+            found = node.bbox(transformed=False)
+        else:
+            found = node.bbox()
+            if found is not None:
+                inv = np.linalg.inv(matrix(node.transform))
+                x0, y0, x1, y1 = found
+                corners = np.array([[x0, y0, 1], [x1, y0, 1], [x1, y1, 1], [x0, y1, 1]]) @ inv.T
+                found = (*corners[:, :2].min(axis=0), *corners[:, :2].max(axis=0))
+    except (ValueError, TypeError, ZeroDivisionError, np.linalg.LinAlgError):
+        return None
+    if found is None:
+        return None
+    x0, y0, x1, y1 = (float(v) for v in found)
+    ok = all(math.isfinite(v) for v in (x0, y0, x1, y1)) and x1 > x0 and y1 > y0
+    return (x0, y0, x1, y1) if ok else None
 
 
 def _fills_and_strokes(node) -> bool:

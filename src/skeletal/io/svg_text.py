@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import svgelements as se
 
+from skeletal.errors import InputError
 from skeletal.geometry.path import LINE
 from skeletal.io.svg_warnings import WarningLog
 from skeletal.io.svg_xml import local_name, style_value
@@ -39,6 +40,8 @@ _FONT_KEYS = ("font-family", "font-size", "font-weight", "font-style", "text-anc
 _SPLIT = re.compile(r"[\s,]+")
 DEFAULT_SIZE = 16.0
 _WEIGHTS = {"normal": 400, "bold": 700, "bolder": 700, "lighter": 300}
+#: Most characters of text one file may hold.
+MAX_CHARACTERS = 100_000
 
 
 @dataclass
@@ -63,6 +66,10 @@ def outline_texts(root: ET.Element, log: WarningLog) -> bool:
     """Replace every ``<text>`` under ``root`` by outline paths; whether any was found."""
     parents = {c: p for p in root.iter() for c in p}
     texts = [el for el in root.iter() if local_name(el.tag) == "text"]
+    count = sum(len("".join(el.itertext())) for el in texts)
+    if count > MAX_CHARACTERS:
+        raise InputError(f"the file holds {count:,} characters of text; at most "
+                         f"{MAX_CHARACTERS:,} are outlined", log.where)
     for count, el in enumerate(texts, 1):
         label = repr(el.get("id")) if el.get("id") else f"<text> number {count} (without an id)"
         group = _outline(el, parents, log, label)

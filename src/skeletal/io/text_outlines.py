@@ -80,9 +80,21 @@ def _fc_match(fc: str, name: str, weight: int, italic: bool) -> tuple[str, str] 
     lines = done.stdout.splitlines()
     if done.returncode != 0 or len(lines) < 2 or not Path(lines[0]).is_file():
         return None
-    if not lines[0].lower().endswith((".ttf", ".otf")):
+    if not lines[0].lower().endswith((".ttf", ".otf")) or not _readable(lines[0]):
         return None
     return lines[0], lines[1]
+
+
+def _readable(path: str) -> bool:
+    """Whether fontTools can read the font's header, character map and outlines."""
+    try:
+        font, _, _ = _font(path)
+        font["head"]
+        font.getBestCmap()
+        font.getGlyphSet()
+    except Exception:  # noqa: BLE001 - any failure of a system font means: use another
+        return False
+    return True
 
 
 class _SubpathPen(BasePen):
