@@ -2,7 +2,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean system-deps
+.PHONY: demo test lint bench clean system-deps cjk-font
 
 $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
@@ -33,3 +33,14 @@ bench: system-deps $(STAMP)
 
 clean:
 	rm -rf $(VENV) out
+
+# A whole CJK font from the stroke medians of the npm package hanzi-writer-data
+# (Arphic Public Licence, copied next to the font), built in parallel processes.
+CJK_DIR := build/cjk
+HANZI_DATA := hanzi-writer-data@2.0.1
+cjk-font: system-deps $(STAMP)
+	@mkdir -p $(CJK_DIR)
+	@test -d $(CJK_DIR)/node_modules/hanzi-writer-data || \
+		npm install --silent --no-save --no-package-lock --prefix $(CJK_DIR) $(HANZI_DATA)
+	$(PY) -m skeletal.font.cjk $(CJK_DIR)/node_modules/hanzi-writer-data \
+		-o $(CJK_DIR)/SkeletalHanzi.otf --design $(CJK_DIR)/SkeletalHanzi.json

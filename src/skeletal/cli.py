@@ -177,6 +177,8 @@ def _font_parser(sub) -> None:
     font.add_argument("--tolerance", type=_positive, default=None,
                       help="largest outline error before rounding, in font units "
                            "(default 0.25)")
+    font.add_argument("--workers", type=_count, default=1,
+                      help="processes that build glyphs of a static font (default 1)")
     font.set_defaults(run=_font)
 
 
@@ -184,9 +186,11 @@ def _font(args) -> None:
     from skeletal.font import build, load_design
     from skeletal.font.glyphs import TOLERANCE
 
-    design = load_design(args.design)
+    parallel = args.workers > 1 and not args.variable  # workers then check the glyphs
+    design = load_design(args.design, check_glyphs=not parallel)
     tolerance = TOLERANCE if args.tolerance is None else args.tolerance
-    build(design, args.output, variable=args.variable, tolerance=tolerance)
+    build(design, args.output, variable=args.variable, tolerance=tolerance,
+          workers=args.workers)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:

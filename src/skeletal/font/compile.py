@@ -14,14 +14,13 @@ import io
 import os
 import shutil
 import tempfile
-from collections.abc import Callable
 from pathlib import Path
 
 from fontTools.ttLib import TTFont
 
 from skeletal.errors import InputError
 from skeletal.font.design import FontDesign
-from skeletal.font.glyphs import TOLERANCE, interpolatable_glyph, static_glyph
+from skeletal.font.glyphs import TOLERANCE, interpolatable_glyph, static_glyphs
 from skeletal.font.ufo import build_ufo
 from skeletal.io.atomic import write_atomic
 
@@ -34,11 +33,12 @@ _OVERLAP_COMPOUND = 0x0400
 
 
 def static_ufo(design: FontDesign, master=None, *, tolerance: float = TOLERANCE,
-               outlines: Callable | None = None):
-    """The UFO of one master (default: the default master) with overlap-free outlines."""
+               workers: int = 1):
+    """The UFO of one master (default: the default master) with overlap-free outlines,
+    its glyphs built in ``workers`` processes."""
     master = master or design.default
-    outlines = outlines or (lambda g: static_glyph(design, g, master, tolerance=tolerance))
-    return build_ufo(design, outlines, master)
+    contours = static_glyphs(design, master, tolerance=tolerance, workers=workers)
+    return build_ufo(design, lambda g: contours[g.name], master)
 
 
 def master_ufos(design: FontDesign, *, tolerance: float = TOLERANCE) -> list:
@@ -98,12 +98,13 @@ def font_bytes(font: TTFont) -> bytes:
 
 
 def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = False,
-          tolerance: float = TOLERANCE) -> Path:
+          tolerance: float = TOLERANCE, workers: int = 1) -> Path:
     """Write the design as ``output`` (``.ufo`` folder, ``.otf`` or ``.ttf``).
 
     ``variable`` builds a variable TTF (or, for ``.ufo``, one UFO per master next to
     ``output``, named ``STEM-MASTER.ufo``, with a ``.designspace``). Files are
-    written atomically; a failed build leaves none.
+    written atomically; a failed build leaves none. Static glyphs are built in
+    ``workers`` processes.
     """
     out = Path(output)
     fmt = out.suffix.lower()
@@ -116,7 +117,7 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
         raise InputError("expected at least two masters for a variable font", "--variable")
     if fmt == ".ufo":
         ufos = master_ufos(design, tolerance=tolerance) if variable else [
-            static_ufo(design, tolerance=tolerance)]
+            static_ufo(design, tolerance=tolerance, workers=workers)]
         names = [out] if not variable else [out.with_name(f"{out.stem}-{m.name}.ufo")
                                             for m in design.masters]
         for ufo, name in zip(ufos, names, strict=True):
@@ -125,7 +126,7 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
     if variable:
         font = compile_variable(design, master_ufos(design, tolerance=tolerance))
     else:
-        font = compile_static(static_ufo(design, tolerance=tolerance), fmt)
+        font = compile_static(static_ufo(design, tolerance=tolerance, workers=workers), fmt)
     write_atomic(out, font_bytes(font))
     return out
 

@@ -105,6 +105,7 @@ class FontDesign:
     components: dict = field(repr=False)
     base_dir: Path | None = None
     source: str | None = None
+    raw: dict = field(default_factory=dict, repr=False)
     _documents: dict = field(default_factory=dict, repr=False, compare=False)
     _scopes: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -138,9 +139,14 @@ class FontDesign:
         return self._documents[key]
 
 
-def parse_design(data, *, base_dir=None, source: str | None = None) -> FontDesign:
+def parse_design(data, *, base_dir=None, source: str | None = None,
+                 check_glyphs: bool = True) -> FontDesign:
     """Check a font design (parsed JSON) whole; raises ``ValidationError`` listing every
-    problem, each named by JSON pointer."""
+    problem, each named by JSON pointer.
+
+    ``check_glyphs=False`` leaves the glyphs' items to be checked when each glyph is
+    first drawn (:meth:`FontDesign.document`), e.g. in parallel workers.
+    """
     p = Problems()
     if not obj(p, data, "", ("skeletal_font", "glyphs"), TOP_KEYS, "a font design object"):
         raise ValidationError(p.items, source)
@@ -153,7 +159,11 @@ def parse_design(data, *, base_dir=None, source: str | None = None) -> FontDesig
     masters = _masters(p, data.get("masters"), "/masters", axes, strokes, info)
     glyphs = _glyphs(p, data.get("glyphs", {}), "/glyphs", components)
     base = None if base_dir is None else Path(base_dir)
-    design = FontDesign(info, axes, masters, glyphs, components, base, source)
+    design = FontDesign(info, axes, masters, glyphs, components, base, source, data)
+    if not check_glyphs:
+        if p.items:
+            raise ValidationError(_unique(p.items), source)
+        return design
     for master in masters:
         for glyph in glyphs:
             design._documents[(glyph.name, master.name, False)] = glyph_document(

@@ -8,12 +8,14 @@ the same point structure.
 
 from __future__ import annotations
 
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
 import numpy as np
 
-from skeletal.errors import InputError
-from skeletal.font.design import FontDesign, GlyphSpec, Master
+from skeletal.errors import InputError, ValidationError
+from skeletal.font.design import FontDesign, GlyphSpec, Master, parse_design
 from skeletal.font.outline import (
     Contour,
     plan_rings,
@@ -60,6 +62,61 @@ def static_glyph(design: FontDesign, glyph: GlyphSpec, master: Master | None = N
     """Overlap-free, fitted, integer contours of the glyph in ``master``."""
     return static_contours(glyph_picture(design, glyph, master, tolerance=tolerance),
                            tolerance)
+
+
+def static_glyphs(design: FontDesign, master: Master | None = None, *,
+                  tolerance: float = TOLERANCE, workers: int = 1) -> dict[str, list[Contour]]:
+    """:func:`static_glyph` of every glyph by name, in ``workers`` processes.
+
+    Workers are started fresh (``spawn``: no locks or threads inherited) and each
+    checks the design's JSON once; problems of glyph items found anywhere are
+    raised together as one ``ValidationError``.
+    """
+    names = [g.name for g in design.glyphs]
+    master_name = (master or design.default).name
+    if workers <= 1 or len(names) < 4 * workers:
+        parts = [_chunk(design, master_name, tolerance, names)]
+    else:
+        size = max(1, min(_CHUNK, len(names) // (4 * workers)))
+        chunks = [names[i:i + size] for i in range(0, len(names), size)]
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(workers, mp_context=context, initializer=_start,
+                                 initargs=(design.raw, design.base_dir, design.source)) as pool:
+            parts = list(pool.map(_worker_chunk, chunks, [master_name] * len(chunks),
+                                  [tolerance] * len(chunks)))
+    problems = [p for part in parts for _, c in part if isinstance(c, tuple) for p in c]
+    if problems:
+        raise ValidationError(list(dict.fromkeys(problems)), design.source)
+    return {n: c for part in parts for n, c in part}
+
+
+#: Glyphs per task of a parallel build; the design a worker process checked.
+_CHUNK = 64
+_WORKER_DESIGN: FontDesign | None = None
+
+
+def _start(raw: dict, base_dir, source) -> None:
+    global _WORKER_DESIGN
+    _WORKER_DESIGN = parse_design(raw, base_dir=base_dir, source=source, check_glyphs=False)
+
+
+def _worker_chunk(names: list[str], master_name: str, tolerance: float):
+    return _chunk(_WORKER_DESIGN, master_name, tolerance, names)
+
+
+def _chunk(design: FontDesign, master_name: str, tolerance: float,
+           names: list[str]) -> list[tuple[str, list[Contour] | tuple]]:
+    """Contours of the named glyphs, or the problems of their items (a tuple of
+    ``(pointer, message)``: plain data, so that it crosses process boundaries)."""
+    by_name = {g.name: g for g in design.glyphs}
+    master = next(m for m in design.masters if m.name == master_name)
+    out = []
+    for n in names:
+        try:
+            out.append((n, static_glyph(design, by_name[n], master, tolerance=tolerance)))
+        except ValidationError as e:
+            out.append((n, tuple(e.problems)))
+    return out
 
 
 def interpolatable_glyph(design: FontDesign, glyph: GlyphSpec, *,

@@ -92,17 +92,25 @@ def _dot(centre: np.ndarray, radius: float, tolerance: float) -> np.ndarray:
 
 
 def union_rings(shapes: list[tuple[str, list[np.ndarray]]]) -> list[np.ndarray]:
-    """The union of every shape's area as rings (outer counter-clockwise, holes clockwise)."""
-    total = pathops.Path()
+    """The union of every shape's area as rings (outer counter-clockwise, holes clockwise).
+
+    Each shape is simplified with its own fill rule, then the shapes are unioned
+    pairwise in a balanced tree of boolean operations (one ``simplify`` of all
+    contours together loses area where many of them overlap).
+    """
+    paths = []
     for rule, rings in shapes:
         path = pathops.Path(fillType=pathops.FillType.EVEN_ODD if rule == "evenodd"
                             else pathops.FillType.WINDING)
         _add_rings(path, rings)
         path.simplify(fix_winding=True, clockwise=False)
-        total.addPath(path)
-    total.simplify(fix_winding=True, clockwise=False)
+        paths.append(path)
+    while len(paths) > 1:
+        merged = [pathops.op(a, b, pathops.PathOp.UNION, fix_winding=True, clockwise=False)
+                  for a, b in zip(paths[::2], paths[1::2], strict=False)]
+        paths = merged + ([paths[-1]] if len(paths) % 2 else [])
     out = []
-    for contour in total.contours:
+    for contour in paths[0].contours if paths else ():
         pts = [seg[1][-1] for seg in contour.segments if seg[0] != "closePath"]
         if len(pts) >= 3:
             out.append(np.asarray(pts, dtype=np.float64))
