@@ -30,7 +30,7 @@ LETTERS = "kilnohm"
 #: Rows of Fig. 21: baseline and ascender line (page units).
 ROWS = {"heavy": (222.0, 90.0), "light": (488.0, 306.0)}
 ASCENDER = 700.0
-SIDE = 0.6  # side bearing, in stem widths
+SIDE = 0.3  # side bearing beyond half a stem, in stem widths
 BOLD = {"stem": 1.7, "h-leg": 1.7, "arch": 1.7, "hairline": 1.4}
 
 

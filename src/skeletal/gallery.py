@@ -96,8 +96,22 @@ def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = No
     for figure in figures:
         for fmt, data in figure.files.items():
             written.append(_write(out / (figure.name + fmt), data))
+    written += _fonts(out, gallery_dir() if source is None else Path(source))
     written.append(_write(out / INDEX, index_html(figures).encode("utf-8")))
     return written
+
+
+def _fonts(out: Path, source: Path) -> list[Path]:
+    """The font designs beside the gallery (``examples/fonts``) built into ``out/fonts``."""
+    designs = source.parent / "fonts"
+    if not designs.is_dir():
+        return []
+    from skeletal.font.gallery import render_font_gallery
+
+    root = source.parent.parent
+    return render_font_gallery(out / "fonts", designs,
+                               cjk_font=root / "build" / "cjk" / "SkeletalHanzi.otf",
+                               cjk_data=root / "tests" / "data" / "hanzi")
 
 
 def write_thumbnails(out: str | os.PathLike, source: str | os.PathLike | None = None, *,

@@ -28,9 +28,10 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
 
     With ``pieces``, edges are instead cut into equal pieces (see :func:`fixed_cuts`;
-    ``length`` is the path's) besides the partition cuts, and not halved further:
-    the point structure then depends only on the flesh's topology and arc lengths
-    in the straight frame, not on the bend.
+    ``length`` is the path's) besides the partition cuts, and not halved further;
+    both are placed by the straight-frame ``X`` before shear, so the point
+    structure depends only on the flesh's topology and its extent along the
+    stroke, not on the bend, the shear or the flesh's lateral extent.
 
     ``pts`` ``(N, k)`` are straight-frame points (columns beyond the first two
     are interpolated too); ``mapping`` takes such rows to the page.
@@ -54,9 +55,11 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     mapped = mapping(pts)
 
     # 1. partition boundaries crossed by each edge
+    if pieces is not None:  # cuts where the unsheared straight frame crosses, alike in masters
+        split_x = _frame_x
     rep, tcut = partition_cuts(split_x(a), split_x(b), partitions)
     if pieces is not None:
-        frep, ft = fixed_cuts(split_x(a), split_x(b), pieces, length)
+        frep, ft = fixed_cuts(a[:, 0], b[:, 0], pieces, length)
         rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
     # pieces: sorted breakpoints per edge including 0 and 1
     edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
@@ -123,6 +126,10 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     qq = qq[_order(vert, tt)]
     counts = np.bincount(ring[vert], minlength=len(sizes))
     return qq, np.concatenate([[0], np.cumsum(counts)])
+
+
+def _frame_x(rows: np.ndarray) -> np.ndarray:
+    return rows[:, 0]
 
 
 def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,

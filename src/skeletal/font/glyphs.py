@@ -52,9 +52,16 @@ def glyph_picture(design: FontDesign, glyph: GlyphSpec, master: Master | None = 
 
 def fixed_pieces(app: Application, tolerance: float) -> int:
     """Pieces per flesh edge for ``app``: one more than the segments of its path
-    flattened to ``tolerance`` (the path is the same in every master)."""
+    flattened to ``tolerance`` (the path is the same in every master), plus
+    ``PROFILE_PIECES`` where width or shear vary along the path (profiles, ribbon)."""
     pts, _ = flatten(app.path, 0.5 * tolerance)
-    return int(min(MAX_SUBDIVISION, max(1, len(pts))))
+    varying = app.width_profile is not None or app.shear_profile is not None \
+        or app.style == "ribbon"
+    return int(min(MAX_SUBDIVISION, len(pts) + (PROFILE_PIECES if varying else 0)))
+
+
+#: Extra pieces per flesh edge of an application whose width or shear varies.
+PROFILE_PIECES = 48
 
 
 def static_glyph(design: FontDesign, glyph: GlyphSpec, master: Master | None = None, *,
