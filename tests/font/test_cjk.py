@@ -7,15 +7,9 @@ import numpy as np
 import pytest
 from fontTools.ttLib import TTFont
 
+from skeletal.cli import main as cli
 from skeletal.font import build, parse_design
-from skeletal.font.cjk import (
-    LICENCE_FILE,
-    choose_brush,
-    cjk_design,
-    main,
-    median_item,
-    read_characters,
-)
+from skeletal.font.cjk import LICENCE_FILE, choose_brush, cjk_design, median_item, read_characters
 from skeletal.font.glyphs import glyph_picture, static_glyphs
 
 from .helpers import font_glyph_path, iou, mask, picture_paths, sanitize, shaped
@@ -32,7 +26,7 @@ def design():
 @pytest.fixture(scope="module")
 def otf(tmp_path_factory):
     out = tmp_path_factory.mktemp("cjk") / "hanzi.otf"
-    assert main([str(DATA), "-o", str(out), "--workers", "2"]) == 0
+    assert cli(["font", "--hanzi", str(DATA), "-o", str(out), "--workers", "2"]) == 0
     return out
 
 
@@ -86,10 +80,11 @@ def test_brush_choice_by_length_and_direction():
 
 def test_bad_data_is_one_error_line(tmp_path, capsys):
     (tmp_path / "永.json").write_text('{"strokes": []}')
-    assert main([str(tmp_path), "-o", str(tmp_path / "x.otf")]) == 2
+    assert cli(["font", "--hanzi", str(tmp_path), "-o", str(tmp_path / "x.otf")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "永.json" in err[0] and "medians" in err[0]
-    assert main([str(tmp_path / "missing"), "-o", str(tmp_path / "x.otf")]) == 2
+    assert cli(["font", "--hanzi", str(tmp_path / "missing"), "-o", str(tmp_path / "x.otf")]) == 2
+    assert cli(["font", "-o", str(tmp_path / "x.otf")]) == 2
     assert not (tmp_path / "x.otf").exists()
 
 

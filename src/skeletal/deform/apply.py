@@ -1,92 +1,46 @@
-"""``apply``: one application of a stroke along a path, to a page Picture."""
+"""``apply``: one application of a stroke along a path, to a page Picture; and the
+evaluation of a definition's flesh (its nested applications included) that it bends.
+
+Both take an :class:`~skeletal.deform.evaluation.Evaluation`: its cache
+memoises flattened flesh and condensation sets for the duration of one drawing,
+and its ``recursion`` renderer draws strokes that apply themselves.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
-from skeletal.deform.bend import BendPath, naive, prepare
-from skeletal.deform.frame import (
-    Sections,
-    anchored_frame,
-    flipped,
-    mirrors,
-    sections,
-    width_shear,
+from skeletal.deform.bend import BendPath
+from skeletal.deform.evaluation import Evaluation, evaluation_or_new
+from skeletal.deform.frame import anchored_frame, flipped, mirrors, sections, width_shear
+from skeletal.deform.higher import (
+    applications,
+    check_cycles,
+    is_recursive,
+    label,
+    nested_application,
+    target_stroke,
 )
-from skeletal.deform.higher import flesh_picture
 from skeletal.deform.image import warp_images
-from skeletal.deform.kernel import bend_many
+from skeletal.deform.mapping import (
+    PATH_SHARE,
+    bend_kernel,
+    bend_path,
+    definition_tolerance,
+    normal_angle,
+)
 from skeletal.deform.refine import refine
 from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
 from skeletal.deform.tile import Piece, layout
-from skeletal.geometry.bezier import end_directions
-from skeletal.geometry.flatten import flatten
+from skeletal.errors import RecursionLimitError
 from skeletal.model.application import Application
+from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
+from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Stroke
 from skeletal.model.tint import tinted
-
-#: Share of the tolerance spent on flattening the path; the rest bounds refinement.
-_PATH_SHARE = 0.5
-#: Samples of a profile used to bound its largest magnitude.
-_PROFILE_SAMPLES = 257
-
-
-def bend_path(app: Application) -> BendPath:
-    """The application path flattened (to half the tolerance) and framed for bending.
-
-    The free ends take the curve's own end normals, not the first and last
-    flattened segments' (which lag by half a segment's turn: an error that grows
-    with the lateral offset).
-    """
-    pts, corner = flatten(app.path, _PATH_SHARE * app.tolerance)
-    start, _ = end_directions(app.path.cubics()[:1], 1e-12 * _scale(pts))
-    _, end = end_directions(app.path.cubics()[-1:], 1e-12 * _scale(pts))
-    return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[0]))
-
-
-def _scale(pts: np.ndarray) -> float:
-    return max(float(np.abs(pts).max()), 1.0)
-
-
-def bend_kernel(app: Application):
-    """The bend of ``app.method``: the skeletal model, or naive normal offsets."""
-    return naive if app.method == "naive" else bend_many
-
-
-def normal_angle(bp: BendPath):
-    """θ(X): the path normal's page angle (radians, unwrapped), continuous along smooth
-    stretches; at corners it jumps from one segment's normal to the next."""
-    theta = np.unwrap(np.arctan2(bp.N[:, 1], bp.N[:, 0]))
-    M = len(theta)
-    vert = np.empty(M + 1)
-    vert[0], vert[-1] = theta[0], theta[-1]
-    vert[1:-1] = 0.5 * (theta[:-1] + theta[1:])
-    smooth = ~bp.corner
-    t_start = np.where(smooth[:-1], vert[:-1], theta)
-    t_end = np.where(smooth[1:], vert[1:], theta)
-    t_start[0], t_end[-1] = theta[0], theta[-1]
-    # the free ends take the end normals B (the curve's own, see bend_path)
-    for k, seg, out in ((0, 0, t_start), (-1, -1, t_end)):
-        n, b = bp.N[seg], bp.B[k]
-        out[k] = theta[seg] + np.arctan2(n[0] * b[1] - n[1] * b[0], n @ b)
-
-    def angle(X):
-        j, xi = bp.locate(np.asarray(X, dtype=np.float64))
-        xi = np.clip(xi, 0.0, 1.0)
-        return (1.0 - xi) * t_start[j] + xi * t_end[j]
-
-    return angle
-
-
-def _definition_tolerance(app: Application, stroke: Stroke, sec: Sections) -> float:
-    """Definition-unit tolerance so that flattened flesh stays within the page tolerance."""
-    K = abs(app.nominal_width / stroke.thickness)
-    fmax = 1.0
-    if app.width_profile is not None:
-        fmax = max(1.0, float(np.abs(app.width_profile(np.linspace(0, 1, _PROFILE_SAMPLES))).max()))
-    scale = max(K * fmax, float(sec.scale_x.max()), 1e-9)
-    return (1.0 - _PATH_SHARE) * app.tolerance / scale
 
 
 def pieces(app: Application, bp: BendPath) -> list[Piece]:
@@ -104,8 +58,8 @@ class _Straight:
     (page units; :mod:`skeletal.deform.rigid`).
     """
 
-    def __init__(self, app: Application, bp: BendPath):
-        self.app, self.bp = app, bp
+    def __init__(self, app: Application, bp: BendPath, evaluation: Evaluation):
+        self.app, self.bp, self.evaluation = app, bp, evaluation
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
@@ -150,11 +104,11 @@ class _Straight:
         which vertices are rigid, and the piece of every shape."""
         tol: dict[int, float] = {}
         for piece, sec in zip(self.pieces, self.secs, strict=True):
-            t = _definition_tolerance(self.app, piece.stroke, sec)
+            t = definition_tolerance(self.app, piece.stroke, sec)
             tol[id(piece.stroke)] = min(t, tol.get(id(piece.stroke), t))
         pics, rows, rigid, owner = [], [], [], []
         for k, piece in enumerate(self.pieces):
-            pic = flesh_picture(piece.stroke, tol[id(piece.stroke)])
+            pic = flesh_picture(piece.stroke, tol[id(piece.stroke)], self.evaluation)
             r, rg = self.rows(k, pic.coords, pic.anchors)
             pics.append(pic)
             rows.append(r)
@@ -165,7 +119,7 @@ class _Straight:
         return (Picture.concat(pics), np.concatenate(rows), np.concatenate(rigid), owner)
 
 
-def apply(app: Application) -> Picture:
+def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     """The stroke's flesh bent, stretched, sheared and twisted along the path (page units).
 
     Output error against the exact mapping of the flesh is bounded by
@@ -173,10 +127,12 @@ def apply(app: Application) -> Picture:
     refinement). Shapes with ``backface == "hide"`` whose rings reverse
     orientation are dropped. In tile mode the flesh of every copy is anchored
     in its own piece of the straight frame and all are bent at once; ``flip``
-    mirrors the straight frame; ``tint`` recolours the result.
+    mirrors the straight frame; ``tint`` recolours the result. Without an
+    ``evaluation`` a fresh one is used (it has no recursion renderer:
+    :func:`skeletal.api.apply` supplies one).
     """
     bp = bend_path(app)
-    frame = _Straight(app, bp)
+    frame = _Straight(app, bp, evaluation_or_new(evaluation))
     flesh, rows, rigid, owner = frame.flesh()
     if flesh.shape_count == 0:
         return flesh
@@ -187,7 +143,7 @@ def apply(app: Application) -> Picture:
         all_rigid = np.ones(flesh.ring_count, bool)
         np.logical_and.at(all_rigid, vring, rigid)
         ring_refine = (kinds[flesh.ring_shape()] != "points") & ~all_rigid
-    tolerance = (1 - _PATH_SHARE) * app.tolerance
+    tolerance = (1 - PATH_SHARE) * app.tolerance
 
     def split_x(r):
         return frame.sheared(r)[0]
@@ -226,3 +182,81 @@ def _hide_backfaces(before: Picture, after: Picture, mirrored: bool = False) -> 
     reversed_ = np.zeros(after.shape_count, bool)
     np.logical_or.at(reversed_, shape_of, turned)
     return after.select(~(hide & reversed_))
+
+
+# -- flesh ----------------------------------------------------------------------------
+
+
+def flesh_picture(stroke: Stroke, tolerance: float,
+                  evaluation: Evaluation | None = None) -> Picture:
+    """The stroke's flesh as a Picture in definition coordinates, applications evaluated.
+
+    ``tolerance`` is in definition units: every curve, nested application and
+    recursive expansion is within it of its exact shape. Shapes keep their
+    drawing order; vertices of nested results have anchor -1. A stroke that
+    applies itself is drawn by ``evaluation.recursion``; strokes applying
+    each other in a cycle raise ``InputError`` naming the cycle.
+    """
+    if isinstance(stroke, _GivenFlesh):
+        return stroke.picture
+    evaluation = evaluation_or_new(evaluation)
+    key = (stroke, float(tolerance))
+    if not applications(stroke):
+        return evaluation.cache.get("flesh", key, lambda: stroke.flesh(tolerance))
+    check_cycles(stroke, evaluation)
+    if not is_recursive(stroke):
+        return condensation_picture(stroke, tolerance, evaluation)
+    if stroke.recursion is None:
+        raise RecursionLimitError(
+            f"stroke {label(stroke)} applies itself but has no recursion setting "
+            '(give {"mode": "ifs"} or {"mode": "expand"})', "recursion")
+    if evaluation.recursion is None:
+        raise RecursionLimitError(
+            f"stroke {label(stroke)} applies itself; draw it with skeletal.apply (or an "
+            "evaluation that has a recursion renderer)", "recursion")
+    return evaluation.recursion(stroke, tolerance, evaluation)
+
+
+def condensation_picture(stroke: Stroke, tolerance: float,
+                         evaluation: Evaluation | None = None) -> Picture:
+    """Every flesh object except the stroke's applications of itself, applications
+    of other strokes evaluated (definition coordinates, within ``tolerance``)."""
+    evaluation = evaluation_or_new(evaluation)
+
+    def make() -> Picture:
+        parts, run = [], []
+        for shape in stroke.shapes:
+            if not isinstance(shape, ApplicationShape):
+                run.append(shape)
+                continue
+            target = target_stroke(stroke, shape)
+            if target is stroke:
+                continue
+            if run:
+                parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+                run = []
+            nested = nested_application(stroke, shape, target, tolerance)
+            parts.append(apply(nested, evaluation))  # its vertices carry no anchors (-1)
+        if run:
+            parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+        return Picture.concat(parts)
+
+    return evaluation.cache.get("condensation", (stroke, float(tolerance)), make)
+
+
+def map_picture(app: Application, picture: Picture,
+                evaluation: Evaluation | None = None) -> Picture:
+    """``picture`` (in ``app.stroke``'s definition coordinates, already flattened) mapped
+    through ``app`` by :func:`apply`: refined and bent within ``app.tolerance``.
+    Vertex anchors of ``picture`` refer to ``app.stroke``'s anchors."""
+    s = app.stroke
+    given = _GivenFlesh(s.backbone, s.thickness, s.shapes, s.anchors, (), None, s.name,
+                        mode=s.mode, scope=s.scope, picture=picture)
+    return apply(replace(app, stroke=given), evaluation)
+
+
+@dataclass(frozen=True, eq=False)
+class _GivenFlesh(Stroke):
+    """A stroke whose flesh is a ready Picture (for :func:`map_picture`)."""
+
+    picture: Picture | None = None

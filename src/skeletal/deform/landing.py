@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.deform.apply import bend_kernel, bend_path, normal_angle
 from skeletal.deform.frame import anchored_frame, sections, width_shear
+from skeletal.deform.mapping import bend_kernel, bend_path, normal_angle
 from skeletal.errors import InputError
 from skeletal.model.application import Application
 

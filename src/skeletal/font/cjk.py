@@ -8,15 +8,14 @@ the em's bottom (so y runs from -124 to 900). Every median becomes one
 application of a brush chosen by the stroke's length and its last direction:
 short strokes get ``dot``, strokes that sweep down to the left or right get
 ``sweep`` (tapering to a point), the rest ``brush``. Run as
-``python -m skeletal.font.cjk DATA_DIR -o OUT.otf``.
+``skeletal font --hanzi DATA_DIR -o OUT.otf``.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
-import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -132,42 +131,26 @@ def cjk_design(characters: dict[str, list], family: str = "Skeletal Hanzi") -> d
     return {"skeletal_font": 1, "info": info, "strokes": brushes(), "glyphs": glyphs}
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m skeletal.font.cjk DATA_DIR -o OUT.otf|.ttf|.ufo [--workers N]``."""
-    from skeletal.cli import error_line
-    from skeletal.errors import SkeletalError
+def build_cjk(data: str | os.PathLike, output: str | os.PathLike, *, chars: str | None = None,
+              workers: int = 1, design_out: str | os.PathLike | None = None) -> str:
+    """Build the font of every character in ``data`` (a hanzi-writer-data folder) as
+    ``output``, with the data's licence copied beside it; ``design_out`` also keeps
+    the generated font design. Returns a one-line summary with the times taken."""
     from skeletal.font import build, parse_design
+    from skeletal.io.atomic import write_atomic
 
-    parser = argparse.ArgumentParser(prog="python -m skeletal.font.cjk",
-                                     description="a CJK font from hanzi-writer-data medians")
-    parser.add_argument("data", help="the hanzi-writer-data package folder")
-    parser.add_argument("-o", "--output", required=True, help="OUT.otf, OUT.ttf or OUT.ufo")
-    parser.add_argument("--chars", help="only these characters")
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
-                        help="glyph-building processes (default: every core)")
-    parser.add_argument("--design", help="also write the generated font design (.json)")
-    args = parser.parse_args(argv)
-    try:
-        import time
-
-        t0 = time.perf_counter()
-        characters = read_characters(args.data, args.chars)
-        data = cjk_design(characters)
-        if args.design:
-            from skeletal.io.atomic import write_atomic
-
-            write_atomic(args.design, json.dumps(data, ensure_ascii=False).encode("utf-8"))
-        design = parse_design(data, check_glyphs=False)  # glyphs are checked by the workers
-        t1 = time.perf_counter()
-        out = build(design, args.output, workers=max(1, args.workers))
-        t2 = time.perf_counter()
-        write_licence(args.data, Path(out).parent)
-    except (SkeletalError, OSError) as e:
-        print(f"skeletal: error: {error_line(e)}", file=sys.stderr)
-        return 2
-    print(f"{out}: {len(characters)} characters; design {t1 - t0:.1f} s, glyphs and "
-          f"compilation {t2 - t1:.1f} s with {args.workers} worker(s)")
-    return 0
+    t0 = time.perf_counter()
+    characters = read_characters(data, chars)
+    design_json = cjk_design(characters)
+    if design_out is not None:
+        write_atomic(design_out, json.dumps(design_json, ensure_ascii=False).encode("utf-8"))
+    design = parse_design(design_json, check_glyphs=False)  # the workers check the glyphs
+    t1 = time.perf_counter()
+    out = build(design, output, workers=workers)
+    t2 = time.perf_counter()
+    write_licence(data, Path(out).parent)
+    return (f"{out}: {len(characters)} characters; design {t1 - t0:.1f} s, glyphs and "
+            f"compilation {t2 - t1:.1f} s with {workers} worker(s)")
 
 
 def write_licence(data_dir: str | os.PathLike, folder: Path) -> Path:
@@ -178,7 +161,3 @@ def write_licence(data_dir: str | os.PathLike, folder: Path) -> Path:
 
     write_atomic(dst, src.read_bytes())
     return dst
-
-
-if __name__ == "__main__":
-    sys.exit(main())

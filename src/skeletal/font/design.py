@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from skeletal import library
 from skeletal.errors import ValidationError
 from skeletal.font.fixed import linear_definitions
 from skeletal.io.checks import (
@@ -412,12 +413,14 @@ def glyph_document(p: Problems, design: FontDesign, glyph: GlyphSpec,
     pointers = {**master.pointers,
                 **{n: child(child(gp, "strokes"), n) for n in glyph.strokes_json}}
     if glyph.strokes_json:
-        strokes = build_strokes(p, defs, pointers.__getitem__, design.base_dir)
+        strokes = build_strokes(p, defs, pointers.__getitem__, design.base_dir,
+                                  library.resolve)
     else:  # the master's own strokes, built once for every glyph without exceptions
         key = (master.name, fixed)
         if key not in design._scopes:
             before = len(p)
-            built = build_strokes(p, defs, pointers.__getitem__, design.base_dir)
+            built = build_strokes(p, defs, pointers.__getitem__, design.base_dir,
+                                  library.resolve)
             design._scopes[key] = (built, p.items[before:])
         strokes, problems = design._scopes[key]
         for problem in problems:
@@ -425,11 +428,11 @@ def glyph_document(p: Problems, design: FontDesign, glyph: GlyphSpec,
     names = frozenset(defs)
     before = len(p)
     items, fixed = page_items(p, glyph.items_json, strokes, names, design.base_dir,
-                              child(gp, "items"))
+                              child(gp, "items"), resolve=library.resolve)
     for placed in glyph.placements:
         own = child(child("/components", placed.component), "items")
         parts, part_fixed = page_items(p, design.components[placed.component], strokes,
-                                       names, design.base_dir, own)
+                                       names, design.base_dir, own, resolve=library.resolve)
         fixed.update(len(items) + k for k in part_fixed)
         items.extend(_placed(item, placed.matrix) for item in parts)
     for i, item in enumerate(items):

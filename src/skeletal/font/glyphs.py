@@ -14,6 +14,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from skeletal.api import picture
 from skeletal.errors import InputError, ValidationError
 from skeletal.font.design import FontDesign, GlyphSpec, Master, parse_design
 from skeletal.font.outline import (
@@ -44,7 +45,7 @@ def glyph_picture(design: FontDesign, glyph: GlyphSpec, master: Master | None = 
                       if isinstance(item, Application) else item for item in doc.items)
         doc = replace(doc, items=items)
     try:
-        return doc.picture(tolerance)
+        return picture(doc, tolerance)
     except InputError as e:
         where = f"/glyphs/{glyph.name}" + (f" ({e.where})" if e.where else "")
         raise InputError(e.message, where) from None
