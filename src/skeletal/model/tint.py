@@ -16,7 +16,8 @@ import dataclasses
 import numpy as np
 
 from skeletal.model.colour import parse_colour
-from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.paint import paint_colours
+from skeletal.model.picture import Picture
 
 #: Rec. 709 luma weights of R, G and B.
 LUMA = np.array([0.2126, 0.7152, 0.0722])
@@ -35,6 +36,9 @@ def tint_colour(colour: str | None, key: str) -> str | None:
     """The CSS colour ``colour`` (or ``None``: no paint) tinted by ``key``."""
     if colour is None:
         return None
+    if not isinstance(colour, str):  # a gradient: every stop tinted
+        k = parse_colour(key)
+        return paint_colours(colour, lambda c: tuple(float(v) for v in tint_rgba(c, k)))
     out = tint_rgba(parse_colour(colour), parse_colour(key))
     levels = np.rint(np.clip(out, 0.0, 1.0) * 255).astype(int)
     text = "#" + "".join(f"{v:02x}" for v in levels[:3])
@@ -56,6 +60,6 @@ def tinted(picture: Picture, key: str) -> Picture:
         image = info.image
         if image is not None and getattr(image, "pixels", None) is not None:
             image = dataclasses.replace(image, pixels=tint_pixels(image.pixels, key))
-        shapes.append(ShapeInfo(info.kind, style, info.radius, image, info.hide_backface))
+        shapes.append(dataclasses.replace(info, style=style, image=image))
     return Picture(picture.coords, picture.ring_offsets, picture.ring_closed,
                    picture.shape_offsets, tuple(shapes), picture.anchors)
