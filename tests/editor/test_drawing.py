@@ -4,6 +4,7 @@ saved document and, against the CLI's own rendering, on the page."""
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -134,6 +135,35 @@ def test_page_shows_what_the_cli_renders(page, doc, tmp_path):
     for a, b in zip(shown, cli, strict=True):
         assert a.shape == b.shape
         assert np.max(np.abs(a - b)) < 0.006  # page rounds to 0.01
+
+
+def _alpha(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))[..., 3].astype(float) / 255
+
+
+def test_page_and_cli_pictures_match_in_resvg(page, doc, tmp_path):
+    """What the page draws and what the CLI writes, both rasterised by resvg (an
+    independent renderer): the same ink, pixel for pixel up to anti-aliasing."""
+    import resvg_py
+
+    shown = page.evaluate("""() => {
+        const vb = document.querySelector('[data-testid=canvas]').getAttribute('viewBox');
+        const [, , w, h] = vb.split(' ');
+        return `<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" ` +
+            `viewBox="${vb}">${document.getElementById('items').innerHTML}</svg>`;
+    }""")
+    out = tmp_path / "cli.svg"
+    subprocess.run([sys.executable, "-m", "skeletal", "render", str(doc), "-o", str(out)],
+                   check=True)
+    a = _alpha(resvg_py.svg_to_bytes(svg_string=shown))
+    b = _alpha(resvg_py.svg_to_bytes(svg_string=out.read_text()))
+    assert a.shape == b.shape and b.sum() > 1000
+    ink_a, ink_b = a > 0.5, b > 0.5
+    iou = (ink_a & ink_b).sum() / (ink_a | ink_b).sum()
+    assert iou > 0.99
+    assert np.abs(a - b).mean() < 0.01
 
 
 def test_polyline_tool(page, doc):

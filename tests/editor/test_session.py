@@ -137,3 +137,25 @@ def test_inside_refuses_names_outside_the_folder(tmp_path, name):
 
 def test_inside_accepts_names_in_the_folder(tmp_path):
     assert inside(tmp_path, "sub/../x.svg", "p") == (tmp_path / "x.svg").resolve()
+
+
+def test_gradients_and_images_go_as_the_svg_writers_elements(tmp_path):
+    data_dir = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "drawings"
+    (tmp_path / "g.svg").write_bytes((data_dir / "gradients.svg").read_bytes())
+    strokes = {"g": {"svg": "g.svg"}}
+    item = {"type": "application", "stroke": "g", "path": "M 10 10 C 50 40 90 0 150 20",
+            "width": 30}
+    engine = Engine(tmp_path)
+    a = engine.render(item, 0, strokes, {"width": 200, "height": 100})
+    b = engine.render({**item, "width": 31}, 1, strokes, {"width": 200, "height": 100})
+    assert a.error is None and [s["kind"] for s in a.shapes] == ["svg"]
+    assert "url(#i" + a.key in a.shapes[0]["svg"] and 'id="i' + a.key in a.shapes[0]["svg"]
+    ids = set(__import__("re").findall(r'id="([^"]+)"', a.shapes[0]["svg"] + b.shapes[0]["svg"]))
+    assert len(ids) == a.shapes[0]["svg"].count('id="') + b.shapes[0]["svg"].count('id="')
+    examples = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples"
+    doc = json.loads((examples / "image_flesh.json").read_text())
+    engine = Engine(examples)
+    parts = [engine.render(it, i, doc.get("strokes", {}), doc["canvas"])
+             for i, it in enumerate(doc["items"])]
+    assert any("<image" in s.get("svg", "") for p in parts for s in p.shapes)
+    assert all(p.error is None for p in parts)

@@ -263,42 +263,46 @@ class Engine:
         return self._attrs[style]
 
     def pack(self, key: str, picture: Picture) -> Rendered:
-        """``picture`` as shapes for the page (see :class:`Rendered`)."""
+        """``picture`` as shapes for the page (see :class:`Rendered`). A picture with
+        paint servers (gradients), layers (clips, masks, blur) or images goes as the
+        SVG writer's own elements instead (``kind: "svg"``), ids made unique."""
+        bbox = [float(v) for v in picture.bounds()] if len(picture.coords) else None
+        if any(_rich(info) for info in picture.shapes):
+            return Rendered(key, ({"kind": "svg", "svg": _fragment(picture, key)},), bbox=bbox)
         shapes = []
         offsets = picture.ring_offsets
         for s, info in enumerate(picture.shapes):
             first, last = int(picture.shape_offsets[s]), int(picture.shape_offsets[s + 1])
-            entry = {"kind": info.kind}
-            if info.kind == "image":
-                entry["svg"] = _fragment(picture.select(_only(picture, s)), key, s)
-            else:
-                attrs = self.attributes(info)
-                if attrs is None:
-                    continue
-                entry["attrs"] = attrs
-                entry["rings"] = [[int(offsets[r]), int(offsets[r + 1] - offsets[r]),
-                                   bool(picture.ring_closed[r])] for r in range(first, last)
-                                  if offsets[r + 1] > offsets[r]]
-                if info.kind == "points":
-                    entry["radius"] = float(info.radius)
+            attrs = self.attributes(info)
+            if attrs is None:
+                continue
+            entry = {"kind": info.kind, "attrs": attrs,
+                     "rings": [[int(offsets[r]), int(offsets[r + 1] - offsets[r]),
+                                bool(picture.ring_closed[r])] for r in range(first, last)
+                               if offsets[r + 1] > offsets[r]]}
+            if info.kind == "points":
+                entry["radius"] = float(info.radius)
             shapes.append(entry)
-        bbox = None
-        if len(picture.coords):
-            bbox = [float(v) for v in picture.bounds()]
         return Rendered(key, tuple(shapes), picture.coords.astype(np.float32), bbox)
 
 
-def _only(picture: Picture, s: int) -> np.ndarray:
-    keep = np.zeros(picture.shape_count, bool)
-    keep[s] = True
-    return keep
+def _rich(info: ShapeInfo) -> bool:
+    """Whether a shape needs more than a path with flat paint attributes."""
+    style = info.style
+    flat = (str, type(None))
+    return (info.kind == "image" or not isinstance(style.fill, flat)
+            or not isinstance(style.stroke, flat) or bool(getattr(style, "layers", ())))
 
 
-def _fragment(picture: Picture, key: str, s: int) -> str:
-    """The SVG writer's elements for one image shape, ids made unique to the item."""
+_IDS = re.compile(r'(\bid="|url\(#|href="#)([^")]+)')
+
+
+def _fragment(picture: Picture, key: str) -> str:
+    """The SVG writer's elements for ``picture``, every id prefixed with the item's key
+    (so that items' definitions never collide on the page)."""
     text = picture_to_svg(picture, None, fit=False)
     body = text[text.index(">", text.index("<svg")) + 1: text.rindex("</svg>")]
-    return body.replace("skeletal-image-", f"skeletal-image-{key}-{s}-")
+    return _IDS.sub(lambda m: f"{m.group(1)}i{key}-{m.group(2)}", body)
 
 
 def encode(header: dict, parts: list[Rendered]) -> bytes:

@@ -46,7 +46,7 @@ export function fillGroup(g, entry, coords) {
   g.replaceChildren();
   const base = entry.base;
   for (const shape of entry.shapes) {
-    if (shape.kind === "image") {
+    if (shape.kind === "svg") {
       const doc = new DOMParser().parseFromString(
         `<svg xmlns="${SVG_NS}" xmlns:xlink="http://www.w3.org/1999/xlink">${shape.svg}</svg>`,
         "image/svg+xml");
