@@ -146,3 +146,37 @@ def test_flesh_applications_cannot_attach(doc):
     doc["strokes"]["outer"] = {"backbone": [[0, 0], [10, 0]], "thickness": 4, "flesh": [
         {"type": "application", "stroke": "bar", "path": "M 0 0 L 10 0", "id": "x"}]}
     assert "unknown key" in _problems(doc)["/strokes/outer/flesh/0/id"]
+
+
+keys = st.lists(st.tuples(st.floats(0, 10), st.floats(-50, 50)), min_size=1, max_size=6,
+                unique_by=lambda k: k[0])
+
+
+@given(keys, st.floats(-1, 12), st.sampled_from(EASINGS))
+def test_tracks_pass_through_their_keys_and_stay_between_neighbours(raw, t, easing):
+    track = sorted([list(k) for k in raw])
+    for tk, value in track:
+        assert value_at(track, tk, easing) == value
+    v = value_at(track, t, easing)
+    times = [k[0] for k in track]
+    if t <= times[0] or t >= times[-1]:
+        assert v == (track[0][1] if t <= times[0] else track[-1][1])
+    else:
+        i = max(j for j, tk in enumerate(times) if tk <= t)
+        lo, hi = sorted((track[i][1], track[i + 1][1]))
+        assert lo - 1e-9 <= v <= hi + 1e-9
+
+
+def test_profiles_and_reference_points_animate(doc):
+    arm = doc["items"][0]
+    arm["animate"]["reference_points"] = [[0, [[0.3, 0.2], [0.6, 0.5]]],
+                                          [1, [[0.3, 0.5], [0.6, 0.8]]]]
+    arm["animate"]["width_profile"] = [[0, [[0, 1], [1, 1]]], [1, [[0, 0.2], [1, 2]]]]
+    frame = document_at(doc, 0.5)["items"][0]
+    assert frame["reference_points"] == [[0.3, 0.35], [0.6, 0.65]]
+    assert frame["width_profile"] == [[0, 0.6], [1, 1.5]]
+    a, b = (load(document_at(doc, t)).picture().coords for t in (0.0, 0.5))
+    assert a.shape != b.shape or not np.allclose(a, b)
+    arm["animate"]["reference_points"][1][1].append([0.9, 0.95])
+    assert "expected 2 pairs as in the first key" in _problems(doc)[
+        "/items/0/animate/reference_points/1/1"]
