@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import svgelements as se
 
+from skeletal.errors import InputError
 from skeletal.geometry.path import LINE
 from skeletal.io.svg_warnings import WarningLog
 from skeletal.io.svg_xml import local_name, style_value
@@ -39,6 +40,8 @@ _FONT_KEYS = ("font-family", "font-size", "font-weight", "font-style", "text-anc
 _SPLIT = re.compile(r"[\s,]+")
 DEFAULT_SIZE = 16.0
 _WEIGHTS = {"normal": 400, "bold": 700, "bolder": 700, "lighter": 300}
+#: Most characters of text one file may hold.
+MAX_CHARACTERS = 100_000
 
 
 @dataclass
@@ -63,6 +66,10 @@ def outline_texts(root: ET.Element, log: WarningLog) -> bool:
     """Replace every ``<text>`` under ``root`` by outline paths; whether any was found."""
     parents = {c: p for p in root.iter() for c in p}
     texts = [el for el in root.iter() if local_name(el.tag) == "text"]
+    count = sum(len("".join(el.itertext())) for el in texts)
+    if count > MAX_CHARACTERS:
+        raise InputError(f"the file holds {count:,} characters of text; at most "
+                         f"{MAX_CHARACTERS:,} are outlined", log.where)
     for count, el in enumerate(texts, 1):
         label = repr(el.get("id")) if el.get("id") else f"<text> number {count} (without an id)"
         group = _outline(el, parents, log, label)
@@ -80,6 +87,11 @@ def _inherited(el: ET.Element, key: str, parents: dict) -> str | None:
             return value.strip()
         el = parents.get(el)
     return None
+
+
+def _first_family(family: str) -> str:
+    names = [f.strip().strip("'\"").strip() for f in family.split(",")]
+    return next((n for n in names if n), family)
 
 
 def _font_size(el: ET.Element, parents: dict) -> float:
@@ -148,7 +160,8 @@ def _lay_out(el: ET.Element, out: ET.Element, layout: _Layout, parents: dict, lo
     italic = (_inherited(el, "font-style", parents) or "normal").lower() in ("italic", "oblique")
     choice = choose_font(family, weight, italic)
     if choice.substituted:
-        log.add(f"font:{family}", f"font {family!r} is not installed; its text is drawn in the "
+        name = _first_family(family)
+        log.add(f"font:{name}", f"font {name!r} is not installed; its text is drawn in the "
                 f"bundled {BUNDLED_FAMILY}", label)
     size = _font_size(el, parents)
     spacing = _numbers(_inherited(el, "letter-spacing", parents))
