@@ -2,7 +2,8 @@
 
 A thumbnail is the stroke applied along one gentle S curve
 (``THUMB_PATH``, 200 × 60 page units) at a width keeping the definition's
-aspect ratio within ``[8, 40]``, written by the SVG writer. Thumbnails are
+aspect ratio within ``[8, 40]``, written by the SVG writer as straight
+segments within ``THUMB_TOLERANCE`` (about a pixel of the palette). Thumbnails are
 cached by the engine's key of the stroke's definitions.
 """
 
@@ -10,13 +11,13 @@ from __future__ import annotations
 
 from skeletal import library
 from skeletal.api import Application, apply, render_bytes
-from skeletal.editor.engine import Engine, dependencies
+from skeletal.editor.engine import Engine
 from skeletal.io.items import LIBRARY_PREFIX
 
 THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
 THUMB_LENGTH = 190.0
 THUMB_WIDTH = (8.0, 40.0)
-THUMB_TOLERANCE = 0.25
+THUMB_TOLERANCE = 1.0
 
 
 def entries(strokes: dict) -> list[dict]:
@@ -36,7 +37,7 @@ class Thumbnails:
 
     def svg(self, name: str, strokes: dict) -> bytes:
         """The thumbnail of stroke ``name``; raises ``SkeletalError`` for a broken one."""
-        deps = dependencies([name], strokes) if not name.startswith(LIBRARY_PREFIX) else {}
+        deps = {} if name.startswith(LIBRARY_PREFIX) else self.engine.dependencies([name], strokes)
         key = name + "\n" + self.engine.definitions_key(deps)
         if key not in self._cache:
             stroke = self.engine.stroke(name, strokes, "stroke")
@@ -44,5 +45,5 @@ class Thumbnails:
             width = min(max(stroke.thickness * THUMB_LENGTH / b, THUMB_WIDTH[0]), THUMB_WIDTH[1])
             picture = apply(Application(stroke, THUMB_PATH, width=width,
                                         tolerance=THUMB_TOLERANCE))
-            self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE)
+            self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE, fit=False)
         return self._cache[key]
