@@ -219,7 +219,13 @@ def _animate(args) -> None:
 def _font_parser(sub) -> None:
     font = sub.add_parser("font", help="build a font (UFO, OTF, TTF or variable TTF) from a "
                                        "font design")
-    font.add_argument("design", help="the font design (.json, see docs/fonts.md)")
+    font.add_argument("design", nargs="?", help="the font design (.json, see docs/fonts.md)")
+    font.add_argument("--hanzi", metavar="DIR",
+                      help="instead of a design: a CJK font from the stroke medians of the "
+                           "hanzi-writer-data package in DIR")
+    font.add_argument("--chars", help="with --hanzi: only these characters")
+    font.add_argument("--design-out", metavar="JSON",
+                      help="with --hanzi: also write the generated font design")
     font.add_argument("-o", "--output", required=True,
                       help="output: NAME.ufo (folder), NAME.otf or NAME.ttf")
     font.add_argument("--variable", action="store_true",
@@ -228,6 +234,8 @@ def _font_parser(sub) -> None:
     font.add_argument("--tolerance", type=_positive, default=None,
                       help="largest outline error before rounding, in font units "
                            "(default 0.25)")
+    font.add_argument("--workers", type=_count, default=1,
+                      help="processes that build glyphs of a static font (default 1)")
     font.set_defaults(run=_font)
 
 
@@ -235,9 +243,22 @@ def _font(args) -> None:
     from skeletal.font import build, load_design
     from skeletal.font.glyphs import TOLERANCE
 
-    design = load_design(args.design)
+    if args.hanzi is not None:
+        from skeletal.font.cjk import build_cjk
+
+        if args.design is not None or args.variable:
+            raise _UsageError("--hanzi builds a static font of its own; give no design "
+                              "and no --variable")
+        print(build_cjk(args.hanzi, args.output, chars=args.chars, workers=args.workers,
+                        design_out=args.design_out))
+        return
+    if args.design is None:
+        raise _UsageError("the following arguments are required: design (or --hanzi DIR)")
+    parallel = args.workers > 1 and not args.variable  # workers then check the glyphs
+    design = load_design(args.design, check_glyphs=not parallel)
     tolerance = TOLERANCE if args.tolerance is None else args.tolerance
-    build(design, args.output, variable=args.variable, tolerance=tolerance)
+    build(design, args.output, variable=args.variable, tolerance=tolerance,
+          workers=args.workers)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:
