@@ -11,26 +11,37 @@ arc is split into equal-angle cubic pieces whose radial error is below
 angle ``a`` deviates from the circle by at most ``(2/27) sin⁶(a/4) / cos²(a/4)``
 radii, so a sweep ``Δθ`` takes the fewest ``n`` with that bound at ``Δθ/n``
 below ``1e-9`` (17 pieces for a half ellipse; see :func:`arc_piece_counts`).
+
+Valid data is read in bulk (:mod:`skeletal.geometry.svgpath_tokens`: one
+tokenising pass of numpy operations over the bytes, then every command's
+points built at once); anything else is read command by command
+(:mod:`skeletal.geometry.svgpath_scan`), which names the position of the
+problem. Both give the same doubles: relative coordinates are summed in
+the same order, one subpath after another.
 """
 
 from __future__ import annotations
 
-import math
-import re
-
 import numpy as np
 
-from skeletal.errors import PathDataError
+from skeletal.geometry.arcs import (  # noqa: F401  (re-exported)
+    ARC_RELATIVE_ERROR,
+    arc_error,
+    arc_piece_counts,
+    arc_pieces,
+    arc_segments,
+)
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
+from skeletal.geometry.svgpath_scan import parse_path_scanned
+from skeletal.geometry.svgpath_tokens import ARITY, Tokens, tokenise
 
-#: Radial error of an arc's cubic pieces, relative to the arc's larger radius.
-ARC_RELATIVE_ERROR = 1e-9
-
-_ARITY = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7, "Z": 0}
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-_SPACE = re.compile(r"[ \t\r\n\f]*")
-_WORD = re.compile(r"[A-Za-z]{2,}")
-_NUMBER_START = frozenset("+-.0123456789")
+_UPPER = np.arange(256, dtype=np.uint8)
+_UPPER[ord("a"):ord("z") + 1] -= 32
+# the argument columns holding each command's end point (x, y); H and V hold one
+_END = {ord(c): cols for c, cols in (("M", (0, 1)), ("L", (0, 1)), ("T", (0, 1)),
+                                      ("C", (4, 5)), ("S", (2, 3)), ("Q", (2, 3)),
+                                      ("A", (5, 6)), ("H", (0, -1)), ("V", (-1, 0)))}
+_M, _Z, _H, _V = (ord(c) for c in "MZHV")
 
 
 def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
@@ -47,329 +58,193 @@ def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
     the position (``at character N``: ``d[N]``, counting from 0) and what was
     expected there; the error's ``position`` attribute holds ``N``.
     """
-    builder = _Builder(where)
-    with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported as an error
-        for letter, pos, values in _scan(d, where):
-            builder.run(letter, pos, values)
-    return builder.finish()
+    tokens = tokenise(d) if isinstance(d, str) else None
+    if tokens is not None and np.all(np.isfinite(tokens.numbers)):
+        with np.errstate(over="ignore", invalid="ignore"):
+            subpaths = _build(tokens)
+        if subpaths is not None:
+            return subpaths
+    return parse_path_scanned(d, where)
 
 
-def _error(where: str, pos: int, message: str) -> PathDataError:
-    err = PathDataError(f"at character {pos}: {message}", where)
-    err.position = pos
-    return err
+def _build(tok: Tokens) -> tuple[Subpath, ...] | None:
+    """Subpaths of valid tokens; ``None`` when a coordinate overflows (the scanner reports it)."""
+    letter, rel, args, run = _commands(tok)
+    end, prev = _positions(letter, rel, args)
+    if not (np.all(np.isfinite(end))):
+        return None
+    kinds, ctrl, offsets = _segments(letter, rel, args, run, end, prev)
+    if not np.all(np.isfinite(ctrl)):
+        return None
+    return _subpaths(letter, end, prev, kinds, ctrl, offsets)
 
 
-def _shown(d: str, i: int) -> str:
-    if i >= len(d):
-        return "end of data"
-    word = _WORD.match(d, i)
-    return repr(word.group() if word else d[i])
+def _commands(tok: Tokens):
+    """One row per command instance (repetitions split, extra moveto pairs as linetos):
+    upper-case letter, relative flag, arguments ``(n, 7)`` and the run it came from."""
+    arity = ARITY[tok.letters]
+    reps = np.where(arity == 0, 1, tok.counts // np.maximum(arity, 1))
+    run = np.repeat(np.arange(len(reps)), reps)
+    k = np.arange(len(run)) - np.repeat(np.cumsum(reps) - reps, reps)
+    raw = tok.letters[run]
+    letter = _UPPER[raw]
+    rel = raw != letter
+    first = tok.first[run] + k * arity[run]
+    letter = np.where((letter == _M) & (k > 0), ord("L"), letter).astype(np.uint8)
+    cols = np.arange(7)
+    idx = first[:, None] + cols
+    take = cols < arity[run][:, None]
+    args = np.where(take, tok.numbers[np.minimum(idx, max(len(tok.numbers) - 1, 0))]
+                    if len(tok.numbers) else 0.0, 0.0)
+    return letter, rel, args, run
 
 
-def _scan(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
-    """Tokenise ``d`` into ``(letter, position, values (k, arity))`` runs, checking the grammar."""
-    if not isinstance(d, str):
-        raise PathDataError(f"expected path data as a string, got {type(d).__name__}", where)
-    n = len(d)
-    i = _SPACE.match(d, 0).end()
-    if i == n:
-        got = "an empty string" if n == 0 else "only whitespace"
-        raise _error(where, i, f"expected path data, got {got}")
-    runs = []
-    while True:
-        i = _SPACE.match(d, i).end()
-        if i == n:
-            return runs
-        letter = d[i]
-        cmd = letter.upper()
-        if not runs and cmd != "M":
-            raise _error(where, i, f"expected 'M' or 'm' to begin path data, got {_shown(d, i)}")
-        if cmd not in _ARITY:
-            raise _error(where, i, f"expected a command letter, got {_shown(d, i)}")
-        pos = i
-        i += 1
-        arity = _ARITY[cmd]
-        if arity == 0:
-            runs.append((letter, pos, np.zeros((1, 0))))
+def _positions(letter, rel, args):
+    """End point of every instance and the current point before it ``(n, 2)`` each.
+
+    Each axis is a chain: an absolute coordinate restarts it, a relative one
+    adds to it (summed left to right, as the command-by-command reader does),
+    H/V keep the other axis, and Z returns to the subpath's moveto point.
+    """
+    n = len(letter)
+    value = np.zeros((n, 2))
+    absolute = np.zeros((n, 2), bool)
+    keep = np.zeros((n, 2), bool)
+    for code, (cx, cy) in _END.items():
+        sel = letter == code
+        if not sel.any():
             continue
-        values: list[float] = []
-        i = _SPACE.match(d, i).end()
-        lead = f"after {letter!r}"
-        while True:
-            for k in range(arity):
-                if k > 0:
-                    i = _separator(d, i)
-                what = lead if k == 0 else f"for {letter!r} (argument {k + 1} of {arity})"
-                if cmd == "A" and k in (3, 4):
-                    if i < n and d[i] in "01":
-                        values.append(float(d[i]))
-                        i += 1
-                        continue
-                    raise _error(where, i, f"expected a flag (0 or 1) {what}, got {_shown(d, i)}")
-                m = _NUMBER.match(d, i)
-                if m is None:
-                    raise _error(where, i, f"expected a number {what}, got {_shown(d, i)}")
-                value = float(m.group())
-                if not math.isfinite(value):
-                    raise _error(where, i, f"number {m.group()!r} is out of range")
-                values.append(value)
-                i = m.end()
-            j = _SPACE.match(d, i).end()
-            if j < n and d[j] == ",":
-                i = _SPACE.match(d, j + 1).end()
-                lead = "after ','"
-            elif j < n and d[j] in _NUMBER_START:
-                i = j
-                lead = f"for {letter!r} (argument 1 of {arity})"
+        for axis, col in enumerate((cx, cy)):
+            if col < 0:
+                keep[sel, axis] = True
             else:
-                i = j
-                break
-        runs.append((letter, pos, np.array(values).reshape(-1, arity)))
+                value[sel, axis] = args[sel, col]
+                absolute[sel, axis] = ~rel[sel]
+    z = letter == _Z
+    absolute[z] = True
+    moveto = np.maximum.accumulate(np.where(letter == _M, np.arange(n), 0))
+    end = np.empty((n, 2))
+    for axis in range(2):
+        end[:, axis] = _chain(value[:, axis], absolute[:, axis], keep[:, axis], z, moveto)
+    prev = np.vstack([np.zeros((1, 2)), end[:-1]])
+    return end, prev
 
 
-def _separator(d: str, i: int) -> int:
-    """Skip an optional comma-wsp between two arguments."""
-    i = _SPACE.match(d, i).end()
-    if i < len(d) and d[i] == ",":
-        i = _SPACE.match(d, i + 1).end()
-    return i
+def _chain(value, absolute, keep, z, moveto):
+    """One axis of the current point after every instance (see :func:`_positions`)."""
+    out = np.where(absolute, value, 0.0)
+    delta = np.where(absolute | keep, 0.0, value)
+    restart = np.flatnonzero(absolute)
+    bounds = np.append(restart, len(value))
+    # the stretch before the first restart chains from the origin
+    head = bounds[0]
+    if head > 0:
+        out[:head] = _run_sum(0.0, delta[:head], keep[:head])
+    gaps = np.flatnonzero((np.diff(bounds) > 1) | z[restart])
+    for a, b in zip(bounds[gaps].tolist(), bounds[gaps + 1].tolist(), strict=True):
+        if z[a]:
+            out[a] = out[moveto[a]]
+        if b - a > 1:
+            out[a + 1:b] = _run_sum(out[a], delta[a + 1:b], keep[a + 1:b])
+    return out
 
 
-class _Builder:
-    """Turns command runs into subpaths, keeping the current point and reflection state."""
-
-    def __init__(self, where: str):
-        self.where = where
-        self.subpaths: list[Subpath] = []
-        self.start: np.ndarray | None = None  # start of the open subpath
-        self.anchor = np.zeros(2)  # where a drawing command after Z starts
-        self.kinds: list[np.ndarray] = []
-        self.ctrl: list[np.ndarray] = []
-        self.cur = np.zeros(2)
-        self.prev = ""  # "C" after C/S, "Q" after Q/T: enables reflection
-        self.prev_ctrl = np.zeros(2)
-
-    def finish(self) -> tuple[Subpath, ...]:
-        self._close_current(False)
-        return tuple(self.subpaths)
-
-    def _close_current(self, closed: bool) -> None:
-        if self.start is None:
-            return
-        kinds = np.concatenate(self.kinds) if self.kinds else np.zeros(0, np.int8)
-        ctrl = np.concatenate(self.ctrl) if self.ctrl else np.zeros((0, 3, 2))
-        self.subpaths.append(Subpath(self.start, kinds, ctrl, closed))
-        self.start = None
-        self.kinds, self.ctrl = [], []
-
-    def _emit(self, kinds: np.ndarray, ctrl: np.ndarray, pos: int) -> None:
-        if not np.all(np.isfinite(ctrl)):
-            raise _error(self.where, pos, "coordinates are out of range")
-        if len(kinds):
-            self.kinds.append(kinds)
-            self.ctrl.append(ctrl)
-
-    def run(self, letter: str, pos: int, v: np.ndarray) -> None:
-        cmd = letter.upper()
-        rel = letter != cmd
-        if cmd == "M":
-            self._close_current(False)
-            first = v[0] + self.cur if rel else v[0].copy()
-            if not np.all(np.isfinite(first)):
-                raise _error(self.where, pos, "coordinates are out of range")
-            self.start = self.anchor = self.cur = first
-            self.prev = ""
-            if len(v) > 1:
-                self.run("l" if rel else "L", pos, v[1:])
-            return
-        if cmd == "Z":
-            if self.start is not None:
-                if not np.array_equal(self.cur, self.start):
-                    self._emit(np.array([LINE], np.int8),
-                               line_ctrl(self.cur[None], self.start[None]), pos)
-                self.cur = self.start
-                self._close_current(True)
-            self.prev = ""
-            return
-        if self.start is None:
-            self.start = self.anchor.copy()
-            self.cur = self.start
-        cur = self.cur
-        prev, self.prev = self.prev, ""
-        if cmd in "HV":
-            axis = 0 if cmd == "H" else 1
-            coord = _chain(cur[axis], v[:, 0]) if rel else v[:, 0]
-            ends = np.repeat(cur[None], len(v), axis=0)
-            ends[:, axis] = coord
-            kinds, ctrl = _lines(cur, ends)
-        elif cmd == "L":
-            ends = _chain(cur, v) if rel else v
-            kinds, ctrl = _lines(cur, ends)
-        elif cmd == "A":
-            ends = _chain(cur, v[:, 5:7]) if rel else v[:, 5:7]
-            bases = np.vstack([cur[None], ends[:-1]])
-            kinds, ctrl = arc_segments(bases, ends, v[:, 0], v[:, 1], v[:, 2], v[:, 3] != 0,
-                                       v[:, 4] != 0)
-        else:
-            arity = v.shape[1]
-            ends = _chain(cur, v[:, arity - 2:]) if rel else v[:, arity - 2:]
-            bases = np.vstack([cur[None], ends[:-1]])
-            off = bases if rel else 0.0
-            if cmd == "C":
-                c1, c2 = v[:, 0:2] + off, v[:, 2:4] + off
-            elif cmd == "S":
-                c2 = v[:, 0:2] + off
-                c1 = np.empty_like(c2)
-                c1[0] = 2.0 * cur - self.prev_ctrl if prev == "C" else cur
-                c1[1:] = 2.0 * bases[1:] - c2[:-1]
-            else:
-                if cmd == "Q":
-                    q = v[:, 0:2] + off
-                else:  # T: q_i = 2 b_i - q_{i-1}; offsets d_i = q_i - b_i alternate in sign
-                    d0 = cur - self.prev_ctrl if prev == "Q" else np.zeros(2)
-                    chord = ends - bases
-                    sign = np.where(np.arange(len(v)) % 2 == 0, 1.0, -1.0)[:, None]
-                    acc = np.vstack([np.zeros((1, 2)), np.cumsum(-sign[:-1] * chord[:-1], axis=0)])
-                    q = bases + sign * (d0 + acc)
-                self.prev_ctrl = q[-1].copy()
-                self.prev = "Q"
-                c1 = bases + (2.0 / 3.0) * (q - bases)
-                c2 = ends + (2.0 / 3.0) * (q - ends)
-            if cmd in "CS":
-                self.prev_ctrl = c2[-1].copy()
-                self.prev = "C"
-            kinds = np.full(len(v), CUBIC, np.int8)
-            ctrl = np.stack([c1, c2, ends], axis=1)
-        self._emit(kinds, ctrl, pos)
-        self.cur = np.array(ends[-1], dtype=np.float64)
-        if not np.all(np.isfinite(self.cur)):
-            raise _error(self.where, pos, "coordinates are out of range")
+def _run_sum(origin: float, delta: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    """``origin`` plus the running sum of ``delta`` (``keep`` rows add nothing, keep the sign)."""
+    s = np.cumsum(np.concatenate([[origin], delta]))[1:]
+    if keep.any():
+        last = np.maximum.accumulate(np.where(~keep, np.arange(len(delta)) + 1, 0))
+        s[keep] = np.concatenate([[origin], s])[last[keep]]
+    return s
 
 
-def _chain(origin, offsets: np.ndarray) -> np.ndarray:
-    """Absolute positions of relative ``offsets`` added one after another to ``origin``."""
-    origin = np.asarray(origin, dtype=np.float64)
-    return np.cumsum(np.concatenate([origin[None], offsets]), axis=0)[1:]
+def _segments(letter, rel, args, run, end, prev):
+    """Segments ``(kinds, ctrl)`` of all instances and each instance's first segment index."""
+    n = len(letter)
+    off = np.where(rel[:, None], prev, 0.0)
+    c1 = np.zeros((n, 2))
+    c2 = np.zeros((n, 2))
+    is_c, is_s = letter == ord("C"), letter == ord("S")
+    c1[is_c] = args[is_c, 0:2] + off[is_c]
+    c2[is_c] = args[is_c, 2:4] + off[is_c]
+    c2[is_s] = args[is_s, 0:2] + off[is_s]
+    prev_cs = np.zeros(n, bool)
+    prev_cs[1:] = is_c[:-1] | is_s[:-1]
+    s_idx = np.flatnonzero(is_s)
+    refl = prev_cs[s_idx]
+    c1[s_idx] = np.where(refl[:, None], 2.0 * prev[s_idx] - c2[np.maximum(s_idx - 1, 0)],
+                         prev[s_idx])
+    quad = _quadratic_controls(letter, rel, args, run, end, prev, off)
+    for code, q in quad:
+        sel = letter == code
+        c1[sel] = prev[sel] + (2.0 / 3.0) * (q - prev[sel])
+        c2[sel] = end[sel] + (2.0 / 3.0) * (q - end[sel])
+    z = letter == _Z
+    effective_z = z & ~np.concatenate([[False], z[:-1]])
+    is_line = np.isin(letter, np.frombuffer(b"LHV", np.uint8)) | (
+        effective_z & np.any(prev != end, axis=1))
+    arcs = np.flatnonzero(letter == ord("A"))
+    count = (is_line | is_c | is_s | (letter == ord("Q")) | (letter == ord("T"))).astype(np.int64)
+    if len(arcs):
+        a = args[arcs]
+        akinds, actrl, acount = arc_pieces(prev[arcs], end[arcs], a[:, 0], a[:, 1], a[:, 2],
+                                           a[:, 3] != 0, a[:, 4] != 0)
+        count[arcs] = acount
+    offsets = np.concatenate([[0], np.cumsum(count)])
+    kinds = np.full(offsets[-1], CUBIC, np.int8)
+    ctrl = np.empty((offsets[-1], 3, 2))
+    single = np.flatnonzero((count == 1) & (letter != ord("A")))
+    at = offsets[single]
+    lines = is_line[single]
+    kinds[at[lines]] = LINE
+    ctrl[at[lines]] = line_ctrl(prev[single[lines]], end[single[lines]])
+    curves = single[~lines]
+    ctrl[at[~lines]] = np.stack([c1[curves], c2[curves], end[curves]], axis=1)
+    if len(arcs):
+        slots = np.repeat(offsets[arcs], acount) + (
+            np.arange(acount.sum()) - np.repeat(np.cumsum(acount) - acount, acount))
+        kinds[slots] = akinds
+        ctrl[slots] = actrl
+    return kinds, ctrl, offsets
 
 
-def _lines(cur: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    starts = np.vstack([cur[None], ends[:-1]])
-    return np.full(len(ends), LINE, np.int8), line_ctrl(starts, ends)
+def _quadratic_controls(letter, rel, args, run, end, prev, off):
+    """The quadratic control point of every Q and T instance, as ``[(code, (k, 2))]``."""
+    out = []
+    is_q, is_t = letter == ord("Q"), letter == ord("T")
+    q_all = np.zeros((len(letter), 2))
+    q_all[is_q] = args[is_q, 0:2] + off[is_q]
+    if is_t.any():
+        # T runs as the command-by-command reader solves them: offsets alternate in sign
+        t_idx = np.flatnonzero(is_t)
+        bounds = np.flatnonzero(np.diff(run[t_idx]) != 0) + 1
+        for part in np.split(t_idx, bounds):
+            i0 = part[0]
+            before = i0 - 1
+            d0 = prev[i0] - q_all[before] if letter[before] in (ord("Q"), ord("T")) else 0.0
+            chord = end[part] - prev[part]
+            sign = np.where(np.arange(len(part)) % 2 == 0, 1.0, -1.0)[:, None]
+            acc = np.vstack([np.zeros((1, 2)), np.cumsum(-sign[:-1] * chord[:-1], axis=0)])
+            q_all[part] = prev[part] + sign * (d0 + acc)
+    out.append((ord("Q"), q_all[is_q]))
+    out.append((ord("T"), q_all[is_t]))
+    return out
 
 
-def arc_error(angle) -> np.ndarray:
-    """Radial error, relative to the radius, of the standard cubic for a circular arc.
-
-    The cubic with handles ``4/3 tan(angle/4)`` along the end tangents lies
-    outside the circle by at most ``(2/27) sin⁶(angle/4) / cos²(angle/4)``
-    (radii; e.g. 2.7e-4 for a quarter circle).
-    """
-    q = np.abs(np.asarray(angle, dtype=np.float64)) / 4.0
-    return (2.0 / 27.0) * np.sin(q) ** 6 / np.cos(q) ** 2
-
-
-def arc_piece_counts(sweep, relative_error: float = ARC_RELATIVE_ERROR) -> np.ndarray:
-    """Fewest equal pieces of an arc of ``sweep`` radians with :func:`arc_error` ≤ the bound.
-
-    Starts from the small-angle inverse ``angle ≈ 4 (27 e / 2)^(1/6)`` and
-    corrects it against the exact formula. At least one piece.
-    """
-    sweep = np.abs(np.asarray(sweep, dtype=np.float64))
-    step = 4.0 * (13.5 * relative_error) ** (1.0 / 6.0)
-    n = np.maximum(np.ceil(sweep / step), 1.0)
-    for _ in range(8):
-        low = (n > 1) & (arc_error(sweep / np.maximum(n - 1, 1)) <= relative_error)
-        high = arc_error(sweep / n) > relative_error
-        if not (low.any() or high.any()):
-            break
-        n = n - low + high
-    return n.astype(np.int64)
-
-
-def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray, np.ndarray]:
-    """Segments ``(kinds, ctrl)`` of SVG elliptical arcs from ``p0`` to ``p1`` (``(k, 2)``).
-
-    ``rx, ry`` radii (signs ignored), ``rotation`` in degrees, flags as booleans,
-    all ``(k,)``. Arcs with identical endpoints yield nothing, a zero radius a
-    LINE, others :func:`arc_piece_counts` CUBIC pieces in order; the last
-    piece ends exactly at ``p1``.
-    """
-    p0 = np.asarray(p0, dtype=np.float64).reshape(-1, 2)
-    p1 = np.asarray(p1, dtype=np.float64).reshape(-1, 2)
-    rx, ry = np.abs(np.asarray(rx, dtype=np.float64)), np.abs(np.asarray(ry, dtype=np.float64))
-    phi = np.radians(np.asarray(rotation, dtype=np.float64))
-    large_arc, sweep = np.asarray(large_arc, bool), np.asarray(sweep, bool)
-    same = np.all(p0 == p1, axis=1)
-    line = ~same & ((rx == 0) | (ry == 0))
-    arc = ~same & ~line
-    cos, sin = np.cos(phi[arc]), np.sin(phi[arc])
-    a0, a1 = p0[arc], p1[arc]
-    rxa, rya = rx[arc], ry[arc]
-    # F.6.5 step 1: the half chord in the ellipse's axes
-    hx, hy = (a0[:, 0] - a1[:, 0]) / 2.0, (a0[:, 1] - a1[:, 1]) / 2.0
-    x1, y1 = cos * hx + sin * hy, -sin * hx + cos * hy
-    # F.6.6: radii too small to reach are scaled up to a half ellipse (Λ = root²)
-    root = np.hypot(x1 / rxa, y1 / rya)
-    grow = np.maximum(root, 1.0)
-    rxa, rya = rxa * grow, rya * grow
-    a, b = x1 / rxa, y1 / rya  # the half chord in unit-circle coordinates
-    # F.6.5 step 2: the centre. The radicand (rx²ry² - rx²y1² - ry²x1²)/(rx²y1² + ry²x1²)
-    # is 1/Λ - 1; in this form every intermediate stays bounded by the radii.
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        coef = np.sqrt(np.maximum((1.0 - root) * (1.0 + root), 0.0)) / root
-    coef *= np.where(large_arc[arc] != sweep[arc], 1.0, -1.0)
-    cxp, cyp = coef * b * rxa, -coef * a * rya
-    cx = cos * cxp - sin * cyp + (a0[:, 0] + a1[:, 0]) / 2.0
-    cy = sin * cxp + cos * cyp + (a0[:, 1] + a1[:, 1]) / 2.0
-    # F.6.5 steps 3-4: start angle and sweep
-    ux, uy = a - coef * b, b + coef * a
-    vx, vy = -a - coef * b, -b + coef * a
-    theta1 = np.arctan2(uy, ux)
-    dtheta = np.arctan2(ux * vy - uy * vx, ux * vx + uy * vy)
-    sw = sweep[arc]
-    dtheta = np.where(~sw & (dtheta > 0), dtheta - 2.0 * np.pi, dtheta)
-    dtheta = np.where(sw & (dtheta < 0), dtheta + 2.0 * np.pi, dtheta)
-    # a chord below the radii's precision (root underflows): the minor arc is its chord
-    flat = (root == 0) & ~large_arc[arc]
-    bad = ~(np.isfinite(dtheta) & np.isfinite(cx) & np.isfinite(cy)
-            & np.isfinite(rxa) & np.isfinite(rya)) & ~flat
-    dtheta[bad | flat] = 0.0
-
-    pieces = arc_piece_counts(dtheta)
-    counts = np.zeros(len(p0), np.int64)
-    counts[line] = 1
-    counts[arc] = pieces
-    offsets = np.cumsum(counts) - counts
-    kinds = np.full(int(counts.sum()), CUBIC, np.int8)
-    ctrl = np.empty((len(kinds), 3, 2))
-    kinds[offsets[line]] = LINE
-    ctrl[offsets[line]] = line_ctrl(p0[line], p1[line])
-
-    which = np.repeat(np.arange(len(pieces)), pieces)
-    first = np.cumsum(pieces) - pieces
-    j = np.arange(len(which)) - first[which]
-    step = (dtheta / pieces)[which]
-    b0 = theta1[which] + step * j
-    b1 = b0 + step
-    k = (4.0 / 3.0) * np.tan(step / 4.0)
-    c, s = cos[which], sin[which]
-    rx_w, ry_w = rxa[which], rya[which]
-
-    def page(vx, vy):  # a unit-circle vector through the ellipse's axes and rotation
-        ex, ey = vx * rx_w, vy * ry_w
-        return np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
-
-    ends = page(np.cos(b1), np.sin(b1)) + np.stack([cx, cy], axis=-1)[which]
-    ends[first + pieces - 1] = a1
-    starts = np.roll(ends, 1, axis=0)
-    starts[first] = a0
-    # handles are offsets from the piece's own end points: no cancellation for huge radii
-    c1 = starts + k[:, None] * page(-np.sin(b0), np.cos(b0))
-    c2 = ends - k[:, None] * page(-np.sin(b1), np.cos(b1))
-    pts = np.stack([c1, c2, ends], axis=1)
-    pts[flat[which]] = line_ctrl(a0[flat], a1[flat])
-    pts[bad[which]] = np.nan  # reported by the caller as out of range
-    ctrl[offsets[arc][which] + j] = pts
-    kinds[offsets[arc][flat]] = LINE
-    return kinds, ctrl
+def _subpaths(letter, end, prev, kinds, ctrl, offsets) -> tuple[Subpath, ...]:
+    """Cut the segments into subpaths: at every moveto and at a drawing command after ``Z``."""
+    n = len(letter)
+    z = letter == _Z
+    after_z = np.concatenate([[False], z[:-1]])
+    opens = (letter == _M) | (~z & after_z)
+    effective_z = z & ~after_z
+    starts = np.flatnonzero(opens)
+    stops = np.append(starts[1:], n)
+    closed_count = np.concatenate([[0], np.cumsum(effective_z)])
+    out = []
+    for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
+        origin = end[a] if letter[a] == _M else prev[a]
+        s0, s1 = offsets[a], offsets[b]
+        out.append(Subpath(origin, kinds[s0:s1], ctrl[s0:s1],
+                           bool(closed_count[b] - closed_count[a])))
+    return tuple(out)
