@@ -29,11 +29,13 @@ from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.colour import parse_colour
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
+from skeletal.render.numbers import decimals_for, format_numbers, strip_number
 from skeletal.render.texture import mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).
 MAX_ROUND_DOTS = 20_000
 _SQUARE_SIDE = math.sqrt(math.pi) / 2.0  # side / (2·radius) for a square of the disc's area
+_NEWLINE = ord("\n")
 _XML_INVALID = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
@@ -80,9 +82,9 @@ def picture_to_svg(
         if info.kind == "points":
             d = _dots_data(np.concatenate([r for _, r, _ in rings]), info.radius, fmt)
         elif fitted is not None:
-            d = "".join(_subpath_data(fitted[k], fmt) for k, _, _ in rings)
+            d = _fitted_data([fitted[k] for k, _, _ in rings], fmt)
         else:
-            d = "".join(_polyline_data(r, c, fmt) for _, r, c in rings)
+            d = _polyline_data([(r, c) for _, r, c in rings], fmt)
         if d:
             out.append(f'<path d="{d}"{_style_attributes(info.style)}/>\n')
     out.append("</svg>\n")
@@ -107,7 +109,7 @@ def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
         return ""
     href = "data:image/png;base64," + base64.b64encode(bytes(data)).decode("ascii")
     ident = f"skeletal-image-{shape}"
-    outline = _polyline_data(mesh.vertices[mesh.outline], True, fmt)
+    outline = _polyline_data([(mesh.vertices[mesh.outline], True)], fmt)
     opacity = picture.shapes[shape].style.opacity
     extra = f' opacity="{_number(opacity)}"' if opacity != 1.0 else ""
     return (
@@ -142,27 +144,48 @@ def _view_box(picture: Picture, canvas: dict | None) -> tuple[float, float, floa
     return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
 
 
-def _subpath_data(sp: Subpath, fmt: _Formatter) -> str:
-    """Path data of a fitted subpath; a closed one drops a final straight segment for ``Z``."""
-    kinds, ctrl = sp.kinds, sp.ctrl
-    if sp.closed and len(kinds) and kinds[-1] == LINE:
-        kinds, ctrl = kinds[:-1], ctrl[:-1]
-    parts = ["M", fmt.join(sp.start)]
-    if len(kinds):
-        change = np.flatnonzero(np.diff(kinds)) + 1
-        for a, b in zip(np.r_[0, change], np.r_[change, len(kinds)], strict=True):
-            if kinds[a] == LINE:
-                parts += ["L", fmt.join(ctrl[a:b, 2].ravel())]
-            else:
-                parts += ["C", fmt.join(ctrl[a:b].ravel())]
-    if sp.closed:
-        parts.append("Z")
-    return "".join(parts)
+def _fitted_data(subpaths: list[Subpath], fmt: _Formatter) -> str:
+    """Path data of fitted subpaths (a closed one drops a final straight segment for ``Z``),
+    all numbers formatted in one call; a run of lines or cubics shares its command letter."""
+    values, prefix, suffix = [], [], []
+    for sp in subpaths:
+        kinds, ctrl = sp.kinds, sp.ctrl
+        if sp.closed and len(kinds) and kinds[-1] == LINE:
+            kinds, ctrl = kinds[:-1], ctrl[:-1]
+        line = kinds == LINE
+        counts = np.where(line, 2, 6)
+        nums = np.empty(2 + int(counts.sum()))
+        nums[:2] = sp.start
+        at = 2 + np.cumsum(counts) - counts
+        cubic = np.flatnonzero(~line)
+        nums[at[cubic][:, None] + np.arange(6)] = ctrl[cubic].reshape(-1, 6)
+        lines = np.flatnonzero(line)
+        nums[at[lines][:, None] + np.arange(2)] = ctrl[lines, 2]
+        pre = np.zeros(len(nums), np.uint8)
+        pre[0] = ord("M")
+        run = np.ones(len(kinds), bool)
+        run[1:] = kinds[1:] != kinds[:-1]
+        pre[at[run]] = np.where(line[run], ord("L"), ord("C"))
+        suf = np.zeros(len(nums), np.uint8)
+        if sp.closed:
+            suf[-1] = ord("Z")
+        values.append(nums)
+        prefix.append(pre)
+        suffix.append(suf)
+    return fmt.join(np.concatenate(values), np.concatenate(prefix), np.concatenate(suffix))
 
 
-def _polyline_data(ring: np.ndarray, closed: bool, fmt: _Formatter) -> str:
-    """``M`` with implicit line-tos through every vertex (``Z`` if closed)."""
-    return "M" + fmt.join(ring.ravel()) + ("Z" if closed else "")
+def _polyline_data(rings: list[tuple[np.ndarray, bool]], fmt: _Formatter) -> str:
+    """``M`` with implicit line-tos through every vertex (``Z`` if closed), ring after ring."""
+    values = np.concatenate([r.ravel() for r, _ in rings])
+    sizes = np.array([2 * len(r) for r, _ in rings])
+    ends = np.cumsum(sizes)
+    prefix = np.zeros(len(values), np.uint8)
+    prefix[ends - sizes] = ord("M")
+    suffix = np.zeros(len(values), np.uint8)
+    closed = np.array([c for _, c in rings], bool)
+    suffix[ends[closed] - 1] = ord("Z")
+    return fmt.join(values, prefix, suffix)
 
 
 def _dots_data(centres: np.ndarray, radius: float, fmt: _Formatter) -> str:
@@ -225,57 +248,36 @@ def _escape(value: str) -> str:
 
 def _number(v: float) -> str:
     """A style number: shortest repr that reads back the same float."""
-    return _strip(repr(float(v)))
+    return strip_number(repr(float(v)))
 
 
 # -- numbers ------------------------------------------------------------------------
 
 
-def _strip(s: str) -> str:
-    """Drop trailing zeros and a leading zero: ``0.500`` → ``.5``, ``-0.0`` → ``0``."""
-    if "e" in s or "E" in s:
-        return s
-    if "." in s:
-        s = s.rstrip("0").rstrip(".")
-    if s in ("-0", ""):
-        return "0"
-    if s.startswith("0."):
-        return s[1:]
-    if s.startswith("-0."):
-        return "-" + s[2:]
-    return s
-
-
 class _Formatter:
-    """Coordinates with the fewest fixed decimals keeping rounding within ``tolerance/10``.
-
-    A point moves by at most ``√2/2·10^-d`` when both coordinates are rounded to
-    ``d`` decimals, and a cubic by at most as much as its control points.
-    """
+    """Coordinates with the fewest fixed decimals keeping rounding within ``tolerance/10``
+    (:mod:`skeletal.render.numbers`): a point moves by at most ``√2/2·10^-d`` when both
+    coordinates are rounded to ``d`` decimals, and a cubic by at most as much as its
+    control points."""
 
     def __init__(self, tolerance: float):
-        self.decimals = int(min(12, max(0, math.ceil(math.log10(5.0 * math.sqrt(2) / tolerance)))))
+        self.decimals = decimals_for(tolerance)
 
     def strings(self, values) -> list[str]:
-        v = np.round(np.asarray(values, dtype=np.float64).ravel(), self.decimals) + 0.0
-        d = self.decimals
-        return [_strip(f"{x:.{d}f}") for x in v.tolist()]
+        v = np.asarray(values, dtype=np.float64).ravel()
+        return self._split(v, np.full(len(v), _NEWLINE, np.uint8))
 
-    def join(self, values) -> str:
-        """Numbers separated by a space only where the next one needs it."""
-        out: list[str] = []
-        prev = ""
-        for s in self.strings(values):
-            if out and not (s[0] == "-" or (s[0] == "." and "." in prev)):
-                out.append(" ")
-            out.append(s)
-            prev = s
-        return "".join(out)
+    def join(self, values, prefix=None, suffix=None) -> str:
+        """Numbers separated by a space only where the next one needs it; ``prefix``/``suffix``
+        bytes (e.g. command letters, 0 for none) go before/after single numbers."""
+        return format_numbers(values, self.decimals, prefix, suffix)
 
     def pairs(self, points: np.ndarray) -> list[str]:
         """``"x y"`` (compacted) for every row of ``points`` ``(n, 2)``."""
-        s = self.strings(points)
-        return [
-            x + ("" if (y[0] == "-" or (y[0] == "." and "." in x)) else " ") + y
-            for x, y in zip(s[0::2], s[1::2], strict=True)
-        ]
+        v = np.asarray(points, dtype=np.float64).ravel()
+        suffix = np.zeros(len(v), np.uint8)
+        suffix[1::2] = _NEWLINE
+        return self._split(v, suffix)
+
+    def _split(self, v: np.ndarray, suffix: np.ndarray) -> list[str]:
+        return format_numbers(v, self.decimals, None, suffix).split("\n")[:-1] if len(v) else []
