@@ -32,7 +32,7 @@ from skeletal.geometry.arcs import (  # noqa: F401  (re-exported)
     arc_segments,
 )
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
-from skeletal.geometry.svgpath_scan import parse_path_scanned
+from skeletal.geometry.svgpath_scan import parse_path_scanned, scan_runs
 from skeletal.geometry.svgpath_tokens import ARITY, Tokens, tokenise
 
 _UPPER = np.arange(256, dtype=np.uint8)
@@ -65,6 +65,12 @@ def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
         if subpaths is not None:
             return subpaths
     return parse_path_scanned(d, where)
+
+
+def command_runs(d: str, where: str = "path") -> list[tuple[str, np.ndarray]]:
+    """The ``(letter, values (k, arity))`` runs of ``d`` as written (not made absolute),
+    checking the grammar like :func:`parse_path`."""
+    return [(letter, values) for letter, _, values in scan_runs(d, where)]
 
 
 def _build(tok: Tokens) -> tuple[Subpath, ...] | None:

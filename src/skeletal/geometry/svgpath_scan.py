@@ -39,7 +39,7 @@ def parse_path_scanned(d: str, where: str = "path") -> tuple[Subpath, ...]:
     """
     builder = _Builder(where)
     with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported as an error
-        for letter, pos, values in _scan(d, where):
+        for letter, pos, values in scan_runs(d, where):
             builder.run(letter, pos, values)
     return builder.finish()
 
@@ -57,7 +57,7 @@ def _shown(d: str, i: int) -> str:
     return repr(word.group() if word else d[i])
 
 
-def _scan(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
+def scan_runs(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
     """Tokenise ``d`` into ``(letter, position, values (k, arity))`` runs, checking the grammar."""
     if not isinstance(d, str):
         raise PathDataError(f"expected path data as a string, got {type(d).__name__}", where)
