@@ -23,7 +23,7 @@ from skeletal.io import document as _document
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite
 from skeletal.io.document import load_svg_definition, located, parse_definition, parse_document
-from skeletal.io.geometry_json import picture_to_geometry
+from skeletal.io.geometry_json import geometry_json_bytes
 from skeletal.library.sheet import sheet as library_sheet
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
@@ -219,8 +219,7 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
     if fmt == ".svg":
         return picture_to_svg(drawn, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":
-        text = json.dumps(picture_to_geometry(drawn, canvas), allow_nan=False)
-        return (text + "\n").encode("utf-8")
+        return geometry_json_bytes(drawn, canvas)
     return (render_png if fmt == ".png" else render_pdf)(drawn, canvas, scale=scale)
 
 

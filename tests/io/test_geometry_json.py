@@ -8,8 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from skeletal.errors import InputError, ValidationError
-from skeletal.io.geometry_json import geometry_to_picture, picture_to_geometry
+from skeletal.errors import GeometryError, InputError, ValidationError
+from skeletal.io.geometry_json import (
+    geometry_json_bytes,
+    geometry_to_picture,
+    picture_to_geometry,
+)
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 from skeletal.model.style import Style
@@ -62,6 +66,17 @@ def test_round_trip_is_exact(picture):
     assert_same(geometry_to_picture(data), picture)
     # and through JSON text
     assert_same(geometry_to_picture(json.loads(json.dumps(data))), picture)
+    # and through the bulk writer, which gives the same document
+    text = geometry_json_bytes(picture, {"width": 800, "height": 600})
+    assert json.loads(text) == json.loads(json.dumps(data))
+    assert_same(geometry_to_picture(json.loads(text)), picture)
+
+
+def test_bulk_writer_refuses_non_finite_coordinates():
+    pic = Picture.build([(ShapeInfo("path", Style()), [(np.array([[0, 0], [np.nan, 1.0]]),
+                                                         False)])])
+    with pytest.raises(GeometryError, match="non-finite"):
+        geometry_json_bytes(pic)
 
 
 def test_layout_matches_design():

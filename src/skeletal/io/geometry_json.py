@@ -24,8 +24,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import orjson
 
-from skeletal.errors import InputError, ValidationError
+from skeletal.errors import GeometryError, InputError, ValidationError
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
 
@@ -43,16 +44,35 @@ _SHAPE_KEYS = {
 
 def picture_to_geometry(picture: Picture, canvas: dict | None = None) -> dict:
     """The §3.3 dictionary of ``picture`` (page coordinates, drawing order), JSON-ready."""
+    return _geometry(picture, canvas, lambda a: a.tolist())
+
+
+def geometry_json_bytes(picture: Picture, canvas: dict | None = None) -> bytes:
+    """:func:`picture_to_geometry` as UTF-8 JSON text (with a final newline).
+
+    Coordinates go to orjson as arrays, written as the shortest decimal that
+    reads back the same double (as ``json.dumps`` writes them, though
+    exponents are spelt ``1e-5`` rather than ``1e-05``). Non-finite
+    coordinates raise ``GeometryError`` (JSON has no NaN).
+    """
+    if not np.all(np.isfinite(picture.coords)):
+        raise GeometryError("the picture has non-finite coordinates")
+    data = _geometry(picture, canvas, np.ascontiguousarray)
+    return orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE)
+
+
+def _geometry(picture: Picture, canvas: dict | None, points) -> dict:
+    """The §3.3 dictionary with every ``(n, 2)`` point array passed through ``points``."""
     shapes = []
     for s, info in enumerate(picture.shapes):
         rings = list(picture.rings_of(s))
         item: dict = {"type": info.kind}
         if info.kind == "points":
             pts = np.concatenate([r for r, _ in rings]) if rings else np.zeros((0, 2))
-            item["points"] = pts.tolist()
+            item["points"] = points(pts)
             item["radius"] = float(info.radius)
         else:
-            item["subpaths"] = [{"points": r.tolist(), "closed": c} for r, c in rings]
+            item["subpaths"] = [{"points": points(r), "closed": c} for r, c in rings]
         if info.kind == "image" and info.image is not None:
             for key in ("href", "x", "y", "width", "height"):
                 value = getattr(info.image, key, None)
