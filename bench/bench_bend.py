@@ -45,10 +45,16 @@ def kernel_figures(n=1_000_000):
             "bend, numpy": best(lambda: bend(bp, X, Y), 3),
             "naive normals, numpy": best(lambda: naive(bp, X, Y), 3)}
     try:
+        import numba
+
         from skeletal.deform.bend_jit import bend_jit
 
-        bend_jit(bp, X[:10], Y[:10])  # compile outside the timing
-        rows["bend, compiled (numba)"] = best(lambda: bend_jit(bp, X, Y))
+        for parallel in (False, True):  # compile outside the timing
+            bend_jit(bp, X[:10], Y[:10], parallel=parallel)
+        rows["bend, compiled, 1 thread"] = best(lambda: bend_jit(bp, X, Y, parallel=False))
+        threads = numba.get_num_threads()
+        rows[f"bend, compiled, {threads} threads"] = best(
+            lambda: bend_jit(bp, X, Y, parallel=True))
     except ImportError:
         pass
     base = rows["affine (numpy baseline)"]

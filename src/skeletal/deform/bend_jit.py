@@ -1,94 +1,124 @@
 """Optional compiled bend kernel (numba): the same mapping as :func:`bend.bend`, one
-loop per point. Used for large point sets when numba is installed
-(``pip install skeletal[fast]``); results agree with the numpy kernel to 1e-9.
+loop per point, spread over the cores (``numba.prange``) for large inputs. Used for
+large point sets when numba is installed (``pip install skeletal[fast]``); results
+agree with the numpy kernel to 1e-9 (serial and parallel give identical doubles).
 """
 
 from __future__ import annotations
 
 import math
+import threading
 
 import numba
 import numpy as np
 
 from skeletal.deform.bend import BEVEL, ROUND, BendPath
 
+#: Point count from which the points are bent on all of numba's threads.
+PARALLEL_MIN_POINTS = 20_000
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-            out):  # pragma: no cover
+
+@numba.njit(cache=True, fastmath=False, nogil=True, inline="always")
+def _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+         out):  # pragma: no cover
+    """Bend point ``i`` into ``out[i]``."""
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
+    x = X[i]
+    y = Y[i]
+    # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
+    f = x * scale
+    if f <= 0.0:
+        j = 0
+    else:
+        j = table[min(int(f), nb - 1)]
+        while j < M - 1 and S[j + 1] <= x:
+            j += 1
+    L = Lseg[j]
+    xi = (x - S[j]) / L
+    xc = min(max(xi, 0.0), 1.0)
+    a0, b0, a1, b1 = a0s[j], b0s[j], a1s[j], b1s[j]
+    D = (1.0 - xc) * b0 + xc * b1
+    A = (1.0 - xc) * a0 + xc * a1
+    c = a1 * b0 - a0 * b1
+    lim = math.inf
+    if y * c < 0.0:
+        lim = L * D * D / abs(c)
+    if y >= 0.0:
+        lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
+    else:
+        lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
+    if abs(y) > lim:
+        y = math.copysign(lim, y)
+    tx, ty = T[j, 0], T[j, 1]
+    ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
+    ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
+    bx = P[j, 0] + (x - S[j]) * tx
+    by = P[j, 1] + (x - S[j]) * ty
+    k = 0.0 if D <= 1e-12 else y / D
+    qx = bx + k * ypx
+    qy = by + k * ypy
+    jf, jn = joint[j + 1], joint[j]
+    v = -1
+    if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
+        v, kind, bc = j + 1, jf, b1
+    elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
+        v, kind, bc = j, jn, b0
+    if v >= 0:
+        dx, dy = bx - P[v, 0], by - P[v, 1]
+        if kind == ROUND:
+            alpha = ypx * ypx + ypy * ypy
+            beta = ypx * dx + ypy * dy
+            gamma = dx * dx + dy * dy - y * y
+            disc = math.sqrt(max(beta * beta - alpha * gamma, 0.0))
+            lam = (-beta + math.copysign(disc, y)) / alpha if y != 0.0 else -beta / alpha
+        else:
+            den = ypx * B[v, 0] + ypy * B[v, 1]
+            if abs(den) < 1e-12:
+                den = 1e-12
+            lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
+        qx = bx + lam * ypx
+        qy = by + lam * ypy
+        ox, oy = qx - P[v, 0], qy - P[v, 1]
+        dist = math.sqrt(ox * ox + oy * oy)
+        if dist > abs(y):
+            qx = P[v, 0] + ox * abs(y) / dist
+            qy = P[v, 1] + oy * abs(y) / dist
+    out[i, 0] = qx
+    out[i, 1] = qy
+
+
+@numba.njit(cache=True, fastmath=False, nogil=True)
+def _serial(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+            out):  # pragma: no cover
     for i in range(X.shape[0]):
-        x = X[i]
-        y = Y[i]
-        # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
-        f = x * scale
-        if f <= 0.0:
-            j = 0
-        else:
-            j = table[min(int(f), nb - 1)]
-            while j < M - 1 and S[j + 1] <= x:
-                j += 1
-        L = Lseg[j]
-        xi = (x - S[j]) / L
-        xc = min(max(xi, 0.0), 1.0)
-        a0, b0, a1, b1 = a0s[j], b0s[j], a1s[j], b1s[j]
-        D = (1.0 - xc) * b0 + xc * b1
-        A = (1.0 - xc) * a0 + xc * a1
-        c = a1 * b0 - a0 * b1
-        lim = math.inf
-        if y * c < 0.0:
-            lim = L * D * D / abs(c)
-        if y >= 0.0:
-            lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
-        else:
-            lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
-        if abs(y) > lim:
-            y = math.copysign(lim, y)
-        tx, ty = T[j, 0], T[j, 1]
-        ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
-        ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
-        bx = P[j, 0] + (x - S[j]) * tx
-        by = P[j, 1] + (x - S[j]) * ty
-        k = 0.0 if D <= 1e-12 else y / D
-        qx = bx + k * ypx
-        qy = by + k * ypy
-        jf, jn = joint[j + 1], joint[j]
-        v = -1
-        if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
-            v, kind, bc = j + 1, jf, b1
-        elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
-            v, kind, bc = j, jn, b0
-        if v >= 0:
-            dx, dy = bx - P[v, 0], by - P[v, 1]
-            if kind == ROUND:
-                alpha = ypx * ypx + ypy * ypy
-                beta = ypx * dx + ypy * dy
-                gamma = dx * dx + dy * dy - y * y
-                disc = math.sqrt(max(beta * beta - alpha * gamma, 0.0))
-                lam = (-beta + math.copysign(disc, y)) / alpha if y != 0.0 else -beta / alpha
-            else:
-                den = ypx * B[v, 0] + ypy * B[v, 1]
-                if abs(den) < 1e-12:
-                    den = 1e-12
-                lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
-            qx = bx + lam * ypx
-            qy = by + lam * ypy
-            ox, oy = qx - P[v, 0], qy - P[v, 1]
-            dist = math.sqrt(ox * ox + oy * oy)
-            if dist > abs(y):
-                qx = P[v, 0] + ox * abs(y) / dist
-                qy = P[v, 1] + oy * abs(y) / dist
-        out[i, 0] = qx
-        out[i, 1] = qy
+        _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out)
 
 
-def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """Compiled equivalent of :func:`skeletal.deform.bend.bend`."""
+@numba.njit(cache=True, fastmath=False, nogil=True, parallel=True)
+def _parallel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+              out):  # pragma: no cover
+    for i in numba.prange(X.shape[0]):
+        _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out)
+
+
+def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray, *,
+             parallel: bool | None = None) -> np.ndarray:
+    """Compiled equivalent of :func:`skeletal.deform.bend.bend`.
+
+    ``parallel`` spreads the points over numba's threads (``numba.prange``);
+    by default it does so from ``PARALLEL_MIN_POINTS`` points on, and only on
+    the main thread (numba's default thread pool must not be entered from
+    several threads at once).
+    """
     X = np.ascontiguousarray(X, dtype=np.float64)
     Y = np.ascontiguousarray(Y, dtype=np.float64)
     out = np.empty((len(X), 2))
-    _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
+    if parallel is None:
+        parallel = (len(X) >= PARALLEL_MIN_POINTS
+                    and threading.current_thread() is threading.main_thread())
+    kernel = _parallel if parallel else _serial
+    kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
             bp.limit_pos, bp.limit_neg, bp.buckets, out)
     return out
