@@ -9,6 +9,7 @@ import numpy as np
 from skeletal.errors import InputError
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.outline import stroke_outline
+from skeletal.geometry.union import union_rings
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ApplicationShape, ImageShape, PathShape, PointsShape, Shape
 
@@ -18,8 +19,10 @@ def shapes_picture(shapes, tolerance: float,
     """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
 
     Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
-    outline (a nonzero union of same-orientation rings) drawn after their
-    fill. Application shapes are skipped (the deform layer evaluates them).
+    outline drawn after their fill: the per-segment rings of the stroke merged
+    into non-overlapping rings (:func:`~skeletal.geometry.union.union_rings`;
+    exact for bending, since the bent union is the union of the bent rings).
+    Application shapes are skipped (the deform layer evaluates them).
     ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
     """
     parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
@@ -78,12 +81,14 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
         if per_vertex:
             raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
                              "use \"stroke_mode\": \"hairline\"", "anchor")
-        out_rings, out_ids = [], []
-        for (pts, closed), vid in zip(rings, ids, strict=True):
-            for ring in stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
-                                       style.stroke_linecap, style.stroke_miterlimit, tolerance):
-                out_rings.append((ring, True))
-                out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
+        pieces = []
+        for pts, closed in rings:
+            pieces += stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
+                                     style.stroke_linecap, style.stroke_miterlimit, tolerance)
+        # one anchor for the whole shape (per-vertex anchors were refused above)
+        vid = next((int(v[0]) for v in ids if len(v)), -1)
+        out_rings = [(ring, True) for ring in union_rings(pieces)]
+        out_ids = [np.full(len(ring), vid, np.int32) for ring, _ in out_rings]
         info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
                          hide_backface=hide)
         ids_all = np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)
