@@ -31,7 +31,6 @@ from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
 from skeletal.recursive import evaluation
 from skeletal.render.page import framed
-from skeletal.render.raster import render_pdf, render_png
 from skeletal.render.svg import picture_to_svg
 
 FORMATS = (".svg", ".json", ".png", ".pdf")
@@ -221,6 +220,20 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
     if fmt == ".json":
         return geometry_json_bytes(drawn, canvas)
     return (render_png if fmt == ".png" else render_pdf)(drawn, canvas, scale=scale)
+
+
+def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = SCALE) -> bytes:
+    """:func:`skeletal.render.raster.render_png` (skia is loaded on first use)."""
+    from skeletal.render import raster
+
+    return raster.render_png(picture, canvas, scale=scale)
+
+
+def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = SCALE) -> bytes:
+    """:func:`skeletal.render.raster.render_pdf` (skia is loaded on first use)."""
+    from skeletal.render import raster
+
+    return raster.render_pdf(picture, canvas, scale=scale)
 
 
 def _positive(value, name: str) -> None:

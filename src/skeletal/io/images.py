@@ -8,7 +8,6 @@ import urllib.parse
 from pathlib import Path
 
 import numpy as np
-import skia
 
 from skeletal.io.checks import Problem
 
@@ -37,6 +36,8 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
         except OSError as e:
             raise Problem(pointer, f'cannot read image file "{path}": {e.strerror}') from None
         name = f'"{path}"'
+    import skia  # on first use: most documents have no images, and skia takes long to load
+
     encoded = skia.Data.MakeWithCopy(data)  # must outlive the codec, which reads it lazily
     try:
         codec = skia.Codec.MakeFromData(encoded) if data else None

@@ -92,7 +92,8 @@ def _split(a: np.ndarray, unit: float) -> tuple[np.ndarray, np.ndarray]:
     return q, r
 
 
-_QUADS = np.array([[ord(c) for c in f"{i:04d}"] for i in range(10_000)], np.uint8).view(np.uint32)
+_QUADS = (np.arange(10_000)[:, None] // np.array([1000, 100, 10, 1]) % 10
+          + ord("0")).astype(np.uint8).view(np.uint32)  # "0000" … "9999" as 4 bytes
 
 
 def _digits(a: np.ndarray, width: int) -> np.ndarray:

@@ -32,7 +32,6 @@ from skeletal.model.picture import Picture
 from skeletal.model.style import Style
 from skeletal.render.numbers import decimals_for, format_numbers, strip_number
 from skeletal.render.page import page_of
-from skeletal.render.texture import mesh_of, mesh_raster
 
 #: Dots per shape up to which they are drawn as circles (squares past it).
 MAX_ROUND_DOTS = 20_000
@@ -103,6 +102,8 @@ def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
     placed as an ``<image>`` clipped to the outline. Shapes without pixels
     write nothing.
     """
+    from skeletal.render.texture import mesh_of, mesh_raster  # loads skia: only for images
+
     mesh = mesh_of(picture, shape)
     if mesh is None:
         return ""

@@ -1,0 +1,106 @@
+"""Inkscape's Pattern Along Path workload, skeletal against Inkscape on the same jobs.
+
+20 jobs of the tool's ``bench_wavy_patternalongpath`` set (a ~5,000-vertex
+wavy flesh, box 100 × 20, along a 200-segment polyline, width 20), written
+by ``shared/tools/inkscape_pattern_along_path.py --write-examples``. Inkscape
+runs headlessly through that tool (``--time``: one document of all jobs, less
+an empty document's start-up, per job); skeletal loads each job as a document
+dict, draws it and writes SVG with fitted cubics (tolerance 0.05: the output
+is within 0.05 page units of the exact deformation), one thread. Prints both
+per-job times (Inkscape is the baseline of the same run) and the output node
+counts (segments per job). Skips with a message where Inkscape or the tool
+is absent.
+
+Run as ``python bench/bench_inkscape.py [--jobs N]``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import skeletal
+from skeletal.api import render_bytes
+
+ROOT = Path(__file__).resolve().parents[1]
+TOOL_PLACES = [ROOT.parent / "shared" / "tools", ROOT.parent.parent / "shared" / "tools"]
+
+
+def tool() -> Path | None:
+    for folder in TOOL_PLACES:
+        path = folder / "inkscape_pattern_along_path.py"
+        if path.is_file():
+            return path
+    return None
+
+
+def as_document(job: dict) -> dict:
+    x0, x1, y0, y1 = job["box"]
+    mid = 0.5 * (y0 + y1)
+    flesh = [{"type": "path", "d": d} for d in job["flesh"]]
+    return {"skeletal": 1, "canvas": {"width": 1200, "height": 1200},
+            "strokes": {"flesh": {"backbone": [[x0, mid], [x1, mid]], "thickness": y1 - y0,
+                                  "flesh": flesh}},
+            "items": [{"type": "application", "stroke": "flesh", "path": job["skeleton"],
+                       "width": job["width"], "joint": "mitre"}]}
+
+
+def segments(svg: str) -> int:
+    """Segments in SVG path data written by skeletal (``C``/``L`` runs of numbers)."""
+    count = 0
+    for d in re.findall(r' d="([^"]+)"', svg):
+        for letter, args in re.findall(r"([MLCZ])([^MLCZ]*)", d):
+            n = len(re.findall(r"-?(?:\d+\.?\d*|\.\d+)", args))
+            count += {"M": 0, "Z": 1, "L": n // 2, "C": n // 6}[letter]
+    return count
+
+
+def main(jobs_wanted: int = 20):
+    path = tool()
+    if path is None or shutil.which("inkscape") is None:
+        print("Inkscape benchmark skipped: needs `inkscape` on PATH and "
+              "shared/tools/inkscape_pattern_along_path.py beside the repository")
+        return
+    try:
+        import numba
+
+        numba.set_num_threads(1)
+    except ImportError:
+        pass
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        subprocess.run([sys.executable, str(path), "--write-examples", str(tmp)], check=True,
+                       capture_output=True)
+        jobs = json.loads((tmp / "bench_wavy_patternalongpath.json").read_text())[:jobs_wanted]
+        (tmp / "jobs.json").write_text(json.dumps(jobs))
+        subprocess.run([sys.executable, str(path), str(tmp / "jobs.json"), "--time",
+                        "-o", str(tmp / "out.json")], check=True, capture_output=True)
+        report = json.loads((tmp / "out.json").read_text())
+    ink_per_job = report["timing"]["per_job_s"]
+    ink_nodes = [j["n_segments"] for j in report["jobs"]]
+    docs = [as_document(j) for j in jobs]
+    render_bytes(skeletal.load(docs[0]).picture(), ".svg")  # compile and warm up
+    times, nodes = [], []
+    for doc in docs:
+        t = time.perf_counter()
+        svg = render_bytes(skeletal.load(doc).picture(), ".svg")
+        times.append(time.perf_counter() - t)
+        nodes.append(segments(svg.decode()))
+    ours = sorted(times)[len(times) // 2]
+    vertices = sum(len(re.findall(r"[LM]", d)) for d in jobs[0]["flesh"])
+    print(f"Pattern Along Path, {len(jobs)} jobs ({vertices:,}-vertex wavy flesh, "
+          f"200-segment skeleton), {report['inkscape']}:")
+    print(f"  Inkscape (baseline), per job            {ink_per_job * 1e3:9.1f} ms  "
+          f"{sum(ink_nodes) / len(ink_nodes):8.0f} segments/job")
+    print(f"  skeletal load + picture + SVG, per job  {ours * 1e3:9.1f} ms  "
+          f"{sum(nodes) / len(nodes):8.0f} segments/job  {ink_per_job / ours:6.1f}x faster")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[sys.argv.index("--jobs") + 1]) if "--jobs" in sys.argv else 20)

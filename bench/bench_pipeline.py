@@ -1,0 +1,75 @@
+"""End-to-end benchmark: load a document dict, draw it, write SVG (the issue's case).
+
+A ~3,000-vertex curved flesh (``bench_bend``'s three wavy bands, given as
+SVG path data so that loading parses it) applied along a path of 20 cubic
+Béziers and 10 corners, round joints, tolerance 0.05. Prints, from one run,
+each step (``skeletal.load`` of the dict, ``.picture()``, SVG bytes with
+fitted cubics and with straight segments) beside a baseline measured in the
+same run: ``json.loads(json.dumps(doc))`` of the same document (the least
+any reader of it must do). The default is one thread for numba (the
+target is per core); pass ``--threads N`` to change it.
+
+Run as ``python bench/bench_pipeline.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+from bench_bend import best, flesh_3000, path_20_beziers_10_corners
+
+import skeletal
+from skeletal.api import render_bytes
+
+
+def document() -> dict:
+    stroke = flesh_3000()
+    flesh = []
+    for shape in stroke.shapes:
+        sp = shape.subpaths[0]
+        pts = sp.nodes()[:-1]
+        d = "M" + " L".join(f"{x:.4f} {y:.4f}" for x, y in pts) + " Z"
+        flesh.append({"type": "path", "d": d, "fill": shape.style.fill})
+    return {"skeletal": 1, "canvas": {"width": 1400, "height": 300},
+            "strokes": {"bands": {"backbone": [[0, 0], [100, 0]], "thickness": 20,
+                                  "flesh": flesh}},
+            "items": [{"type": "application", "stroke": "bands",
+                       "path": path_20_beziers_10_corners(), "width": 24, "joint": "round"}]}
+
+
+def main(threads: int = 1):
+    try:
+        import numba
+
+        numba.set_num_threads(threads)
+    except ImportError:
+        pass
+    doc = document()
+    loaded = skeletal.load(doc)
+    pic = loaded.picture()
+    render_bytes(pic, ".svg")  # compile and warm up outside the timing
+    vertices = sum(d["d"].count("L") + 1 for d in doc["strokes"]["bands"]["flesh"])
+    rows = {
+        "json round trip of the document (baseline)": best(lambda: json.loads(json.dumps(doc))),
+        "load (dict -> Document)": best(lambda: skeletal.load(doc)),
+        "picture (apply)": best(lambda: loaded.picture()),
+        "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
+        "SVG, straight segments": best(lambda: render_bytes(pic, ".svg", fit=False)),
+        "geometry JSON": best(lambda: render_bytes(pic, ".json")),
+    }
+    rows["load + picture + SVG (end to end)"] = best(
+        lambda: render_bytes(skeletal.load(doc).picture(), ".svg"))
+    base = rows["json round trip of the document (baseline)"]
+    print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners, "
+          f"{len(pic.coords):,} output vertices, {threads} thread(s):")
+    for name, t in rows.items():
+        print(f"  {name:44s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
+    svg = render_bytes(pic, ".svg").decode()
+    print(f"  SVG: {len(svg) / 1e3:.0f} kB, {svg.count('C') + svg.count('L'):,} command runs, "
+          f"{len(np.unique(pic.ring_offsets))} ring offsets")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[sys.argv.index("--threads") + 1]) if "--threads" in sys.argv else 1)
