@@ -31,6 +31,7 @@ from skeletal.deform.mapping import (
     definition_tolerance,
     normal_angle,
 )
+from skeletal.deform.paint import bend_paints, relayered
 from skeletal.deform.refine import refine
 from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
 from skeletal.deform.tile import Piece, layout
@@ -156,7 +157,10 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     coords, offsets, shapes = warp_images(
         flesh, rows, coords, offsets, shapes, frame.page, split_x, bp.S[1:-1], tolerance,
         frame=lambda xy, ids, s: frame.rows(owner[s], xy, ids)[0])
+    shapes = bend_paints(flesh, shapes, frame.page, split_x, bp.S[1:-1], tolerance,
+                         lambda xy, ids, s: frame.rows(owner[s], xy, ids)[0])
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
+    out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness))
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
 

@@ -14,31 +14,37 @@ Roles of elements, by ``id``, ``inkscape:label`` or Illustrator's ``data-name``:
 Everything is read in the file's own user units: the coordinates of the root
 ``viewBox``, without the root's ``width``/``height`` scaling. Transforms,
 ``<use>``, CSS (``style`` attributes and ``<style>`` sheets, as far as
-svgelements reads them), units and group opacity (multiplied down to each
-shape) are applied. Lines, quadratics and cubics are kept exactly; arcs
-become cubics within ``1e-9`` of their radius (our own SVG path reader for
-``<path>``, the same construction for the arcs of rounded rectangles, circles
-and ellipses), and the element's transform is applied to the control points,
-which is exact. A transformed stroke width is scaled by ``sqrt|det|`` of its
-transform (svgelements' ``implicit_stroke_width``); ``vector-effect:
+svgelements reads them) and units are applied. Every shape goes through one
+path grammar: ``<path>`` data as written, basic shapes as their SVG 2
+equivalent paths (:mod:`skeletal.io.svg_shapes`); lines, quadratics and
+cubics are kept exactly, arcs become cubics within ``1e-9`` of their radius
+(one conversion, :mod:`skeletal.geometry.svgpath`), and the element's
+transform is applied to the control points, which is exact. A transformed
+stroke width is scaled by ``sqrt|det|`` of its transform; ``vector-effect:
 non-scaling-stroke`` keeps it as written and draws the stroke as a hairline.
+Colours are read by :func:`skeletal.model.colour.parse_colour` (CSS Color 4
+forms; ``currentColor`` through ``color``).
 
-What cannot be carried over is reported: a gradient or pattern paint is drawn
-flat in its first stop's colour (mid-grey, :data:`FALLBACK_COLOUR`, when none
-can be read) with a :class:`SVGImportWarning`; images, clip paths, masks,
-filters and markers are left out and dashed strokes drawn solid, each with a
-warning; text is an error (convert it to paths first). Group opacity is
-multiplied into each shape's opacity, so shapes that overlap inside a
-translucent group show through each other (in SVG the group is composited
-once). Hidden elements (``display: none``,
-``visibility: hidden``) are not flesh, but a hidden backbone or thickness
-guide still counts.
+Paints and effects: linear and radial gradients become
+:class:`~skeletal.model.paint.Gradient` paints (:mod:`skeletal.io.svg_gradients`);
+``stroke-dasharray``/``stroke-dashoffset`` become dashes cut before
+deformation; a group with ``opacity`` below 1, and any element with
+``clip-path``, ``mask`` or a ``filter`` with a Gaussian blur, becomes a
+:class:`~skeletal.model.paint.Layer` (composited once), the clip path's and
+mask's content read as shapes of that layer; ``<text>`` becomes outlines
+(:mod:`skeletal.io.svg_text`). What cannot be carried over is reported, one
+grouped :class:`SVGImportWarning` per kind (:mod:`skeletal.io.svg_warnings`):
+patterns are drawn flat in mid-grey (:data:`FALLBACK_COLOUR`); images,
+markers and filter primitives other than the blur are left out; masks and
+clips in bounding-box units are left out; a substituted font is named.
+Hidden elements (``display: none``, ``visibility: hidden``) are not flesh,
+but a hidden backbone or thickness guide still counts.
 """
 
 from __future__ import annotations
 
+import functools
 import math
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -47,21 +53,31 @@ import svgelements as se
 
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import InputError
-from skeletal.geometry.path import LINE, Subpath
+from skeletal.geometry.path import LINE
 from skeletal.geometry.svgpath import parse_path
-from skeletal.io.svg_paths import inverse_viewport, matrix, segments_to_subpaths
+from skeletal.io.svg_effects import read_filter
+from skeletal.io.svg_gradients import GradientTable
+from skeletal.io.svg_paths import bounding_box, inverse_viewport, length, matrix
+from skeletal.io.svg_shapes import shape_data
+from skeletal.io.svg_text import outline_texts
+from skeletal.io.svg_warnings import SVGImportWarning, WarningLog
 from skeletal.io.svg_xml import (
+    INKSCAPE_LABEL,
     LIST_SEPARATOR,
+    MAX_ELEMENTS,
     URL,
     check_references,
-    colour_text,
+    local_name,
+    normal_colours,
     number_or,
-    paint_servers,
     parse_xml,
     svg_metadata,
     svgelements_tree,
+    viewport_size,
 )
+from skeletal.model.colour import parse_colour, rgba_text
 from skeletal.model.drawing import shapes_picture
+from skeletal.model.paint import Layer
 from skeletal.model.shapes import PathShape
 from skeletal.model.stroke import Anchor, Stroke
 from skeletal.model.style import Style
@@ -69,7 +85,6 @@ from skeletal.model.style import Style
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
 
-INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
 ROLES = ("backbone", "thickness")
 
 _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
@@ -77,12 +92,8 @@ _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MIT
 _LINECAPS = ("butt", "round", "square")
 
 
-__all__ = ["FALLBACK_COLOUR", "ROLES", "SVGImportWarning", "load_svg_stroke", "parse_svg_stroke",
-           "parse_xml", "svg_metadata"]
-
-
-class SVGImportWarning(UserWarning):
-    """Something in an SVG stroke definition was approximated or left out."""
+__all__ = ["FALLBACK_COLOUR", "MAX_ELEMENTS", "SVGImportWarning", "load_svg_stroke",
+           "parse_svg_stroke", "parse_xml", "svg_metadata"]
 
 
 def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
@@ -116,15 +127,23 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
     See :func:`load_svg_stroke`.
     """
     root = parse_xml(data, where)
+    log = WarningLog(where)
     try:
         check_references(root, where)
-        gradients = paint_servers(root)
-        doc = svgelements_tree(root, data, where)
-        reader = _Reader(where, gradients, inverse_viewport(doc))
+        changed = outline_texts(root, log)
+        changed = normal_colours(root) or changed
+        gradients = GradientTable(root, viewport_size(root))
+        filters = {el.get("id"): el for el in root.iter()
+                   if local_name(el.tag) == "filter" and el.get("id")}
+        doc = svgelements_tree(root, data, where, changed)
+        reader = _Reader(where, gradients, filters, inverse_viewport(doc), log)
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
-    return reader.stroke(backbone, thickness, name)
+    try:
+        return reader.stroke(backbone, thickness, name)
+    finally:
+        log.emit()
 
 
 # -- XML pass ------------------------------------------------------------------------
@@ -139,6 +158,9 @@ class _Context:
     hidden: bool = False
     anchor: int | None = None  # index into _Reader.anchor_specs
     role: str | None = None
+    layers: tuple = ()  # Layer objects the content is drawn in, outermost first
+    content: str = "paint"  # "clip" or "mask" inside a clip path's or mask's content
+    base: np.ndarray | None = None  # user space → definition for clip and mask content
 
 
 @dataclass
@@ -152,15 +174,20 @@ class _AnchorSpec:
 @dataclass
 class _Reader:
     where: str
-    gradients: dict
+    gradients: GradientTable
+    filters: dict
     inverse_viewport: np.ndarray
+    log: WarningLog
     shapes: list = field(default_factory=list)
     roles: dict = field(default_factory=lambda: {r: [] for r in ROLES})
     anchor_specs: list = field(default_factory=list)
     tags: dict = field(default_factory=dict)
+    doc: se.SVG | None = None
 
     # -- walking --
     def walk(self, node, ctx: _Context) -> None:
+        if isinstance(node, se.SVG):
+            self.doc = node
         for child in node:
             if not isinstance(child, list | se.Shape | se.Text | se.Image):
                 continue
@@ -169,21 +196,18 @@ class _Reader:
             sub = self.context(child, attrs, label, ctx)
             if isinstance(child, list):
                 self.walk(child, sub)
-            elif isinstance(child, se.Text):
-                if sub.hidden or not (child.text or "").strip():
-                    continue
-                raise InputError(f"element {label}: text is not supported; convert text to "
-                                 "paths (Inkscape: Path ▸ Object to Path)", self.where)
+            elif isinstance(child, se.Text):  # text left after outlining: no glyphs drawn
+                continue
             elif isinstance(child, se.Image):
                 if not sub.hidden:
-                    self.warn(f"element {label}: images in SVG stroke definitions are left out")
+                    self.warn("image", "images are left out of SVG stroke definitions", label)
             elif isinstance(child, se.Shape):
                 self.shape(child, attrs, label, sub)
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
-        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role)
-        opacity = number_or(attrs.get("opacity"), 1.0)
-        sub.opacity *= min(max(opacity, 0.0), 1.0)
+        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.layers, ctx.content,
+                       ctx.base)
+        opacity = min(max(number_or(attrs.get("opacity"), 1.0), 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
         role = _role(attrs)
@@ -195,11 +219,65 @@ class _Reader:
             name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
             self.anchor_specs.append(_AnchorSpec(name, str(anchor), label, ctx.anchor))
             sub.anchor = len(self.anchor_specs) - 1
-        for key in ("clip-path", "mask", "filter"):
-            value = str(attrs.get(key, "none")).strip()
-            if value and value != "none" and not sub.hidden and sub.role is None:
-                self.warn(f"element {label}: {key} is not supported and is left out")
+        if sub.hidden or sub.role is not None or isinstance(node, se.SVG):
+            sub.opacity *= opacity
+            return sub
+        if ctx.content != "paint":  # inside a clip or mask: opacity multiplies, no layers
+            sub.opacity *= opacity
+            return sub
+        effects = {k: _url(attrs.get(k)) for k in ("clip-path", "mask", "filter")}
+        blur, bbox_blur = (0.0, 0.0), False
+        if effects["filter"]:
+            blur, bbox_blur = self.filter(effects["filter"], label)
+        group = isinstance(node, list)
+        if opacity >= 1 and not any(effects.values()) and blur == (0.0, 0.0):
+            return sub
+        if not group and not any(effects.values()) and not blur[0] + blur[1] \
+                and not _fills_and_strokes(node):
+            sub.opacity *= opacity  # one paint: the shape's own opacity composites it once
+            return sub
+        to_def = self.inverse_viewport @ matrix(node.transform)
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
+        if bbox_blur:
+            self.warn("filter-units", "filter primitive units of the bounding box are read "
+                      "as user units", label)
+        layer = Layer(opacity, (blur[0] * scale, blur[1] * scale), label)
+        sub.layers = (*ctx.layers, layer)
+        for key, kind in (("clip-path", "clip"), ("mask", "mask")):
+            if effects[key]:
+                self.content(effects[key], kind, node, label, sub)
         return sub
+
+    def filter(self, ident: str, label: str) -> tuple[tuple[float, float], bool]:
+        el = self.filters.get(ident)
+        if el is None:
+            self.warn("filter-missing", "a filter that does not exist is ignored", label,
+                      f"filter #{ident} does not exist")
+            return (0.0, 0.0), False
+        effect = read_filter(el)
+        for name in dict.fromkeys(effect.others):
+            self.warn(f"filter-{name}", f"filter primitive {name} is left out", label)
+        return effect.blur, effect.bbox_units
+
+    def content(self, ident: str, kind: str, node, label: str, ctx: _Context) -> None:
+        """Read the clip path or mask ``ident`` as role shapes of ``ctx``'s innermost layer."""
+        target = self.doc.get_element_by_id(ident) if self.doc is not None else None
+        if not isinstance(target, se.ClipPath):
+            self.warn(f"{kind}-missing", f"a {kind.replace('clip', 'clip path')} that does not "
+                      "exist is ignored", label, f"#{ident} does not exist")
+            return
+        is_mask = _own(target).get("data-skeletal-mask") == "1"
+        if is_mask != (kind == "mask"):
+            self.warn(f"{kind}-kind", f"a {kind} refers to the wrong kind of element", label)
+            return
+        units = "maskContentUnits" if is_mask else "clipPathUnits"
+        if str(_own(target).get(units, "userSpaceOnUse")).strip() == "objectBoundingBox":
+            self.warn(f"{kind}-units", f"{units}=\"objectBoundingBox\" is not supported; the "
+                      f"{kind} is left out", label)
+            return
+        base = self.inverse_viewport @ matrix(node.transform) @ self.inverse_viewport
+        inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
+        self.walk(target, inner)
 
     def unique(self, name: str) -> str:
         taken = {a.name for a in self.anchor_specs}
@@ -218,78 +296,84 @@ class _Reader:
         self.tags[tag] = n = self.tags.get(tag, 0) + 1
         return f"<{tag}> number {n} (without an id)"
 
-    def warn(self, message: str) -> None:
-        warnings.warn(f"{self.where}: {message}", SVGImportWarning, stacklevel=4)
+    def warn(self, kind: str, message: str, label: str, detail: str = "") -> None:
+        self.log.add(kind, message, label, detail)
 
     # -- shapes --
     def shape(self, node: se.Shape, attrs: dict, label: str, ctx: _Context) -> None:
         values = node.values
-        subpaths = self.geometry(node, attrs, label)
+        subpaths, local_box, to_def = self.geometry(node, attrs, label, ctx)
         if ctx.role is not None:
             self.roles[ctx.role].append((label, subpaths))
             return
         visibility = str(values.get("visibility", "visible")).strip().lower()
         if ctx.hidden or visibility in ("hidden", "collapse") or not subpaths:
             return
-        style = self.style(node, label, ctx)
-        if not style.visible:
+        style = self.style(node, label, ctx, local_box, to_def)
+        if ctx.content == "clip":
+            rule = str(values.get("clip-rule", "nonzero")).strip()
+            style = Style(fill="black", fill_rule=rule if rule in ("nonzero", "evenodd")
+                          else "nonzero", layers=ctx.layers, role="clip")
+        elif not style.visible:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
         self.shapes.append(PathShape(subpaths, style, anchor))
 
-    def geometry(self, node: se.Shape, attrs: dict, label: str) -> tuple[Subpath, ...]:
-        if isinstance(node, se.Path):
-            d = attrs.get("d", "")
-            if not str(d).strip():
-                return ()
-            try:
-                subpaths = parse_path(str(d), where=f"element {label}: d")
-            except InputError as e:
-                raise InputError(str(e), self.where) from None
-        else:
-            with np.errstate(all="ignore"):
-                subpaths = segments_to_subpaths(node.segments(transformed=False))
-        m = self.inverse_viewport @ matrix(node.transform)
+    def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
+        """Subpaths in definition coordinates, a function giving the bounding box in the
+        element's user space (``None`` if empty) and the user space → definition matrix."""
+        d = attrs.get("d", "") if isinstance(node, se.Path) else shape_data(node)
+        if not str(d or "").strip():
+            return (), lambda: None, np.eye(3)
+        try:
+            subpaths = parse_path(str(d), where=f"element {label}: d")
+        except InputError as e:
+            raise InputError(str(e), self.where) from None
+        base = self.inverse_viewport if ctx is None or ctx.base is None else ctx.base
+        m = base @ matrix(node.transform)
         if not np.all(np.isfinite(m)):
             raise InputError(f"element {label}: transform is not finite", self.where)
+        subpaths = tuple(sp for sp in subpaths if sp.segment_count)
         with np.errstate(all="ignore"):
-            out = tuple(sp.transformed(m[:2]) for sp in subpaths if sp.segment_count)
+            out = tuple(sp.transformed(m[:2]) for sp in subpaths)
         finite = all(np.all(np.isfinite(sp.ctrl)) and np.all(np.isfinite(sp.start))
                      for sp in out)
         if not finite:
             raise InputError(f"element {label}: coordinates are out of range", self.where)
-        return out
+        return out, functools.cache(lambda: bounding_box(subpaths)), m
 
-    def style(self, node: se.Shape, label: str, ctx: _Context) -> Style:
+    def style(self, node: se.Shape, label: str, ctx: _Context, box=None,
+              to_def: np.ndarray | None = None) -> Style:
         values = node.values
         current = values.get("color")
-        fill = self.paint(node.fill, values.get("fill"), values.get("fill-opacity"), label,
-                          "fill", current)
-        stroke = self.paint(node.stroke, values.get("stroke"), values.get("stroke-opacity"),
-                            label, "stroke", current)
+        to_def = self.inverse_viewport if to_def is None else to_def
+        box = box if box is not None else (lambda: None)
+        fill = self.paint(values.get("fill", "black"), values.get("fill-opacity"), label,
+                          "fill", current, box, to_def)
+        stroke = self.paint(values.get("stroke"), values.get("stroke-opacity"), label,
+                            "stroke", current, box, to_def)
         width, mode = 0.0, "outline"
+        scale = math.sqrt(abs(np.linalg.det(to_def[:2, :2])))
         if stroke is not None:
             effect = str(values.get("vector-effect", ""))
             if "non-scaling-stroke" in effect:
                 width, mode = number_or(node.stroke_width, 1.0), "hairline"
             else:
-                det = abs(np.linalg.det(self.inverse_viewport))
-                width = number_or(node.implicit_stroke_width, 1.0) * math.sqrt(det)
+                width = number_or(node.stroke_width, 1.0) * scale
             if not width > 0:
                 stroke = None
-            dash = str(values.get("stroke-dasharray", "none")).strip()
-            if stroke is not None and dash not in ("none", ""):
-                self.warn(f"element {label}: stroke-dasharray is not supported; the stroke "
-                          "is drawn solid")
+        dash, offset = (), 0.0
         if stroke is not None:
+            dash, offset = self.dashes(values, label, 1.0 if mode == "hairline" else scale)
             for key in ("marker-start", "marker-mid", "marker-end", "marker"):
                 value = str(values.get(key, "none")).strip()
                 if value not in ("none", ""):
-                    self.warn(f"element {label}: markers are not supported and are left out")
+                    self.warn("marker", "markers are left out", label)
                     break
         rule = str(values.get("fill-rule", "nonzero")).strip()
         join = _LINEJOINS.get(str(values.get("stroke-linejoin", "miter")).strip(), JOINT)
         cap = str(values.get("stroke-linecap", "butt")).strip()
+        role = "mask" if ctx.content == "mask" else "paint"
         return Style(
             fill=fill,
             stroke=stroke,
@@ -300,35 +384,58 @@ class _Reader:
             stroke_linejoin=join,
             stroke_linecap=cap if cap in _LINECAPS else "butt",
             stroke_miterlimit=max(number_or(values.get("stroke-miterlimit"), MITRE_LIMIT), 1.0),
+            dash=dash,
+            dash_offset=offset,
+            layers=ctx.layers,
+            role=role,
         )
 
-    def paint(self, colour, raw, opacity, label: str, what: str, current=None) -> str | None:
+    def dashes(self, values: dict, label: str, scale: float) -> tuple[tuple[float, ...], float]:
+        """``stroke-dasharray`` and ``stroke-dashoffset`` in definition units."""
+        text = str(values.get("stroke-dasharray", "none")).strip()
+        if text in ("none", "", "inherit"):
+            return (), 0.0
+        parts = [p for p in LIST_SEPARATOR.split(text) if p]
+        try:
+            pattern = [length(p) for p in parts]
+        except ValueError:
+            self.warn("dasharray", "an unreadable stroke-dasharray is drawn solid", label,
+                      f"stroke-dasharray {text!r} is drawn solid")
+            return (), 0.0
+        if any(v < 0 for v in pattern) or sum(pattern) <= 0:
+            return (), 0.0
+        try:
+            offset = length(str(values.get("stroke-dashoffset", "0")))
+        except ValueError:
+            offset = 0.0
+        return tuple(v * scale for v in pattern), offset * scale
+
+    def paint(self, raw, opacity, label: str, what: str, current, box, to_def):
+        """A fill or stroke: a colour string, a gradient or ``None``."""
         raw = "" if raw is None else str(raw).strip()
+        alpha = min(max(number_or(opacity, 1.0), 0.0), 1.0)
         m = URL.match(raw)
         if m is not None:
             server = m.group(1)
-            kind, flat = self.gradients.get(server, ("", None))
-            if not kind:  # a missing paint server: the fallback colour after the url, if any
-                colour = se.Color(raw[m.end():].strip() or "none")
-            else:
-                colour = se.Color(flat or FALLBACK_COLOUR)
-            if colour.value is None:
-                return None
-            alpha = colour.opacity * min(max(number_or(opacity, 1.0), 0.0), 1.0)
-            colour.opacity = alpha
-            text = colour_text(colour)
-            if kind:
-                self.warn(f"element {label}: {what} is a {kind} (#{server}); drawn flat in "
-                          f"{text}")
-            return text
-        if raw.lower() == "currentcolor":
-            raw = str(current or "black")
-        if raw:  # svgelements replaces a colour's own alpha by the opacity: multiply instead
-            colour = se.Color(raw)
-        if colour is None or colour.value is None:
+            kind = self.gradients.kind(server)
+            if kind == "gradient":
+                gradient = self.gradients.gradient(server, to_def, box)
+                return None if gradient is None else gradient.with_alpha(alpha)
+            if kind == "pattern":
+                self.warn("pattern", f"pattern paints are drawn flat in {FALLBACK_COLOUR}",
+                          label, f"{what} is a pattern (#{server}); drawn flat")
+                raw = FALLBACK_COLOUR
+            else:  # a missing paint server: the fallback colour after the url, if any
+                raw = raw[m.end():].strip() or "none"
+        if raw.lower() in ("none", ""):
             return None
-        colour.opacity = colour.opacity * min(max(number_or(opacity, 1.0), 0.0), 1.0)
-        return colour_text(colour)
+        try:
+            r, g, b, a = parse_colour(raw, None if current is None else str(current))
+        except InputError:
+            self.warn("colour", "unreadable colours are not painted", label,
+                      f"{what} {raw!r} is not a colour")
+            return None
+        return rgba_text((r, g, b, a * alpha)) if a * alpha > 0 else None
 
     # -- the stroke --
     def guide(self, role: str) -> np.ndarray | None:
@@ -353,7 +460,7 @@ class _Reader:
 
     def stroke(self, backbone, thickness, name: str) -> Stroke:
         own_bb, own_t = self.guide("backbone"), self.guide("thickness")
-        if not self.shapes:
+        if not any(s.style.role == "paint" for s in self.shapes):
             raise InputError("expected drawable elements (paths or shapes besides the "
                              "backbone and thickness), found none", self.where)
         if backbone is not None:
@@ -375,10 +482,11 @@ class _Reader:
             raise InputError(message, self.where) from None
 
     def default_backbone(self) -> np.ndarray:
+        drawn = [s for s in self.shapes if s.style.role == "paint"]
         ctrl = np.concatenate([np.vstack([sp.start[None], sp.ctrl.reshape(-1, 2)])
-                               for s in self.shapes for sp in s.subpaths])
+                               for s in drawn for sp in s.subpaths])
         size = float(np.max(ctrl.max(axis=0) - ctrl.min(axis=0)))
-        pic = shapes_picture(self.shapes, max(size, 1e-9) * 1e-3)
+        pic = shapes_picture(drawn, max(size, 1e-9) * 1e-3)
         xmin, ymin, xmax, ymax = (float(v) for v in pic.bounds())
         if not xmax - xmin > 0:
             raise InputError("the flesh has no width and there is no backbone element; "
@@ -411,6 +519,23 @@ def _role(attrs: dict) -> str | None:
     return None
 
 
+def _fills_and_strokes(node) -> bool:
+    """Whether a shape has both a fill and a stroke (its outlined stroke is a second
+    shape, so its opacity needs a layer)."""
+    values = getattr(node, "values", None) or {}
+
+    def painted(key: str, default: str) -> bool:
+        return str(values.get(key, default)).strip().lower() not in ("none", "", "transparent")
+
+    return painted("fill", "black") and painted("stroke", "none")
+
+
+def _url(value) -> str | None:
+    """The id in a ``url(#id)`` value, or ``None``."""
+    m = URL.match(str(value or "").strip())
+    return m.group(1) if m else None
+
+
 def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
     text = text.strip()
     f = {"start": 0.0, "end": 1.0, "middle": 0.5}.get(text.lower())
@@ -429,8 +554,3 @@ def _anchor_at(text: str, bb: np.ndarray) -> tuple[float, float] | None:
         f = nums[0]
     x, y = bb[0] + f * (bb[1] - bb[0])
     return (float(x), float(y))
-
-
-# -- svgelements segments ----------------------------------------------------------------
-
-

@@ -1,6 +1,6 @@
 """The XML pass of SVG stroke import (:mod:`skeletal.io.svg_import`): parsing with
 located errors, the root's metadata, reference and size checks before expansion,
-paint servers, and the svgelements tree.
+colours rewritten by the one colour parser, and the svgelements tree.
 """
 
 from __future__ import annotations
@@ -13,13 +13,22 @@ import xml.etree.ElementTree as ET
 import svgelements as se
 
 from skeletal.errors import InputError
+from skeletal.model.colour import parse_colour, rgba_text
 
 #: Most elements a file may hold once every ``<use>`` is expanded.
 MAX_ELEMENTS = 100_000
+
+
 SVG_NS = "http://www.w3.org/2000/svg"
+
+
 XLINK_HREF = "{http://www.w3.org/1999/xlink}href"
+INKSCAPE_LABEL = "{http://www.inkscape.org/namespaces/inkscape}label"
+
+
 LIST_SEPARATOR = re.compile(r"[\s,]+")
-#: A paint reference ``url(#id)``.
+
+
 URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
 
 
@@ -49,10 +58,12 @@ def svg_metadata(data: bytes, where: str) -> tuple[str, str]:
 
 
 def local_name(tag) -> str:
+    """An element's tag without its namespace."""
     return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
 
 
 def style_value(el: ET.Element, key: str) -> str | None:
+    """A presentation property from the ``style`` attribute, else the attribute."""
     for item in el.get("style", "").split(";"):
         k, sep, v = item.partition(":")
         if sep and k.strip() == key:
@@ -91,48 +102,21 @@ def check_references(root: ET.Element, where: str) -> None:
     expanded(root)
 
 
-def paint_servers(root: ET.Element) -> dict[str, tuple[str, str | None]]:
-    """``id → (kind, flat colour)`` of gradients (their first stop, following ``href``;
-    None if none can be read) and patterns (None)."""
-    by_id = {el.get("id"): el for el in root.iter() if el.get("id")}
-    out: dict[str, tuple[str, str | None]] = {}
-    for pid, el in by_id.items():
-        tag = local_name(el.tag)
-        if tag not in ("linearGradient", "radialGradient", "pattern"):
-            continue
-        colour, seen = None, set()
-        while el is not None and id(el) not in seen and local_name(el.tag).endswith("Gradient"):
-            seen.add(id(el))
-            stops = [s for s in el if local_name(s.tag) == "stop"]
-            if stops:
-                colour = _stop_colour(stops[0])
-                break
-            href = el.get(XLINK_HREF) or el.get("href") or ""
-            el = by_id.get(href[1:]) if href.startswith("#") else None
-        out[pid] = ("pattern" if tag == "pattern" else "gradient", colour)
-    return out
-
-
-def _stop_colour(stop: ET.Element) -> str | None:
-    value = style_value(stop, "stop-color") or "black"
-    colour = se.Color(value)
-    if colour.value is None:
-        return None
-    opacity = number_or(style_value(stop, "stop-opacity"), 1.0)
-    colour.opacity = colour.opacity * max(0.0, min(1.0, opacity))
-    return colour_text(colour)
-
-
-def svgelements_tree(root: ET.Element, data: bytes, where: str) -> se.SVG:
+def svgelements_tree(root: ET.Element, data: bytes, where: str, moved: bool = False) -> se.SVG:
     """The svgelements tree. Elements that are only drawn where they are used
     (``<symbol>``, ``<marker>``, ``<mask>``) are moved into ``<defs>`` first, and
-    symbols become groups: svgelements would draw them in place."""
+    symbols become groups: svgelements would draw them in place. Masks become
+    clip paths marked ``data-skeletal-mask`` (svgelements reads the content of
+    clip paths, with their styles, but not of masks)."""
     parents = {c: p for p in root.iter() for c in p}
-    moved = False
     for el in list(root.iter()):
         tag = local_name(el.tag)
         if tag not in ("symbol", "marker", "mask"):
             continue
+        if tag == "mask":
+            el.tag = el.tag[: -len("mask")] + "clipPath"
+            el.set("data-skeletal-mask", "1")
+            moved = True
         if tag == "symbol":
             el.tag = el.tag[: -len("symbol")] + "g"
             for key in ("viewBox", "preserveAspectRatio", "x", "y", "width", "height"):
@@ -190,14 +174,57 @@ def _nested_svg_to_group(el: ET.Element, root: ET.Element) -> None:
     el.tag = el.tag[: -len("svg")] + "g"
 
 
-def colour_text(colour: se.Color) -> str:
-    r, g, b, a = colour.red, colour.green, colour.blue, colour.alpha
-    return f"#{r:02x}{g:02x}{b:02x}" if a == 255 else f"#{r:02x}{g:02x}{b:02x}{a:02x}"
-
-
 def number_or(value, default: float) -> float:
     try:
         out = float(value)
     except (TypeError, ValueError):
         return default
     return out if math.isfinite(out) else default
+
+
+_COLOUR_KEYS = ("fill", "stroke", "stop-color", "color", "flood-color", "lighting-color")
+
+
+def normal_colours(root: ET.Element) -> bool:
+    """Colour values in attributes and ``style`` rewritten as ``#rrggbb[aa]`` where
+    :func:`~skeletal.model.colour.parse_colour` reads them (svgelements drops elements
+    whose colours it cannot read, e.g. ``rgb(1.5, 2, 3)``); whether any changed."""
+    changed = False
+
+    def normal(value: str) -> str:
+        text = value.strip()
+        if not text or text.lower() in ("none", "currentcolor", "inherit") or "(" in text \
+                and text.lower().startswith("url"):
+            return value
+        try:
+            return rgba_text(parse_colour(text))
+        except InputError:
+            return value
+
+    for el in root.iter():
+        for key in _COLOUR_KEYS:
+            if key in el.attrib:
+                new = normal(el.attrib[key])
+                changed |= new != el.attrib[key]
+                el.attrib[key] = new
+        style = el.get("style")
+        if style and any(key in style for key in _COLOUR_KEYS):
+            items = []
+            for item in style.split(";"):
+                k, sep, v = item.partition(":")
+                if sep and k.strip() in _COLOUR_KEYS:
+                    item = f"{k}:{normal(v)}"
+                items.append(item)
+            new = ";".join(items)
+            changed |= new != style
+            el.set("style", new)
+    return changed
+
+
+def viewport_size(root: ET.Element) -> tuple[float, float]:
+    """Width and height of the root viewBox (100 × 100 without one): what
+    user-space percentages refer to."""
+    box = [number_or(v, 0.0) for v in LIST_SEPARATOR.split(root.get("viewBox", "").strip()) if v]
+    if len(box) == 4 and box[2] > 0 and box[3] > 0:
+        return box[2], box[3]
+    return 100.0, 100.0

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import numpy as np
 
 from skeletal.errors import InputError
+from skeletal.geometry.dash import dash_polyline
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.outline import stroke_outline
 from skeletal.geometry.union import union_rings
@@ -19,8 +20,9 @@ def shapes_picture(shapes, tolerance: float,
     """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
 
     Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
-    outline drawn after their fill: the per-segment rings of the stroke merged
-    into non-overlapping rings (:func:`~skeletal.geometry.union.union_rings`;
+    outline drawn after their fill: the per-segment rings of the stroke (a
+    dashed stroke cut into its dashes first, each with its caps) merged into
+    non-overlapping rings (:func:`~skeletal.geometry.union.union_rings`;
     exact for bending, since the bent union is the union of the bent rings).
     Application shapes are skipped (the deform layer evaluates them).
     ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
@@ -83,8 +85,14 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
                              "use \"stroke_mode\": \"hairline\"", "anchor")
         pieces = []
         for pts, closed in rings:
-            pieces += stroke_outline(pts, closed, style.stroke_width, style.stroke_linejoin,
-                                     style.stroke_linecap, style.stroke_miterlimit, tolerance)
+            dashes = [(pts, closed)]
+            if style.dash:
+                dashes = [(d, False) for d in dash_polyline(pts, closed, style.dash,
+                                                            style.dash_offset)]
+            for piece, piece_closed in dashes:
+                pieces += stroke_outline(piece, piece_closed, style.stroke_width,
+                                         style.stroke_linejoin, style.stroke_linecap,
+                                         style.stroke_miterlimit, tolerance)
         # one anchor for the whole shape (per-vertex anchors were refused above)
         vid = next((int(v[0]) for v in ids if len(v)), -1)
         out_rings = [(ring, True) for ring in union_rings(pieces)]
