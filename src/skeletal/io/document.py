@@ -37,7 +37,6 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
-from skeletal.io.svg_import import load_svg_stroke
 from skeletal.model.application import Application
 from skeletal.model.attachment import Attachment
 from skeletal.model.shapes import ApplicationShape
@@ -103,6 +102,8 @@ def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     ``pointer`` is the file's name) and the element at fault.
     """
     try:
+        from skeletal.io.svg_import import load_svg_stroke  # svgelements: SVG files only
+
         return load_svg_stroke(path, backbone=overrides.get("backbone"),
                                thickness=overrides.get("thickness"))
     except InputError as e:

@@ -15,8 +15,6 @@ from importlib import resources
 
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.io.svg_import import parse_svg_stroke
-from skeletal.io.svg_xml import svg_metadata
 from skeletal.model.stroke import Stroke
 
 SUFFIX = ".svg"
@@ -56,6 +54,8 @@ def _where(name: str) -> str:
 
 @cache
 def _load(name: str) -> Stroke:
+    from skeletal.io.svg_import import parse_svg_stroke  # svgelements: loaded on use
+
     return parse_svg_stroke(_data(name), _where(name), name=name)
 
 
@@ -64,6 +64,8 @@ def load(name: str, *, backbone=None, thickness: float | None = None) -> Stroke:
     (in its file's units). Raises ``InputError`` for an unknown name."""
     if backbone is None and thickness is None:
         return _load(_check(name))
+    from skeletal.io.svg_import import parse_svg_stroke
+
     return parse_svg_stroke(_data(name), _where(name), backbone=backbone, thickness=thickness,
                             name=name)
 
@@ -76,6 +78,8 @@ def describe(name: str) -> str:
 
 @cache
 def _metadata(name: str) -> tuple[str, str]:
+    from skeletal.io.svg_xml import svg_metadata
+
     return svg_metadata(_data(name), _where(name))
 
 
