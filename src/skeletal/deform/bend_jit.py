@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import threading
+import types
 
 import numba
 import numpy as np
@@ -15,92 +16,89 @@ import numpy as np
 from skeletal.deform.bend import BEVEL, ROUND, BendPath
 
 #: Point count from which the points are bent on all of numba's threads.
-PARALLEL_MIN_POINTS = 20_000
+PARALLEL_MIN_POINTS = 100_000
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True, inline="always")
-def _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-         out):  # pragma: no cover
-    """Bend point ``i`` into ``out[i]``."""
+def _bend_points(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+                 out):  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
-    x = X[i]
-    y = Y[i]
-    # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
-    f = x * scale
-    if f <= 0.0:
-        j = 0
-    else:
-        j = table[min(int(f), nb - 1)]
-        while j < M - 1 and S[j + 1] <= x:
-            j += 1
-    L = Lseg[j]
-    xi = (x - S[j]) / L
-    xc = min(max(xi, 0.0), 1.0)
-    a0, b0, a1, b1 = a0s[j], b0s[j], a1s[j], b1s[j]
-    D = (1.0 - xc) * b0 + xc * b1
-    A = (1.0 - xc) * a0 + xc * a1
-    c = a1 * b0 - a0 * b1
-    lim = math.inf
-    if y * c < 0.0:
-        lim = L * D * D / abs(c)
-    if y >= 0.0:
-        lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
-    else:
-        lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
-    if abs(y) > lim:
-        y = math.copysign(lim, y)
-    tx, ty = T[j, 0], T[j, 1]
-    ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
-    ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
-    bx = P[j, 0] + (x - S[j]) * tx
-    by = P[j, 1] + (x - S[j]) * ty
-    k = 0.0 if D <= 1e-12 else y / D
-    qx = bx + k * ypx
-    qy = by + k * ypy
-    jf, jn = joint[j + 1], joint[j]
-    v = -1
-    if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
-        v, kind, bc = j + 1, jf, b1
-    elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
-        v, kind, bc = j, jn, b0
-    if v >= 0:
-        dx, dy = bx - P[v, 0], by - P[v, 1]
-        if kind == ROUND:
-            alpha = ypx * ypx + ypy * ypy
-            beta = ypx * dx + ypy * dy
-            gamma = dx * dx + dy * dy - y * y
-            disc = math.sqrt(max(beta * beta - alpha * gamma, 0.0))
-            lam = (-beta + math.copysign(disc, y)) / alpha if y != 0.0 else -beta / alpha
+    for i in numba.prange(X.shape[0]):  # a plain range where not compiled in parallel
+        x = X[i]
+        y = Y[i]
+        # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
+        f = x * scale
+        if f <= 0.0:
+            j = 0
         else:
-            den = ypx * B[v, 0] + ypy * B[v, 1]
-            if abs(den) < 1e-12:
-                den = 1e-12
-            lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
-        qx = bx + lam * ypx
-        qy = by + lam * ypy
-        ox, oy = qx - P[v, 0], qy - P[v, 1]
-        dist = math.sqrt(ox * ox + oy * oy)
-        if dist > abs(y):
-            qx = P[v, 0] + ox * abs(y) / dist
-            qy = P[v, 1] + oy * abs(y) / dist
-    out[i, 0] = qx
-    out[i, 1] = qy
+            j = table[min(int(f), nb - 1)]
+            while j < M - 1 and S[j + 1] <= x:
+                j += 1
+        L = Lseg[j]
+        xi = (x - S[j]) / L
+        xc = min(max(xi, 0.0), 1.0)
+        a0, b0, a1, b1 = a0s[j], b0s[j], a1s[j], b1s[j]
+        D = (1.0 - xc) * b0 + xc * b1
+        A = (1.0 - xc) * a0 + xc * a1
+        c = a1 * b0 - a0 * b1
+        lim = math.inf
+        if y * c < 0.0:
+            lim = L * D * D / abs(c)
+        if y >= 0.0:
+            lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
+        else:
+            lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
+        if abs(y) > lim:
+            y = math.copysign(lim, y)
+        tx, ty = T[j, 0], T[j, 1]
+        ypx = (1.0 - xc) * B[j, 0] + xc * B[j + 1, 0]
+        ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
+        bx = P[j, 0] + (x - S[j]) * tx
+        by = P[j, 1] + (x - S[j]) * ty
+        k = 0.0 if D <= 1e-12 else y / D
+        qx = bx + k * ypx
+        qy = by + k * ypy
+        jf, jn = joint[j + 1], joint[j]
+        v = -1
+        if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
+            v, kind, bc = j + 1, jf, b1
+        elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
+            v, kind, bc = j, jn, b0
+        if v >= 0:
+            dx, dy = bx - P[v, 0], by - P[v, 1]
+            if kind == ROUND:
+                alpha = ypx * ypx + ypy * ypy
+                beta = ypx * dx + ypy * dy
+                gamma = dx * dx + dy * dy - y * y
+                disc = math.sqrt(max(beta * beta - alpha * gamma, 0.0))
+                lam = (-beta + math.copysign(disc, y)) / alpha if y != 0.0 else -beta / alpha
+            else:
+                den = ypx * B[v, 0] + ypy * B[v, 1]
+                if abs(den) < 1e-12:
+                    den = 1e-12
+                lam = (y * bc - (dx * B[v, 0] + dy * B[v, 1])) / den
+            qx = bx + lam * ypx
+            qy = by + lam * ypy
+            ox, oy = qx - P[v, 0], qy - P[v, 1]
+            dist = math.sqrt(ox * ox + oy * oy)
+            if dist > abs(y):
+                qx = P[v, 0] + ox * abs(y) / dist
+                qy = P[v, 1] + oy * abs(y) / dist
+        out[i, 0] = qx
+        out[i, 1] = qy
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True)
-def _serial(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-            out):  # pragma: no cover
-    for i in range(X.shape[0]):
-        _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out)
+def _named(fn, name: str):
+    """A copy of ``fn`` under another name (numba's cache files are named after it)."""
+    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__, fn.__closure__)
+    copy.__qualname__ = name
+    return copy
 
 
-@numba.njit(cache=True, fastmath=False, nogil=True, parallel=True)
-def _parallel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-              out):  # pragma: no cover
-    for i in numba.prange(X.shape[0]):
-        _one(i, X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table, out)
+_serial = numba.njit(cache=True, fastmath=False, nogil=True)(_bend_points)
+_parallel = numba.njit(cache=True, fastmath=False, nogil=True, parallel=True)(
+    _named(_bend_points, "_bend_points_parallel"))
 
 
 def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray, *,
