@@ -7,6 +7,7 @@ renderers compose :func:`point_map` and :func:`affine_matrix`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -76,10 +77,17 @@ def normal_angle(bp: BendPath):
 
 def definition_tolerance(app: Application, stroke: Stroke, sec: Sections) -> float:
     """Definition-unit tolerance of ``stroke`` (the application's or one of its tiles)
-    so that its flattened flesh stays within the page tolerance."""
+    so that its flattened flesh stays within the page tolerance.
+
+    The value is rounded down to a power of ``2^(1/4)`` (at most 19 % finer than
+    needed), so that re-applying a stroke along a changed path, which changes
+    the stretch a little, finds its flattened flesh in the evaluation's cache
+    (the editor's drag-to-redraw pays only for bending and output).
+    """
     K = abs(app.nominal_width / stroke.thickness)
     scale = max(K * width_peak(app), float(sec.scale_x.max()), 1e-9)
-    return (1.0 - PATH_SHARE) * app.tolerance / scale
+    exact = (1.0 - PATH_SHARE) * app.tolerance / scale
+    return float(2.0 ** (math.floor(4.0 * math.log2(exact)) / 4.0))
 
 
 def affine_matrix(app: Application) -> np.ndarray | None:
