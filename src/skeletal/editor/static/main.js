@@ -57,7 +57,7 @@ class Editor {
     $("status-file").textContent = m.file;
     const save = $("status-save");
     save.className = m.readonly ? "readonly" : m.saved ? "saved" : "";
-    save.textContent = m.readonly ? "read-only" : m.saved ? `saved · revision ${m.revision}`
+    save.textContent = m.readonly ? "read-only" : m.saved ? (m.revision ? `saved · ${m.revision} change${m.revision > 1 ? "s" : ""}` : "saved")
       : "new document: created on the first change";
     save.dataset.revision = String(m.revision);
     for (const i of [...this.selection]) if (i >= m.items.length) this.selection.delete(i);
@@ -109,8 +109,10 @@ class Editor {
     this.socket.send({ op: "change", change });
   }
 
+  // A live preview is drawn within half a screen pixel; what is kept, within the
+  // document's tolerance.
   preview(index, item) {
-    this.socket.request("preview", { op: "preview", index, item });
+    this.socket.request("preview", { op: "preview", index, item, render_tolerance: 0.5 * this.pixel });
   }
 
   clearPreview() {
