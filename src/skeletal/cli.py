@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -22,8 +23,9 @@ from skeletal.errors import InputError, SkeletalError, ValidationError
 from skeletal.geometry.path_input import to_subpath
 from skeletal.io.document import load_svg_definition
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.model.application import JOINTS, STYLES, Application
+from skeletal.model.application import FLIPS, JOINTS, MODES, STYLES, Application
 from skeletal.model.picture import Picture
+from skeletal.suggest import did_you_mean
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05
@@ -57,6 +59,9 @@ def _backbone(text: str) -> np.ndarray:
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
         raise _UsageError(message)
 
 
@@ -92,6 +97,7 @@ def _parser() -> argparse.ArgumentParser:
     app.add_argument("--joint", choices=JOINTS, default="mitre")
     app.add_argument("--mitre-limit", type=_number, default=4.0,
                      help="longest mitre, in widths, before a joint is bevelled")
+    _brush_options(app)
     _output_options(app)
     app.set_defaults(run=_apply)
 
@@ -119,6 +125,31 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _brush_options(parser: argparse.ArgumentParser) -> None:
+    """Brush settings of ``apply`` (DESIGN §8)."""
+    parser.add_argument("--mode", choices=MODES,
+                        help="stretch one copy along the path, or tile copies (default: the "
+                             "stroke's own)")
+    parser.add_argument("--spacing", type=_nonnegative, metavar="COPIES",
+                        help="tile mode: keep copies at their length with gaps of at least "
+                             "this many copy lengths (default: stretch copies to fit)")
+    for end in ("start", "end", "corner"):
+        parser.add_argument(f"--{end}-tile", metavar="STROKE",
+                            help=f"tile mode: the stroke drawn at the path's {end}"
+                                 f"{'s' if end == 'corner' else ''} (a file or library:NAME)")
+    parser.add_argument("--flip", choices=FLIPS, default="none",
+                        help="mirror the stroke along the path, across it, or both")
+    parser.add_argument("--tint", metavar="COLOUR",
+                        help="draw every colour as a tint of this CSS colour, by luminance")
+
+
+def _nonnegative(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number ≥ 0, got {text!r}")
+    return value
+
+
 def _output_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", required=True,
                         help="output file: .svg, .png, .pdf or .json (geometry)")
@@ -139,6 +170,11 @@ def _load_apply_stroke(args):
     name = args.stroke_file
     overrides = {k: v for k, v in (("backbone", args.backbone), ("thickness", args.thickness))
                  if v is not None}
+    return _stroke_source(name, overrides, args.stroke)
+
+
+def _stroke_source(name: str, overrides: dict, pick: str | None = None):
+    """A stroke named on the command line: ``library:NAME``, an SVG or a JSON file."""
     if name.startswith(LIBRARY_PREFIX):
         from skeletal import library
 
@@ -152,13 +188,28 @@ def _load_apply_stroke(args):
         option = "--backbone" if "backbone" in overrides else "--thickness"
         raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
                          option)
-    return load_stroke(name, args.stroke)
+    if not Path(name).exists():
+        from skeletal import library
+
+        hint = did_you_mean(Path(name).stem, library.names(), LIBRARY_PREFIX)
+        if hint:
+            raise InputError(f"no such file{hint}", name)
+    return load_stroke(name, pick)
 
 
 def _apply(args) -> None:
     stroke = _load_apply_stroke(args)
     params = {"width": args.width, "shear": args.shear, "style": args.style,
-              "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance}
+              "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance,
+              "mode": args.mode, "spacing": args.spacing, "flip": args.flip, "tint": args.tint}
+    for key in ("start_tile", "end_tile", "corner_tile"):
+        name = getattr(args, key)
+        if name is not None:
+            try:
+                params[key] = _stroke_source(name, {})
+            except InputError as e:
+                raise InputError(e.message, f"--{key.replace('_', '-')} {e.where or name}") \
+                    from None
     try:
         app = Application(stroke, to_subpath(args.path, "--path"), **params)
     except InputError as e:

@@ -19,10 +19,10 @@ def close_matches(word, known: Iterable[str], n: int = 3) -> list[str]:
     return [lowered[h] for h in hits]
 
 
-def did_you_mean(word, known: Iterable[str]) -> str:
+def did_you_mean(word, known: Iterable[str], prefix: str = "") -> str:
     """``'; did you mean "x"?'`` (or ``"x" or "y"``) if ``word`` is close to a known name,
-    else ``""``; to be appended to an error message."""
+    else ``""``; to be appended to an error message. Hits are shown with ``prefix``."""
     hits = close_matches(word, known)
     if not hits:
         return ""
-    return "; did you mean " + " or ".join(f'"{h}"' for h in hits) + "?"
+    return "; did you mean " + " or ".join(f'"{prefix}{h}"' for h in hits) + "?"

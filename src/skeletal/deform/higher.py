@@ -65,11 +65,13 @@ def condensation_picture(stroke: Stroke, tolerance: float) -> Picture:
         if target is stroke:
             continue
         if run:
-            parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+            parts.append(shapes_picture(run, tolerance, stroke.anchor_index,
+                                        stroke.nearest_anchors))
             run = []
         parts.append(_apply_picture(_nested(stroke, shape, target, tolerance)))
     if run:
-        parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+        parts.append(shapes_picture(run, tolerance, stroke.anchor_index,
+                                        stroke.nearest_anchors))
     pic = Picture.concat(parts)
     stroke._cache[key] = pic
     return pic
@@ -221,6 +223,9 @@ def _nested(stroke: Stroke, shape: ApplicationShape, target: Stroke,
             tolerance: float) -> Application:
     params = dict(shape.params)
     tol = min(float(tolerance), float(params.pop("tolerance", tolerance)))
+    for key in ("start_tile", "end_tile", "corner_tile"):
+        if isinstance(params.get(key), str):
+            params[key] = target_stroke(stroke, ApplicationShape(params[key], shape.path))
     try:
         return Application(target, shape.path, tolerance=tol, **params)
     except TypeError as e:

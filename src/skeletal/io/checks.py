@@ -17,6 +17,7 @@ import numpy as np
 
 from skeletal.errors import InputError
 from skeletal.model.colour import parse_colour
+from skeletal.suggest import did_you_mean
 
 
 class _Invalid:
@@ -163,7 +164,8 @@ def string(value, pointer: str, expected: str = "a string") -> str:
 def choice(value, pointer: str, options: Iterable[str]) -> str:
     options = tuple(options)
     if value not in options:
-        raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}")
+        raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}"
+                               f"{did_you_mean(value, options)}")
     return value
 
 
@@ -198,7 +200,8 @@ def obj(problems: Problems, value, pointer: str, required: Iterable[str] = (),
     for key in value:
         if key not in allowed:
             problems.add(child(pointer, key),
-                         f"unknown key; expected one of {quoted(allowed)}")
+                         f"unknown key; expected one of {quoted(allowed)}"
+                         f"{did_you_mean(key, allowed)}")
     return True
 
 

@@ -19,6 +19,7 @@ from skeletal.io.checks import (
     INVALID,
     Problem,
     Problems,
+    boolean,
     child,
     choice,
     colour,
@@ -36,11 +37,12 @@ from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, pars
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
-from skeletal.model.shapes import ApplicationShape
-from skeletal.model.stroke import Anchor, Stroke
+from skeletal.model.shapes import NEAREST, ApplicationShape
+from skeletal.model.stroke import STROKE_MODES, Anchor, Stroke
+from skeletal.suggest import did_you_mean
 
 FORMAT_VERSION = 1
-DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion")
+DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion", "mode")
 #: Optional top-level texts of a document, kept on :class:`Document`.
 TEXT_KEYS = ("title", "caption")
 
@@ -96,13 +98,21 @@ def resolve_library(name: str, pointer: str) -> Stroke:
 
     short = name[len(LIBRARY_PREFIX):] if name.startswith(LIBRARY_PREFIX) else name
     if short not in library.names():
+        hint = did_you_mean(short, library.names(), LIBRARY_PREFIX)
         raise InputError(f'unknown library stroke "{name}"; known: '
-                         f'{", ".join(library.names())}', pointer)
+                         f'{", ".join(library.names())}{hint}', pointer)
     try:
         return library.load(short)
     except InputError as e:
         raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
                          pointer) from None
+
+
+def library_names() -> tuple[str, ...]:
+    """``library:NAME`` of every built-in stroke (offered when a stroke name is unknown)."""
+    from skeletal import library
+
+    return tuple(LIBRARY_PREFIX + n for n in library.names())
 
 
 def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
@@ -115,11 +125,14 @@ def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     from skeletal.io.svg_import import load_svg_stroke
 
     try:
-        return load_svg_stroke(path, backbone=overrides.get("backbone"),
-                               thickness=overrides.get("thickness"))
+        stroke = load_svg_stroke(path, backbone=overrides.get("backbone"),
+                                 thickness=overrides.get("thickness"))
     except InputError as e:
         message = e.message if e.where in (None, pointer) else f"{e.where}: {e.message}"
         raise InputError(message, pointer) from None
+    if "mode" in overrides:
+        stroke = replace(stroke, mode=overrides["mode"], _cache={})
+    return stroke
 
 
 # -- the document -------------------------------------------------------------
@@ -194,7 +207,7 @@ def parse_canvas(p: Problems, value, pointer: str) -> dict:
 
 
 def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path | None):
-    ctx = ItemContext(p, base, None, names)
+    ctx = ItemContext(p, base, None, names, library_names())
     items, fixed = [], set()
     for item in parse_items(ctx, value, "/items"):
         if not isinstance(item, ApplicationSpec):
@@ -203,17 +216,26 @@ def _page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path 
         stroke = strokes.get(item.stroke)
         if stroke is None and item.stroke.startswith(LIBRARY_PREFIX):
             stroke = _library(p, item.stroke, child(item.pointer, "stroke"))
-        if stroke is None:
+        tiles = {k: _named_stroke(p, strokes, n, child(item.pointer, k))
+                 for k, n in item.tiles.items()}
+        if stroke is None or None in tiles.values():
             items.append(INVALID)  # its definition's problems are already reported
             continue
         try:
-            items.append(Application(stroke, item.path, **item.params))
+            items.append(Application(stroke, item.path, **{**item.params, **tiles}))
         except InputError as e:
             p.add(item.pointer, e.message if e.where is None else f"{e.where}: {e.message}")
             continue
         if "tolerance" in item.params:
             fixed.add(len(items) - 1)
     return items, fixed
+
+
+def _named_stroke(p: Problems, strokes: dict, name: str, pointer: str) -> Stroke | None:
+    stroke = strokes.get(name)
+    if stroke is None and name.startswith(LIBRARY_PREFIX):
+        stroke = _library(p, name, pointer)
+    return stroke
 
 
 def _library(p: Problems, name: str, pointer: str) -> Stroke | None:
@@ -238,6 +260,7 @@ class _Definition:
     anchors: tuple[Anchor, ...] = ()
     keyframes: tuple = ()
     recursion: dict | None = None
+    mode: str | None = None
     refs: list[tuple[str, str]] = field(default_factory=list)  # (stroke name, pointer)
     svg: Path | None = None
 
@@ -298,11 +321,11 @@ def _dependency_order(defs: dict[str, _Definition]) -> list[str]:
 def _create(p: Problems, name: str, d: _Definition, scope: dict) -> Stroke | None:
     try:
         if d.svg is not None:
-            overrides = {k: v for k, v in (("backbone", d.backbone), ("thickness", d.thickness))
-                         if v is not None}
+            overrides = {k: v for k, v in (("backbone", d.backbone), ("thickness", d.thickness),
+                                           ("mode", d.mode)) if v is not None}
             return load_svg_definition(d.svg, overrides, d.pointer)
         return Stroke.create(d.backbone, d.flesh, d.thickness, d.anchors, d.keyframes,
-                             d.recursion, name=name, scope=scope)
+                             d.recursion, name=name, scope=scope, mode=d.mode or "stretch")
     except InputError as e:
         if e.where in DEFINITION_KEYS:
             p.add(child(d.pointer, e.where), e.message)
@@ -319,11 +342,12 @@ def parse_definition_parts(p: Problems, value, pointer: str, names: frozenset,
     if isinstance(value, dict) and "svg" in value:
         return _svg_definition(p, value, d, base)
     if not obj(p, value, pointer, ("backbone", "flesh"),
-               ("thickness", "anchors", "keyframes", "recursion"), "a stroke definition object"):
+               ("thickness", "anchors", "keyframes", "recursion", "mode"),
+               "a stroke definition object"):
         return d
     _backbone_thickness(p, value, d)
     d.anchors = parse_anchors(p, value.get("anchors", {}), child(pointer, "anchors"), d.backbone)
-    ctx = ItemContext(p, base, frozenset(a.name for a in d.anchors), names)
+    ctx = ItemContext(p, base, frozenset(a.name for a in d.anchors), names, library_names())
     if "flesh" in value:
         d.flesh = _flesh(ctx, value["flesh"], child(pointer, "flesh"), d.refs)
     if "keyframes" in value:
@@ -341,10 +365,13 @@ def _backbone_thickness(p: Problems, value: dict, d: _Definition) -> None:
     if "thickness" in value:
         t = p.check(positive, value["thickness"], child(d.pointer, "thickness"))
         d.thickness = None if t is INVALID else t
+    if "mode" in value:
+        mode = p.check(choice, value["mode"], child(d.pointer, "mode"), STROKE_MODES)
+        d.mode = None if mode is INVALID else mode
 
 
 def _svg_definition(p: Problems, value: dict, d: _Definition, base: Path | None) -> _Definition:
-    obj(p, value, d.pointer, ("svg",), ("backbone", "thickness"))
+    obj(p, value, d.pointer, ("svg",), ("backbone", "thickness", "mode"))
     name = value["svg"]
     if not isinstance(name, str) or not name:
         p.add(child(d.pointer, "svg"), f"expected an SVG file name, got {describe(name)}")
@@ -370,6 +397,7 @@ def _flesh(ctx: ItemContext, value, pointer: str, refs: list) -> tuple:
     for item in parse_items(ctx, value, pointer, non_empty=True):
         if isinstance(item, ApplicationSpec):
             refs.append((item.stroke, child(item.pointer, "stroke")))
+            refs.extend((n, child(item.pointer, k)) for k, n in item.tiles.items())
             item = ApplicationShape(item.stroke, item.path, item.params)
         out.append(item)
     return tuple(out)
@@ -387,15 +415,20 @@ def parse_anchors(p: Problems, value, pointer: str, bb: np.ndarray | None) -> tu
     anchors = []
     for name, spec in value.items():
         where = child(pointer, name)
-        at, parent = (0.0, 0.0), None
-        if obj(p, spec, where, ("at",), ("parent",), "an anchor object {\"at\": …}"):
+        at, parent, rigid = (0.0, 0.0), None, False
+        if name == NEAREST:
+            p.add(where, f'expected an anchor ID other than "{NEAREST}" (an item\'s "anchor": '
+                         f'"{NEAREST}" follows the nearest anchor)')
+        if obj(p, spec, where, ("at",), ("parent", "rigid"), "an anchor object {\"at\": …}"):
+            if "rigid" in spec:
+                rigid = p.check(boolean, spec["rigid"], child(where, "rigid")) is True
             if "at" in spec:
                 resolved = p.check(anchor_at, spec["at"], child(where, "at"), bb)
                 at = (0.0, 0.0) if resolved is INVALID else resolved
             if "parent" in spec:
                 parent = p.check(_parent, spec["parent"], child(where, "parent"), names)
                 parent = None if parent is INVALID else parent
-        anchors.append(Anchor(name, at, parent))
+        anchors.append(Anchor(name, at, parent, rigid=rigid))
     _anchor_cycles(p, anchors, pointer)
     return tuple(anchors)
 

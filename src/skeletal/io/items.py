@@ -37,9 +37,10 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.images import load_image
-from skeletal.model.application import JOINTS, METHODS, STYLES
-from skeletal.model.shapes import ImageShape, PathShape, PointsShape
+from skeletal.model.application import FLIPS, JOINTS, METHODS, MODES, STYLES
+from skeletal.model.shapes import NEAREST, ImageShape, PathShape, PointsShape
 from skeletal.model.style import FILL_RULES, LINE_CAPS, LINE_JOINS, STROKE_MODES, Style
+from skeletal.suggest import did_you_mean
 
 # -- items ------------------------------------------------------------------
 
@@ -49,6 +50,9 @@ STYLE_KEYS = ("fill", "stroke", "stroke_width", "opacity", "fill_rule", "stroke_
               "stroke_linejoin", "stroke_linecap", "stroke_miterlimit")
 APPLICATION_KEYS = ("width", "shear", "style", "joint", "mitre_limit", "width_profile",
                     "shear_profile", "reference_points", "tolerance", "method")
+#: Brush settings of an application (DESIGN §8); the tiles name strokes.
+TILE_KEYS = ("start_tile", "end_tile", "corner_tile")
+BRUSH_KEYS = ("mode", "spacing", "flip", "tint") + TILE_KEYS
 LIBRARY_PREFIX = "library:"
 
 
@@ -58,13 +62,15 @@ class ItemContext:
 
     ``anchors`` is ``None`` on the page (no ``anchor``/``backface`` keys) and the
     set of anchor IDs inside a definition's flesh; ``stroke_names`` are the
-    strokes an application may name (besides ``library:`` ones).
+    strokes an application may name (besides ``library:`` ones); ``library``
+    the ``library:NAME`` strokes offered when a name is not known.
     """
 
     problems: Problems
     base_dir: Path | None = None
     anchors: frozenset[str] | None = None
     stroke_names: frozenset[str] = frozenset()
+    library: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,6 +81,11 @@ class ApplicationSpec:
     path: Subpath
     params: dict
     pointer: str
+
+    @property
+    def tiles(self) -> dict[str, str]:
+        """The stroke names of the tiles it gives, by key (``start_tile``, …)."""
+        return {k: self.params[k] for k in TILE_KEYS if k in self.params}
 
 
 def parse_items(ctx: ItemContext, value, pointer: str, *, non_empty: bool = False) -> list:
@@ -245,6 +256,10 @@ def _anchor(ctx: ItemContext, value: dict, pointer: str, vertices: int | None, s
     if ctx.anchors is None or "anchor" not in value:
         return None
     a, where = value["anchor"], child(pointer, "anchor")
+    if a == NEAREST:
+        if not ctx.anchors:
+            return ctx.problems.add(where, f'"{NEAREST}" needs anchors; no anchors are defined')
+        return a
     if isinstance(a, str):
         return ctx.problems.check(_anchor_id, ctx, a, where)
     per_vertex = value.get("type") in ("polygon", "polyline")
@@ -269,7 +284,8 @@ def _anchor_id(ctx: ItemContext, value, pointer: str) -> str:
         known = "no anchors are defined"
         if ctx.anchors:
             known = f"known anchors: {quoted(sorted(ctx.anchors))}"
-        raise Problem(pointer, f'unknown anchor "{value}"; {known}')
+        raise Problem(pointer, f'unknown anchor "{value}"; {known}'
+                               f"{did_you_mean(value, ctx.anchors)}")
     return value
 
 
@@ -338,14 +354,17 @@ def application_path(problems: Problems, value, pointer: str):
 
 def _application(ctx: ItemContext, value: dict, pointer: str):
     p = ctx.problems
-    obj(p, value, pointer, ("type", "stroke", "path"), APPLICATION_KEYS)
+    obj(p, value, pointer, ("type", "stroke", "path"), APPLICATION_KEYS + BRUSH_KEYS)
     name = INVALID
     if "stroke" in value:
         name = p.check(_stroke_name, ctx, value["stroke"], child(pointer, "stroke"))
     path = _field(ctx, value, pointer, "path", application_path)
     params = application_params(p, value, pointer)
-    if invalid(name, path):
+    tiles = {k: p.check(_stroke_name, ctx, value[k], child(pointer, k)) for k in TILE_KEYS
+             if k in value}
+    if invalid(name, path, *tiles.values()):
         return INVALID
+    params.update(tiles)
     return ApplicationSpec(name, path, params, pointer)
 
 
@@ -355,7 +374,24 @@ def _stroke_name(ctx: ItemContext, value, pointer: str) -> str:
     if value not in ctx.stroke_names and not value.startswith(LIBRARY_PREFIX):
         names = ctx.stroke_names
         known = f"known strokes: {quoted(sorted(names))}" if names else "no strokes are defined"
-        raise Problem(pointer, f'unknown stroke "{value}"; {known}')
+        raise Problem(pointer, f'unknown stroke "{value}"; {known}'
+                               f"{stroke_hint(ctx, value)}")
+    return value
+
+
+def stroke_hint(ctx: ItemContext, name: str) -> str:
+    """"did you mean …" for an unknown stroke name: a stroke of the document, else a
+    library stroke (``rope`` → ``library:rope``)."""
+    hint = did_you_mean(name, sorted(ctx.stroke_names))
+    if hint:
+        return hint
+    short = name[len(LIBRARY_PREFIX):] if name.startswith(LIBRARY_PREFIX) else name
+    return did_you_mean(short, [n[len(LIBRARY_PREFIX):] for n in ctx.library], LIBRARY_PREFIX)
+
+
+def _tint(value, pointer: str) -> str:
+    if colour(value, pointer) is None:
+        raise Problem(pointer, 'expected a CSS colour (the key colour of the tint), got "none"')
     return value
 
 
@@ -379,6 +415,11 @@ def application_params(problems: Problems, value: dict, pointer: str) -> dict:
         out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), JOINTS)
     if "method" in value:
         out["method"] = problems.check(choice, value["method"], child(pointer, "method"), METHODS)
+    brush = {"mode": lambda v, w: choice(v, w, MODES), "flip": lambda v, w: choice(v, w, FLIPS),
+             "spacing": nonnegative, "tint": _tint}
+    for key, fn in brush.items():
+        if key in value:
+            out[key] = problems.check(fn, value[key], child(pointer, key))
     if "width_profile" in value:
         out["width_profile"] = pairs(problems, value["width_profile"],
                                      child(pointer, "width_profile"), "[u, factor]")

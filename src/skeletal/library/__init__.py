@@ -16,6 +16,7 @@ from importlib import resources
 from skeletal.errors import InputError
 from skeletal.io.svg_import import parse_svg_stroke, svg_metadata
 from skeletal.model.stroke import Stroke
+from skeletal.suggest import did_you_mean
 
 SUFFIX = ".svg"
 
@@ -38,7 +39,8 @@ def names() -> list[str]:
 def _check(name) -> str:
     if not isinstance(name, str) or name not in _names():
         known = ", ".join(_names())
-        raise InputError(f"unknown library stroke {name!r}; known: {known}")
+        raise InputError(f"unknown library stroke {name!r}; known: {known}"
+                         f"{did_you_mean(name, _names(), 'library:')}")
     return name
 
 

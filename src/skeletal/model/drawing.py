@@ -10,29 +10,48 @@ from skeletal.errors import InputError
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.outline import stroke_outline
 from skeletal.model.picture import Picture, ShapeInfo
-from skeletal.model.shapes import ApplicationShape, ImageShape, PathShape, PointsShape, Shape
+from skeletal.model.shapes import (
+    NEAREST,
+    ApplicationShape,
+    ImageShape,
+    PathShape,
+    PointsShape,
+    Shape,
+)
 
 
 def shapes_picture(shapes, tolerance: float,
-                   anchor_index: Callable[[str], int] | None = None) -> Picture:
+                   anchor_index: Callable[[str], int] | None = None,
+                   nearest: Callable[[np.ndarray], np.ndarray] | None = None) -> Picture:
     """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
 
     Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
     outline (a nonzero union of same-orientation rings) drawn after their
     fill. Application shapes are skipped (the deform layer evaluates them).
-    ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
+    ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``);
+    ``nearest`` maps points ``(n, 2)`` to the index of the anchor each follows
+    in shapes anchored :data:`~skeletal.model.shapes.NEAREST`.
     """
     parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
     for shape in shapes:
         parts.extend(_shape_parts(anchor_index, shape, tolerance))
     pic = Picture.build([(info, rings) for info, rings, _ in parts])
     anchors = np.concatenate([a for *_, a in parts]) if parts else np.zeros(0, np.int32)
+    near = anchors == _NEAREST_ID
+    if near.any():
+        anchors[near] = -1 if nearest is None else nearest(pic.coords[near])
     return pic.with_geometry(pic.coords, anchors=anchors)
+
+
+#: Placeholder index of vertices that follow their nearest anchor, until resolved.
+_NEAREST_ID = -2
 
 
 def _anchor_ids(anchor_index, anchor, n: int) -> np.ndarray:
     if anchor is None or anchor_index is None:
         return np.full(n, -1, np.int32)
+    if anchor == NEAREST:
+        return np.full(n, _NEAREST_ID, np.int32)
     if isinstance(anchor, str):
         return np.full(n, anchor_index(anchor), np.int32)
     return np.array([-1 if a is None else anchor_index(a) for a in anchor], np.int32)

@@ -9,13 +9,17 @@ import numpy as np
 from skeletal.geometry.path import Path
 from skeletal.model.style import Style
 
+#: An ``anchor`` that makes every vertex follow the anchor-origin nearest to it along the
+#: backbone (so that a part can span between anchored parts).
+NEAREST = "nearest"
+
 
 @dataclass(frozen=True, eq=False)
 class PathShape:
     """Lines and curves: covers ``polygon``, ``polyline`` and ``path`` items.
 
-    ``anchor`` is one anchor ID for the whole shape, or (for a shape whose
-    subpaths are all straight) a tuple with one ID or ``None`` per node.
+    ``anchor`` is one anchor ID for the whole shape, :data:`NEAREST`, or (for a
+    shape whose subpaths are all straight) a tuple with one ID or ``None`` per node.
     ``backface == "hide"`` hides a closed shape whose orientation reverses.
     """
 

@@ -10,7 +10,7 @@ from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.path_input import to_subpath
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
-from skeletal.model.shapes import ApplicationShape, Shape
+from skeletal.model.shapes import NEAREST, ApplicationShape, Shape
 from skeletal.suggest import did_you_mean
 
 #: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
@@ -112,7 +112,7 @@ class Stroke:
         for i, shape in enumerate(stroke.shapes):
             names = getattr(shape, "anchor", None)
             for n in (names,) if isinstance(names, str) else (names or ()):
-                if n is not None and n not in known:
+                if n is not None and n not in known and n != NEAREST:
                     raise InputError(f"unknown anchor {n!r}", f"flesh/{i}/anchor")
         return stroke
 
@@ -148,6 +148,16 @@ class Stroke:
             raise InputError(f"unknown anchor {name!r}", "anchor")
         return index[name]
 
+    def nearest_anchors(self, coords: np.ndarray) -> np.ndarray:
+        """Index of the anchor whose origin is nearest along the backbone to each of
+        ``coords`` ``(n, 2)`` (placed anchors only; -1 where the stroke has none)."""
+        placed = [i for i, a in enumerate(self.anchors) if not a.relative]
+        if not placed:
+            return np.full(len(coords), -1, np.int32)
+        ax, _ = self.local(np.array([self.anchors[i].at for i in placed], np.float64))
+        px, _ = self.local(coords)
+        return np.asarray(placed, np.int32)[np.argmin(np.abs(px[:, None] - ax[None, :]), axis=1)]
+
     def anchor_tree(self) -> tuple[np.ndarray, np.ndarray]:
         """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
         n = len(self.anchors)
@@ -180,7 +190,7 @@ class Stroke:
         key = float(tolerance)
         pic = self._cache.get(key)
         if pic is None:
-            pic = shapes_picture(self.shapes, key, self.anchor_index)
+            pic = shapes_picture(self.shapes, key, self.anchor_index, self.nearest_anchors)
             if len(self._cache) > 16:
                 self._cache.clear()  # memo only: recomputed on demand
             self._cache[key] = pic
