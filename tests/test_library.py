@@ -46,7 +46,8 @@ def test_each_stroke_loads_applies_and_draws(name):
         warnings.simplefilter("error")  # the library's own files import without a compromise
         stroke = library.load(name)
     assert stroke.name == name
-    assert np.allclose(stroke.backbone, [[0, 50], [400, 50]])
+    length = 400 if stroke.mode == "stretch" else stroke.backbone_length  # a tile is short
+    assert np.allclose(stroke.backbone, [[0, 50], [length, 50]])
     pic = apply(Application(stroke, TEST_PATH, width=30, tolerance=0.1))
     assert np.all(np.isfinite(pic.coords))
     png = render_png(pic, {"width": 300, "height": 180, "background": "#ffffff00"})
@@ -67,6 +68,8 @@ def test_each_file_is_titled_and_described(name):
 def test_anchored_strokes():
     arrow = library.load("arrow")
     assert {a.name: a.at for a in arrow.anchors} == {"tail": (0, 50), "head": (400, 50)}
+    assert all(a.rigid for a in arrow.anchors)
+    assert library.load("chain").mode == "tile"
     serif = library.load("serif-stem")
     assert [a.name for a in serif.anchors] == ["serif-start", "serif-end"]
     assert serif.thickness == 20  # the stem weight

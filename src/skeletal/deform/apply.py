@@ -183,10 +183,7 @@ def apply(app: Application) -> Picture:
     kinds = np.array([s.kind for s in flesh.shapes])
     ring_refine = np.zeros(0, bool)
     if flesh.ring_count:
-        vring = flesh.vertex_ring()
-        all_rigid = np.ones(flesh.ring_count, bool)
-        np.logical_and.at(all_rigid, vring, rigid)
-        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~all_rigid
+        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~_one_rigid_part(flesh, rigid)
     tolerance = (1 - _PATH_SHARE) * app.tolerance
 
     def split_x(r):
@@ -202,6 +199,17 @@ def apply(app: Application) -> Picture:
     out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
+
+
+def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
+    """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
+    vring = flesh.vertex_ring()
+    ids = np.where(rigid, flesh.anchors, -1).astype(np.int64)
+    lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
+    hi = np.full(flesh.ring_count, -1)
+    np.minimum.at(lo, vring, ids)
+    np.maximum.at(hi, vring, ids)
+    return (lo == hi) & (hi >= 0)
 
 
 def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:

@@ -8,7 +8,14 @@ Roles of elements, by ``id``, ``inkscape:label`` or Illustrator's ``data-name``:
   a group anchors it to an anchor-origin there (a fraction of the backbone, or
   a point in the file's user units); an anchored element inside an anchored
   group gets the group's anchor as its parent. Anchors are named after the
-  element's ``inkscape:label``, ``data-name`` or ``id``, else ``anchor-N``;
+  element's ``inkscape:label``, ``data-name`` or ``id``, else ``anchor-N``.
+  A trailing ``rigid`` (``data-anchor="end rigid"``) makes the anchor rigid
+  (DESIGN §8): its part turns with the path instead of bending;
+- ``data-anchor="nearest"`` makes every vertex of an element follow the
+  anchor-origin nearest to it along the backbone, so that a part (an arrow's
+  shaft) spans between anchored parts (its fletching and head);
+- ``data-mode="tile"`` on the root ``<svg>`` makes tile mode the stroke's
+  default (DESIGN §8);
 - every other visible element is flesh.
 
 Everything is read in the file's own user units: the coordinates of the root
@@ -52,9 +59,10 @@ from skeletal.errors import InputError
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 from skeletal.geometry.svgpath import arc_piece_counts, parse_path
 from skeletal.model.drawing import shapes_picture
-from skeletal.model.shapes import PathShape
-from skeletal.model.stroke import Anchor, Stroke
+from skeletal.model.shapes import NEAREST, PathShape
+from skeletal.model.stroke import STROKE_MODES, Anchor, Stroke
 from skeletal.model.style import Style
+from skeletal.suggest import did_you_mean
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
@@ -71,6 +79,8 @@ _LINEJOINS = {"miter": "miter", "miter-clip": "miter", "arcs": "miter", "round":
 _LINECAPS = ("butt", "round", "square")
 _URL = re.compile(r"url\(\s*['\"]?#([^'\")\s]+)['\"]?\s*\)")
 _SPLIT = re.compile(r"[\s,]+")
+#: The ``rigid`` keyword at the end of a ``data-anchor`` value.
+_RIGID = re.compile(r"(?:^|[\s,]+)rigid\s*$", re.IGNORECASE)
 
 
 class SVGImportWarning(UserWarning):
@@ -116,7 +126,14 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
-    return reader.stroke(backbone, thickness, name)
+    mode = str(root.get("data-mode", "stretch")).strip()
+    if mode not in STROKE_MODES:
+        raise InputError(f"<svg> data-mode: expected one of {', '.join(STROKE_MODES)}, got "
+                         f"{mode!r}{did_you_mean(mode, STROKE_MODES)}", where)
+    if NEAREST in (s.anchor for s in reader.shapes) and not reader.anchor_specs:
+        raise InputError(f'data-anchor "{NEAREST}" needs anchored elements; there are none',
+                         where)
+    return reader.stroke(backbone, thickness, name, mode)
 
 
 def parse_xml(data: bytes, where: str) -> ET.Element:
@@ -321,6 +338,7 @@ class _Context:
     hidden: bool = False
     anchor: int | None = None  # index into _Reader.anchor_specs
     role: str | None = None
+    nearest: bool = False  # vertices follow their nearest anchor
 
 
 @dataclass
@@ -329,6 +347,7 @@ class _AnchorSpec:
     at: str
     element: str
     parent: int | None
+    rigid: bool = False
 
 
 @dataclass
@@ -363,7 +382,7 @@ class _Reader:
                 self.shape(child, attrs, label, sub)
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
-        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role)
+        sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.nearest)
         opacity = _float(attrs.get("opacity"), 1.0)
         sub.opacity *= min(max(opacity, 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
@@ -373,10 +392,18 @@ class _Reader:
             sub.role = role
         anchor = attrs.get("data-anchor")
         if anchor is not None and sub.role is None:
+            at, rigid = _RIGID.subn("", str(anchor).strip())
+            if at.strip().lower() == NEAREST:
+                sub.nearest = True
+                if rigid:
+                    raise InputError(f'element {label}: data-anchor: "rigid" belongs to an '
+                                     f'anchor-origin, not to "{NEAREST}"', self.where)
+                return sub
             name = attrs.get(INKSCAPE_LABEL) or attrs.get("data-name") or attrs.get("id")
             name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
-            self.anchor_specs.append(_AnchorSpec(name, str(anchor), label, ctx.anchor))
+            self.anchor_specs.append(_AnchorSpec(name, at, label, ctx.anchor, bool(rigid)))
             sub.anchor = len(self.anchor_specs) - 1
+            sub.nearest = False
         for key in ("clip-path", "mask", "filter"):
             value = str(attrs.get(key, "none")).strip()
             if value and value != "none" and not sub.hidden and sub.role is None:
@@ -384,7 +411,7 @@ class _Reader:
         return sub
 
     def unique(self, name: str) -> str:
-        taken = {a.name for a in self.anchor_specs}
+        taken = {a.name for a in self.anchor_specs} | {NEAREST}
         if name not in taken:
             return name
         k = 2
@@ -417,7 +444,7 @@ class _Reader:
         if not style.visible:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
-        self.shapes.append(PathShape(subpaths, style, anchor))
+        self.shapes.append(PathShape(subpaths, style, NEAREST if ctx.nearest else anchor))
 
     def geometry(self, node: se.Shape, attrs: dict, label: str) -> tuple[Subpath, ...]:
         if isinstance(node, se.Path):
@@ -533,7 +560,7 @@ class _Reader:
                              f"got {got}", self.where)
         return nodes[0]
 
-    def stroke(self, backbone, thickness, name: str) -> Stroke:
+    def stroke(self, backbone, thickness, name: str, mode: str = "stretch") -> Stroke:
         own_bb, own_t = self.guide("backbone"), self.guide("thickness")
         if not self.shapes:
             raise InputError("expected drawable elements (paths or shapes besides the "
@@ -551,7 +578,7 @@ class _Reader:
                                  self.where)
         anchors = self.anchors(bb)
         try:
-            return Stroke.create(bb, self.shapes, thickness, anchors, name=name)
+            return Stroke.create(bb, self.shapes, thickness, anchors, name=name, mode=mode)
         except InputError as e:
             message = f"{e.where}: {e.message}" if e.where else e.message
             raise InputError(message, self.where) from None
@@ -576,7 +603,7 @@ class _Reader:
                 raise InputError(f"element {spec.element}: data-anchor: expected \"start\", "
                                  f"\"end\", \"middle\", a fraction or \"x,y\", got {spec.at!r}",
                                  self.where)
-            out.append(Anchor(spec.name, at, spec.parent))
+            out.append(Anchor(spec.name, at, spec.parent, rigid=spec.rigid))
         return tuple(out)
 
 

@@ -4,8 +4,9 @@ Each ``NAME.svg`` in this folder is one stroke, used in documents as
 ``"library:NAME"`` and on the command line as ``skeletal apply library:NAME``.
 Its ``<desc>`` (else its ``<title>``) is the one-line description that
 ``skeletal strokes`` lists. A stroke's backbone runs from ``(0, 50)`` to
-``(400, 50)`` in its file; its thickness line sets what ``width`` means
-(usually the stroke's full width).
+``(400, 50)`` in its file (a tile-mode stroke, ``data-mode="tile"``, is one
+shorter tile); its thickness line sets what ``width`` means (usually the
+stroke's full width).
 """
 
 from __future__ import annotations
