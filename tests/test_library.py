@@ -191,9 +191,10 @@ def test_each_file_draws_the_same_in_another_renderer(name):
     for child in list(root):
         if child.get("id") == "guides":
             root.remove(child)
-    ref = resvg_py.svg_to_bytes(svg_string=ET.tostring(root, encoding="unicode"), width=800,
-                                height=200)
-    ours = render_png(library.load(name).flesh(0.01), {"width": 400, "height": 100}, scale=2)
+    width = float(root.get("width"))  # 400, or a tile's own
+    ref = resvg_py.svg_to_bytes(svg_string=ET.tostring(root, encoding="unicode"),
+                                width=round(2 * width), height=200)
+    ours = render_png(library.load(name).flesh(0.01), {"width": width, "height": 100}, scale=2)
     assert np.abs(_on_white(ref) - _on_white(ours)).mean() < 0.01
 
 
