@@ -190,7 +190,8 @@ def apply(app: Application) -> Picture:
         return frame.sheared(r)[0]
 
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine,
-                             frame.page, split_x, bp.S[1:-1], tolerance)
+                             frame.page, split_x, bp.S[1:-1], tolerance,
+                             pieces=app.subdivision, length=bp.length)
     shapes = _scaled_shapes(flesh, [abs(app.nominal_width / frame.pieces[k].stroke.thickness)
                                     for k in owner])
     coords, offsets, shapes = warp_images(

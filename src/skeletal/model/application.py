@@ -18,6 +18,8 @@ JOINTS = ("mitre", "bevel", "round")
 #: ``skeletal``: the paper's deformation model; ``naive``: offsets along interpolated
 #: normals (the paper's Fig. 9b), kept to show what the model avoids.
 METHODS = ("skeletal", "naive")
+#: Largest fixed number of pieces per flesh edge.
+MAX_SUBDIVISION = 4096
 #: ``stretch``: one copy of the flesh spans the path (the paper); ``tile``: copies at the
 #: stroke's own aspect laid end to end (DESIGN §8).
 MODES = STROKE_MODES
@@ -39,7 +41,11 @@ class Application:
     the path spread evenly over the gaps) and the optional ``start_tile``,
     ``end_tile`` and ``corner_tile`` strokes; ``flip`` mirrors the application
     (``"along"``, ``"across"``, ``"both"``); ``tint`` (a CSS colour) replaces every
-    colour of the flesh by a tint of it by luminance."""
+    colour of the flesh by a tint of it by luminance.
+
+    ``subdivision`` replaces adaptive refinement by equal pieces per flesh edge (see
+    :func:`skeletal.deform.refine.fixed_cuts`; plus the partition cuts), so that strokes
+    of the same topology give the same point structure (interpolatable masters)."""
 
     stroke: Stroke
     path: Subpath
@@ -60,6 +66,7 @@ class Application:
     corner_tile: Stroke | None = None
     flip: str = "none"
     tint: str | None = None
+    subdivision: int | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -90,6 +97,11 @@ class Application:
         if self.joint not in JOINTS:
             raise InputError(f"joint must be one of {', '.join(JOINTS)}, got {self.joint!r}",
                              "joint")
+        n = self.subdivision
+        if n is not None and (not isinstance(n, int) or isinstance(n, bool)
+                              or not 1 <= n <= MAX_SUBDIVISION):
+            raise InputError(f"subdivision must be an integer from 1 to {MAX_SUBDIVISION}, "
+                             f"got {n!r}", "subdivision")
         _check_brush(self)
         refs = tuple(tuple(map(float, rp)) for rp in self.reference_points)
         object.__setattr__(self, "reference_points", refs)
