@@ -127,3 +127,35 @@ def test_stroke_default_mode_and_bad_values():
         Application(stroke, "M 0 0 L 300 0", mode="tile", spacing=-1)
     with pytest.raises(InputError, match="mode"):
         Stroke.create([[0, 0], [30, 0]], band().shapes, mode="pattern")
+
+
+def test_copies_between_corner_tiles_stay_square_to_the_path():
+    main, corner = band(), band(16, fill="green")
+    pic = apply(Application(main, "M 0 0 L 200 0 L 200 150", width=10, mode="tile",
+                            corner_tile=corner))
+    for r, info in enumerate(pic.shapes):
+        if info.style.fill == "black":
+            poly = shapely.Polygon(pic.ring(r))
+            assert shapely.oriented_envelope(poly).area == pytest.approx(poly.area, rel=1e-9)
+
+
+def test_a_rigid_part_on_a_corner_sits_on_its_bisector():
+    from skeletal.model.stroke import Anchor
+
+    bar = PathShape((Subpath.polyline([[0, -1], [16, -1], [16, 1], [0, 1]], True),))
+    dot = PathShape((Subpath.polyline([[7, -6], [9, -6], [9, -4], [7, -4]], True),),
+                    anchor="c")
+    corner = Stroke.create([[0, 0], [16, 0]], [bar, dot], thickness=10,
+                           anchors=[Anchor("c", (8.0, 0.0), rigid=True)])
+    pic = apply(Application(band(), "M 0 0 L 200 0 L 200 150", width=10, mode="tile",
+                            corner_tile=corner))
+    square = next(pic.ring(r) for r in range(pic.ring_count) if len(pic.ring(r)) == 4
+                  and np.allclose(pairwise_sides(pic.ring(r)), 2.0))
+    # its centre, 5 across from the anchor-origin, lies on the corner's bisector
+    centre = square.mean(axis=0) - [200, 0]
+    assert abs(abs(centre[0]) - abs(centre[1])) < 1e-9
+    assert np.hypot(*centre) == pytest.approx(5, rel=1e-12)
+
+
+def pairwise_sides(ring):
+    return np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)

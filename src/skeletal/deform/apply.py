@@ -18,7 +18,7 @@ from skeletal.deform.image import warp_images
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.refine import refine
 from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
-from skeletal.deform.tile import Piece, layout
+from skeletal.deform.tile import Piece, layout, split_at
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
 from skeletal.model.application import Application
@@ -105,11 +105,15 @@ class _Straight:
     """
 
     def __init__(self, app: Application, bp: BendPath):
+        self.pieces = pieces(app, bp)
+        if app.brush_mode == "tile" and app.corner_tile is not None:
+            ends = [x for p in self.pieces if p.stroke is app.corner_tile
+                    for x in (p.offset, p.offset + p.length)]
+            bp = split_at(bp, ends, app.joint, app.mitre_limit)
         self.app, self.bp = app, bp
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
-        self.pieces = pieces(app, bp)
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
     def sheared(self, rows: np.ndarray):
@@ -120,6 +124,21 @@ class _Straight:
         Xs, Ys = self.sheared(rows)
         out = self.kernel(self.bp, Xs, Ys)
         return out + rows[:, 3:5] if rows.shape[1] >= 5 else out
+
+    def rigid_angle(self, X: np.ndarray) -> np.ndarray:
+        """The normal's page angle (radians) that a rigid part at ``X`` turns by: ``θ(X)``,
+        but at a corner (within ``1e-9`` of its arc length, relative) the bisector's,
+        so that a part anchored on a corner sits square to it."""
+        angle = self.theta(X)
+        bp = self.bp
+        k = np.clip(np.searchsorted(bp.S, X), 0, len(bp.S) - 1)
+        k = np.where((k > 0) & (np.abs(bp.S[k - 1] - X) < np.abs(bp.S[k] - X)), k - 1, k)
+        at = bp.corner[k] & (np.abs(bp.S[k] - X) <= 1e-9 * max(bp.length, 1.0))
+        if at.any():
+            B = bp.B[k[at]]
+            angle = angle.copy()
+            angle[at] = np.arctan2(B[:, 1], B[:, 0])
+        return angle
 
     def frame(self, k: int, xy: np.ndarray, ids: np.ndarray) -> np.ndarray:
         """Rows ``(n, 3)`` of definition points ``xy`` with anchors ``ids`` in piece ``k``,
@@ -142,7 +161,7 @@ class _Straight:
             u, v = stroke.axes
             oxy = stroke.backbone[0] + ox[:, None] * u + oy[:, None] * v
             origins = self.frame(k, oxy, ids)
-        D = rigid_correction(rigid, base, origins, self.page, self.theta)
+        D = rigid_correction(rigid, base, origins, self.page, self.rigid_angle)
         return np.concatenate([base, D], axis=1), rigid
 
     def flesh(self) -> tuple[Picture, np.ndarray, np.ndarray, list[int]]:
@@ -175,8 +194,8 @@ def apply(app: Application) -> Picture:
     in its own piece of the straight frame and all are bent at once; ``flip``
     mirrors the straight frame; ``tint`` recolours the result.
     """
-    bp = bend_path(app)
-    frame = _Straight(app, bp)
+    frame = _Straight(app, bend_path(app))
+    bp = frame.bp
     flesh, rows, rigid, owner = frame.flesh()
     if flesh.shape_count == 0:
         return flesh

@@ -13,6 +13,9 @@ without a continuous tangent), and the runs between are filled with copies.
 A copy is a piece of the straight frame ``[offset, offset + length]``; the
 caller anchors each copy's flesh in its piece and bends all of them in one
 kernel call, so neighbours that meet in the straight frame meet on the page.
+With corner tiles the path gets extra (smooth) vertices at each corner tile's
+ends, so that the mitre joint's turn of the lines across the path happens
+inside the corner tile and the copies between stay square to the path.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skeletal.deform.bend import BendPath, prepare
 from skeletal.model.application import Application
 from skeletal.model.stroke import Stroke
 
@@ -88,3 +92,24 @@ def layout(app: Application, length: float, corners: np.ndarray) -> list[Piece]:
     if app.end_tile is not None:
         pieces.append(Piece(app.end_tile, hi, length - hi))
     return sorted((p for p in pieces if p.length > _EMPTY), key=lambda p: p.offset)
+
+
+def split_at(bp: BendPath, cuts, joint: str, mitre_limit: float) -> BendPath:
+    """``bp`` with extra smooth vertices at the arc lengths ``cuts`` (those strictly inside
+    a segment): the same polyline, whose constant-``X`` lines no longer turn across
+    the cut."""
+    S = bp.S
+    cuts = np.unique(np.asarray(cuts, dtype=np.float64))
+    scale = max(bp.length, 1.0)
+    j = np.clip(np.searchsorted(S, cuts, side="right") - 1, 0, bp.segment_count - 1)
+    inside = (cuts - S[j] > 1e-9 * scale) & (S[j + 1] - cuts > 1e-9 * scale)
+    cuts, j = cuts[inside], j[inside]
+    if not len(cuts):
+        return bp
+    new = bp.points[j] + (cuts - S[j])[:, None] * bp.T[j]
+    key = np.concatenate([S, cuts])
+    order = np.argsort(key, kind="stable")
+    pts = np.concatenate([bp.points, new])[order]
+    corner = np.concatenate([bp.corner, np.zeros(len(cuts), bool)])[order]
+    ends = [(b[1], -b[0]) for b in (bp.B[0], bp.B[-1])]  # tangents of the end normals
+    return prepare(pts, corner, joint, mitre_limit, ends)

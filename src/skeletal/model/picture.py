@@ -41,6 +41,12 @@ class ShapeInfo:
 
 @dataclass(frozen=True, eq=False)
 class Picture:
+    """Shapes with their coordinates in one ragged array (see the module docstring).
+
+    ``==`` compares exactly; :meth:`equals_exact` within a tolerance. A Picture is a
+    ``__geo_interface__`` (shapely, GeoPandas) and ``a + b`` draws ``b`` over ``a``.
+    """
+
     coords: np.ndarray
     ring_offsets: np.ndarray
     ring_closed: np.ndarray
@@ -81,7 +87,15 @@ class Picture:
         return Picture(xy, ring_off, closed, shape_off, tuple(info for info, _ in parts))
 
     @staticmethod
-    def concat(pictures: Sequence[Picture]) -> Picture:
+    def concat(pictures: Sequence[Picture] | Picture, *more: Picture) -> Picture:
+        """One Picture drawing ``pictures`` in order: ``Picture.concat([a, b, c])`` or
+        ``Picture.concat(a, b, c)``; ``a + b`` is the same as ``Picture.concat([a, b])``."""
+        if isinstance(pictures, Picture):
+            pictures = [pictures]
+        pictures = [*pictures, *more]
+        for p in pictures:
+            if not isinstance(p, Picture):
+                raise TypeError(f"expected Pictures, got {type(p).__name__}")
         pictures = [p for p in pictures if p.shape_count]
         if not pictures:
             return Picture.empty()
@@ -100,6 +114,11 @@ class Picture:
         shapes = tuple(s for p in pictures for s in p.shapes)
         anchors = np.concatenate([p.anchors for p in pictures])
         return Picture(coords, ring_off, closed, shape_off, shapes, anchors)
+
+    def __add__(self, other: Picture) -> Picture:
+        if not isinstance(other, Picture):
+            return NotImplemented
+        return Picture.concat([self, other])
 
     # -- access -------------------------------------------------------------
     @property
@@ -138,6 +157,103 @@ class Picture:
     def signed_areas(self) -> np.ndarray:
         """Shoelace signed area of every ring, ``(R,)`` (positive = clockwise on a y-down page)."""
         return ring_signed_areas(self.coords, self.ring_offsets)
+
+    # -- comparison and interop ------------------------------------------------
+    def __repr__(self) -> str:
+        kinds: dict[str, int] = {}
+        for s in self.shapes:
+            kinds[s.kind] = kinds.get(s.kind, 0) + 1
+        what = ", ".join(f"{n} {k}" for k, n in kinds.items()) or "no shapes"
+        text = (f"<Picture: {self.shape_count} shape{'s' if self.shape_count != 1 else ''} "
+                f"({what}), {self.ring_count} ring{'s' if self.ring_count != 1 else ''}, "
+                f"{len(self.coords)} vertices")
+        if len(self.coords):
+            text += ", bounds [" + ", ".join(f"{v:.6g}" for v in self.bounds()) + "]"
+        return text + ">"
+
+    def __eq__(self, other) -> bool:
+        """Exactly equal: the same shapes (kinds, styles, radii, payloads) in the same order
+        with the same rings and the same coordinates and anchors. For a comparison within
+        a tolerance, see :meth:`equals_exact`."""
+        if not isinstance(other, Picture):
+            return NotImplemented
+        return self.equals_exact(other, 0.0) and np.array_equal(self.anchors, other.anchors)
+
+    def __hash__(self) -> int:
+        return hash((self.coords.tobytes(), self.ring_offsets.tobytes(),
+                     self.ring_closed.tobytes(), self.shape_offsets.tobytes(), self.shapes))
+
+    def equals_exact(self, other: Picture, tolerance: float = 0.0) -> bool:
+        """Whether ``other`` has the same structure (shapes, their styles and payloads, ring
+        sizes and closure) and every vertex within ``tolerance`` (page units, per
+        coordinate) of this one's, like shapely's ``equals_exact``; dot radii must agree
+        within ``tolerance`` too. Vertex anchors are not compared."""
+        if not isinstance(other, Picture):
+            return False
+        if (self.shape_count != other.shape_count
+                or not np.array_equal(self.ring_offsets, other.ring_offsets)
+                or not np.array_equal(self.ring_closed, other.ring_closed)
+                or not np.array_equal(self.shape_offsets, other.shape_offsets)):
+            return False
+        for a, b in zip(self.shapes, other.shapes, strict=True):
+            if (a.kind, a.style, a.hide_backface) != (b.kind, b.style, b.hide_backface):
+                return False
+            if abs(a.radius - b.radius) > tolerance or not _same_payload(a.image, b.image):
+                return False
+        if not len(self.coords):
+            return True
+        return bool(np.abs(self.coords - other.coords).max() <= tolerance)
+
+    @property
+    def __geo_interface__(self) -> dict:
+        """The picture as a GeoJSON-like ``GeometryCollection`` (page coordinates; the
+        ``__geo_interface__`` protocol that shapely's ``shape()`` and GeoPandas read).
+
+        Each shape is one member in drawing order: closed rings become a ``Polygon``
+        or ``MultiPolygon`` (holes found by the shape's fill rule), open rings a
+        ``LineString`` or ``MultiLineString``, dots a ``MultiPoint`` (their radius is
+        not carried), an image its outline polygon.
+        Styles are not carried (see :meth:`geo_features`).
+        """
+        return {"type": "GeometryCollection",
+                "geometries": [self._geometry(s) for s in range(self.shape_count)]}
+
+    @property
+    def geo_features(self) -> dict:
+        """A GeoJSON-like ``FeatureCollection``: one feature per shape, its geometry as
+        in :attr:`__geo_interface__` and its style as properties (``kind``, ``fill``,
+        ``stroke``, ``stroke_width``, ``opacity``, ``fill_rule``, ``radius``), e.g. for
+        ``geopandas.GeoDataFrame.from_features(picture.geo_features)``."""
+        features = []
+        for s, info in enumerate(self.shapes):
+            st = info.style
+            props = {"kind": info.kind, "fill": st.fill, "stroke": st.stroke,
+                     "stroke_width": st.stroke_width, "opacity": st.opacity,
+                     "fill_rule": st.fill_rule, "radius": info.radius}
+            features.append({"type": "Feature", "geometry": self._geometry(s),
+                             "properties": props})
+        return {"type": "FeatureCollection", "features": features}
+
+    def _geometry(self, s: int) -> dict:
+        rings = list(self.rings_of(s))
+        if self.shapes[s].kind == "points":
+            pts = [p.tolist() for r, _ in rings for p in r]
+            return {"type": "MultiPoint", "coordinates": pts}
+        closed = [r for r, c in rings if c and len(r) >= 3]
+        open_ = [r for r, c in rings if not (c and len(r) >= 3)]
+        parts = _polygons(closed, self.shapes[s].style.fill_rule == "evenodd")
+        lines = [r.tolist() for r in open_ if len(r) >= 2]
+        if parts and not lines:
+            if len(parts) == 1:
+                return {"type": "Polygon", "coordinates": parts[0]}
+            return {"type": "MultiPolygon", "coordinates": parts}
+        if lines and not parts:
+            if len(lines) == 1:
+                return {"type": "LineString", "coordinates": lines[0]}
+            return {"type": "MultiLineString", "coordinates": lines}
+        members = [{"type": "Polygon", "coordinates": p} for p in parts]
+        members += [{"type": "LineString", "coordinates": ln} for ln in lines]
+        return {"type": "GeometryCollection", "geometries": members}
 
     # -- derived pictures -----------------------------------------------------
     def with_geometry(self, coords, ring_offsets=None, anchors=None) -> Picture:
@@ -195,3 +311,61 @@ def ring_signed_areas(coords: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     out = np.zeros(n)
     np.add.at(out, ring, cross)
     return 0.5 * out
+
+
+def _same_payload(a, b) -> bool:
+    if a is b:
+        return True
+    pa, pb = getattr(a, "pixels", None), getattr(b, "pixels", None)
+    if pa is None or pb is None:
+        return False
+    va, vb = getattr(a, "vertices", None), getattr(b, "vertices", None)
+    same_mesh = (va is None) == (vb is None) and (va is None or np.array_equal(va, vb))
+    return same_mesh and np.array_equal(pa, pb)
+
+
+def _inside(point: np.ndarray, ring: np.ndarray) -> bool:
+    """Even-odd point-in-polygon test (a ray to +x)."""
+    x, y = point
+    xa, ya = ring[:, 0], ring[:, 1]
+    xb, yb = np.roll(xa, -1), np.roll(ya, -1)
+    crosses = (ya > y) != (yb > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xs = xa + (y - ya) * (xb - xa) / (yb - ya)
+    return bool(np.count_nonzero(crosses & (xs > x)) % 2)
+
+
+def _polygons(rings: list[np.ndarray], evenodd: bool) -> list[list]:
+    """GeoJSON polygon coordinates of one shape's closed rings. A ring is a hole where
+    the fill ends just inside it: under ``evenodd`` when an odd number of the other
+    rings hold it, under ``nonzero`` when the others' winding there is cancelled by
+    its own. A hole belongs to the smallest shell that holds it; every other ring is
+    a shell (overlapping shells of a nonzero shape stay separate polygons). Rings are
+    closed (first point repeated), shells counter-clockwise and holes clockwise as
+    RFC 7946 asks (in x-right, y-up axes)."""
+    if not rings:
+        return []
+    area = ring_signed_areas(np.concatenate(rings),
+                             np.concatenate([[0], np.cumsum([len(r) for r in rings])]))
+    sign = np.where(area > 0, 1, -1)
+    holders = [[j for j, other in enumerate(rings) if j != i and _inside(rings[i][0], other)]
+               for i in range(len(rings))]
+    if evenodd:
+        hole = [len(h) % 2 == 1 for h in holders]
+    else:
+        outside = [int(sum(sign[j] for j in h)) for h in holders]
+        hole = [w != 0 and w + sign[i] == 0 for i, w in enumerate(outside)]
+    polys = {i: [_closed(rings[i], area[i], shell=True)] for i in range(len(rings)) if not hole[i]}
+    for i in np.flatnonzero(hole):
+        owners = [j for j in holders[i] if j in polys]
+        if owners:
+            owner = min(owners, key=lambda j: abs(area[j]))
+            polys[owner].append(_closed(rings[i], area[i], shell=False))
+    return list(polys.values())
+
+
+def _closed(ring: np.ndarray, area: float, shell: bool) -> list:
+    """``ring`` with its first point repeated, turned counter-clockwise (in x-right,
+    y-up axes: negative shoelace area here) for a shell, clockwise for a hole."""
+    pts = ring if (area < 0) == shell else ring[::-1]
+    return np.vstack([pts, pts[:1]]).tolist()
