@@ -8,9 +8,15 @@ import copy
 import numpy as np
 import pytest
 
+import skeletal
+from skeletal import library
 from skeletal.errors import ValidationError
-from skeletal.io.document import parse_document
+from skeletal.io import document
 from skeletal.model.application import Application
+
+def parse_document(doc):
+    return document.parse_document(doc, resolve=library.resolve)
+
 
 BAR = {"type": "polygon", "points": [[0, -5], [100, -5], [100, 5], [0, 5]]}
 
@@ -59,7 +65,7 @@ def test_rigid_and_nearest_anchors():
     pic = stroke.flesh(0.1)
     # the bar's vertices follow the nearer anchor: x = 0 → tail (1), x = 100 → head (0)
     assert list(pic.anchors[:4]) == [1, 0, 0, 1]
-    assert doc.picture().shape_count == 2
+    assert skeletal.picture(doc).shape_count == 2
 
 
 @pytest.mark.parametrize("fields, pointer, hint", [
@@ -98,5 +104,5 @@ def test_tiles_in_a_flesh_resolve_in_scope():
     doc = doc_with(stroke_fields={"flesh": [copy.deepcopy(BAR), inner]},
                    extra_strokes={"cap": {"backbone": [[0, 0], [10, 0]],
                                           "flesh": [copy.deepcopy(BAR)]}})
-    pic = parse_document(doc).picture()
+    pic = skeletal.picture(parse_document(doc))
     assert pic.shape_count > 2 and np.all(np.isfinite(pic.coords))
