@@ -143,3 +143,15 @@ def test_flip_keeps_hidden_backfaces_shown():
     for flip in ("none", "along", "across", "both"):
         assert apply(Application(stroke, "M 0 0 L 80 30", flip=flip)).shape_count == 1
     assert apply(Application(stroke, "M 0 0 L 80 30", width=-10)).shape_count == 0
+
+
+@pytest.mark.parametrize("flip", ["none", "along", "across", "both"])
+@pytest.mark.parametrize("d", ["M 0 0 L 100 0", "M 0 0 C 30 -40 70 40 100 0"])
+def test_point_map_of_recursive_strokes_flips_alike(flip, d):
+    from skeletal.deform.mapping import point_map
+
+    stroke = lopsided()
+    app = Application(stroke, d, width=30, flip=flip)
+    ring = apply(app).ring(0)
+    corners = np.array([[0, 0], [100, -30], [100, -10], [40, 10]], float)
+    assert np.allclose(point_map(app)(corners[:1]), ring[:1], atol=1e-9)

@@ -14,6 +14,7 @@ from skeletal.errors import ValidationError
 from skeletal.io import document
 from skeletal.model.application import Application
 
+
 def parse_document(doc):
     return document.parse_document(doc, resolve=library.resolve)
 

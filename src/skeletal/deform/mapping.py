@@ -13,7 +13,7 @@ import numpy as np
 
 from skeletal.defaults import Method
 from skeletal.deform.bend import BendPath, naive, prepare
-from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
+from skeletal.deform.frame import Sections, anchored_frame, flipped, sections, width_shear
 from skeletal.deform.kernel import bend_many
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
@@ -91,7 +91,7 @@ def affine_matrix(app: Application) -> np.ndarray | None:
     """
     sp = app.path
     if (sp.segment_count != 1 or sp.kinds[0] != LINE or app.width_profile is not None
-            or app.shear_profile is not None or app.reference_points):
+            or app.shear_profile is not None or app.reference_points or app.flip != "none"):
         return None
     stroke = app.stroke
     p0, p1 = sp.start, sp.ctrl[0, 2]
@@ -112,7 +112,8 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
     """A function taking points ``(n, 2)`` in ``app.stroke``'s definition coordinates to
     the application's coordinates: the frame, width, shear and bend of
     :func:`~skeletal.deform.apply.apply` without refinement (points are plain,
-    not anchored). Exactly affine applications use their matrix."""
+    not anchored; a flip is applied, tile mode is not: it is one map). Exactly
+    affine applications use their matrix."""
     m = affine_matrix(app)
     if m is not None:
         lin, off = m[:, :2].copy(), m[:, 2].copy()
@@ -127,6 +128,7 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
         q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
         px, py = stroke.local(q)
         X, Y, g = anchored_frame(stroke, app, sec, px, py, np.full(len(q), -1, np.int32))
+        X, Y = flipped(app, bp.length, X, Y)
         Xs, Ys = width_shear(app, sec, theta, X, Y, g)
         return kernel(bp, Xs, Ys)
 
