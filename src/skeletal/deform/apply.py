@@ -68,6 +68,7 @@ class _Straight:
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
+        self._memo: dict = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
     def sheared(self, rows: np.ndarray):
@@ -96,12 +97,23 @@ class _Straight:
 
     def frame(self, k: int, xy: np.ndarray, ids: np.ndarray) -> np.ndarray:
         """Rows ``(n, 3)`` of definition points ``xy`` with anchors ``ids`` in piece ``k``,
-        flipped as the application says."""
+        flipped as the application says.
+
+        Without a width profile a piece's rows depend on its offset only by a shift,
+        so copies of one stroke and length share them (memoised per points array)."""
         piece = self.pieces[k]
-        px, py = piece.stroke.local(xy)
-        X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
-                                 piece.offset, self.bp.length)
-        X, Y = flipped(self.app, self.bp.length, X, Y)
+        shared = self.app.width_profile is None
+        key = (id(piece.stroke), piece.length, id(xy), id(ids))
+        hit = self._memo.get(key) if shared else None
+        if hit is not None and hit[0] is xy and hit[1] is ids:
+            X, Y, g = hit[2]
+        else:
+            px, py = piece.stroke.local(xy)
+            X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
+                                     0.0 if shared else piece.offset, self.bp.length)
+            if shared:
+                self._memo[key] = (xy, ids, (X, Y, g))
+        X, Y = flipped(self.app, self.bp.length, X + piece.offset if shared else X, Y)
         return np.stack([X, Y, g], axis=1)
 
     def rows(self, k: int, xy: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
