@@ -155,3 +155,20 @@ def test_point_map_of_recursive_strokes_flips_alike(flip, d):
     ring = apply(app).ring(0)
     corners = np.array([[0, 0], [100, -30], [100, -10], [40, 10]], float)
     assert np.allclose(point_map(app)(corners[:1]), ring[:1], atol=1e-9)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.lists(st.tuples(st.integers(-200, 200), st.integers(-200, 200)), min_size=2,
+                max_size=6, unique=True), st.floats(4, 60), st.booleans())
+def test_rigid_distances_on_random_paths(pts, width, smooth):
+    from skeletal.errors import InputError
+
+    try:
+        app = Application(arrow(rigid=True), {"points": [list(p) for p in pts],
+                                              "smooth": smooth}, width=width)
+        head = apply(app).ring(1)
+    except InputError:
+        return  # a degenerate path
+    K = width / 40
+    assert np.allclose(pairwise(head), K * pairwise(HEAD), rtol=1e-6, atol=0)
+    assert np.hypot(*(head[0] - np.asarray(pts[-1], float))) < 1e-9

@@ -159,3 +159,30 @@ def test_a_rigid_part_on_a_corner_sits_on_its_bisector():
 
 def pairwise_sides(ring):
     return np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.tuples(st.integers(-150, 150), st.integers(-150, 150)), min_size=4,
+                max_size=4, unique=True), st.sampled_from(["mitre", "bevel", "round"]))
+def test_seams_close_along_random_curves(ctrl, joint):
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = ctrl
+    d = f"M {x0} {y0} C {x1} {y1} {x2} {y2} {x3} {y3}"
+    stroke = band()
+    try:
+        tiled = apply(Application(stroke, d, width=10, mode="tile", joint=joint, tolerance=TOL))
+    except InputError:
+        return  # a degenerate (zero-length) curve
+    # neighbours share their seam: the end of one copy is the start of the next, vertex
+    # for vertex (no gap, no overlap)
+    for r in range(tiled.ring_count - 1):
+        a, b = tiled.ring(r), tiled.ring(r + 1)
+        near = np.hypot(*(a[:, None, :] - b[None, :, :]).transpose(2, 0, 1))
+        shared_a = np.flatnonzero(near.min(axis=1) < 1e-9)
+        assert len(shared_a) >= 2
+        seam_b = np.flatnonzero(near.min(axis=0) < 1e-9)
+        assert len(seam_b) == len(shared_a)
+    whole = apply(Application(stroke, d, width=10, joint=joint, tolerance=TOL))
+    single = shapely.Polygon(whole.ring(0))
+    if single.is_valid:  # a band that does not overlap itself: the copies cover it exactly
+        union = shapely.union_all([shapely.make_valid(p) for p in polygons(tiled)])
+        assert union.symmetric_difference(single).area < 2 * TOL * single.length
