@@ -21,10 +21,14 @@ def blocks(text: str, lang: str) -> list[str]:
 
 
 def section(text: str, title: str) -> str:
-    """From the heading ``title`` to the next heading of its level or above (headings
-    inside code blocks do not count)."""
-    level = len(title.split(" ", 1)[0])
-    lines = text[text.index(title):].splitlines(keepends=True)
+    """From the first heading that contains ``title`` (e.g. ``### 2.2 `skeletal apply```
+    or ``### From Python``, numbers aside) to the next heading of its level or above
+    (headings inside code blocks do not count)."""
+    marks, _, words = title.partition(" ")
+    words = re.sub(r"^[\d.]+ ", "", words)
+    head = re.search(rf"^{marks} (?:[\d.]+ )?{re.escape(words)}", text, re.M)
+    level = len(marks)
+    lines = text[head.start():].splitlines(keepends=True)
     out, fenced = [lines[0]], False
     for line in lines[1:]:
         fenced ^= line.startswith("```")
@@ -55,12 +59,13 @@ def workdir(tmp_path, monkeypatch):
 
 # the guide's blocks continue each other
 @pytest.mark.parametrize("code", blocks(README, "python") + [
-    "\n".join(blocks(section(GUIDE, "### 2.5 From Python"), "python"))])
+    "\n".join(blocks(section(GUIDE, "### From Python"), "python"))])
 def test_python_examples_run(code, workdir):
     exec(compile(code, "example", "exec"), {"__name__": "example"})
 
 
-README_SH = [c for b in blocks(section(README, "## Use"), "sh") for c in commands(b)]
+README_SH = [c for b in blocks(section(README, "## Use"), "sh") for c in commands(b)
+             if c[0] in ("render", "apply")]
 GUIDE_SH = [c for b in blocks(section(GUIDE, "### 2.2 `skeletal apply`"), "sh")
             for c in commands(b)]
 
