@@ -334,8 +334,15 @@ export class Tools {
     const dir = [Math.cos(shear) * n[0] + Math.sin(shear) * t[0], Math.cos(shear) * n[1] + Math.sin(shear) * t[1]];
     const [sx, sy] = ends.start;
     const tip = [sx + half * dir[0], sy + half * dir[1]];
-    el("line", { x1: sx - half * dir[0], y1: sy - half * dir[1], x2: tip[0], y2: tip[1], class: "width-arrow", "stroke-width": 1.5 * px }, o);
-    el("circle", { cx: tip[0], cy: tip[1], r: 5 * px, class: "width-tip", "stroke-width": px, "data-role": "width", "data-testid": "width-arrow" }, o);
+    const base = [sx - half * dir[0], sy - half * dir[1]];
+    el("line", { x1: base[0], y1: base[1], x2: tip[0], y2: tip[1], class: "width-arrow", "stroke-width": 2 * px }, o);
+    // arrowheads at both ends, eight pixels long
+    for (const [p, s] of [[tip, 1], [base, -1]]) {
+      const back = [p[0] - s * 8 * px * dir[0], p[1] - s * 8 * px * dir[1]];
+      const side = [-dir[1] * 4 * px, dir[0] * 4 * px];
+      el("path", { d: `M ${p[0]} ${p[1]} L ${back[0] + side[0]} ${back[1] + side[1]} L ${back[0] - side[0]} ${back[1] - side[1]} Z`, class: "width-head" }, o);
+    }
+    el("circle", { cx: tip[0], cy: tip[1], r: 6 * px, class: "width-tip", "stroke-width": 1.5 * px, "data-role": "width", "data-testid": "width-arrow" }, o);
   }
 
   // -- keyboard ---------------------------------------------------------------
