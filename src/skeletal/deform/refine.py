@@ -29,9 +29,10 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
 
     With ``pieces``, edges are instead cut into equal pieces (see :func:`fixed_cuts`;
-    ``length`` is the path's) besides the partition cuts, and not halved further:
-    the point structure then depends only on the flesh's topology and arc lengths
-    in the straight frame, not on the bend.
+    ``length`` is the path's) besides the partition cuts, and not halved further;
+    both are placed by the straight-frame ``X`` before shear, so the point
+    structure depends only on the flesh's topology and its extent along the
+    stroke, not on the bend, the shear or the flesh's lateral extent.
 
     ``pts`` ``(N, k)`` are straight-frame points (columns beyond the first two
     are interpolated too); ``mapping`` takes such rows to the page.
@@ -44,7 +45,8 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     edges = _edges(len(pts), ring_offsets, ring_closed, ring_refine)
     a, b = pts[edges.e], pts[edges.nxt[edges.e]]
     mapped = mapping(pts)
-    xa, xb = split_x(a), split_x(b)
+    # fixed cuts are placed by the unsheared straight frame: alike in every master
+    xa, xb = (a[:, 0], b[:, 0]) if pieces is not None else (split_x(a), split_x(b))
     rep, tcut = partition_cuts(xa, xb, partitions)
     if pieces is not None:
         frep, ft = fixed_cuts(xa, xb, pieces, length)
