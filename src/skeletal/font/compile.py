@@ -102,7 +102,7 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
     """Write the design as ``output`` (``.ufo`` folder, ``.otf`` or ``.ttf``).
 
     ``variable`` builds a variable TTF (or, for ``.ufo``, one UFO per master next to
-    ``output``, named ``STEM-MASTER.ufo``, with a ``.designspace``). Files are
+    ``output``, named ``STEM-MASTER.ufo``). Files are
     written atomically; a failed build leaves none. Static glyphs are built in
     ``workers`` processes.
     """
