@@ -157,7 +157,7 @@ def load_stroke(source, name: str | None = None, *, backbone=None,
             return library.load(source[len(library.PREFIX):], **overrides)
         except InputError as e:
             raise InputError(e.message, e.where or source) from None
-    if not isinstance(source, dict) and Path(source).suffix.lower() == ".svg":
+    if not isinstance(source, dict) and Path(source).suffix.lower() in (".svg", ".svgz"):
         return load_svg_definition(Path(source), overrides, str(source))
     if overrides:
         raise InputError("is only for SVG and library strokes; a JSON definition gives its own",

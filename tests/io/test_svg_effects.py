@@ -134,3 +134,20 @@ def test_dash_arrays_are_read(text):
     assert sum(style.dash) == pytest.approx(sum(float(v.rstrip("px"))
                                                 for v in text.replace(",", " ").split()))
     assert style.dash_offset == 1.0
+
+
+def test_svgz_files_are_read(tmp_path, capsys):
+    import gzip
+
+    from skeletal.cli import main
+    from skeletal.io.svg_import import load_svg_stroke
+
+    data = _svg('<rect id="r" x="10" y="10" width="30" height="20" fill="hsl(120 100% 50%)"/>')
+    (tmp_path / "a.svgz").write_bytes(gzip.compress(data))
+    assert load_svg_stroke(tmp_path / "a.svgz").shapes[0].style.fill == "#00ff00"
+    (tmp_path / "bad.svgz").write_bytes(b"\x1f\x8b not really gzip")
+    code = main(["apply", str(tmp_path / "bad.svgz"), "--path", "M0 0 L 10 0", "-o",
+                 str(tmp_path / "out.png")])
+    err = capsys.readouterr().err
+    assert code == 2 and "bad.svgz" in err and "compressed SVG" in err
+    assert not (tmp_path / "out.png").exists()

@@ -44,7 +44,10 @@ but a hidden backbone or thickness guide still counts.
 from __future__ import annotations
 
 import functools
+import gzip
+import io
 import math
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -98,7 +101,7 @@ __all__ = ["FALLBACK_COLOUR", "MAX_ELEMENTS", "SVGImportWarning", "load_svg_stro
 
 def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
                     name: str = "") -> Stroke:
-    """The stroke defined by the SVG file ``path`` (DESIGN §3.2).
+    """The stroke defined by the SVG file ``path`` (DESIGN §3.2; ``.svgz`` too).
 
     ``backbone`` (``[[x0, y0], [x1, y1]]``) and ``thickness`` override the
     file's own, in the file's user units. Without either a backbone element
@@ -116,8 +119,26 @@ def load_svg_stroke(path, *, backbone=None, thickness: float | None = None,
         data = path.read_bytes()
     except OSError as e:
         raise InputError(f"cannot read the SVG file: {e.strerror or e}", where) from None
+    if data[:2] == b"\x1f\x8b":  # gzip: an .svgz file
+        data = _gunzip(data, where)
     return parse_svg_stroke(data, where, backbone=backbone, thickness=thickness,
                             name=name or path.stem)
+
+
+#: Largest SVG text an ``.svgz`` file may expand to (bytes).
+MAX_SVGZ_BYTES = 256 << 20
+
+
+def _gunzip(data: bytes, where: str) -> bytes:
+    """The SVG text of a gzip-compressed file, at most ``MAX_SVGZ_BYTES``."""
+    try:
+        with gzip.GzipFile(fileobj=io.BytesIO(data)) as f:
+            out = f.read(MAX_SVGZ_BYTES + 1)
+    except (OSError, EOFError, zlib.error) as e:
+        raise InputError(f"cannot read the compressed SVG (.svgz): {e}", where) from None
+    if len(out) > MAX_SVGZ_BYTES:
+        raise InputError(f"the compressed SVG expands past {MAX_SVGZ_BYTES >> 20} MB", where)
+    return out
 
 
 def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float | None = None,
