@@ -106,7 +106,10 @@ def wait_for(predicate, timeout: float = 5.0, step: float = 0.02):
     """Poll ``predicate`` until it returns a true value (returned) or time runs out."""
     end = time.monotonic() + timeout
     while True:
-        value = predicate()
+        try:
+            value = predicate()
+        except (FileNotFoundError, KeyError):  # the document is not written yet
+            value = None
         if value:
             return value
         if time.monotonic() > end:
