@@ -185,8 +185,8 @@ def test_imports_are_found_everywhere(tmp_path, source, expected):
 
 def test_cli_goes_through_the_api():
     """The command line reaches the library only through :mod:`skeletal.api` (plus the
-    defaults, the errors and the other applications beside it)."""
-    allowed = {"skeletal.api", "skeletal.defaults", "skeletal.errors"}
+    defaults, the errors, the hints and the other applications beside it)."""
+    allowed = {"skeletal.api", "skeletal.defaults", "skeletal.errors", "skeletal.suggest"}
     edges = graph()
     around = sorted(t for t in edges["skeletal.cli"]
                     if t not in allowed and layer(t) != layer("skeletal.cli"))

@@ -32,6 +32,7 @@ from skeletal.model.stroke import Stroke
 from skeletal.recursive import evaluation
 from skeletal.render.page import framed
 from skeletal.render.svg import picture_to_svg
+from skeletal.suggest import did_you_mean
 
 FORMATS = (".svg", ".json", ".png", ".pdf")
 
@@ -156,11 +157,15 @@ def load_stroke(source, name: str | None = None, *, backbone=None,
             return library.load(source[len(library.PREFIX):], **overrides)
         except InputError as e:
             raise InputError(e.message, e.where or source) from None
-    if not isinstance(source, dict) and Path(source).suffix.lower() == ".svg":
+    if not isinstance(source, dict) and Path(source).suffix.lower() in (".svg", ".svgz"):
         return load_svg_definition(Path(source), overrides, str(source))
     if overrides:
         raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
                          next(iter(overrides)))
+    if not isinstance(source, dict) and not Path(source).exists():
+        hint = did_you_mean(Path(source).stem, library.names(), library.PREFIX)
+        if hint:
+            raise InputError(f"no such file{hint}", str(source))
     if isinstance(source, dict):
         data, base, where = source, None, None
     else:

@@ -127,3 +127,62 @@ def test_stroke_default_mode_and_bad_values():
         Application(stroke, "M 0 0 L 300 0", mode="tile", spacing=-1)
     with pytest.raises(InputError, match="mode"):
         Stroke.create([[0, 0], [30, 0]], band().shapes, mode="pattern")
+
+
+def test_copies_between_corner_tiles_stay_square_to_the_path():
+    main, corner = band(), band(16, fill="green")
+    pic = apply(Application(main, "M 0 0 L 200 0 L 200 150", width=10, mode="tile",
+                            corner_tile=corner))
+    for r, info in enumerate(pic.shapes):
+        if info.style.fill == "black":
+            poly = shapely.Polygon(pic.ring(r))
+            assert shapely.oriented_envelope(poly).area == pytest.approx(poly.area, rel=1e-9)
+
+
+def test_a_rigid_part_on_a_corner_sits_on_its_bisector():
+    from skeletal.model.stroke import Anchor
+
+    bar = PathShape((Subpath.polyline([[0, -1], [16, -1], [16, 1], [0, 1]], True),))
+    dot = PathShape((Subpath.polyline([[7, -6], [9, -6], [9, -4], [7, -4]], True),),
+                    anchor="c")
+    corner = Stroke.create([[0, 0], [16, 0]], [bar, dot], thickness=10,
+                           anchors=[Anchor("c", (8.0, 0.0), rigid=True)])
+    pic = apply(Application(band(), "M 0 0 L 200 0 L 200 150", width=10, mode="tile",
+                            corner_tile=corner))
+    square = next(pic.ring(r) for r in range(pic.ring_count) if len(pic.ring(r)) == 4
+                  and np.allclose(pairwise_sides(pic.ring(r)), 2.0))
+    # its centre, 5 across from the anchor-origin, lies on the corner's bisector
+    centre = square.mean(axis=0) - [200, 0]
+    assert abs(abs(centre[0]) - abs(centre[1])) < 1e-9
+    assert np.hypot(*centre) == pytest.approx(5, rel=1e-12)
+
+
+def pairwise_sides(ring):
+    return np.hypot(*(np.roll(ring, -1, axis=0) - ring).T)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.tuples(st.integers(-150, 150), st.integers(-150, 150)), min_size=4,
+                max_size=4, unique=True), st.sampled_from(["mitre", "bevel", "round"]))
+def test_seams_close_along_random_curves(ctrl, joint):
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = ctrl
+    d = f"M {x0} {y0} C {x1} {y1} {x2} {y2} {x3} {y3}"
+    stroke = band()
+    try:
+        tiled = apply(Application(stroke, d, width=10, mode="tile", joint=joint, tolerance=TOL))
+    except InputError:
+        return  # a degenerate (zero-length) curve
+    # neighbours share their seam: the end of one copy is the start of the next, vertex
+    # for vertex (no gap, no overlap)
+    for r in range(tiled.ring_count - 1):
+        a, b = tiled.ring(r), tiled.ring(r + 1)
+        near = np.hypot(*(a[:, None, :] - b[None, :, :]).transpose(2, 0, 1))
+        shared_a = np.flatnonzero(near.min(axis=1) < 1e-9)
+        assert len(shared_a) >= 2
+        seam_b = np.flatnonzero(near.min(axis=0) < 1e-9)
+        assert len(seam_b) == len(shared_a)
+    whole = apply(Application(stroke, d, width=10, joint=joint, tolerance=TOL))
+    single = shapely.Polygon(whole.ring(0))
+    if single.is_valid:  # a band that does not overlap itself: the copies cover it exactly
+        union = shapely.union_all([shapely.make_valid(p) for p in polygons(tiled)])
+        assert union.symmetric_difference(single).area < 2 * TOL * single.length

@@ -84,6 +84,9 @@ def nested_application(stroke: Stroke, shape: ApplicationShape, target: Stroke,
     at most ``tolerance`` (definition units of ``stroke``)."""
     params = dict(shape.params)
     tol = min(float(tolerance), float(params.pop("tolerance", tolerance)))
+    for key in ("start_tile", "end_tile", "corner_tile"):
+        if isinstance(params.get(key), str):
+            params[key] = target_stroke(stroke, ApplicationShape(params[key], shape.path))
     try:
         return Application(target, shape.path, tolerance=tol, **params)
     except TypeError as e:

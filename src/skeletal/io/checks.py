@@ -18,6 +18,7 @@ import numpy as np
 from skeletal.defaults import Choice
 from skeletal.errors import InputError
 from skeletal.model.colour import parse_colour
+from skeletal.suggest import did_you_mean
 
 
 class _Invalid:
@@ -170,7 +171,8 @@ def choice(value, pointer: str, options: Iterable[str] | type[Choice]) -> str:
         options = options.names()
     options = tuple(options)
     if value not in options:
-        raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}")
+        raise Problem(pointer, f"expected one of {quoted(options)}, got {describe(value)}"
+                               f"{did_you_mean(value, options)}")
     return value
 
 
@@ -205,7 +207,8 @@ def obj(problems: Problems, value, pointer: str, required: Iterable[str] = (),
     for key in value:
         if key not in allowed:
             problems.add(child(pointer, key),
-                         f"unknown key; expected one of {quoted(allowed)}")
+                         f"unknown key; expected one of {quoted(allowed)}"
+                         f"{did_you_mean(key, allowed)}")
     return True
 
 

@@ -4,8 +4,9 @@ Each ``NAME.svg`` in this folder is one stroke, used in documents as
 ``"library:NAME"`` and on the command line as ``skeletal apply library:NAME``.
 Its ``<desc>`` (else its ``<title>``) is the one-line description that
 ``skeletal strokes`` lists. A stroke's backbone runs from ``(0, 50)`` to
-``(400, 50)`` in its file; its thickness line sets what ``width`` means
-(usually the stroke's full width).
+``(400, 50)`` in its file (a tile-mode stroke, ``data-mode="tile"``, is one
+shorter tile); its thickness line sets what ``width`` means (usually the
+stroke's full width).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from importlib import resources
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
 from skeletal.model.stroke import Stroke
+from skeletal.suggest import did_you_mean
 
 SUFFIX = ".svg"
 #: How documents and the command line name a library stroke: ``library:NAME``.
@@ -40,7 +42,8 @@ def names() -> list[str]:
 def _check(name) -> str:
     if not isinstance(name, str) or name not in _names():
         known = ", ".join(_names())
-        raise InputError(f"unknown library stroke {name!r}; known: {known}")
+        raise InputError(f"unknown library stroke {name!r}; known: {known}"
+                         f"{did_you_mean(name, _names(), 'library:')}")
     return name
 
 
@@ -93,10 +96,14 @@ def resolve(name: str, pointer: str) -> Stroke:
     ``pointer``: the library resolver that documents are parsed with."""
     short = name[len(PREFIX):] if name.startswith(PREFIX) else name
     if short not in _names():
-        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}',
-                         pointer)
+        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}'
+                         f"{did_you_mean(short, _names(), PREFIX)}", pointer)
     try:
         return load(short)
     except InputError as e:
         raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
                          pointer) from None
+
+
+#: Resolvers may list the names they know (documents offer them for unknown names).
+resolve.names = names
