@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 import warnings
 
@@ -29,8 +30,20 @@ from skeletal.api import (
     save,
     work_budget,
 )
-from skeletal.defaults import JOINT, MITRE_LIMIT, SCALE, STYLE, TOLERANCE, Joint, StrokeStyle
+from skeletal.defaults import (
+    FLIP,
+    JOINT,
+    MITRE_LIMIT,
+    SCALE,
+    STYLE,
+    TOLERANCE,
+    BrushMode,
+    Flip,
+    Joint,
+    StrokeStyle,
+)
 from skeletal.errors import InputError, SkeletalError, error_line
+from skeletal.suggest import did_you_mean
 
 #: Margin around an ``apply`` result, as a fraction of its larger side.
 APPLY_MARGIN = 0.05
@@ -68,6 +81,9 @@ def _backbone(text: str) -> np.ndarray:
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):
+        m = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if m:
+            message += did_you_mean(m.group(1), re.findall(r"'([^']*)'", m.group(2)))
         raise _UsageError(message)
 
 
@@ -103,6 +119,7 @@ def _parser() -> argparse.ArgumentParser:
     app.add_argument("--joint", type=_joint, choices=Joint.names(), default=JOINT)
     app.add_argument("--mitre-limit", type=_number, default=MITRE_LIMIT,
                      help="longest mitre, in widths, before a joint is bevelled")
+    _brush_options(app)
     _output_options(app)
     app.set_defaults(run=_apply)
 
@@ -135,6 +152,31 @@ def _parser() -> argparse.ArgumentParser:
         _warning_options(command, argparse.SUPPRESS)
     parser.set_defaults(quiet=False, verbose=False)
     return parser
+
+
+def _brush_options(parser: argparse.ArgumentParser) -> None:
+    """Brush settings of ``apply`` (DESIGN §8)."""
+    parser.add_argument("--mode", choices=BrushMode.names(),
+                        help="stretch one copy along the path, or tile copies (default: the "
+                             "stroke's own)")
+    parser.add_argument("--spacing", type=_nonnegative, metavar="COPIES",
+                        help="tile mode: keep copies at their length with gaps of at least "
+                             "this many copy lengths (default: stretch copies to fit)")
+    for end in ("start", "end", "corner"):
+        parser.add_argument(f"--{end}-tile", metavar="STROKE",
+                            help=f"tile mode: the stroke drawn at the path's {end}"
+                                 f"{'s' if end == 'corner' else ''} (a file or library:NAME)")
+    parser.add_argument("--flip", choices=Flip.names(), default=FLIP,
+                        help="mirror the stroke along the path, across it, or both")
+    parser.add_argument("--tint", metavar="COLOUR",
+                        help="draw every colour as a tint of this CSS colour, by luminance")
+
+
+def _nonnegative(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number ≥ 0, got {text!r}")
+    return value
 
 
 def _warning_options(parser: argparse.ArgumentParser, default) -> None:
@@ -300,7 +342,16 @@ def _apply(args) -> None:
             raise
         raise InputError(e.message, "--" + e.where) from None
     params = {"width": args.width, "shear": args.shear, "style": args.style,
-              "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance}
+              "joint": args.joint, "mitre_limit": args.mitre_limit, "tolerance": args.tolerance,
+              "mode": args.mode, "spacing": args.spacing, "flip": args.flip, "tint": args.tint}
+    for key in ("start_tile", "end_tile", "corner_tile"):
+        name = getattr(args, key)
+        if name is not None:
+            try:
+                params[key] = load_stroke(name)
+            except InputError as e:
+                raise InputError(e.message, f"--{key.replace('_', '-')} {e.where or name}") \
+                    from None
     try:
         app = Application(stroke, args.path, **params)
     except InputError as e:

@@ -115,9 +115,29 @@ class RecursionMode(Choice):
     EXPAND = "expand"
 
 
+class BrushMode(Choice):
+    """``stretch``: one copy of the flesh spans the path (the paper); ``tile``: copies at
+    the stroke's own aspect laid end to end, like a pattern brush (DESIGN §8)."""
+
+    STRETCH = "stretch"
+    TILE = "tile"
+
+
+class Flip(Choice):
+    """Mirror images of an application in its straight frame (DESIGN §8): ``along`` the
+    path, ``across`` it, or ``both`` (a half turn: the reversed path)."""
+
+    NONE = "none"
+    ALONG = "along"
+    ACROSS = "across"
+    BOTH = "both"
+
+
 JOINT = Joint.MITRE
 CAP = Cap.BUTT
 STYLE = StrokeStyle.SAUSAGE
 METHOD = Method.SKELETAL
 FILL_RULE = FillRule.NONZERO
 STROKE_MODE = StrokeMode.OUTLINE
+MODE = BrushMode.STRETCH
+FLIP = Flip.NONE

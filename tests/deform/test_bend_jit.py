@@ -51,7 +51,7 @@ def test_non_finite_input_is_refused_before_the_call(bad):
 def test_huge_arc_lengths_stay_in_bounds():
     """The loop clamps its bucket index before converting it: a point at 2⁶⁴ (which made
     the float-to-int conversion wrap to a negative index) lands on the last segment."""
-    from skeletal.deform.bend_jit import _kernel
+    from skeletal.deform.bend_jit import _serial as _kernel
 
     path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
     bp = prepare(path, None, "bevel", 4.0)
@@ -61,3 +61,16 @@ def test_huge_arc_lengths_stay_in_bounds():
     _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
             bp.limit_pos, bp.limit_neg, bp.buckets, out)
     np.testing.assert_allclose(out, bend(bp, X, Y), rtol=1e-12)
+@pytest.mark.parametrize("joint", ["mitre", "round"])
+def test_parallel_is_the_serial_kernel(joint):
+    rng = np.random.default_rng(6)
+    heading = np.cumsum(rng.uniform(-2.0, 2.0, 40))
+    path = np.vstack([[0, 0], np.cumsum(5 * np.column_stack([np.cos(heading),
+                                                             np.sin(heading)]), axis=0)])
+    bp = prepare(path, None, joint, 4.0)
+    X = rng.uniform(-5, bp.length + 5, 30_000)
+    Y = rng.uniform(-6, 6, 30_000)
+    serial = bend_jit(bp, X, Y, parallel=False)
+    parallel = bend_jit(bp, X, Y, parallel=True)
+    assert serial.tobytes() == parallel.tobytes()
+    np.testing.assert_allclose(parallel, bend(bp, X, Y), rtol=0, atol=1e-9)

@@ -63,3 +63,16 @@ def test_bad_tint():
         Application(stroke, "M 0 0 L 10 0", tint="bleu")
     with pytest.raises(InputError, match="tint"):
         Application(stroke, "M 0 0 L 10 0", tint=3)
+
+
+def test_gradient_stops_are_tinted():
+    from skeletal.model.paint import Gradient
+    from skeletal.model.tint import tint_paint
+
+    g = Gradient("linear", (0, 0, 1, 0), ((0.0, 1.0, 0.0, 0.0, 1.0), (1.0, 1.0, 1.0, 1.0, 0.5)))
+    out = tint_paint(g, "#336699")
+    r, gg, b = (int("336699"[i:i + 2], 16) / 255 for i in (0, 2, 4))
+    y = 0.2126
+    assert out.stops[0][1:] == pytest.approx((r + (1 - r) * y, gg + (1 - gg) * y,
+                                              b + (1 - b) * y, 1.0))
+    assert out.stops[1][1:] == pytest.approx((1.0, 1.0, 1.0, 0.5))

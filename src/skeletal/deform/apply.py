@@ -34,7 +34,7 @@ from skeletal.deform.mapping import (
 from skeletal.deform.paint import bend_paints, relayered
 from skeletal.deform.refine import refine
 from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
-from skeletal.deform.tile import Piece, layout
+from skeletal.deform.tile import Piece, layout, split_at
 from skeletal.errors import RecursionLimitError
 from skeletal.limits import charge, check_magnitude
 from skeletal.model.application import Application
@@ -61,11 +61,16 @@ class _Straight:
     """
 
     def __init__(self, app: Application, bp: BendPath, evaluation: Evaluation):
+        self.pieces = pieces(app, bp)
+        if app.brush_mode == "tile" and app.corner_tile is not None:
+            ends = [x for p in self.pieces if p.stroke is app.corner_tile
+                    for x in (p.offset, p.offset + p.length)]
+            bp = split_at(bp, ends, app.joint, app.mitre_limit)
         self.app, self.bp, self.evaluation = app, bp, evaluation
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
-        self.pieces = pieces(app, bp)
+        self._memo: dict = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
     def sheared(self, rows: np.ndarray):
@@ -77,14 +82,40 @@ class _Straight:
         out = self.kernel(self.bp, Xs, Ys)
         return out + rows[:, 3:5] if rows.shape[1] >= 5 else out
 
+    def rigid_angle(self, X: np.ndarray) -> np.ndarray:
+        """The normal's page angle (radians) that a rigid part at ``X`` turns by: ``θ(X)``,
+        but at a corner (within ``1e-9`` of its arc length, relative) the bisector's,
+        so that a part anchored on a corner sits square to it."""
+        angle = self.theta(X)
+        bp = self.bp
+        k = np.clip(np.searchsorted(bp.S, X), 0, len(bp.S) - 1)
+        k = np.where((k > 0) & (np.abs(bp.S[k - 1] - X) < np.abs(bp.S[k] - X)), k - 1, k)
+        at = bp.corner[k] & (np.abs(bp.S[k] - X) <= 1e-9 * max(bp.length, 1.0))
+        if at.any():
+            B = bp.B[k[at]]
+            angle = angle.copy()
+            angle[at] = np.arctan2(B[:, 1], B[:, 0])
+        return angle
+
     def frame(self, k: int, xy: np.ndarray, ids: np.ndarray) -> np.ndarray:
         """Rows ``(n, 3)`` of definition points ``xy`` with anchors ``ids`` in piece ``k``,
-        flipped as the application says."""
+        flipped as the application says.
+
+        Without a width profile a piece's rows depend on its offset only by a shift,
+        so copies of one stroke and length share them (memoised per points array)."""
         piece = self.pieces[k]
-        px, py = piece.stroke.local(xy)
-        X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
-                                 piece.offset, self.bp.length)
-        X, Y = flipped(self.app, self.bp.length, X, Y)
+        shared = self.app.width_profile is None
+        key = (id(piece.stroke), piece.length, id(xy), id(ids))
+        hit = self._memo.get(key) if shared else None
+        if hit is not None and hit[0] is xy and hit[1] is ids:
+            X, Y, g = hit[2]
+        else:
+            px, py = piece.stroke.local(xy)
+            X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
+                                     0.0 if shared else piece.offset, self.bp.length)
+            if shared:
+                self._memo[key] = (xy, ids, (X, Y, g))
+        X, Y = flipped(self.app, self.bp.length, X + piece.offset if shared else X, Y)
         return np.stack([X, Y, g], axis=1)
 
     def rows(self, k: int, xy: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -98,7 +129,7 @@ class _Straight:
             u, v = stroke.axes
             oxy = stroke.backbone[0] + ox[:, None] * u + oy[:, None] * v
             origins = self.frame(k, oxy, ids)
-        D = rigid_correction(rigid, base, origins, self.page, self.theta)
+        D = rigid_correction(rigid, base, origins, self.page, self.rigid_angle)
         return np.concatenate([base, D], axis=1), rigid
 
     def flesh(self) -> tuple[Picture, np.ndarray, np.ndarray, list[int]]:
@@ -134,18 +165,15 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     ``evaluation`` a fresh one is used (it has no recursion renderer:
     :func:`skeletal.api.apply` supplies one).
     """
-    bp = bend_path(app)
-    frame = _Straight(app, bp, evaluation_or_new(evaluation))
+    frame = _Straight(app, bend_path(app), evaluation_or_new(evaluation))
+    bp = frame.bp
     flesh, rows, rigid, owner = frame.flesh()
     if flesh.shape_count == 0:
         return flesh
     kinds = np.array([s.kind for s in flesh.shapes])
     ring_refine = np.zeros(0, bool)
     if flesh.ring_count:
-        vring = flesh.vertex_ring()
-        all_rigid = np.ones(flesh.ring_count, bool)
-        np.logical_and.at(all_rigid, vring, rigid)
-        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~all_rigid
+        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~_one_rigid_part(flesh, rigid)
     tolerance = (1 - PATH_SHARE) * app.tolerance
 
     def split_x(r):
@@ -166,6 +194,17 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness), owner)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
+
+
+def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
+    """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
+    vring = flesh.vertex_ring()
+    ids = np.where(rigid, flesh.anchors, -1).astype(np.int64)
+    lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
+    hi = np.full(flesh.ring_count, -1)
+    np.minimum.at(lo, vring, ids)
+    np.maximum.at(hi, vring, ids)
+    return (lo == hi) & (hi >= 0)
 
 
 def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:
@@ -240,12 +279,14 @@ def condensation_picture(stroke: Stroke, tolerance: float,
             if target is stroke:
                 continue
             if run:
-                parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+                parts.append(shapes_picture(run, tolerance, stroke.anchor_index,
+                                              stroke.nearest_anchors))
                 run = []
             nested = nested_application(stroke, shape, target, tolerance)
             parts.append(apply(nested, evaluation))  # its vertices carry no anchors (-1)
         if run:
-            parts.append(shapes_picture(run, tolerance, stroke.anchor_index))
+            parts.append(shapes_picture(run, tolerance, stroke.anchor_index,
+                                              stroke.nearest_anchors))
         return Picture.concat(parts)
 
     return evaluation.cache.get("condensation", (stroke, float(tolerance)), make)

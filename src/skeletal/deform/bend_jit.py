@@ -1,6 +1,7 @@
 """Optional compiled bend kernel (numba): the same mapping as :func:`bend.bend`, one
-loop per point. Used for large point sets when numba is installed
-(``pip install skeletal[fast]``); results agree with the numpy kernel to 1e-9.
+loop per point, spread over the cores (``numba.prange``) for large inputs. Used for
+large point sets when numba is installed (``pip install skeletal[fast]``); results
+agree with the numpy kernel to 1e-9 (serial and parallel give identical doubles).
 
 The compiled loop indexes arrays without bounds checks, so :func:`bend_jit`
 checks its preconditions before the call (finite inputs of equal length,
@@ -12,6 +13,8 @@ integer; division follows IEEE rules (``error_model="numpy"``), never raising.
 from __future__ import annotations
 
 import math
+import threading
+import types
 
 import numba
 import numpy as np
@@ -19,14 +22,16 @@ import numpy as np
 from skeletal.deform.bend import BEVEL, ROUND, BendPath
 from skeletal.errors import GeometryError
 
+#: Point count from which the points are bent on all of numba's threads.
+PARALLEL_MIN_POINTS = 100_000
 
-@numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
-def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-            out):  # pragma: no cover
+
+def _bend_points(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
+                 out):  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
-    for i in range(X.shape[0]):
+    for i in numba.prange(X.shape[0]):  # a plain range where not compiled in parallel
         x = X[i]
         y = Y[i]
         # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
@@ -95,20 +100,44 @@ def _kernel(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table
         out[i, 1] = qy
 
 
-def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """Compiled equivalent of :func:`skeletal.deform.bend.bend`; :class:`GeometryError`
-    if the kernel's preconditions do not hold (see the module docstring)."""
+def _named(fn, name: str):
+    """A copy of ``fn`` under another name (numba's cache files are named after it)."""
+    copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__, fn.__closure__)
+    copy.__qualname__ = name
+    return copy
+
+
+_serial = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")(_bend_points)
+_parallel = numba.njit(cache=True, fastmath=False, nogil=True, parallel=True,
+                       error_model="numpy")(
+    _named(_bend_points, "_bend_points_parallel"))
+
+
+def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray, *,
+             parallel: bool | None = None) -> np.ndarray:
+    """Compiled equivalent of :func:`skeletal.deform.bend.bend`.
+
+    ``parallel`` spreads the points over numba's threads (``numba.prange``);
+    by default it does so from ``PARALLEL_MIN_POINTS`` points on, and only on
+    the main thread (numba's default thread pool must not be entered from
+    several threads at once).
+    """
     X = np.ascontiguousarray(X, dtype=np.float64).reshape(-1)
     Y = np.ascontiguousarray(Y, dtype=np.float64).reshape(-1)
     check_preconditions(bp, X, Y)
     out = np.empty((len(X), 2))
-    _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
+    if parallel is None:
+        parallel = (len(X) >= PARALLEL_MIN_POINTS
+                    and threading.current_thread() is threading.main_thread())
+    kernel = _parallel if parallel else _serial
+    kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
             bp.limit_pos, bp.limit_neg, bp.buckets, out)
     return out
 
 
 def check_preconditions(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> None:
-    """What the compiled loop assumes, checked (one pass over the inputs)."""
+    """What the compiled loop assumes (it indexes without bounds checks), checked in one
+    pass over the inputs; :class:`GeometryError` if it does not hold."""
     M = len(bp.L)
     if len(X) != len(Y):
         raise GeometryError(f"expected as many X as Y values, got {len(X)} and {len(Y)}",

@@ -7,13 +7,14 @@ renderers compose :func:`point_map` and :func:`affine_matrix`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
 from skeletal.defaults import Method
 from skeletal.deform.bend import BendPath, naive, prepare
-from skeletal.deform.frame import Sections, anchored_frame, sections, width_shear
+from skeletal.deform.frame import Sections, anchored_frame, flipped, sections, width_shear
 from skeletal.deform.kernel import bend_many
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
@@ -76,10 +77,17 @@ def normal_angle(bp: BendPath):
 
 def definition_tolerance(app: Application, stroke: Stroke, sec: Sections) -> float:
     """Definition-unit tolerance of ``stroke`` (the application's or one of its tiles)
-    so that its flattened flesh stays within the page tolerance."""
+    so that its flattened flesh stays within the page tolerance.
+
+    The value is rounded down to a power of ``2^(1/4)`` (at most 19 % finer than
+    needed), so that re-applying a stroke along a changed path, which changes
+    the stretch a little, finds its flattened flesh in the evaluation's cache
+    (the editor's drag-to-redraw pays only for bending and output).
+    """
     K = abs(app.nominal_width / stroke.thickness)
     scale = max(K * width_peak(app), float(sec.scale_x.max()), 1e-9)
-    return (1.0 - PATH_SHARE) * app.tolerance / scale
+    exact = (1.0 - PATH_SHARE) * app.tolerance / scale
+    return float(2.0 ** (math.floor(4.0 * math.log2(exact)) / 4.0))
 
 
 def affine_matrix(app: Application) -> np.ndarray | None:
@@ -91,7 +99,7 @@ def affine_matrix(app: Application) -> np.ndarray | None:
     """
     sp = app.path
     if (sp.segment_count != 1 or sp.kinds[0] != LINE or app.width_profile is not None
-            or app.shear_profile is not None or app.reference_points):
+            or app.shear_profile is not None or app.reference_points or app.flip != "none"):
         return None
     stroke = app.stroke
     p0, p1 = sp.start, sp.ctrl[0, 2]
@@ -112,7 +120,8 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
     """A function taking points ``(n, 2)`` in ``app.stroke``'s definition coordinates to
     the application's coordinates: the frame, width, shear and bend of
     :func:`~skeletal.deform.apply.apply` without refinement (points are plain,
-    not anchored). Exactly affine applications use their matrix."""
+    not anchored; a flip is applied, tile mode is not: it is one map). Exactly
+    affine applications use their matrix."""
     m = affine_matrix(app)
     if m is not None:
         lin, off = m[:, :2].copy(), m[:, 2].copy()
@@ -127,6 +136,7 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
         q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
         px, py = stroke.local(q)
         X, Y, g = anchored_frame(stroke, app, sec, px, py, np.full(len(q), -1, np.int32))
+        X, Y = flipped(app, bp.length, X, Y)
         Xs, Ys = width_shear(app, sec, theta, X, Y, g)
         return kernel(bp, Xs, Ys)
 

@@ -9,7 +9,7 @@ and applications are checked in :mod:`skeletal.io.items`.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +23,7 @@ from skeletal.io.checks import (
     INVALID,
     Problem,
     Problems,
+    boolean,
     child,
     choice,
     colour,
@@ -37,15 +38,14 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.items import LIBRARY_PREFIX, ApplicationSpec, ItemContext, parse_items, topology
-from skeletal.io.svg_import import load_svg_stroke
 from skeletal.model.application import Application
 from skeletal.model.attachment import Attachment
-from skeletal.model.shapes import ApplicationShape
-from skeletal.model.stroke import Anchor, Stroke
+from skeletal.model.shapes import NEAREST, ApplicationShape
+from skeletal.model.stroke import STROKE_MODES, Anchor, Stroke
 from skeletal.model.timeline import Timeline
 
 FORMAT_VERSION = 1
-DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion")
+DEFINITION_KEYS = ("backbone", "thickness", "flesh", "anchors", "keyframes", "recursion", "mode")
 #: Optional top-level texts of a document, kept on :class:`Document`.
 TEXT_KEYS = ("title", "caption")
 
@@ -96,6 +96,13 @@ def no_library(name: str, pointer: str) -> Stroke:
     raise InputError(f'unknown library stroke "{name}" (no stroke library given)', pointer)
 
 
+def library_names(resolve: Resolver) -> tuple[str, ...]:
+    """The ``library:NAME`` strokes that ``resolve`` knows (offered when a stroke name is
+    unknown): a resolver may list its names as a ``names()`` attribute."""
+    names = getattr(resolve, "names", None)
+    return tuple(LIBRARY_PREFIX + n for n in names()) if callable(names) else ()
+
+
 def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     """A stroke drawn as SVG (DESIGN §3.2); ``overrides`` may hold ``backbone``
     (``(2, 2)`` array) and ``thickness``, in the file's user units.
@@ -104,11 +111,16 @@ def load_svg_definition(path: Path, overrides: dict, pointer: str) -> Stroke:
     ``pointer`` is the file's name) and the element at fault.
     """
     try:
-        return load_svg_stroke(path, backbone=overrides.get("backbone"),
-                               thickness=overrides.get("thickness"))
+        from skeletal.io.svg_import import load_svg_stroke  # svgelements: SVG files only
+
+        stroke = load_svg_stroke(path, backbone=overrides.get("backbone"),
+                                 thickness=overrides.get("thickness"))
     except InputError as e:
         message = e.message if e.where in (None, pointer) else f"{e.where}: {e.message}"
         raise InputError(message, pointer) from None
+    if "mode" in overrides:
+        stroke = replace(stroke, mode=overrides["mode"])
+    return stroke
 
 
 # -- the document -------------------------------------------------------------
@@ -193,7 +205,7 @@ def page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path |
     problems are collected in ``p`` (``names`` are the stroke names that may be
     applied, built or not). Also returns the indices of applications that give
     their own ``tolerance``."""
-    ctx = ItemContext(p, base, None, names)
+    ctx = ItemContext(p, base, None, names, library_names(resolve))
     items, fixed, specs = [], set(), {}
     for item in parse_items(ctx, value, pointer):
         if isinstance(item, ApplicationSpec):
@@ -204,11 +216,13 @@ def page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path |
         stroke = strokes.get(item.stroke)
         if stroke is None and item.stroke.startswith(LIBRARY_PREFIX):
             stroke = _library(p, resolve, item.stroke, child(item.pointer, "stroke"))
-        if stroke is None:
+        tiles = {k: _named_stroke(p, resolve, strokes, n, child(item.pointer, k))
+                 for k, n in item.tiles.items()}
+        if stroke is None or None in tiles.values():
             items.append(INVALID)  # its definition's problems are already reported
             continue
         try:
-            items.append(Application(stroke, item.path, **item.params))
+            items.append(Application(stroke, item.path, **{**item.params, **tiles}))
         except InputError as e:
             p.add(item.pointer, e.message if e.where is None else f"{e.where}: {e.message}")
             continue
@@ -265,6 +279,14 @@ def _link(p: Problems, spec: ApplicationSpec, ids: dict, items: list) -> Attachm
 
 
 
+def _named_stroke(p: Problems, resolve: Resolver, strokes: dict, name: str,
+                  pointer: str) -> Stroke | None:
+    stroke = strokes.get(name)
+    if stroke is None and name.startswith(LIBRARY_PREFIX):
+        stroke = _library(p, resolve, name, pointer)
+    return stroke
+
+
 def _library(p: Problems, resolve: Resolver, name: str, pointer: str) -> Stroke | None:
     try:
         return resolve(name, pointer)
@@ -287,6 +309,7 @@ class _Definition:
     anchors: tuple[Anchor, ...] = ()
     keyframes: tuple = ()
     recursion: dict | None = None
+    mode: str | None = None
     refs: list[tuple[str, str]] = field(default_factory=list)  # (stroke name, pointer)
     svg: Path | None = None
 
@@ -304,7 +327,8 @@ def build_strokes(p: Problems, defs: dict, pointer_of, base: Path | None,
             p.add(pointer, f'expected a stroke name that is not empty and does not start with '
                            f'"{LIBRARY_PREFIX}", got {describe(name)}')
         before = len(p)
-        definition = parse_definition_parts(p, value, pointer, names, base)
+        definition = parse_definition_parts(p, value, pointer, names, base,
+                                            library_names(resolve))
         if len(p) == before:
             parsed[name] = definition
     before = len(p)
@@ -349,11 +373,11 @@ def _dependency_order(defs: dict[str, _Definition]) -> list[str]:
 def _create(p: Problems, name: str, d: _Definition, scope: dict) -> Stroke | None:
     try:
         if d.svg is not None:
-            overrides = {k: v for k, v in (("backbone", d.backbone), ("thickness", d.thickness))
-                         if v is not None}
+            overrides = {k: v for k, v in (("backbone", d.backbone), ("thickness", d.thickness),
+                                           ("mode", d.mode)) if v is not None}
             return load_svg_definition(d.svg, overrides, d.pointer)
         return Stroke.create(d.backbone, d.flesh, d.thickness, d.anchors, d.keyframes,
-                             d.recursion, name=name, scope=scope)
+                             d.recursion, name=name, scope=scope, mode=d.mode or "stretch")
     except InputError as e:
         if e.where in DEFINITION_KEYS:
             p.add(child(d.pointer, e.where), e.message)
@@ -365,16 +389,17 @@ def _create(p: Problems, name: str, d: _Definition, scope: dict) -> Stroke | Non
 
 
 def parse_definition_parts(p: Problems, value, pointer: str, names: frozenset,
-                           base: Path | None) -> _Definition:
+                           base: Path | None, library: tuple[str, ...] = ()) -> _Definition:
     d = _Definition(pointer)
     if isinstance(value, dict) and "svg" in value:
         return _svg_definition(p, value, d, base)
     if not obj(p, value, pointer, ("backbone", "flesh"),
-               ("thickness", "anchors", "keyframes", "recursion"), "a stroke definition object"):
+               ("thickness", "anchors", "keyframes", "recursion", "mode"),
+               "a stroke definition object"):
         return d
     _backbone_thickness(p, value, d)
     d.anchors = parse_anchors(p, value.get("anchors", {}), child(pointer, "anchors"), d.backbone)
-    ctx = ItemContext(p, base, frozenset(a.name for a in d.anchors), names)
+    ctx = ItemContext(p, base, frozenset(a.name for a in d.anchors), names, library)
     if "flesh" in value:
         d.flesh = _flesh(ctx, value["flesh"], child(pointer, "flesh"), d.refs)
     if "keyframes" in value:
@@ -392,10 +417,13 @@ def _backbone_thickness(p: Problems, value: dict, d: _Definition) -> None:
     if "thickness" in value:
         t = p.check(positive, value["thickness"], child(d.pointer, "thickness"))
         d.thickness = None if t is INVALID else t
+    if "mode" in value:
+        mode = p.check(choice, value["mode"], child(d.pointer, "mode"), STROKE_MODES)
+        d.mode = None if mode is INVALID else mode
 
 
 def _svg_definition(p: Problems, value: dict, d: _Definition, base: Path | None) -> _Definition:
-    obj(p, value, d.pointer, ("svg",), ("backbone", "thickness"))
+    obj(p, value, d.pointer, ("svg",), ("backbone", "thickness", "mode"))
     name = value["svg"]
     if not isinstance(name, str) or not name:
         p.add(child(d.pointer, "svg"), f"expected an SVG file name, got {describe(name)}")
@@ -421,6 +449,7 @@ def _flesh(ctx: ItemContext, value, pointer: str, refs: list) -> tuple:
     for item in parse_items(ctx, value, pointer, non_empty=True):
         if isinstance(item, ApplicationSpec):
             refs.append((item.stroke, child(item.pointer, "stroke")))
+            refs.extend((n, child(item.pointer, k)) for k, n in item.tiles.items())
             item = ApplicationShape(item.stroke, item.path, item.params)
         out.append(item)
     return tuple(out)
@@ -438,15 +467,20 @@ def parse_anchors(p: Problems, value, pointer: str, bb: np.ndarray | None) -> tu
     anchors = []
     for name, spec in value.items():
         where = child(pointer, name)
-        at, parent = (0.0, 0.0), None
-        if obj(p, spec, where, ("at",), ("parent",), "an anchor object {\"at\": …}"):
+        at, parent, rigid = (0.0, 0.0), None, False
+        if name == NEAREST:
+            p.add(where, f'expected an anchor ID other than "{NEAREST}" (an item\'s "anchor": '
+                         f'"{NEAREST}" follows the nearest anchor)')
+        if obj(p, spec, where, ("at",), ("parent", "rigid"), "an anchor object {\"at\": …}"):
+            if "rigid" in spec:
+                rigid = p.check(boolean, spec["rigid"], child(where, "rigid")) is True
             if "at" in spec:
                 resolved = p.check(anchor_at, spec["at"], child(where, "at"), bb)
                 at = (0.0, 0.0) if resolved is INVALID else resolved
             if "parent" in spec:
                 parent = p.check(_parent, spec["parent"], child(where, "parent"), names)
                 parent = None if parent is INVALID else parent
-        anchors.append(Anchor(name, at, parent))
+        anchors.append(Anchor(name, at, parent, rigid=rigid))
     _anchor_cycles(p, anchors, pointer)
     return tuple(anchors)
 

@@ -8,7 +8,6 @@ import urllib.parse
 from pathlib import Path
 
 import numpy as np
-import skia
 
 from skeletal.errors import InputError
 from skeletal.io.checks import Problem
@@ -40,6 +39,8 @@ def load_image(href: str, base_dir: Path | None, pointer: str) -> np.ndarray:
         except InputError as e:
             raise Problem(pointer, f'"{path}": {e.message}') from None
         name = f'"{path}"'
+    import skia  # on first use: most documents have no images, and skia takes long to load
+
     encoded = skia.Data.MakeWithCopy(data)  # must outlive the codec, which reads it lazily
     try:
         codec = skia.Codec.MakeFromData(encoded) if data else None

@@ -4,8 +4,9 @@ Each ``NAME.svg`` in this folder is one stroke, used in documents as
 ``"library:NAME"`` and on the command line as ``skeletal apply library:NAME``.
 Its ``<desc>`` (else its ``<title>``) is the one-line description that
 ``skeletal strokes`` lists. A stroke's backbone runs from ``(0, 50)`` to
-``(400, 50)`` in its file; its thickness line sets what ``width`` means
-(usually the stroke's full width).
+``(400, 50)`` in its file (a tile-mode stroke, ``data-mode="tile"``, is one
+shorter tile); its thickness line sets what ``width`` means (usually the
+stroke's full width).
 """
 
 from __future__ import annotations
@@ -15,9 +16,8 @@ from importlib import resources
 
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
-from skeletal.io.svg_import import parse_svg_stroke
-from skeletal.io.svg_xml import svg_metadata
 from skeletal.model.stroke import Stroke
+from skeletal.suggest import did_you_mean
 
 SUFFIX = ".svg"
 #: How documents and the command line name a library stroke: ``library:NAME``.
@@ -42,7 +42,8 @@ def names() -> list[str]:
 def _check(name) -> str:
     if not isinstance(name, str) or name not in _names():
         known = ", ".join(_names())
-        raise InputError(f"unknown library stroke {name!r}; known: {known}")
+        raise InputError(f"unknown library stroke {name!r}; known: {known}"
+                         f"{did_you_mean(name, _names(), 'library:')}")
     return name
 
 
@@ -56,6 +57,8 @@ def _where(name: str) -> str:
 
 @cache
 def _load(name: str) -> Stroke:
+    from skeletal.io.svg_import import parse_svg_stroke  # svgelements: loaded on use
+
     return parse_svg_stroke(_data(name), _where(name), name=name)
 
 
@@ -64,6 +67,8 @@ def load(name: str, *, backbone=None, thickness: float | None = None) -> Stroke:
     (in its file's units). Raises ``InputError`` for an unknown name."""
     if backbone is None and thickness is None:
         return _load(_check(name))
+    from skeletal.io.svg_import import parse_svg_stroke
+
     return parse_svg_stroke(_data(name), _where(name), backbone=backbone, thickness=thickness,
                             name=name)
 
@@ -76,6 +81,8 @@ def describe(name: str) -> str:
 
 @cache
 def _metadata(name: str) -> tuple[str, str]:
+    from skeletal.io.svg_xml import svg_metadata
+
     return svg_metadata(_data(name), _where(name))
 
 
@@ -89,10 +96,14 @@ def resolve(name: str, pointer: str) -> Stroke:
     ``pointer``: the library resolver that documents are parsed with."""
     short = name[len(PREFIX):] if name.startswith(PREFIX) else name
     if short not in _names():
-        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}',
-                         pointer)
+        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}'
+                         f"{did_you_mean(short, _names(), PREFIX)}", pointer)
     try:
         return load(short)
     except InputError as e:
         raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
                          pointer) from None
+
+
+#: Resolvers may list the names they know (documents offer them for unknown names).
+resolve.names = names

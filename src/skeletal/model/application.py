@@ -8,11 +8,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from skeletal.defaults import (
+    FLIP,
     JOINT,
     METHOD,
     MITRE_LIMIT,
     STYLE,
     TOLERANCE,
+    BrushMode,
+    Flip,
     Joint,
     Method,
     StrokeStyle,
@@ -23,19 +26,15 @@ from skeletal.geometry.path_input import to_subpath
 from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE, check_magnitude
 from skeletal.model.colour import parse_colour
 from skeletal.model.profile import Profile
-from skeletal.model.stroke import STROKE_MODES, Stroke
-from skeletal.suggest import did_you_mean
+from skeletal.model.stroke import Stroke
 
 STYLES = StrokeStyle.names()
 JOINTS = Joint.names()
 METHODS = Method.names()
 #: Largest fixed number of pieces per flesh edge.
 MAX_SUBDIVISION = 4096
-#: ``stretch``: one copy of the flesh spans the path (the paper); ``tile``: copies at the
-#: stroke's own aspect laid end to end (DESIGN §8).
-MODES = STROKE_MODES
-#: Mirror images of the application in its straight frame: along the path, across it, both.
-FLIPS = ("none", "along", "across", "both")
+MODES = BrushMode.names()
+FLIPS = Flip.names()
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,7 +74,7 @@ class Application:
     start_tile: Stroke | None = None
     end_tile: Stroke | None = None
     corner_tile: Stroke | None = None
-    flip: str = "none"
+    flip: str = FLIP
     tint: str | None = None
     subdivision: int | None = None
 
@@ -132,11 +131,9 @@ class Application:
 
 
 def _check_brush(app: Application) -> None:
-    for name, options in (("mode", MODES), ("flip", FLIPS)):
-        value = getattr(app, name)
-        if value is not None and value not in options:
-            raise InputError(f"{name} must be one of {', '.join(options)}, got {value!r}"
-                             f"{did_you_mean(value, options)}", name)
+    if app.mode is not None:
+        object.__setattr__(app, "mode", BrushMode.of(app.mode, "mode"))
+    object.__setattr__(app, "flip", Flip.of(app.flip, "flip"))
     if app.spacing is not None:
         sp = app.spacing
         if not isinstance(sp, int | float) or isinstance(sp, bool) or not math.isfinite(sp) \

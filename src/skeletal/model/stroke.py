@@ -8,12 +8,14 @@ from types import MappingProxyType
 
 import numpy as np
 
+from skeletal.defaults import MODE, BrushMode
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.path_input import to_subpath
 from skeletal.limits import MAX_MAGNITUDE, MIN_SIZE, check_magnitude
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
 from skeletal.model.shapes import (
+    NEAREST,
     ApplicationShape,
     ImageShape,
     PathShape,
@@ -21,10 +23,9 @@ from skeletal.model.shapes import (
     Shape,
     shape_numbers,
 )
-from skeletal.suggest import did_you_mean
 
 #: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
-STROKE_MODES = ("stretch", "tile")
+STROKE_MODES = BrushMode.names()
 
 #: Flesh curves are flattened to this fraction of the backbone length when the
 #: default thickness is measured.
@@ -66,7 +67,7 @@ class Stroke:
     keyframes: tuple = ()
     recursion: dict | None = None
     name: str = ""
-    mode: str = "stretch"
+    mode: str = MODE
     scope: dict = field(default_factory=dict, repr=False, compare=False)
     _anchor_index: Mapping[str, int] = field(init=False, repr=False, compare=False)
 
@@ -77,7 +78,7 @@ class Stroke:
     @staticmethod
     def create(backbone, shapes, thickness: float | None = None, anchors=(), keyframes=(),
                recursion=None, name: str = "", scope: dict | None = None,
-               mode: str = "stretch") -> Stroke:
+               mode: str = MODE) -> Stroke:
         """Check and build a definition.
 
         ``scope`` maps stroke names to strokes for applications inside the
@@ -107,9 +108,7 @@ class Stroke:
         for a in anchors:
             if a.parent is not None and not 0 <= a.parent < len(anchors):
                 raise InputError(f"anchor {a.name!r} has no parent number {a.parent}", "anchors")
-        if mode not in STROKE_MODES:
-            raise InputError(f"mode must be one of {', '.join(STROKE_MODES)}, got {mode!r}"
-                             f"{did_you_mean(mode, STROKE_MODES)}", "mode")
+        mode = BrushMode.of(mode, "mode")
         stroke = Stroke(bb, 1.0, shapes, anchors, tuple(keyframes), recursion, name, mode,
                         {} if scope is None else scope)
         if thickness is None:
@@ -134,7 +133,7 @@ class Stroke:
         for i, shape in enumerate(stroke.shapes):
             names = getattr(shape, "anchor", None)
             for n in (names,) if isinstance(names, str) else (names or ()):
-                if n is not None and n not in known:
+                if n is not None and n not in known and n != NEAREST:
                     raise InputError(f"unknown anchor {n!r}", f"flesh/{i}/anchor")
         return stroke
 
@@ -169,6 +168,16 @@ class Stroke:
             raise InputError(f"unknown anchor {name!r}", "anchor")
         return index
 
+    def nearest_anchors(self, coords: np.ndarray) -> np.ndarray:
+        """Index of the anchor whose origin is nearest along the backbone to each of
+        ``coords`` ``(n, 2)`` (placed anchors only; -1 where the stroke has none)."""
+        placed = [i for i, a in enumerate(self.anchors) if not a.relative]
+        if not placed:
+            return np.full(len(coords), -1, np.int32)
+        ax, _ = self.local(np.array([self.anchors[i].at for i in placed], np.float64))
+        px, _ = self.local(coords)
+        return np.asarray(placed, np.int32)[np.argmin(np.abs(px[:, None] - ax[None, :]), axis=1)]
+
     def anchor_tree(self) -> tuple[np.ndarray, np.ndarray]:
         """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
         n = len(self.anchors)
@@ -199,7 +208,8 @@ class Stroke:
         Nothing is memoised here: an evaluation's cache holds results
         (:mod:`skeletal.deform.evaluation`).
         """
-        return shapes_picture(self.shapes, float(tolerance), self.anchor_index)
+        return shapes_picture(self.shapes, float(tolerance), self.anchor_index,
+                              self.nearest_anchors)
 
 
 def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:
