@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from skeletal.limits import charge
+
 
 def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
     """Rings ``(k, 2)`` (first point not repeated) covering the nonzero union of ``rings``.
@@ -27,6 +29,9 @@ def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
     import pathops  # imported on first use: outlines are the only boolean operation
 
     every = np.concatenate(rings)
+    # boolean operations hold several copies per point and are not linear in time
+    charge(8 * len(every), "points", "tolerance", "merging stroke outlines; use a larger "
+                                                  "tolerance")
     centre = 0.5 * (every.min(axis=0) + every.max(axis=0))
     local = [r - centre for r in rings]
     path = pathops.Path()
