@@ -1,14 +1,28 @@
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+# Every pinned version of the extras below, resolved from pyproject.toml's ranges by `make lock`.
+LOCK := requirements.lock
+EXTRAS := test fast editor
 
-.PHONY: demo test lint bench clean system-deps
+.PHONY: demo test lint lock bench clean system-deps
 
-$(STAMP): pyproject.toml
+# The locked versions first, then the project itself without resolving again.
+$(STAMP): pyproject.toml $(LOCK)
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,fast,editor]'
+	$(PY) -m pip install -q -r $(LOCK)
+	$(PY) -m pip install -q --no-deps -e .
 	touch $(STAMP)
+
+# Regenerate the lock from pyproject.toml (run after changing dependencies). Versions
+# already in the lock are kept while they satisfy the ranges; `make lock UPGRADE=1`
+# moves every package to the newest version allowed.
+lock:
+	test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q 'uv>=0.5,<1'
+	$(PY) -m uv pip compile pyproject.toml $(addprefix --extra ,$(EXTRAS)) --universal \
+		--python-version 3.11 --no-header -q $(if $(UPGRADE),--upgrade) -o $(LOCK)
 
 # skia needs EGL/GL client libraries; the PDF tests rasterise with pdftoppm
 # (poppler-utils); the editor's browser tests drive Debian's chromium.
