@@ -3,11 +3,13 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import skeletal
 from skeletal import api
 from skeletal.errors import InputError, SkeletalError, ValidationError
+from tests.pixels import decode_png, ink_box, over_white, pdf_pixels, resvg_pixels
 
 EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.json"))
 
@@ -32,15 +34,33 @@ def write(path: Path, text: str) -> Path:
     return path
 
 
-def check_output(path: Path) -> None:
+#: The ink of :func:`document` on its 200 × 100 canvas: the bar from x = 10 to 190, 20 wide.
+BAR_BOX = (10, 40, 189, 59)
+
+
+def check_output(path: Path, reference: np.ndarray | None = None) -> None:
+    """The file decodes (SVG drawn by resvg, PNG by Pillow, PDF by pdftoppm) to the
+    ``reference`` pixels (our PNG of the same document), or without one to
+    :func:`document`'s 200 × 100 canvas with the bar where it belongs; geometry
+    JSON has its shapes."""
     data = path.read_bytes()
     suffix = path.suffix.lower()
-    if suffix == ".svg":
-        assert data.startswith(b"<?xml") and b"<path" in data
-    elif suffix == ".png":
-        assert data.startswith(b"\x89PNG\r\n\x1a\n")
-    elif suffix == ".pdf":
-        assert data.startswith(b"%PDF")
+    if suffix in (".svg", ".png", ".pdf"):
+        h, w = (100, 200) if reference is None else reference.shape[:2]
+        if suffix == ".svg":
+            pixels = resvg_pixels(data, w, h)
+        elif suffix == ".png":
+            pixels = decode_png(data)
+        else:
+            pixels = pdf_pixels(data, path.parent)
+        assert pixels.shape == (h, w, 4)
+        if reference is None:
+            assert np.abs(np.array(ink_box(pixels)) - BAR_BOX).max() <= 1
+        else:
+            # mean difference over white, 0..255: under 0.4 for ordinary drawings, up to
+            # ~3 for clouds of tiny dots and warped images (rasterisers round them apart)
+            assert np.abs(np.array(ink_box(pixels)) - ink_box(reference)).max() <= 2
+            assert np.abs(over_white(pixels) - over_white(reference)).mean() < 4.0
     else:
         geometry = json.loads(data)
         assert geometry["skeletal_geometry"] == 1 and geometry["shapes"]
@@ -63,12 +83,13 @@ def test_every_example_loads_and_renders(example, tmp_path):
     assert doc.source == str(example)
     picture = doc.picture()
     assert picture.shape_count > 0
+    reference = decode_png(api.render_bytes(picture, ".png", canvas=doc.canvas))
     skeletal.save(doc, tmp_path / "out.svg")
-    check_output(tmp_path / "out.svg")
+    check_output(tmp_path / "out.svg", reference)
     for fmt in (".png", ".pdf", ".json"):
         out = tmp_path / f"out{fmt}"
         skeletal.save(picture, out, canvas=doc.canvas)
-        check_output(out)
+        check_output(out, reference)
 
 
 def test_load_dict_and_paths(tmp_path):

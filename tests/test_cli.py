@@ -12,6 +12,7 @@ import pytest
 from skeletal import api
 from skeletal.cli import main
 from skeletal.errors import InputError
+from tests.pixels import decode_png, ink
 
 ROOT = Path(__file__).parent.parent
 EXAMPLE = ROOT / "examples" / "joints.json"
@@ -255,7 +256,8 @@ def test_program_success(tmp_path):
     out = tmp_path / "out.png"
     result = _program("render", EXAMPLE, "-o", out)
     assert (result.returncode, result.stderr) == (0, "")
-    assert out.read_bytes().startswith(b"\x89PNG")
+    pixels = decode_png(out.read_bytes())
+    assert pixels.shape[2] == 4 and ink(pixels).sum() > 100
 
 
 def test_program_bad_inputs(tmp_path):

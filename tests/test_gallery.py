@@ -8,8 +8,10 @@ turned inside out — the naive method turns some, the deformation model none.
 
 A few figures (1, 6, 12) are also compared with golden SVG text in
 ``tests/golden/`` (rendered at tolerance 0.5, so the files stay small; numbers
-may differ by up to 0.5 page units). After an intended change, regenerate them
-with ``SKELETAL_UPDATE_GOLDEN=1 make test`` and review the diff.
+may differ by up to 0.5 page units). Each golden file is drawn by resvg and
+compared with our own PNG of the document, both when it is written and in every
+run. After an intended change, regenerate them with
+``SKELETAL_UPDATE_GOLDEN=1 make test`` and review the diff.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from skeletal.deform.apply import flesh_picture as _flesh_picture
 from skeletal.errors import ValidationError
 from skeletal.model.application import Application
 from skeletal.recursive import evaluation
+from tests.pixels import decode_png, ink, mismatch, resvg_pixels
 
 
 def flesh_picture(stroke, tolerance):
@@ -146,24 +149,53 @@ def test_fig09_applies_one_grid_along_the_same_path_both_ways():
 
 # -- golden SVG --------------------------------------------------------------------------
 
-_NUMBER = re.compile(r"-?\d+(?:\.\d+)?(?:e-?\d+)?")
+#: An SVG number: optional sign, digits with an optional fraction or a bare fraction
+#: (".5"), optional exponent.
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+#: Largest share of inked pixels that resvg's drawing of a golden file and our own PNG of
+#: the document may disagree on (anti-aliased edges only).
+GOLDEN_MISMATCH = 0.05
 
 
 def _split(svg: str) -> tuple[list[str], np.ndarray]:
     return _NUMBER.split(svg), np.array([float(x) for x in _NUMBER.findall(svg)])
 
 
+@pytest.mark.parametrize(("text", "numbers"), [
+    ("M.5-.5", [0.5, -0.5]), ("L1e-3 2E+2", [1e-3, 200.0]), ("C10 3. -4.25", [10, 3, -4.25]),
+    ("M0,0l-.5.5", [0, 0, -0.5, 0.5]), ('width="12"', [12]),
+])
+def test_golden_numbers_are_read_as_svg_writes_them(text, numbers):
+    assert _split(text)[1].tolist() == numbers
+
+
+def _assert_resvg_agrees(svg: str, document) -> None:
+    """resvg's drawing of ``svg`` matches our PNG of ``document`` (same canvas)."""
+    png = decode_png(render_bytes(document, ".png", tolerance=TOLERANCE))
+    h, w = png.shape[:2]
+    drawn = resvg_pixels(svg, w, h)
+    assert ink(png).sum() > 100, "the figure draws almost nothing"
+    assert mismatch(drawn, png) < GOLDEN_MISMATCH
+
+
 @pytest.mark.parametrize("number", GOLDEN_FIGURES)
 def test_golden_svg(number):
+    """Golden files are checked by an independent renderer when written and in every run:
+    resvg draws them like our PNG of the same document, and the current SVG keeps
+    their structure with every number within ``GOLDEN_ATOL``."""
     path = figure(number)
-    svg = render_bytes(load(path), ".svg", tolerance=TOLERANCE).decode("utf-8")
+    document = load(path)
+    svg = render_bytes(document, ".svg", tolerance=TOLERANCE).decode("utf-8")
     golden = GOLDEN / f"{path.stem}.svg"
     if UPDATE_GOLDEN:
+        _assert_resvg_agrees(svg, document)  # never write a file resvg disagrees with
         GOLDEN.mkdir(exist_ok=True)
         golden.write_text(svg, encoding="utf-8")
     assert golden.exists(), f"no {golden}; run SKELETAL_UPDATE_GOLDEN=1 make test"
+    want = golden.read_text(encoding="utf-8")
+    _assert_resvg_agrees(want, document)
     text, numbers = _split(svg)
-    want_text, want_numbers = _split(golden.read_text(encoding="utf-8"))
+    want_text, want_numbers = _split(want)
     assert text == want_text, f"{path.stem}: the SVG's structure changed"
     assert np.abs(numbers - want_numbers).max(initial=0) <= GOLDEN_ATOL, (
         f"{path.stem}: coordinates moved by more than {GOLDEN_ATOL}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point
 
@@ -167,8 +167,7 @@ coord = st.floats(-50, 150, allow_nan=False)
 )
 def test_random_applications_are_finite_and_bounded(ring, path, width, shear, joint, style):
     p = np.array(path)
-    if np.hypot(*np.diff(p, axis=0).T).sum() < 1e-3:
-        return
+    assume(np.hypot(*np.diff(p, axis=0).T).sum() >= 1e-3)
     stroke = poly_stroke([np.array(ring)], thickness=20.0)
     app = Application(stroke, Subpath.polyline(p), width=width, shear=shear, joint=joint,
                       style=style, tolerance=0.1)

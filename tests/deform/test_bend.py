@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
@@ -123,8 +123,7 @@ def test_free_ends_continue_straight():
 )
 def test_kernel_is_finite_and_bounded(pts, ys, joint):
     p = np.array(pts, float)
-    if np.hypot(*np.diff(p, axis=0).T).sum() < 1e-6:
-        return
+    assume(np.hypot(*np.diff(p, axis=0).T).sum() >= 1e-6)
     bp = prepare(p, None, joint, 4.0)
     Y = np.array(ys)
     X = np.linspace(0, bp.length, len(Y))
@@ -145,11 +144,10 @@ def test_lines_of_constant_y_do_not_tear(pts, y, joint):
     """The map is continuous: neighbouring segments agree on their shared bisector."""
     p = np.array(pts, float)
     seg = np.hypot(*np.diff(p, axis=0).T)
-    if seg.min() < 0.5:
-        return
+    assume(seg.min() >= 0.5)
     bp = prepare(p, None, joint, 4.0)
-    if np.any((bp.b0 < 1e-9) & (bp.b1 < 1e-9)):
-        return  # a segment retraced at both ends: its convex side collapses onto two cusps
+    # a segment retraced at both ends: its convex side collapses onto two cusps
+    assume(not np.any((bp.b0 < 1e-9) & (bp.b1 < 1e-9)))
     # inside a segment the formulas are continuous (joint zones meet the mitre map on the
     # segment's end normal); a tear can only sit on a shared bisector, i.e. at a vertex
     eps = 1e-12 * max(1.0, bp.length)

@@ -7,7 +7,7 @@ from itertools import combinations
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from skeletal import Application, Stroke, apply
@@ -113,8 +113,7 @@ def symmetric() -> Stroke:
                 max_size=5, unique=True))
 def test_flip_both_is_the_reversed_path_and_along_mirrors(pts):
     pts = [list(p) for p in pts]
-    if any(np.hypot(*np.subtract(a, b)) < 1 for a, b in zip(pts[:-1], pts[1:], strict=True)):
-        return
+    assume(all(np.hypot(*np.subtract(a, b)) >= 1 for a, b in zip(pts[:-1], pts[1:], strict=True)))
     fwd = "M " + " L ".join(f"{x} {y}" for x, y in pts)
     back = reverse(pts)
     kw = {"width": 12.0, "joint": "round", "tolerance": 0.02}

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
@@ -162,8 +162,7 @@ def test_polylines_within_tolerance(ring, tolerance):
     if closed:
         while len(points) > 1 and np.array_equal(points[-1], points[0]):
             points = points[:-1]
-    if len(points) < 2:
-        return
+    assume(len(points) >= 2)
     check(points, closed, tolerance)
 
 

@@ -4,7 +4,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from svgelements import Arc, Close, CubicBezier, Line, Move, Path, QuadraticBezier
 
@@ -241,8 +241,7 @@ def test_arc_radial_error_on_constructed_ellipse(centre, radii, rotation, start,
         return np.array([cx + c * x - s * y, cy + s * x + c * y])
 
     p0, p1 = at(start).tolist(), at(start + sweep).tolist()
-    if np.hypot(p1[0] - p0[0], p1[1] - p0[1]) < 1e-6 * max(rx, ry):
-        return
+    assume(np.hypot(p1[0] - p0[0], p1[1] - p0[1]) >= 1e-6 * max(rx, ry))
     target = [p1[0] - p0[0], p1[1] - p0[1]] if relative else p1
     cmd = "a" if relative else "A"
     large, positive = int(abs(sweep) > np.pi), int(sweep > 0)

@@ -2,6 +2,7 @@
 
 import os
 import stat
+from pathlib import Path
 
 import pytest
 
@@ -94,18 +95,28 @@ def test_missing_or_unusable_directory(tmp_path):
     assert listing(tmp_path) == ["file"]
 
 
-@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0,
-                    reason="permissions do not bind the superuser")
-def test_non_writable_directory(tmp_path):
+def test_non_writable_directory(tmp_path, monkeypatch):
+    """A folder the writer may not create files in: ``PermissionError``, nothing left.
+
+    Permissions do not bind the superuser (CI runs as root), so the refusal is the
+    kernel's answer made by hand: creating any file in the locked folder fails with
+    EACCES, as ``open(2)`` does for an ordinary user in a mode 0555 folder.
+    """
     folder = tmp_path / "locked"
     folder.mkdir()
-    os.chmod(folder, 0o555)
-    try:
-        with pytest.raises(PermissionError):
-            write_atomic(folder / "out.svg", "x")
-        assert listing(folder) == []
-    finally:
-        os.chmod(folder, 0o755)
+    (folder / "out.svg").write_text("before")
+    real_open = os.open
+
+    def refusing_open(path, flags, *args, **kwargs):
+        if Path(path).parent == folder and flags & os.O_CREAT:
+            raise PermissionError(13, "Permission denied", str(path))
+        return real_open(path, flags, *args, **kwargs)
+
+    monkeypatch.setattr(os, "open", refusing_open)
+    with pytest.raises(PermissionError):
+        write_atomic(folder / "out.svg", "x")
+    assert listing(folder) == ["out.svg"]
+    assert (folder / "out.svg").read_text() == "before"  # the old file is untouched
 
 
 def test_failing_sync_removes_temporary(tmp_path, monkeypatch):

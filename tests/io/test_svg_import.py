@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import resvg_py
 import skia
+from tests.pixels import decode_png, ink
 
 from skeletal import api
 from skeletal.api import apply
@@ -348,7 +349,7 @@ def test_cli_applies_an_svg_stroke(capsys, tmp_path):
     code, _, err = run(capsys, "apply", INKSCAPE, "--path", "M 0 0 C 50 -40 100 40 150 0",
                        "--width", 12, "-o", out)
     assert (code, err) == (0, "")
-    assert out.read_bytes().startswith(b"\x89PNG")
+    assert ink(decode_png(out.read_bytes())).sum() > 100  # the bent arrow is drawn
 
 
 def test_cli_backbone_option(capsys, tmp_path):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import time
 
 import numpy as np
 import pytest
@@ -19,6 +18,7 @@ from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.shapes import ApplicationShape
 from skeletal.recursive import evaluation
+from skeletal.recursive import expand as expand_module
 from skeletal.recursive.expand import MAX_VERTICES, mix_white
 from skeletal.recursive.ifs import frame_matrices
 from tests.recursive.helpers import compose, recursive_stroke
@@ -121,15 +121,16 @@ def test_bent_self_application_level_equals_apply_of_the_condensation_set():
     assert np.allclose(pic.ring(1), [[0, -4], [100, -4], [100, 4], [0, 4]])  # level 0 on top
 
 
-def test_expansion_past_the_limit_is_refused_quickly():
+def test_expansion_past_the_limit_is_refused_quickly(monkeypatch):
     matrices = [np.array([[0.5, 0.0, 0.0], [0.0, 0.5, 0.0]]),
                 np.array([[0.5, 0.0, 0.5], [0.0, 0.5, 0.0]]),
                 np.array([[0.4, 0.0, 0.3], [0.0, 0.4, 0.3]])]
     stroke = recursive_stroke(matrices, {"mode": "expand", "depth": 14}, extra=[twig()])
-    start = time.perf_counter()
+    mapped = []  # refused from the estimate, before any level is drawn (counted, not timed)
+    monkeypatch.setattr(expand_module, "map_picture", lambda *a: mapped.append(a))
     with pytest.raises(RecursionLimitError, match="depth 14") as info:
         flesh_picture(stroke, 0.01)
-    assert time.perf_counter() - start < 2.0
+    assert mapped == []
     assert f"{4 * sum(3**k for k in range(15)):,}" in str(info.value)
     assert f"{MAX_VERTICES:,}" in str(info.value)
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +20,7 @@ from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke
 from skeletal.model.shapes import ApplicationShape
 from skeletal.recursive import evaluation
+from skeletal.recursive import ifs as ifs_module
 from skeletal.recursive.ifs import (
     RADIUS_FRACTION,
     chaos_game,
@@ -202,32 +202,45 @@ def test_chaos_game_counts_and_chains():
         assert out.shape == (n, 2) and np.all(np.isfinite(out))
 
 
-def _timed_raises(fn):
-    start = time.perf_counter()
+def _raises_within(monkeypatch, fn, most_steps: int) -> str:
+    """``fn()`` raises ``RecursionLimitError`` after at most ``most_steps`` steps of the
+    random iteration (counted, not timed: a busy machine cannot make this fail)."""
+    steps = []
+    choose = ifs_module._choose
+
+    def counted(cum, r):
+        steps.append(len(r))
+        return choose(cum, r)
+
+    monkeypatch.setattr(ifs_module, "_choose", counted)
     with pytest.raises(RecursionLimitError) as info:
         fn()
-    assert time.perf_counter() - start < 5.0
+    assert len(steps) <= most_steps
     return str(info.value)
 
 
-def test_area_expanding_affine_system_is_rejected_upfront():
+#: An escape is caught within two checks of the burn-in (plus the steps to get past 1e6).
+_ESCAPE_STEPS = 2 * ifs_module._CHECK_EVERY + 64
+
+
+def test_area_expanding_affine_system_is_rejected_upfront(monkeypatch):
     maps = [np.array([[1.2, 0.0, 0.0], [0.0, 1.1, 0.0]]),
             np.array([[0.5, 0.0, 0.5], [0.0, 0.5, 0.0]])]
     stroke = recursive_stroke(maps, {"mode": "ifs", "points": 1000})
-    msg = _timed_raises(lambda: flesh_picture(stroke, 0.01))
+    msg = _raises_within(monkeypatch, lambda: flesh_picture(stroke, 0.01), 0)
     assert "contractive" in msg
 
 
-def test_escaping_points_raise_instead_of_hanging():
+def test_escaping_points_raise_instead_of_hanging(monkeypatch):
     """det < 1 but one direction expands: the points run away and are caught."""
     maps = [np.array([[1.6, 0.0, 0.1], [0.0, 0.05, 0.0]]),
             np.array([[1.5, 0.0, -0.1], [0.0, 0.05, 0.3]])]
     stroke = recursive_stroke(maps, {"mode": "ifs", "points": 1_000_000, "burn_in": 5000})
-    msg = _timed_raises(lambda: flesh_picture(stroke, 0.01))
+    msg = _raises_within(monkeypatch, lambda: flesh_picture(stroke, 0.01), _ESCAPE_STEPS)
     assert "diverges" in msg
 
 
-def test_escaping_bent_system_raises():
+def test_escaping_bent_system_raises(monkeypatch):
     bb = np.array([[0.0, 0.0], [100.0, 0.0]])
     scope: dict = {}
     shapes = [ApplicationShape("r", parse_path("M -100 0 C -50 -80 250 -80 300 0")[0],
@@ -237,7 +250,7 @@ def test_escaping_bent_system_raises():
                            recursion={"mode": "ifs", "points": 100_000, "burn_in": 2000},
                            name="r", scope=scope)
     scope["r"] = stroke
-    _timed_raises(lambda: flesh_picture(stroke, 0.01))
+    _raises_within(monkeypatch, lambda: flesh_picture(stroke, 0.01), _ESCAPE_STEPS)
 
 
 def test_limits_on_settings():

@@ -14,6 +14,7 @@ import re
 import numpy as np
 import pytest
 import shapely
+from tests.pixels import decode_png, ink_box, mismatch, needs_pdftoppm, pdf_pixels, resvg_pixels
 
 from skeletal.api import framed
 from skeletal.model.picture import Picture, ShapeInfo
@@ -21,7 +22,6 @@ from skeletal.model.style import Style
 from skeletal.render.page import MARGIN, page_of, paint_reach
 from skeletal.render.raster import render_pdf, render_png
 from skeletal.render.svg import picture_to_svg
-from tests.pixels import decode_png, ink_box, mismatch, needs_pdftoppm, pdf_pixels, resvg_pixels
 
 WIDE = 12.0  # stroke width of the spiky polyline
 

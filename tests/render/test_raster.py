@@ -388,10 +388,17 @@ def test_no_canvas_fits_picture_with_margin():
 def test_empty_picture_renders():
     rgba = decode(render_png(Picture.empty()))
     assert rgba.shape[0] >= 1 and (rgba[..., 3] == 0).all()
-    assert render_pdf(Picture.empty()).startswith(b"%PDF")
 
 
-def test_image_shapes_are_skipped_without_error():
+@pytest.mark.skipif(shutil.which("pdftoppm") is None,
+                    reason="pdftoppm (Debian package poppler-utils) is not installed")
+def test_empty_picture_is_a_blank_pdf_page(tmp_path):
+    page = rasterise_pdf(render_pdf(Picture.empty()), tmp_path)
+    assert page.shape == decode(render_png(Picture.empty())).shape
+    assert (page[..., :3] == 255).all()
+
+
+def test_image_shapes_are_skipped_without_error(tmp_path):
     pic = Picture.build(
         [
             (ShapeInfo("path", Style(fill="black")), [(rect(10, 10, 20, 20), True)]),
@@ -401,7 +408,9 @@ def test_image_shapes_are_skipped_without_error():
     rgba = decode(render_png(pic, CANVAS))
     assert (rgba[50:70, 50:70, :3] == 255).all()
     assert (rgba[15:25, 15:25, :3] == 0).all()
-    assert render_pdf(pic, CANVAS).startswith(b"%PDF")
+    if shutil.which("pdftoppm"):
+        page = rasterise_pdf(render_pdf(pic, CANVAS), tmp_path)
+        assert (page[50:70, 50:70, :3] == 255).all() and (page[15:25, 15:25, :3] == 0).all()
 
 
 def test_draw_paints_into_any_skia_canvas():
