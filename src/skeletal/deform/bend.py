@@ -192,7 +192,6 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     L = bp.L[j]
     a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
     D = (1.0 - xc) * b0 + xc * b1
-    A = (1.0 - xc) * a0 + xc * a1
     c = a1 * b0 - a0 * b1
     # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|;
     # near a vertex also at that vertex's limit plus the distance from it (slope 1), so
@@ -210,15 +209,37 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     base = bp.points[j] + (X - bp.S[j])[:, None] * T
     k = np.where(flat, 0.0, Yc / Ds)
     out = base + k[:, None] * Yp
+    idx, q = joint_zone_points(bp, j, xi, Yc, Yp, base)
+    out[idx] = q
+    return out
+
+
+def joint_zone_points(bp: BendPath, j: np.ndarray, xi: np.ndarray, Yc: np.ndarray,
+                      Yp: np.ndarray, base: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The points of :func:`bend` that fall in a joint zone, and where they go.
+
+    A joint zone is the convex side of a bevel or round corner past the segment's
+    end normal (``j``, ``xi``: segment and fraction along it; ``Yc`` the clamped
+    lateral offsets, ``Yp`` the interpolated offset directions, ``base`` the points
+    on the path). There, lines of constant ``Y`` become arcs of radius ``|Y|``
+    about the corner (round) or the bevel line ``(Q − C)·B = Y·(B·N)``,
+    perpendicular to the bisector ``B`` (bevel). Returns the indices into the
+    inputs and their page positions ``(k, 2)``; both empty without joint zones.
+    """
+    none = (np.zeros(0, np.intp), np.zeros((0, 2)))
     if not np.any(bp.joint[1:-1] >= BEVEL):
-        return out
-    # Joint zones: convex side of a bevel/round corner, past the segment's end normal.
+        return none
+    xc = np.clip(xi, 0.0, 1.0)
+    L = bp.L[j]
+    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
+    D = (1.0 - xc) * b0 + xc * b1
+    A = (1.0 - xc) * a0 + xc * a1
     jf, jn = bp.joint[j + 1], bp.joint[j]
     far = (jf >= BEVEL) & (Yc * a1 > 0.0) & (Yc * A > (1.0 - xi) * L * D)
     near = (jn >= BEVEL) & (Yc * a0 < 0.0) & (Yc * A < -xi * L * D) & ~far
     zone = far | near
     if not zone.any():
-        return out
+        return none
     idx = np.flatnonzero(zone)
     isfar = far[idx]
     v = np.where(isfar, j[idx] + 1, j[idx])
@@ -250,8 +271,7 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     over = dist > np.abs(y)
     if over.any():
         q[over] = C[over] + off[over] * (np.abs(y[over]) / dist[over])[:, None]
-    out[idx] = q
-    return out
+    return idx, q
 
 
 def naive(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
