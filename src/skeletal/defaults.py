@@ -10,6 +10,7 @@ joint ``"mitre"``). Lengths are page units unless stated.
 from __future__ import annotations
 
 from enum import StrEnum
+from typing import Self
 
 from skeletal.errors import InputError
 from skeletal.suggest import did_you_mean
@@ -30,15 +31,15 @@ class Choice(StrEnum):
         return {}
 
     @classmethod
-    def _missing_(cls, value):
+    def _missing_(cls, value: object) -> Choice | None:
         alias = cls._aliases().get(value) if isinstance(value, str) else None
         return None if alias is None else cls(alias)
 
     @classmethod
-    def of(cls, value, where: str | None = None):
+    def of(cls, value: object, where: str | None = None) -> Self:
         """``value`` as a member; raises ``InputError`` at ``where`` listing the choices."""
         try:
-            return cls(value)
+            return cls(value)  # type: ignore[arg-type]  # anything may arrive; ValueError
         except ValueError:
             raise InputError(f"expected one of {', '.join(cls.names())}, got {value!r}"
                              f"{did_you_mean(value, cls.names())}", where) from None

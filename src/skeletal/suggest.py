@@ -9,7 +9,7 @@ from collections.abc import Iterable
 CUTOFF = 0.6
 
 
-def close_matches(word, known: Iterable[str], n: int = 3) -> list[str]:
+def close_matches(word: object, known: Iterable[str], n: int = 3) -> list[str]:
     """Up to ``n`` of ``known`` that look like ``word`` (best first; case ignored)."""
     if not isinstance(word, str) or not word:
         return []
@@ -19,7 +19,7 @@ def close_matches(word, known: Iterable[str], n: int = 3) -> list[str]:
     return [lowered[h] for h in hits]
 
 
-def did_you_mean(word, known: Iterable[str]) -> str:
+def did_you_mean(word: object, known: Iterable[str]) -> str:
     """``'; did you mean "x"?'`` (or ``"x" or "y"``) if ``word`` is close to a known name,
     else ``""``; to be appended to an error message."""
     hits = close_matches(word, known)

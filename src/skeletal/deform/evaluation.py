@@ -45,7 +45,8 @@ class Cache:
         entries = self._stores.setdefault(store, {})
         if key in entries:
             self.hits += 1
-            return entries[key]
+            found: T = entries[key]
+            return found
         self.misses += 1
         value = make()
         limit = self._limits.get(store)

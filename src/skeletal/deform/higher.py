@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from skeletal.deform.evaluation import Evaluation
 from skeletal.errors import InputError
+from skeletal.geometry.path_input import to_subpath
 from skeletal.model.application import Application
 from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Stroke
@@ -85,7 +86,8 @@ def nested_application(stroke: Stroke, shape: ApplicationShape, target: Stroke,
     params = dict(shape.params)
     tol = min(float(tolerance), float(params.pop("tolerance", tolerance)))
     try:
-        return Application(target, shape.path, tolerance=tol, **params)
+        return Application(target, to_subpath(shape.path, "flesh/path"), tolerance=tol,
+                           **params)
     except TypeError as e:
         raise InputError(f"bad application parameters in the flesh of {label(stroke)}: {e}",
                          "flesh") from None

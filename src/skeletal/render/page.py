@@ -54,7 +54,8 @@ def paint_reach(style: Style) -> float:
     return 0.5 * style.stroke_width * factor
 
 
-def page_of(picture: Picture, canvas: dict | None = None, *, margin: float = MARGIN) -> Page:
+def page_of(picture: Picture, canvas: dict[str, object] | None = None, *,
+            margin: float = MARGIN) -> Page:
     """The page of ``picture``: the ``canvas`` checked, or the picture's framed bounds."""
     if canvas is not None:
         return _canvas_page(canvas)
@@ -71,14 +72,14 @@ def page_of(picture: Picture, canvas: dict | None = None, *, margin: float = MAR
     return Page(xmin - pad, ymin - pad, xmax - xmin + 2 * pad, ymax - ymin + 2 * pad)
 
 
-def framed(picture: Picture, *, margin: float = MARGIN) -> tuple[Picture, dict]:
+def framed(picture: Picture, *, margin: float = MARGIN) -> tuple[Picture, dict[str, float]]:
     """``picture`` moved onto a canvas of its own page (see :func:`page_of`), origin at 0."""
     page = page_of(picture, margin=margin)
     moved = picture.transformed([[1.0, 0.0, -page.x], [0.0, 1.0, -page.y]])
     return moved, {"width": page.width, "height": page.height}
 
 
-def _canvas_page(canvas) -> Page:
+def _canvas_page(canvas: object) -> Page:
     if not isinstance(canvas, dict):
         raise InputError(f"expected a dict with width and height, got {canvas!r}", "canvas")
     unknown = set(canvas) - set(CANVAS_KEYS)
@@ -89,12 +90,12 @@ def _canvas_page(canvas) -> Page:
         if key not in canvas:
             raise InputError(f"missing {key!r}", "canvas")
         value = canvas[key]
-        if isinstance(value, bool) or not isinstance(value, Real) or not (
-                math.isfinite(value) and value > 0):
+        number = float(value) if isinstance(value, Real) and not isinstance(value, bool) else 0.0
+        if not (math.isfinite(number) and number > 0):
             raise InputError(f"expected a positive finite number, got {value!r}",
                              f"canvas/{key}")
-        size.append(float(value))
+        size.append(number)
     background = canvas.get("background")
     if isinstance(background, str) and background.strip().lower() == "none":
         background = None
-    return Page(0.0, 0.0, size[0], size[1], background)
+    return Page(0.0, 0.0, size[0], size[1], None if background is None else str(background))
