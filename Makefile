@@ -5,7 +5,7 @@ STAMP := $(VENV)/.installed
 LOCK := requirements.lock
 EXTRAS := test fast editor
 
-.PHONY: demo test lint lock bench clean system-deps
+.PHONY: demo test lint lock bench clean system-deps cjk-font
 
 # The locked versions first, then the project itself without resolving again.
 $(STAMP): pyproject.toml $(LOCK)
@@ -54,3 +54,15 @@ bench: system-deps $(STAMP)
 
 clean:
 	rm -rf $(VENV) out
+
+# A whole CJK font from the stroke medians of the npm package hanzi-writer-data
+# (Arphic Public Licence, copied next to the font), built in parallel processes.
+CJK_DIR := build/cjk
+HANZI_DATA := hanzi-writer-data@2.0.1
+cjk-font: system-deps $(STAMP)
+	@mkdir -p $(CJK_DIR)
+	@test -d $(CJK_DIR)/node_modules/hanzi-writer-data || \
+		npm install --silent --no-save --no-package-lock --prefix $(CJK_DIR) $(HANZI_DATA)
+	$(VENV)/bin/skeletal font --hanzi $(CJK_DIR)/node_modules/hanzi-writer-data \
+		-o $(CJK_DIR)/SkeletalHanzi.otf --design-out $(CJK_DIR)/SkeletalHanzi.json \
+		--workers $$(nproc)
