@@ -45,7 +45,8 @@ def test_each_stroke_loads_applies_and_draws(name):
         warnings.simplefilter("error")  # the library's own files import without a compromise
         stroke = library.load(name)
     assert stroke.name == name
-    assert np.allclose(stroke.backbone, [[0, 50], [400, 50]])
+    length = 400 if stroke.mode == "stretch" else stroke.backbone_length  # a tile is short
+    assert np.allclose(stroke.backbone, [[0, 50], [length, 50]])
     pic = apply(Application(stroke, TEST_PATH, width=30, tolerance=0.1))
     assert np.all(np.isfinite(pic.coords))
     png = render_png(pic, {"width": 300, "height": 180, "background": "#ffffff00"})
@@ -66,6 +67,8 @@ def test_each_file_is_titled_and_described(name):
 def test_anchored_strokes():
     arrow = library.load("arrow")
     assert {a.name: a.at for a in arrow.anchors} == {"tail": (0, 50), "head": (400, 50)}
+    assert all(a.rigid for a in arrow.anchors)
+    assert library.load("chain").mode == "tile"
     serif = library.load("serif-stem")
     assert [a.name for a in serif.anchors] == ["serif-start", "serif-end"]
     assert serif.thickness == 20  # the stem weight
@@ -187,9 +190,10 @@ def test_each_file_draws_the_same_in_another_renderer(name):
     for child in list(root):
         if child.get("id") == "guides":
             root.remove(child)
-    ref = resvg_py.svg_to_bytes(svg_string=ET.tostring(root, encoding="unicode"), width=800,
-                                height=200)
-    ours = render_png(library.load(name).flesh(0.01), {"width": 400, "height": 100}, scale=2)
+    width = float(root.get("width"))  # 400, or a tile's own
+    ref = resvg_py.svg_to_bytes(svg_string=ET.tostring(root, encoding="unicode"),
+                                width=round(2 * width), height=200)
+    ours = render_png(library.load(name).flesh(0.01), {"width": width, "height": 100}, scale=2)
     assert np.abs(_on_white(ref) - _on_white(ours)).mean() < 0.01
 
 

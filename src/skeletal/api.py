@@ -23,7 +23,7 @@ from skeletal.io import document as _document
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite
 from skeletal.io.document import load_svg_definition, located, parse_definition, parse_document
-from skeletal.io.geometry_json import picture_to_geometry
+from skeletal.io.geometry_json import geometry_json_bytes
 from skeletal.library.sheet import sheet as library_sheet
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
@@ -31,8 +31,8 @@ from skeletal.model.picture import Picture
 from skeletal.model.stroke import Stroke
 from skeletal.recursive import evaluation
 from skeletal.render.page import framed
-from skeletal.render.raster import render_pdf, render_png
 from skeletal.render.svg import picture_to_svg
+from skeletal.suggest import did_you_mean
 
 FORMATS = (".svg", ".json", ".png", ".pdf")
 
@@ -162,6 +162,10 @@ def load_stroke(source, name: str | None = None, *, backbone=None,
     if overrides:
         raise InputError("is only for SVG and library strokes; a JSON definition gives its own",
                          next(iter(overrides)))
+    if not isinstance(source, dict) and not Path(source).exists():
+        hint = did_you_mean(Path(source).stem, library.names(), library.PREFIX)
+        if hint:
+            raise InputError(f"no such file{hint}", str(source))
     if isinstance(source, dict):
         data, base, where = source, None, None
     else:
@@ -219,9 +223,22 @@ def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
     if fmt == ".svg":
         return picture_to_svg(drawn, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":
-        text = json.dumps(picture_to_geometry(drawn, canvas), allow_nan=False)
-        return (text + "\n").encode("utf-8")
+        return geometry_json_bytes(drawn, canvas)
     return (render_png if fmt == ".png" else render_pdf)(drawn, canvas, scale=scale)
+
+
+def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = SCALE) -> bytes:
+    """:func:`skeletal.render.raster.render_png` (skia is loaded on first use)."""
+    from skeletal.render import raster
+
+    return raster.render_png(picture, canvas, scale=scale)
+
+
+def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = SCALE) -> bytes:
+    """:func:`skeletal.render.raster.render_pdf` (skia is loaded on first use)."""
+    from skeletal.render import raster
+
+    return raster.render_pdf(picture, canvas, scale=scale)
 
 
 def _positive(value, name: str) -> None:

@@ -8,7 +8,14 @@ Roles of elements, by ``id``, ``inkscape:label`` or Illustrator's ``data-name``:
   a group anchors it to an anchor-origin there (a fraction of the backbone, or
   a point in the file's user units); an anchored element inside an anchored
   group gets the group's anchor as its parent. Anchors are named after the
-  element's ``inkscape:label``, ``data-name`` or ``id``, else ``anchor-N``;
+  element's ``inkscape:label``, ``data-name`` or ``id``, else ``anchor-N``.
+  A trailing ``rigid`` (``data-anchor="end rigid"``) makes the anchor rigid
+  (DESIGN §8): its part turns with the path instead of bending;
+- ``data-anchor="nearest"`` makes every vertex of an element follow the
+  anchor-origin nearest to it along the backbone, so that a part (an arrow's
+  shaft) spans between anchored parts (its fletching and head);
+- ``data-mode="tile"`` on the root ``<svg>`` makes tile mode the stroke's
+  default (DESIGN §8);
 - every other visible element is flesh.
 
 Everything is read in the file's own user units: the coordinates of the root
@@ -47,6 +54,7 @@ import functools
 import gzip
 import io
 import math
+import re
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -54,7 +62,7 @@ from pathlib import Path
 import numpy as np
 import svgelements as se
 
-from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
+from skeletal.defaults import JOINT, MITRE_LIMIT, MODE, BrushMode, Joint
 from skeletal.errors import InputError
 from skeletal.geometry.path import LINE
 from skeletal.geometry.svgpath import parse_path
@@ -81,9 +89,10 @@ from skeletal.io.svg_xml import (
 from skeletal.model.colour import parse_colour, rgba_text
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.paint import Layer
-from skeletal.model.shapes import PathShape
+from skeletal.model.shapes import NEAREST, PathShape
 from skeletal.model.stroke import Anchor, Stroke
 from skeletal.model.style import Style
+from skeletal.suggest import did_you_mean
 
 #: Flat colour of a gradient or pattern paint whose first stop cannot be read.
 FALLBACK_COLOUR = "#808080"
@@ -93,6 +102,8 @@ ROLES = ("backbone", "thickness")
 _LINEJOINS = {"miter": Joint.MITRE, "miter-clip": Joint.MITRE, "arcs": Joint.MITRE,
               "round": Joint.ROUND, "bevel": Joint.BEVEL}
 _LINECAPS = ("butt", "round", "square")
+#: The ``rigid`` keyword at the end of a ``data-anchor`` value.
+_RIGID = re.compile(r"(?:^|[\s,]+)rigid\s*$", re.IGNORECASE)
 
 
 __all__ = ["FALLBACK_COLOUR", "MAX_ELEMENTS", "SVGImportWarning", "load_svg_stroke",
@@ -161,8 +172,15 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
         reader.walk(doc, reader.context(doc, _own(doc), "<svg>", _Context()))
     except RecursionError:
         raise InputError("elements are nested too deeply", where) from None
+    mode = str(root.get("data-mode", MODE)).strip()
+    if mode not in BrushMode.names():
+        raise InputError(f"<svg> data-mode: expected one of {', '.join(BrushMode.names())}, "
+                         f"got {mode!r}{did_you_mean(mode, BrushMode.names())}", where)
+    if NEAREST in (s.anchor for s in reader.shapes) and not reader.anchor_specs:
+        raise InputError(f'data-anchor "{NEAREST}" needs anchored elements; there are none',
+                         where)
     try:
-        return reader.stroke(backbone, thickness, name)
+        return reader.stroke(backbone, thickness, name, mode)
     finally:
         log.emit()
 
@@ -182,6 +200,7 @@ class _Context:
     layers: tuple = ()  # Layer objects the content is drawn in, outermost first
     content: str = "paint"  # "clip" or "mask" inside a clip path's or mask's content
     base: np.ndarray | None = None  # user space → definition for clip and mask content
+    nearest: bool = False  # vertices follow their nearest anchor
 
 
 @dataclass
@@ -190,6 +209,7 @@ class _AnchorSpec:
     at: str
     element: str
     parent: int | None
+    rigid: bool = False
 
 
 @dataclass
@@ -227,7 +247,7 @@ class _Reader:
 
     def context(self, node, attrs: dict, label: str, ctx: _Context) -> _Context:
         sub = _Context(ctx.opacity, ctx.hidden, ctx.anchor, ctx.role, ctx.layers, ctx.content,
-                       ctx.base)
+                       ctx.base, ctx.nearest)
         opacity = min(max(number_or(attrs.get("opacity"), 1.0), 0.0), 1.0)
         if str(attrs.get("display", "")).strip().lower() == "none":
             sub.hidden = True
@@ -236,10 +256,7 @@ class _Reader:
             sub.role = role
         anchor = attrs.get("data-anchor")
         if anchor is not None and sub.role is None:
-            name = attrs.get(INKSCAPE_LABEL) or attrs.get("data-name") or attrs.get("id")
-            name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
-            self.anchor_specs.append(_AnchorSpec(name, str(anchor), label, ctx.anchor))
-            sub.anchor = len(self.anchor_specs) - 1
+            self.anchoring(sub, str(anchor), attrs, label, ctx)
         if sub.hidden or sub.role is not None or isinstance(node, se.SVG):
             sub.opacity *= opacity
             return sub
@@ -303,8 +320,25 @@ class _Reader:
         inner = _Context(1.0, False, ctx.anchor, None, ctx.layers, kind, base)
         self.walk(target, inner)
 
+    def anchoring(self, sub: _Context, anchor: str, attrs: dict, label: str,
+                  ctx: _Context) -> None:
+        """``data-anchor``: a new anchor-origin (``rigid`` if the value ends so) for
+        ``sub``, or ``nearest``: every vertex follows its nearest anchor."""
+        at, rigid = _RIGID.subn("", anchor.strip())
+        if at.strip().lower() == NEAREST:
+            if rigid:
+                raise InputError(f'element {label}: data-anchor: "rigid" belongs to an '
+                                 f'anchor-origin, not to "{NEAREST}"', self.where)
+            sub.nearest = True
+            return
+        name = attrs.get(INKSCAPE_LABEL) or attrs.get("data-name") or attrs.get("id")
+        name = self.unique(name or f"anchor-{len(self.anchor_specs) + 1}")
+        self.anchor_specs.append(_AnchorSpec(name, at, label, ctx.anchor, bool(rigid)))
+        sub.anchor = len(self.anchor_specs) - 1
+        sub.nearest = False
+
     def unique(self, name: str) -> str:
-        taken = {a.name for a in self.anchor_specs}
+        taken = {a.name for a in self.anchor_specs} | {NEAREST}
         if name not in taken:
             return name
         k = 2
@@ -341,7 +375,7 @@ class _Reader:
         elif not style.visible:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
-        self.shapes.append(PathShape(subpaths, style, anchor))
+        self.shapes.append(PathShape(subpaths, style, NEAREST if ctx.nearest else anchor))
 
     def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
         """Subpaths in definition coordinates, a function giving the bounding box in the
@@ -482,7 +516,7 @@ class _Reader:
                              f"got {got}", self.where)
         return nodes[0]
 
-    def stroke(self, backbone, thickness, name: str) -> Stroke:
+    def stroke(self, backbone, thickness, name: str, mode: str = MODE) -> Stroke:
         own_bb, own_t = self.guide("backbone"), self.guide("thickness")
         if not any(s.style.role == "paint" for s in self.shapes):
             raise InputError("expected drawable elements (paths or shapes besides the "
@@ -500,7 +534,7 @@ class _Reader:
                                  self.where)
         anchors = self.anchors(bb)
         try:
-            return Stroke.create(bb, self.shapes, thickness, anchors, name=name)
+            return Stroke.create(bb, self.shapes, thickness, anchors, name=name, mode=mode)
         except InputError as e:
             message = f"{e.where}: {e.message}" if e.where else e.message
             raise InputError(message, self.where) from None
@@ -526,7 +560,7 @@ class _Reader:
                 raise InputError(f"element {spec.element}: data-anchor: expected \"start\", "
                                  f"\"end\", \"middle\", a fraction or \"x,y\", got {spec.at!r}",
                                  self.where)
-            out.append(Anchor(spec.name, at, spec.parent))
+            out.append(Anchor(spec.name, at, spec.parent, rigid=spec.rigid))
         return tuple(out)
 
 

@@ -10,31 +10,53 @@ from skeletal.errors import InputError
 from skeletal.geometry.dash import dash_polyline
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.outline import stroke_outline
+from skeletal.geometry.union import union_rings
 from skeletal.model.picture import Picture, ShapeInfo
-from skeletal.model.shapes import ApplicationShape, ImageShape, PathShape, PointsShape, Shape
+from skeletal.model.shapes import (
+    NEAREST,
+    ApplicationShape,
+    ImageShape,
+    PathShape,
+    PointsShape,
+    Shape,
+)
 
 
 def shapes_picture(shapes, tolerance: float,
-                   anchor_index: Callable[[str], int] | None = None) -> Picture:
+                   anchor_index: Callable[[str], int] | None = None,
+                   nearest: Callable[[np.ndarray], np.ndarray] | None = None) -> Picture:
     """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
 
     Shapes with a visible stroke in ``outline`` mode gain their stroke's filled
-    outline (a nonzero union of same-orientation rings) drawn after their
-    fill; a dashed stroke is cut into its dashes first (each outlined with
-    its caps). Application shapes are skipped (the deform layer evaluates them).
-    ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``).
+    outline drawn after their fill: the per-segment rings of the stroke (a
+    dashed stroke cut into its dashes first, each with its caps) merged into
+    non-overlapping rings (:func:`~skeletal.geometry.union.union_rings`;
+    exact for bending, since the bent union is the union of the bent rings).
+    Application shapes are skipped (the deform layer evaluates them).
+    ``anchor_index`` maps anchor IDs to indices (per-vertex ``anchors``);
+    ``nearest`` maps points ``(n, 2)`` to the index of the anchor each follows
+    in shapes anchored :data:`~skeletal.model.shapes.NEAREST`.
     """
     parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
     for shape in shapes:
         parts.extend(_shape_parts(anchor_index, shape, tolerance))
     pic = Picture.build([(info, rings) for info, rings, _ in parts])
     anchors = np.concatenate([a for *_, a in parts]) if parts else np.zeros(0, np.int32)
+    near = anchors == _NEAREST_ID
+    if near.any():
+        anchors[near] = -1 if nearest is None else nearest(pic.coords[near])
     return pic.with_geometry(pic.coords, anchors=anchors)
+
+
+#: Placeholder index of vertices that follow their nearest anchor, until resolved.
+_NEAREST_ID = -2
 
 
 def _anchor_ids(anchor_index, anchor, n: int) -> np.ndarray:
     if anchor is None or anchor_index is None:
         return np.full(n, -1, np.int32)
+    if anchor == NEAREST:
+        return np.full(n, _NEAREST_ID, np.int32)
     if isinstance(anchor, str):
         return np.full(n, anchor_index(anchor), np.int32)
     return np.array([-1 if a is None else anchor_index(a) for a in anchor], np.int32)
@@ -80,18 +102,20 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
         if per_vertex:
             raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
                              "use \"stroke_mode\": \"hairline\"", "anchor")
-        out_rings, out_ids = [], []
-        for (pts, closed), vid in zip(rings, ids, strict=True):
-            pieces = [(pts, closed)]
+        pieces = []
+        for pts, closed in rings:
+            dashes = [(pts, closed)]
             if style.dash:
-                pieces = [(d, False) for d in dash_polyline(pts, closed, style.dash,
+                dashes = [(d, False) for d in dash_polyline(pts, closed, style.dash,
                                                             style.dash_offset)]
-            for piece, piece_closed in pieces:
-                for ring in stroke_outline(piece, piece_closed, style.stroke_width,
-                                           style.stroke_linejoin, style.stroke_linecap,
-                                           style.stroke_miterlimit, tolerance):
-                    out_rings.append((ring, True))
-                    out_ids.append(np.full(len(ring), vid[0] if len(vid) else -1, np.int32))
+            for piece, piece_closed in dashes:
+                pieces += stroke_outline(piece, piece_closed, style.stroke_width,
+                                         style.stroke_linejoin, style.stroke_linecap,
+                                         style.stroke_miterlimit, tolerance)
+        # one anchor for the whole shape (per-vertex anchors were refused above)
+        vid = next((int(v[0]) for v in ids if len(v)), -1)
+        out_rings = [(ring, True) for ring in union_rings(pieces)]
+        out_ids = [np.full(len(ring), vid, np.int32) for ring, _ in out_rings]
         info = ShapeInfo("path", style.with_(fill=style.stroke, stroke=None, fill_rule="nonzero"),
                          hide_backface=hide)
         ids_all = np.concatenate(out_ids) if out_ids else np.zeros(0, np.int32)

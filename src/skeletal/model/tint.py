@@ -5,8 +5,8 @@ the key colour, white stays white, and in between a channel is
 ``key + (1 − key)·Y`` with ``Y = 0.2126·R + 0.7152·G + 0.0722·B`` (the
 Rec. 709 luma of the sRGB-encoded channels, each 0..1). Alpha is the source's
 times the key's. Colours are written as ``#rrggbb`` (``#rrggbbaa`` when
-translucent), each channel rounded to the nearest of 256 levels; image
-pixels are tinted the same way.
+translucent), each channel rounded to the nearest of 256 levels; gradient
+stops and image pixels are tinted the same way.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 
 from skeletal.model.colour import parse_colour
-from skeletal.model.paint import paint_colours
+from skeletal.model.paint import Paint, paint_colours
 from skeletal.model.picture import Picture
 
 #: Rec. 709 luma weights of R, G and B.
@@ -45,6 +45,14 @@ def tint_colour(colour: str | None, key: str) -> str | None:
     return text if levels[3] == 255 else text + f"{levels[3]:02x}"
 
 
+def tint_paint(paint: Paint, key: str) -> Paint:
+    """A fill or stroke paint (a colour, a gradient or ``None``) tinted by ``key``."""
+    if paint is None or isinstance(paint, str):
+        return tint_colour(paint, key)
+    k = parse_colour(key)
+    return paint_colours(paint, lambda rgba: tuple(float(v) for v in tint_rgba(rgba, k)))
+
+
 def tint_pixels(pixels: np.ndarray, key: str) -> np.ndarray:
     """RGBA ``uint8`` ``(h, w, 4)`` pixels (not premultiplied) tinted by ``key``."""
     out = tint_rgba(pixels / 255.0, parse_colour(key))
@@ -55,8 +63,8 @@ def tinted(picture: Picture, key: str) -> Picture:
     """``picture`` with every fill, stroke and image tinted by ``key``."""
     shapes = []
     for info in picture.shapes:
-        style = info.style.with_(fill=tint_colour(info.style.fill, key),
-                                 stroke=tint_colour(info.style.stroke, key))
+        style = info.style.with_(fill=tint_paint(info.style.fill, key),
+                                 stroke=tint_paint(info.style.stroke, key))
         image = info.image
         if image is not None and getattr(image, "pixels", None) is not None:
             image = dataclasses.replace(image, pixels=tint_pixels(image.pixels, key))
