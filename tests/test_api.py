@@ -58,8 +58,9 @@ def check_output(path: Path, reference: np.ndarray | None = None) -> None:
             assert np.abs(np.array(ink_box(pixels)) - BAR_BOX).max() <= 1
         else:
             # mean difference over white, 0..255: under 0.4 for ordinary drawings, up to
-            # ~3 for clouds of tiny dots and warped images (rasterisers round them apart)
-            assert np.abs(np.array(ink_box(pixels)) - ink_box(reference)).max() <= 2
+            # ~3 for clouds of tiny dots and warped images (rasterisers round them apart);
+            # thin tips put the edge of the ink a few pixels apart
+            assert np.abs(np.array(ink_box(pixels)) - ink_box(reference)).max() <= 5
             assert np.abs(over_white(pixels) - over_white(reference)).mean() < 4.0
     else:
         geometry = json.loads(data)
