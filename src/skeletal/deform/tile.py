@@ -94,7 +94,7 @@ def layout(app: Application, length: float, corners: np.ndarray) -> list[Piece]:
     return sorted((p for p in pieces if p.length > _EMPTY), key=lambda p: p.offset)
 
 
-def split_at(bp: BendPath, cuts, joint: str, mitre_limit: float) -> BendPath:
+def split_at(bp: BendPath, cuts: np.ndarray, joint: str, mitre_limit: float) -> BendPath:
     """``bp`` with extra smooth vertices at the arc lengths ``cuts`` (those strictly inside
     a segment): the same polyline, whose constant-``X`` lines no longer turn across
     the cut."""
