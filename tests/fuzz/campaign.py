@@ -81,6 +81,10 @@ def main(argv: list[str]) -> int:
             counts[(kind, outcome)] += 1
             if outcome in FAILURES:
                 failures.append(f"{kind} #{i}: {outcome}: {detail}")
+                print(f"FAILURE {kind} #{i}: {outcome}: {detail[:300]}", flush=True)
+            if (i + 1) % 250 == 0:
+                so_far = collections.Counter(o for (_, o) in counts.elements())
+                print(f"{i + 1} cases: {dict(so_far)}", flush=True)
         for i in range(max(1, n // 20)):
             source = rng.choice(docs)
             doc = mutate_document(load_example(source), rng, rng.randint(1, 4))
