@@ -24,19 +24,10 @@ _NUMBER_START = frozenset("+-.0123456789")
 
 
 def parse_path_scanned(d: str, where: str = "path") -> tuple[Subpath, ...]:
-    """The subpaths of SVG path data ``d``, read command by command (see ``parse_path``).
-
-    ``Z`` closes a subpath (``closed=True``; a closing LINE is added when the
-    last point differs from the start) and moves the current point back to
-    the subpath start; a drawing command after it starts a new subpath there.
-    A subpath that is only a moveto has zero segments. A repeated ``Z`` adds
-    nothing.
-
-    Raises :class:`PathDataError` (prefixed with ``where``) for empty data,
-    data not starting with a moveto, malformed or non-finite numbers, naming
-    the position (``at character N``: ``d[N]``, counting from 0) and what was
-    expected there; the error's ``position`` attribute holds ``N``.
-    """
+    """The subpaths of SVG path data ``d``, read command by command: the same result,
+    errors and positions as :func:`skeletal.geometry.svgpath.parse_path`, whose
+    docstring states the contract (this reader is its fallback for data the bulk
+    reader does not take)."""
     builder = _Builder(where)
     with np.errstate(over="ignore", invalid="ignore"):  # overflow is reported as an error
         for letter, pos, values in scan_runs(d, where):
