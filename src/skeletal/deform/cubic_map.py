@@ -1,0 +1,394 @@
+"""Flesh curves and edges mapped directly to page cubics (Hermite cubics, checked).
+
+The flesh is given as *runs* in definition coordinates: a run is either one
+cubic segment or a chain of straight segments (a polyline between sharp
+corners). A run's parameter ``u`` goes from 0 to its segment count ``m``:
+segment ``k`` covers ``[k, k+1]``. ``D(u)`` is the engine's own point map of the
+flesh point at ``u`` (the straight frame, width, shear and bend kernel the
+application uses), so every image point is exactly what the kernel gives.
+
+A piece ``[u0, u1]`` of a run becomes the Hermite cubic with ends ``D(u0)``,
+``D(u1)`` and inner control points ``D ± D'·(u1−u0)/3``. ``D'`` is
+
+- inside one segment (``u1 − u0 ≤ 1``): one-sided second-order differences of
+  ``D`` at steps of ``1e-4·(u1−u0)`` inside the piece (the map is only piecewise
+  smooth; the steps never leave the piece);
+- at a vertex of a piece spanning several straight segments: the mean of the
+  one-sided derivatives along the segments on either side (one side at the
+  ends of an open chain), so a dense polyline of a smooth curve becomes a few
+  cubics.
+
+Every cubic is checked against ``D`` at 13 or more interior parameters (every
+vertex and edge midpoint of a multi-segment piece); the distance at matching
+parameters bounds the distance between the curves both ways. A piece whose
+chord also passes the check becomes a straight segment. Failing pieces are
+split, all of a round in one vectorised pass: multi-segment pieces at their
+middle vertex, others where they cross a vertex of the path (the kink of the
+map there), else in halves, down to ``2^-MAX_DEPTH`` of a segment, past which a
+piece is written straight. End points are exact ``D`` values shared by
+neighbouring pieces, so the output joins continuously.
+
+Units: definition units in, page units out; ``tolerance`` is a page distance.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import NamedTuple
+
+import numpy as np
+
+from skeletal.geometry.bezier import uniform_piece_counts
+from skeletal.limits import charge
+
+#: Pieces shorter than ``2^-MAX_DEPTH`` of a segment are written straight.
+MAX_DEPTH = 16
+#: Straight chains start as pieces of at most this many segments.
+CHUNK = 32
+#: Interior check samples of a piece within one segment (multi-segment pieces use
+#: every vertex and edge midpoint, and at least as many).
+SAMPLES = 13
+#: Share of the tolerance the sampled error may reach: the rest covers the curves'
+#: excursions between samples (kinks of the map at the path's vertices).
+CHECK_SHARE = 0.8
+#: A turn of the sampled image above this (degrees) counts as a possible kink.
+KINK = 20.0
+#: Difference step for derivatives inside a piece, as a share of its parameter span.
+STEP = 1e-4
+
+#: Straight segments meeting at a turn above this (degrees) start a new chain.
+CORNER_TURN = 35.0
+
+#: ``point_map(points (n, 2), run (n,))`` → ``(page (n, 2), X (n,))``: page points and
+#: the bending arc length of each (where the path's corners are).
+PointMap = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+class Runs(NamedTuple):
+    """Flesh runs: segments ``ctrl`` ``(M, 4, 2)`` (cubic control polygons; straight
+    segments where ``line``), run ``r`` holding segments ``offsets[r]:offsets[r+1]``
+    in order; ``loop[r]`` marks a straight chain that is a whole closed ring without
+    corners (its vertex neighbours wrap around)."""
+
+    ctrl: np.ndarray
+    line: np.ndarray
+    offsets: np.ndarray
+    loop: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return len(self.offsets) - 1
+
+
+class Mapped(NamedTuple):
+    """Page pieces sorted by run and parameter: run ``run``, parameters ``u0..u1``,
+    control polygon ``ctrl`` ``(P, 4, 2)``; ``line`` marks straight pieces (their inner
+    control points at thirds of the chord)."""
+
+    run: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    ctrl: np.ndarray
+    line: np.ndarray
+
+
+class _Pieces(NamedTuple):
+    run: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    q0: np.ndarray
+    q1: np.ndarray
+    x0: np.ndarray
+    x1: np.ndarray
+
+
+def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
+             corners: np.ndarray) -> Mapped:
+    """Every run mapped to page cubics within ``tolerance`` of ``D`` (see the module
+    docstring). ``corners`` are the sorted arc lengths where the map has kinks (the
+    path's interior vertices): failing pieces are split there first."""
+    if runs.count == 0:
+        z = np.zeros(0)
+        return Mapped(np.zeros(0, np.int64), z, z, np.zeros((0, 4, 2)), np.zeros(0, bool))
+    sizes = np.diff(runs.offsets)
+    vq, vx, vt, voff = _vertex_values(runs, sizes, point_map)
+    cur = _first_pieces(runs, sizes, vq, vx, voff)
+    done: list[tuple] = []
+    corners = np.asarray(corners, dtype=np.float64)
+    while len(cur.run):
+        charge(SAMPLES * len(cur.run), "points", "tolerance",
+               f"mapping flesh curves to tolerance {tolerance:g}; use a larger tolerance")
+        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vt, voff, point_map, tolerance,
+                                         corners)
+        tiny = (cur.u1 - cur.u0 <= 2.0**-MAX_DEPTH) & ~ok
+        keep = ok | tiny
+        done.append((cur.run[keep], cur.u0[keep], cur.u1[keep], ctrl[keep], (line | tiny)[keep]))
+        bad = ~keep
+        if not bad.any():
+            break
+        cur = _split(runs, sizes, _take(cur, bad), cross_u[bad], point_map)
+    run, u0, u1, ctrl, line = (np.concatenate(c) for c in zip(*done, strict=True))
+    straight = ctrl[line]
+    straight[:, 1] = (2.0 * straight[:, 0] + straight[:, 3]) / 3.0
+    straight[:, 2] = (straight[:, 0] + 2.0 * straight[:, 3]) / 3.0
+    ctrl[line] = straight
+    order = np.lexsort((u0, run))
+    return Mapped(run[order], u0[order], u1[order], ctrl[order], line[order])
+
+
+def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Definition points of runs ``run`` at parameters ``u`` ``(n, 2)``; exact at vertices."""
+    k = np.clip(np.floor(u), 0, sizes[run] - 1).astype(np.int64)
+    t = (u - k)[:, None]
+    c = runs.ctrl[runs.offsets[run] + k]
+    s = 1.0 - t
+    out = (s * s * s) * c[:, 0] + (3.0 * s * s * t) * c[:, 1]
+    out += (3.0 * s * t * t) * c[:, 2] + (t * t * t) * c[:, 3]
+    lin = runs.line[runs.offsets[run] + k]
+    out[lin] = s[lin] * c[lin, 0] + t[lin] * c[lin, 3]
+    return out
+
+
+def _vertex_values(runs: Runs, sizes, point_map: PointMap):
+    """``D``, ``X`` and the tangent ``dD/du`` at every vertex (``m + 1`` per run), and
+    each run's first vertex row. The tangent is the mean of the one-sided derivatives
+    along the segments on either side (one side at the ends of an open chain; a loop
+    wraps around), each from second-order differences inside its segment."""
+    voff = np.concatenate([[0], np.cumsum(sizes + 1)])
+    V = int(voff[-1])
+    vrun = np.repeat(np.arange(runs.count), sizes + 1)
+    k = (np.arange(V) - voff[vrun]).astype(np.float64)
+    m = sizes[vrun]
+    right, left = np.flatnonzero(k < m), np.flatnonzero(k > 0)
+    h = STEP
+    u = np.concatenate([k, k[right] + h, k[right] + 2 * h, k[left] - h, k[left] - 2 * h])
+    run = np.concatenate([vrun, vrun[right], vrun[right], vrun[left], vrun[left]])
+    q, x = point_map(evaluate(runs, sizes, run, u), run)
+    vq, vx = q[:V], x[:V]
+    r1, r2, l1, l2 = np.split(q[V:], np.cumsum([len(right), len(right), len(left)]))
+    dr = np.full((V, 2), np.nan)
+    dl = np.full((V, 2), np.nan)
+    dr[right] = (-3.0 * vq[right] + 4.0 * r1 - r2) / (2 * h)
+    dl[left] = (3.0 * vq[left] - 4.0 * l1 + l2) / (2 * h)
+    loop = np.flatnonzero(runs.loop)
+    first, last = voff[loop], voff[loop + 1] - 1
+    dl[first], dr[last] = dl[last], dr[first]
+    vt = np.where(np.isnan(dl), dr, np.where(np.isnan(dr), dl, 0.5 * (dl + dr)))
+    return vq, vx, np.nan_to_num(vt), voff
+
+
+def _first_pieces(runs: Runs, sizes, vq, vx, voff) -> _Pieces:
+    """Every run cut into pieces of at most ``CHUNK`` segments, at vertices."""
+    chunks = np.where(runs.line[runs.offsets[:-1]], -(-sizes // CHUNK), 1)
+    run = np.repeat(np.arange(runs.count), chunks)
+    j = np.arange(len(run)) - np.repeat(np.cumsum(chunks) - chunks, chunks)
+    n = chunks[run]
+    k0 = np.round(j * sizes[run] / n).astype(np.int64)
+    k1 = np.round((j + 1) * sizes[run] / n).astype(np.int64)
+    a, b = voff[run] + k0, voff[run] + k1
+    return _Pieces(run, k0.astype(float), k1.astype(float), vq[a], vq[b], vx[a], vx[b])
+
+
+def _take(p: _Pieces, m: np.ndarray) -> _Pieces:
+    return _Pieces(*(a[m] for a in p))
+
+
+def _multi(runs: Runs, p: _Pieces) -> np.ndarray:
+    """Pieces spanning more than one straight segment (vertex-aligned)."""
+    return runs.line[runs.offsets[p.run]] & (p.u1 - p.u0 > 1.0)
+
+
+def _check(runs: Runs, sizes, p: _Pieces, vt, voff, point_map: PointMap, tol: float,
+           corners: np.ndarray):
+    """Hermite cubics of pieces ``p`` and their check: control polygons, whether the
+    cubic (or its chord: ``line``) is within ``tol``,
+    and a parameter where the piece crosses a corner (NaN if none)."""
+    n = len(p.run)
+    multi = _multi(runs, p)
+    span = p.u1 - p.u0
+    # samples: vertices and midpoints of multi-segment pieces, else SAMPLES uniform
+    wide = np.maximum(span, 1.0)
+    per = np.where(multi, 2 * wide * np.ceil((SAMPLES + 1) / (2 * wide)), SAMPLES + 1)
+    per = per.astype(np.int64)
+    cnt = per - 1
+    owner = np.repeat(np.arange(n), cnt)
+    j = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + 1
+    s = j / per[owner]
+    us = p.u0[owner] + s * span[owner]
+    # difference points for derivatives inside single-segment pieces
+    single = np.flatnonzero(~multi)
+    h = STEP * span[single]
+    du = np.concatenate([p.u0[single] + h, p.u0[single] + 2 * h,
+                         p.u1[single] - h, p.u1[single] - 2 * h])
+    drun = np.tile(p.run[single], 4)
+    allrun = np.concatenate([p.run[owner], drun])
+    q, x = point_map(evaluate(runs, sizes, allrun, np.concatenate([us, du])), allrun)
+    qs, xs = q[: len(us)], x[: len(us)]
+    T0 = np.empty((n, 2))
+    T1 = np.empty((n, 2))
+    if len(single):
+        f1, f2, g1, g2 = np.split(q[len(us):], 4)
+        hh = (2.0 * h)[:, None]
+        T0[single] = (-3.0 * p.q0[single] + 4.0 * f1 - f2) / hh
+        T1[single] = (3.0 * p.q1[single] - 4.0 * g1 + g2) / hh
+    mi = np.flatnonzero(multi)
+    if len(mi):
+        base = voff[p.run[mi]]
+        T0[mi] = vt[base + np.round(p.u0[mi]).astype(np.int64)]
+        T1[mi] = vt[base + np.round(p.u1[mi]).astype(np.int64)]
+    third = (span / 3.0)[:, None]
+    ctrl = np.stack([p.q0, p.q0 + T0 * third, p.q1 - T1 * third, p.q1], axis=1)
+    c = ctrl[owner]
+    ss = s[:, None]
+    r = 1.0 - ss
+    bez = (r * r * r) * c[:, 0] + (3.0 * r * r * ss) * c[:, 1]
+    bez += (3.0 * r * ss * ss) * c[:, 2] + (ss * ss * ss) * c[:, 3]
+    chord = r * c[:, 0] + ss * c[:, 3]
+    e_cubic = np.hypot(*(bez - qs).T)
+    e_line = np.hypot(*(chord - qs).T)
+    starts = np.cumsum(cnt) - cnt
+    worst_cubic = np.maximum.reduceat(e_cubic, starts)
+    worst_line = np.maximum.reduceat(e_line, starts)
+    kinked = _kinks(p, owner, qs, starts, cnt, tol)
+    line = (worst_line <= CHECK_SHARE * tol) & ~kinked
+    ok = line | (worst_cubic <= CHECK_SHARE * tol) & ~kinked & np.all(np.isfinite(ctrl),
+                                                                     axis=(1, 2))
+    return ctrl, ok, line, _corner_crossing(p, owner, us, xs, corners, n)
+
+
+def _kinks(p: _Pieces, owner, qs, starts, cnt, tol: float) -> np.ndarray:
+    """Pieces whose sampled image turns by more than :data:`KINK` across a chord longer
+    than ``tol/2`` (from the chord before it to the one after it): the map may have a
+    kink inside that chord (the clamp envelope, a joint zone's edge) whose tip the
+    samples miss by up to half the chord."""
+    n = len(p.run)
+    first = starts + 2 * np.arange(n)
+    pos = np.arange(len(qs)) + 2 * owner + 1
+    pts = np.empty((len(qs) + 2 * n, 2))
+    pts[pos] = qs
+    pts[first] = p.q0
+    pts[first + cnt + 1] = p.q1
+    chord = pts[1:] - pts[:-1]  # chord j of a piece starts at its point j
+    inside = np.ones(len(chord), bool)
+    inside[first[1:] - 1] = False  # from one piece's end to the next piece's start
+    lead = np.zeros(len(chord), bool)
+    lead[first] = True
+    tail = np.zeros(len(chord), bool)
+    tail[first + cnt] = True
+    idx = np.arange(len(chord))
+    before = chord[np.where(lead, idx, idx - 1)]
+    after = chord[np.where(tail, idx, np.minimum(idx + 1, len(chord) - 1))]
+    cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+    turn = np.arctan2(np.abs(cross), np.sum(before * after, axis=1))
+    flag = (turn > np.radians(KINK)) & (np.hypot(*chord.T) > 0.5 * tol) & inside
+    return np.logical_or.reduceat(flag, first)
+
+
+def _corner_crossing(p: _Pieces, owner, us, xs, corners, n: int) -> np.ndarray:
+    """For each piece, the parameter where ``X`` crosses a partition (a path vertex),
+    linearly interpolated between the samples around it: of all crossings the one
+    nearest the piece's middle. NaN where there is none."""
+    out = np.full(n, np.nan)
+    if not len(corners) or not len(us):
+        return out
+    # samples in order along each piece, with its ends
+    u = np.concatenate([p.u0, us, p.u1])
+    x = np.concatenate([p.x0, xs, p.x1])
+    grp = np.concatenate([np.arange(n), owner, np.arange(n)])
+    order = np.lexsort((u, grp))
+    u, x, grp = u[order], x[order], grp[order]
+    bucket = np.searchsorted(corners, x)
+    a = np.flatnonzero((bucket[1:] != bucket[:-1]) & (grp[1:] == grp[:-1]))
+    if not len(a):
+        return out
+    b = a + 1
+    k = np.minimum(bucket[a], bucket[b])
+    c = corners[np.clip(k, 0, len(corners) - 1)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.clip(np.nan_to_num((c - x[a]) / (x[b] - x[a]), nan=0.5), 0.0, 1.0)
+    cu = u[a] + f * (u[b] - u[a])
+    g = grp[a]
+    off = np.abs(cu - 0.5 * (p.u0[g] + p.u1[g]))
+    pick = np.lexsort((off, g))
+    first = np.ones(len(pick), bool)
+    first[1:] = g[pick][1:] != g[pick][:-1]
+    out[g[pick][first]] = cu[pick][first]
+    return out
+
+
+def _split(runs: Runs, sizes, p: _Pieces, cross_u, point_map: PointMap) -> _Pieces:
+    """Failing pieces in two: multi-segment ones at their middle vertex, others at a
+    partition crossing when there is one away from their ends, else in halves."""
+    multi = _multi(runs, p)
+    span = p.u1 - p.u0
+    mid = 0.5 * (p.u0 + p.u1)
+    inner = (cross_u > p.u0 + 0.05 * span) & (cross_u < p.u1 - 0.05 * span)
+    um = np.where(multi, np.round(mid), np.where(inner, cross_u, mid))
+    qm, xm = point_map(evaluate(runs, sizes, p.run, um), p.run)
+    return _Pieces(np.concatenate([p.run, p.run]), np.concatenate([p.u0, um]),
+                   np.concatenate([um, p.u1]), np.concatenate([p.q0, qm]),
+                   np.concatenate([qm, p.q1]), np.concatenate([p.x0, xm]),
+                   np.concatenate([xm, p.x1]))
+
+
+def segment_runs(ctrl: np.ndarray, line: np.ndarray, ring_offsets: np.ndarray,
+                 closed: np.ndarray) -> tuple[Runs, np.ndarray]:
+    """Runs of rings of segments (ring ``r`` holds segments
+    ``ring_offsets[r]:ring_offsets[r+1]`` in order, ``closed[r]`` if it ends at its
+    start): every cubic alone, straight segments chained between turns above
+    :data:`CORNER_TURN`. Returns the runs and the ring of every run."""
+    ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
+    line = np.asarray(line, bool)
+    n = len(line)
+    sizes = np.diff(ring_offsets)
+    ring = np.repeat(np.arange(len(sizes)), sizes)
+    d = ctrl[:, 3] - ctrl[:, 0]
+    first = np.ones(n, bool)
+    if n > 1:
+        a, b = d[:-1], d[1:]
+        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        turn = np.degrees(np.arctan2(np.abs(cross), np.sum(a * b, axis=1)))
+        chained = line[:-1] & line[1:] & (turn <= CORNER_TURN) & (ring[:-1] == ring[1:])
+        first[1:] = ~chained
+    first[ring_offsets[:-1][sizes > 0]] = True
+    starts = np.flatnonzero(first)
+    offsets = np.append(starts, n)
+    run_ring = ring[starts] if n else np.zeros(0, np.int64)
+    whole = (np.bincount(run_ring, minlength=len(sizes)) == 1)[run_ring]
+    loop = whole & np.asarray(closed, bool)[run_ring] & line[starts] if n else whole
+    if n:
+        end = ctrl[offsets[1:] - 1, 3] - ctrl[offsets[1:] - 1, 0]
+        beg = d[starts]
+        cross = end[:, 0] * beg[:, 1] - end[:, 1] * beg[:, 0]
+        seam = np.degrees(np.arctan2(np.abs(cross), np.sum(end * beg, axis=1)))
+        loop &= seam <= CORNER_TURN
+    return Runs(ctrl, line, offsets, loop), run_ring
+
+
+def ring_polylines(ctrl: np.ndarray, line: np.ndarray, offsets: np.ndarray,
+                   closed: np.ndarray, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+    """Rings of segments flattened: every cubic cut into equal parameter pieces within
+    ``tolerance`` of it (:func:`~skeletal.geometry.bezier.uniform_piece_counts`), lines
+    kept whole. Ring ``r`` holds segments ``offsets[r]:offsets[r+1]``; a closed ring does
+    not repeat its start, an open one ends at its last segment's end. Returns the
+    points and the ring offsets."""
+    n = np.where(line, 1, uniform_piece_counts(ctrl, tolerance) if len(ctrl) else 0)
+    charge(int(n.sum()), "points", "tolerance", "flattening the mapped curves")
+    seg = np.repeat(np.arange(len(ctrl)), n)
+    t = (np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n)) / n[seg]
+    c = ctrl[seg]
+    s, tt = 1.0 - t[:, None], t[:, None]
+    pts = (s * s * s) * c[:, 0] + (3.0 * s * s * tt) * c[:, 1]
+    pts += (3.0 * s * tt * tt) * c[:, 2] + (tt * tt * tt) * c[:, 3]
+    sizes = np.diff(offsets)
+    cs = np.concatenate([[0], np.cumsum(n)])
+    counts = cs[offsets[1:]] - cs[offsets[:-1]]
+    ends = ~np.asarray(closed, bool) & (sizes > 0)
+    ring = np.repeat(np.arange(len(sizes)), counts)
+    extra = np.flatnonzero(ends)
+    all_pts = np.concatenate([pts, ctrl[offsets[1:][extra] - 1, 3]])
+    key = np.concatenate([ring, extra]).astype(np.float64)
+    key[len(pts):] += 0.5
+    order = np.argsort(key, kind="stable")
+    total = counts + ends
+    return all_pts[order], np.concatenate([[0], np.cumsum(total)])
