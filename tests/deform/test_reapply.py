@@ -1,12 +1,18 @@
 """Re-applying a stroke along a changed path reuses its prepared (flattened) flesh."""
 
+from dataclasses import replace
+
 import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from skeletal.deform.apply import apply
-from skeletal.deform.evaluation import Evaluation
+from skeletal.deform.evaluation import STORE_LIMITS, Cache, Evaluation
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
+from skeletal.model.stroke import Anchor
 
 
 def _stroke():
@@ -22,7 +28,9 @@ def test_dragging_the_path_end_hits_the_flesh_cache():
         path = Subpath.polyline([[0, 0], [80, 20], [150 + 0.7 * k, 40 - 0.3 * k]])
         apply(Application(stroke, path, width=16.0), ev)
         misses.append(ev.cache.misses)
-    assert misses[-1] <= 3  # a few tolerance steps, not one flattening per frame
+    # a few tolerance steps, not one preparation per frame
+    assert len(ev.cache.store("prepared")) <= 3
+    assert misses[-1] <= 2 * len(ev.cache.store("prepared"))  # prepared + its flattening
 
 
 def test_cached_flesh_keeps_the_output_within_tolerance():
@@ -43,3 +51,65 @@ def test_cached_flesh_keeps_the_output_within_tolerance():
                     / np.maximum(np.einsum("jk,jk->j", d, d), 1e-300), 0, 1)
         near = seg0[None] + t[..., None] * d[None]
         assert np.min(np.hypot(*(a[:, None, :] - near).transpose(2, 0, 1)), axis=1).max() <= tol
+
+
+def _arrow() -> Stroke:
+    """A shaft bending freely and a rigid head anchored at the tip."""
+    shaft = PathShape((Subpath.polyline([[0, 47], [330, 47], [330, 53], [0, 53]], True),))
+    head = PathShape((Subpath.polyline([[400, 50], [326, 30], [336, 50], [326, 70]], True),),
+                     Style(fill="gray"), "head")
+    return Stroke.create([[0, 50], [400, 50]], [shaft, head], thickness=40,
+                         anchors=[Anchor("head", (400.0, 50.0), rigid=True)])
+
+
+def _same(a, b) -> bool:
+    return (np.array_equal(a.coords, b.coords) and np.array_equal(a.ring_offsets, b.ring_offsets)
+            and a.shapes == b.shapes)
+
+
+APPLICATIONS = {  # (definition, application of it along a path)
+    "plain": (_stroke, lambda s, path: Application(s, path, width=16.0)),
+    "rigid head": (_arrow, lambda s, path: Application(s, path, width=20.0, joint="round")),
+    "tiles": (_stroke, lambda s, path: Application(s, path, width=6.0, mode="tile")),
+    "width profile": (_arrow, lambda s, path: Application(
+        s, path, width=20.0, width_profile=[[0, 0.2], [0.5, 1.5], [1, 0.5]])),
+}
+
+
+@pytest.mark.parametrize("kind", APPLICATIONS)
+@settings(max_examples=8)
+@given(moves=st.lists(st.tuples(st.floats(-40, 40), st.floats(-40, 40)), min_size=2, max_size=4))
+def test_results_with_the_cache_equal_fresh_ones(kind, moves):
+    definition, make = APPLICATIONS[kind]
+    stroke, kept = definition(), Evaluation()
+    for dx, dy in moves:  # the middle node dragged about
+        app = make(stroke, Subpath.polyline([[0, 0], [150 + dx, 60 + dy], [320, 10]]))
+        assert _same(apply(app, kept), apply(app, Evaluation()))
+    assert kept.cache.hits > 0
+
+
+def test_an_edited_stroke_misses_and_draws_the_edit():
+    stroke, ev = _arrow(), Evaluation()
+    path = Subpath.polyline([[0, 0], [150, 60], [320, 10]])
+    before = apply(Application(stroke, path, width=20.0), ev)
+    assert _same(apply(Application(stroke, path, width=20.0), ev), before)
+    misses = ev.cache.misses
+    shaft = PathShape((Subpath.polyline([[0, 40], [330, 40], [330, 60], [0, 60]], True),))
+    edited = replace(stroke, shapes=(shaft,) + stroke.shapes[1:])
+    after = apply(Application(edited, path, width=20.0), ev)
+    assert ev.cache.misses > misses
+    assert _same(after, apply(Application(edited, path, width=20.0), Evaluation()))
+    assert not np.array_equal(after.coords, before.coords)
+
+
+def test_cache_is_bounded_and_drops_the_least_recently_used():
+    cache = Cache({"s": 2})
+    for k in "abc":
+        cache.get("s", k, lambda k=k: k.upper())
+        cache.get("s", "a", lambda: "A")  # "a" stays in use
+    assert set(cache.store("s")) == {"a", "c"}
+    assert (cache.hits, cache.misses) == (3, 3)
+    ev = Evaluation()
+    for k in range(STORE_LIMITS["prepared"] + 5):
+        apply(Application(_stroke(), Subpath.polyline([[0, 0], [100, 3.0 * k]]), width=16.0), ev)
+    assert len(ev.cache.store("prepared")) == STORE_LIMITS["prepared"]

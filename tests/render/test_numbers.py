@@ -1,11 +1,25 @@
-"""Bulk number formatting agrees with Python's fixed-point formatting, number for number."""
+"""Bulk number formatting agrees with Python's fixed-point formatting, number for number,
+in numpy and through the compiled writer."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from skeletal.render import numbers
 from skeletal.render.numbers import decimals_for, format_numbers, strip_number
+
+
+@pytest.fixture(autouse=True, params=["numpy", "compiled"])
+def writer(request, monkeypatch):
+    """Every test runs with the numpy writer and with the compiled one (if installed)."""
+    if request.param == "compiled":
+        pytest.importorskip("numba")
+        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 1)
+        assert numbers._compiled() is not None
+    else:
+        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 2**62)
+    return request.param
 
 
 def _python(values, decimals):
@@ -20,7 +34,8 @@ def _python(values, decimals):
     return "".join(out)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.floats(-1e7, 1e7, allow_nan=False), min_size=1, max_size=60),
        st.integers(0, 12))
 def test_agrees_with_python_formatting(values, decimals):
@@ -52,3 +67,17 @@ def test_decimals_keep_rounding_within_a_tenth_of_the_tolerance():
     for tol in (1e-6, 1e-3, 0.05, 0.3, 1.0, 100.0):
         d = decimals_for(tol)
         assert np.sqrt(2) / 2 * 10.0 ** -d <= tol / 10 or d == 0
+
+
+def test_compiled_and_numpy_writers_agree_on_a_large_call(monkeypatch):
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(3)
+    v = np.concatenate([rng.uniform(-1000, 1000, 30_000), np.round(rng.uniform(-9, 9, 5000), 1),
+                        rng.integers(-50, 50, 5000).astype(float), [0.0, -0.0, -1e-9]])
+    pre = np.where(rng.random(len(v)) < 0.1, ord("L"), 0).astype(np.uint8)
+    suf = np.where(rng.random(len(v)) < 0.05, ord("Z"), 0).astype(np.uint8)
+    for d in (0, 1, 3, 6, 12):
+        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 1)
+        compiled = format_numbers(v, d, pre, suf)
+        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 2**62)
+        assert compiled == format_numbers(v, d, pre, suf)

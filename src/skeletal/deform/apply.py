@@ -32,8 +32,9 @@ from skeletal.deform.mapping import (
     normal_angle,
 )
 from skeletal.deform.paint import bend_paints, relayered
+from skeletal.deform.prepared import Prepared, local_points, prepare
 from skeletal.deform.refine import refine
-from skeletal.deform.rigid import anchor_origins, rigid_correction, rigid_flags
+from skeletal.deform.rigid import rigid_correction
 from skeletal.deform.tile import Piece, layout, split_at
 from skeletal.errors import RecursionLimitError
 from skeletal.limits import charge, check_magnitude
@@ -97,60 +98,64 @@ class _Straight:
             angle[at] = np.arctan2(B[:, 1], B[:, 0])
         return angle
 
-    def frame(self, k: int, xy: np.ndarray, ids: np.ndarray) -> np.ndarray:
-        """Rows ``(n, 3)`` of definition points ``xy`` with anchors ``ids`` in piece ``k``,
-        flipped as the application says.
+    def frame(self, k: int, px: np.ndarray, py: np.ndarray, ids: np.ndarray) -> np.ndarray:
+        """Rows ``(n, 3)`` of points ``(px, py)`` (along the definition's ``u``, ``v``) with
+        anchors ``ids`` in piece ``k``, flipped as the application says.
 
         Without a width profile a piece's rows depend on its offset only by a shift,
         so copies of one stroke and length share them (memoised per points array)."""
         piece = self.pieces[k]
         shared = self.app.width_profile is None
-        key = (id(piece.stroke), piece.length, id(xy), id(ids))
+        key = (id(piece.stroke), piece.length, id(px), id(ids))
         hit = self._memo.get(key) if shared else None
-        if hit is not None and hit[0] is xy and hit[1] is ids:
+        if hit is not None and hit[0] is px and hit[1] is ids:
             X, Y, g = hit[2]
         else:
-            px, py = piece.stroke.local(xy)
             X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
                                      0.0 if shared else piece.offset, self.bp.length)
             if shared:
-                self._memo[key] = (xy, ids, (X, Y, g))
+                self._memo[key] = (px, ids, (X, Y, g))
         X, Y = flipped(self.app, self.bp.length, X + piece.offset if shared else X, Y)
         return np.stack([X, Y, g], axis=1)
 
     def rows(self, k: int, xy: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Full rows ``(n, 5)`` of points in piece ``k``, and which of them are rigid."""
-        stroke = self.pieces[k].stroke
-        base = self.frame(k, xy, ids)
-        rigid = rigid_flags(stroke, ids)
-        origins = base
-        if rigid.any():
-            ox, oy = anchor_origins(stroke, np.where(rigid, ids, 0))
-            u, v = stroke.axes
-            oxy = stroke.backbone[0] + ox[:, None] * u + oy[:, None] * v
-            origins = self.frame(k, oxy, ids)
-        D = rigid_correction(rigid, base, origins, self.page, self.rigid_angle)
-        return np.concatenate([base, D], axis=1), rigid
+        """Full rows ``(n, 5)`` of definition points ``xy`` in piece ``k``, and which of
+        them are rigid."""
+        px, py, rigid, opx, opy = local_points(self.pieces[k].stroke, xy, ids)
+        return self.prepared_rows(k, Prepared(Picture.empty(), px, py, rigid, opx, opy,
+                                              np.zeros(0, bool)), ids), rigid
 
-    def flesh(self) -> tuple[Picture, np.ndarray, np.ndarray, list[int]]:
+    def prepared_rows(self, k: int, prep: Prepared, ids: np.ndarray) -> np.ndarray:
+        """Full rows ``(n, 5)`` of the prepared points ``prep`` (anchors ``ids``) in piece ``k``."""
+        base = self.frame(k, prep.px, prep.py, ids)
+        origins = base
+        if prep.rigid.any():
+            origins = self.frame(k, prep.origin_px, prep.origin_py, ids)
+        D = rigid_correction(prep.rigid, base, origins, self.page, self.rigid_angle)
+        return np.concatenate([base, D], axis=1)
+
+    def flesh(self) -> tuple[Picture, np.ndarray, np.ndarray, list[int], np.ndarray]:
         """The flesh of every piece in one Picture (definition coordinates), its rows,
-        which vertices are rigid, and the piece of every shape."""
+        which vertices are rigid, the piece of every shape and which rings refinement
+        subdivides."""
         tol: dict[int, float] = {}
         for piece, sec in zip(self.pieces, self.secs, strict=True):
             t = definition_tolerance(self.app, piece.stroke, sec)
             tol[id(piece.stroke)] = min(t, tol.get(id(piece.stroke), t))
-        pics, rows, rigid, owner = [], [], [], []
+        pics, rows, rigid, owner, refine_ = [], [], [], [], []
         for k, piece in enumerate(self.pieces):
-            pic = flesh_picture(piece.stroke, tol[id(piece.stroke)], self.evaluation)
+            prep = prepared_flesh(piece.stroke, tol[id(piece.stroke)], self.evaluation)
+            pic = prep.picture
             charge(len(pic.coords), "points", None, "bending the flesh")
-            r, rg = self.rows(k, pic.coords, pic.anchors)
+            rows.append(self.prepared_rows(k, prep, pic.anchors))
             pics.append(pic)
-            rows.append(r)
-            rigid.append(rg)
+            rigid.append(prep.rigid)
+            refine_.append(prep.ring_refine)
             owner.extend([k] * pic.shape_count)
         if not pics:
-            return Picture.empty(), np.zeros((0, 5)), np.zeros(0, bool), []
-        return (Picture.concat(pics), np.concatenate(rows), np.concatenate(rigid), owner)
+            return Picture.empty(), np.zeros((0, 5)), np.zeros(0, bool), [], np.zeros(0, bool)
+        return (Picture.concat(pics), np.concatenate(rows), np.concatenate(rigid), owner,
+                np.concatenate(refine_))
 
 
 def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
@@ -167,13 +172,9 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     """
     frame = _Straight(app, bend_path(app), evaluation_or_new(evaluation))
     bp = frame.bp
-    flesh, rows, rigid, owner = frame.flesh()
+    flesh, rows, rigid, owner, ring_refine = frame.flesh()
     if flesh.shape_count == 0:
         return flesh
-    kinds = np.array([s.kind for s in flesh.shapes])
-    ring_refine = np.zeros(0, bool)
-    if flesh.ring_count:
-        ring_refine = (kinds[flesh.ring_shape()] != "points") & ~_one_rigid_part(flesh, rigid)
     tolerance = (1 - PATH_SHARE) * app.tolerance
 
     def split_x(r):
@@ -194,17 +195,6 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness), owner)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
-
-
-def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
-    """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
-    vring = flesh.vertex_ring()
-    ids = np.where(rigid, flesh.anchors, -1).astype(np.int64)
-    lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
-    hi = np.full(flesh.ring_count, -1)
-    np.minimum.at(lo, vring, ids)
-    np.maximum.at(hi, vring, ids)
-    return (lo == hi) & (hi >= 0)
 
 
 def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:
@@ -261,6 +251,20 @@ def flesh_picture(stroke: Stroke, tolerance: float,
             f"stroke {label(stroke)} applies itself; draw it with skeletal.apply (or an "
             "evaluation that has a recursion renderer)", "recursion")
     return evaluation.recursion(stroke, tolerance, evaluation)
+
+
+def prepared_flesh(stroke: Stroke, tolerance: float,
+                   evaluation: Evaluation | None = None) -> Prepared:
+    """The flesh of :func:`flesh_picture` prepared for bending
+    (:mod:`skeletal.deform.prepared`), memoised in ``evaluation``'s cache under
+    ``(stroke, tolerance)``: re-applying a definition along any path at the same
+    definition-unit tolerance reuses it."""
+    evaluation = evaluation_or_new(evaluation)
+    if isinstance(stroke, _GivenFlesh):
+        return prepare(stroke, stroke.picture)
+    return evaluation.cache.get("prepared", (stroke, float(tolerance)),
+                                lambda: prepare(stroke, flesh_picture(stroke, tolerance,
+                                                                      evaluation)))
 
 
 def condensation_picture(stroke: Stroke, tolerance: float,

@@ -24,14 +24,21 @@ if TYPE_CHECKING:
 
 T = TypeVar("T")
 
+#: Entries each store of an :class:`Evaluation`'s cache keeps (least recently used
+#: dropped first): enough for every definition of a large document or font at a few
+#: tolerances, bounded for an editor that keeps one evaluation alive across edits.
+STORE_LIMITS: dict[str, int] = {"prepared": 512, "flesh": 512, "condensation": 512,
+                                "expand": 64, "ifs_points": 64}
+
 
 class Cache:
     """Memoised values in named stores (``"flesh"``, ``"condensation"``, …).
 
     Each store is a plain dict from a hashable key (usually ``(stroke,
     tolerance, …)``) to a value computed once by :meth:`get`. A store may be
-    given a size limit; when it is full the oldest entry is dropped. Not
-    thread-safe: one evaluation runs in one thread.
+    given a size limit; when it is full the least recently used entry is
+    dropped. ``hits`` and ``misses`` count :meth:`get` calls over all stores.
+    Not thread-safe: one evaluation runs in one thread.
     """
 
     def __init__(self, limits: dict[str, int] | None = None) -> None:
@@ -45,12 +52,13 @@ class Cache:
         entries = self._stores.setdefault(store, {})
         if key in entries:
             self.hits += 1
-            found: T = entries[key]
+            found: T = entries.pop(key)
+            entries[key] = found  # most recently used last
             return found
         self.misses += 1
         value = make()
         limit = self._limits.get(store)
-        if limit is not None and len(entries) >= limit:
+        while limit is not None and len(entries) >= max(limit, 1):
             del entries[next(iter(entries))]
         entries[key] = value
         return value
@@ -81,10 +89,21 @@ class RecursiveFlesh(Protocol):
 class Evaluation:
     """What one drawing needs beyond its data: the renderer of recursive strokes
     (``None``: a stroke applying itself raises ``RecursionLimitError``) and the
-    cache of derived values."""
+    cache of derived values (bounded by :data:`STORE_LIMITS`).
+
+    An evaluation may outlive one drawing: an interactive editor keeps one per
+    document and passes it to every ``apply``/``picture`` call, so that
+    re-applying a definition along an edited path finds its prepared flesh
+    (store ``"prepared"``: flattened flesh, local coordinates, rigid anchors and
+    their origins, which rings refine; :mod:`skeletal.deform.prepared`) and pays
+    only for framing, bending, refinement and output. Entries are keyed by the
+    definition object and the definition-unit tolerance: strokes are frozen and
+    compare by identity, so an edited definition (a new :class:`Stroke`) misses
+    and its old entries age out. ``cache.hits`` / ``cache.misses`` show the reuse.
+    """
 
     recursion: RecursiveFlesh | None = None
-    cache: Cache = field(default_factory=Cache)
+    cache: Cache = field(default_factory=lambda: Cache(STORE_LIMITS))
 
 
 def evaluation_or_new(evaluation: Evaluation | None) -> Evaluation:

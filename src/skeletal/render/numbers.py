@@ -9,16 +9,24 @@ are separated by a space only where the next one needs it (not before
 call are assembled as rows of one ``uint8`` matrix (0 bytes for characters
 not written) and compressed once, without Python string operations per number.
 
+Calls of ``JIT_MIN_NUMBERS`` numbers or more are written by the compiled loop
+of :mod:`skeletal.render.numbers_jit` when numba is installed (the same text;
+``SKELETAL_NO_JIT=1`` turns it off).
+
 Where ``|k| ≥ 2**53`` (coordinates beyond about 9e15 / 10^d) the digits of a
 double are no longer those of ``k``, and such calls use Python's ``format``.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+import os
 
 import numpy as np
 
+#: Numbers per call from which the compiled writer (if numba is installed) is used.
+JIT_MIN_NUMBERS = 20_000
 _EXACT = 2.0 ** 53
 _SPACE, _DOT, _MINUS = ord(" "), ord("."), ord("-")
 
@@ -44,6 +52,28 @@ def format_numbers(values, decimals: int, prefix: np.ndarray | None = None,
     scaled = np.rint(v * 10.0 ** decimals) if decimals else np.rint(v)
     if not np.all(np.abs(scaled) < _EXACT):
         return _format_python(v, decimals, prefix, suffix)
+    if n >= JIT_MIN_NUMBERS:
+        compiled = _compiled()
+        if compiled is not None:
+            return compiled(scaled, decimals, prefix, suffix)
+    return _format_numpy(scaled, decimals, prefix, suffix)
+
+
+@functools.cache
+def _compiled():
+    if os.environ.get("SKELETAL_NO_JIT"):
+        return None
+    try:
+        from skeletal.render.numbers_jit import write_numbers
+    except ImportError:
+        return None
+    return write_numbers
+
+
+def _format_numpy(scaled: np.ndarray, decimals: int, prefix: np.ndarray | None,
+                  suffix: np.ndarray | None) -> str:
+    """:func:`format_numbers` of the scaled integers ``scaled`` (``|k| < 2**53``), in numpy."""
+    n = len(scaled)
     negative = scaled < 0
     a = np.abs(scaled)
     width = max(len(str(int(a.max()))), decimals + 1)  # digit columns

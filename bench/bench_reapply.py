@@ -1,0 +1,86 @@
+"""Re-application benchmark: a stroke applied along a path being edited.
+
+A curved flesh (12 wavy cubic bands, ~16,000 vertices once flattened, and a
+rigid anchored head) along the 20-Bézier, 10-corner path of
+``bench_bend``, whose middle node is dragged a little per step (the editor's
+drag-to-redraw). Prints, from one run: the first application (a fresh
+evaluation: flattening, preparation, bending, refinement), re-application
+along the moved path with one evaluation kept across steps (its prepared
+flesh reused), and, as the baseline, the bend kernel alone over the flesh's
+vertices in the straight frame (the least any re-application must do).
+
+Run as ``python bench/bench_reapply.py``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from bench_bend import best, path_20_beziers_10_corners
+
+from skeletal.api import apply, evaluation
+from skeletal.deform.apply import prepared_flesh
+from skeletal.deform.kernel import bend_many
+from skeletal.deform.mapping import bend_path
+from skeletal.geometry.svgpath import parse_path
+from skeletal.model import Application, PathShape, Stroke, Style
+from skeletal.model.stroke import Anchor
+
+
+def curved_stroke() -> Stroke:
+    shapes = []
+    for k in range(12):
+        y = -9 + 1.5 * k
+        d = f"M0 {y}" + "".join(
+            f" C{x + 1.5} {y - 0.4} {x + 3} {y + 0.4} {x + 4.5} {y}" for x in np.arange(0, 90, 4.5))
+        d += f" L90 {y + 0.2}" + "".join(
+            f" C{x - 1.5} {y + 0.6} {x - 3} {y - 0.2} {x - 4.5} {y + 0.2}"
+            for x in np.arange(90, 0, -4.5)) + " Z"
+        shapes.append(PathShape(parse_path(d), Style(fill=f"#{(20 * k) % 256:02x}6699")))
+    head = PathShape(parse_path("M100 0 L92 -6 C94 -2 94 2 92 6 Z"), Style(fill="#333"), "head")
+    return Stroke.create([[0, 0], [100, 0]], shapes + [head], thickness=20.0,
+                         anchors=[Anchor("head", (100.0, 0.0), rigid=True)])
+
+
+def main(steps: int = 40):
+    stroke = curved_stroke()
+    app = Application(stroke, parse_path(path_20_beziers_10_corners())[0], width=24.0,
+                      joint="round")
+
+    def moved(k: int) -> Application:
+        ctrl = app.path.ctrl.copy()
+        ctrl[10, 2] += (0.2 * k, -0.1 * k)
+        return replace(app, path=replace(app.path, ctrl=ctrl))
+
+    apps = [moved(k) for k in range(1, steps + 1)]
+    kept = evaluation()
+    apply(app, kept)  # compile, warm up and prepare outside the timing
+    flesh = kept.cache.store("prepared")
+    (_, tol), prep = next(iter(flesh.items()))
+    bp = bend_path(app)
+    X = prep.px / stroke.backbone_length * bp.length
+    Y = prep.py * 24.0 / 20.0
+    drag = iter(apps * 10)
+    misses = kept.cache.misses
+    rows = {
+        "bend kernel over the flesh (baseline)": best(lambda: bend_many(bp, X, Y)),
+        "preparation alone (flattening, frame data)": best(
+            lambda: prepared_flesh(stroke, tol, evaluation()), 5),
+        "first application (fresh evaluation)": best(lambda: apply(app, evaluation()), 5),
+        "re-application, path moved (kept evaluation)": best(lambda: apply(next(drag), kept),
+                                                             steps),
+    }
+    base = rows["bend kernel over the flesh (baseline)"]
+    print(f"Re-application: {len(prep.px):,}-vertex curved flesh along 20 Béziers + 10 "
+          f"corners, middle node dragged ({kept.cache.misses - misses} cache misses "
+          f"over {steps} steps):")
+    for name, t in rows.items():
+        print(f"  {name:46s} {t * 1e3:8.2f} ms  {t / base:6.1f}x baseline")
+    first = rows["first application (fresh evaluation)"]
+    again = rows["re-application, path moved (kept evaluation)"]
+    print(f"  re-application costs {again / first:.2f} of the first application")
+
+
+if __name__ == "__main__":
+    main()
