@@ -179,7 +179,22 @@ def _fit_runs(pts, a, b, t0, t1, task, tol):
     order = np.argsort(start, kind="stable")
     return (np.concatenate(kinds)[order], start[order], np.concatenate(ends)[order],
             np.concatenate(ctrls)[order], np.concatenate(tasks)[order],
-            np.unique(np.concatenate(failed)))
+            _unique(np.concatenate(failed)))
+
+
+def _unique(a: np.ndarray) -> np.ndarray:
+    """``np.unique(a)`` of a 1-d array, without numpy 2.4's import of ``numpy.ma``
+    (about 0.1 s: a third of a small document's whole command-line run)."""
+    a = np.sort(a)
+    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
+
+
+def _member(x: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """``np.isin(x, table)`` for a sorted ``table`` without duplicates (see :func:`_unique`)."""
+    if not len(table):
+        return np.zeros(len(x), bool)
+    i = np.minimum(np.searchsorted(table, x), len(table) - 1)
+    return table[i] == x
 
 
 def _split_runs(p, arc, a, b, t0, t1, task, split, miss):
@@ -243,7 +258,7 @@ def _merge_pieces(pts, kind, start, end, ctrl, task, ring, failed, tol):
     while len(kind) > 1:
         cand = (kind[1:] == kind[:-1]) & (ring[1:] == ring[:-1]) & ~tried[:-1]
         cand &= (kind[:-1] == LINE) | (task[1:] == task[:-1])
-        cand[cand] = ~np.isin(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
+        cand[cand] = ~_member(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
         if not cand.any():
             break
         idx = np.arange(len(cand))

@@ -187,7 +187,7 @@ def _segments(letter, rel, args, run, end, prev):
         c2[sel] = end[sel] + (2.0 / 3.0) * (q - end[sel])
     z = letter == _Z
     effective_z = z & ~np.concatenate([[False], z[:-1]])
-    is_line = np.isin(letter, np.frombuffer(b"LHV", np.uint8)) | (
+    is_line = (letter == ord("L")) | (letter == ord("H")) | (letter == ord("V")) | (
         effective_z & np.any(prev != end, axis=1))
     arcs = np.flatnonzero(letter == ord("A"))
     count = (is_line | is_c | is_s | (letter == ord("Q")) | (letter == ord("T"))).astype(np.int64)
