@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 #: Least similarity (difflib's ratio, 0..1) for a known name to be offered.
@@ -15,6 +14,8 @@ def close_matches(word: object, known: Iterable[str], n: int = 3) -> list[str]:
         return []
     known = [k for k in known if isinstance(k, str)]
     lowered = {k.lower(): k for k in known}
+    import difflib  # only once a name is unknown
+
     hits = difflib.get_close_matches(word.lower(), list(lowered), n=n, cutoff=CUTOFF)
     return [lowered[h] for h in hits]
 

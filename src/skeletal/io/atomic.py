@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import secrets
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -50,7 +49,7 @@ def _create_temporary(folder: Path, name: str, mode: int) -> tuple[int, Path]:
     """A new, exclusively created file ``.NAME.XXXX.tmp`` in ``folder`` (umask applies)."""
     flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
     while True:
-        tmp = folder / f".{name}.{secrets.token_hex(4)}.tmp"
+        tmp = folder / f".{name}.{os.urandom(4).hex()}.tmp"
         try:
             return os.open(tmp, flags, mode), tmp
         except FileExistsError:

@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import orjson
 
 from skeletal.errors import GeometryError, InputError, ValidationError
 from skeletal.io.paint_json import (
@@ -67,6 +66,8 @@ def geometry_json_bytes(picture: Picture, canvas: dict | None = None) -> bytes:
     if not np.all(np.isfinite(picture.coords)):
         raise GeometryError("the picture has non-finite coordinates")
     data = _geometry(picture, canvas, np.ascontiguousarray)
+    import orjson  # only when geometry JSON is written
+
     return orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY | orjson.OPT_APPEND_NEWLINE)
 
 

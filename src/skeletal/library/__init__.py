@@ -12,7 +12,6 @@ stroke's full width).
 from __future__ import annotations
 
 from functools import cache, lru_cache
-from importlib import resources
 
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
@@ -25,6 +24,8 @@ PREFIX = LIBRARY_PREFIX
 
 
 def _folder():
+    from importlib import resources  # only when a library stroke is read (30 ms)
+
     return resources.files(__name__)
 
 
