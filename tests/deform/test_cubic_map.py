@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import Phase, given, settings
+from hypothesis import Phase, example, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
@@ -96,6 +96,9 @@ def paths(draw):
 
 
 @settings(max_examples=30, deadline=None, phases=FAST)
+@example(path=np.array([[0.0, 0.0], [50.156, 0.0], [79.717, -3.8e-13], [55.396, 100.9],
+                        [50.273, 162.592], [30.560, 271.644]]), joint="bevel",
+         half=11.86773004225958, tol=0.05, seed=2_147_483_646, cusp=True)
 @given(path=paths(), joint=st.sampled_from(["mitre", "bevel", "round"]),
        half=st.floats(2.0, 25.0), tol=st.sampled_from([0.01, 0.05, 0.2]),
        seed=st.integers(0, 2**31 - 1), cusp=st.booleans())
@@ -117,8 +120,7 @@ def test_curves_and_polylines_in_the_straight_frame(path, joint, half, tol, seed
     line = np.r_[np.zeros(k, bool), np.ones(len(wave) - 1, bool)]
     runs, _ = segment_runs(ctrl, line, np.array([0, k, len(ctrl)]), np.array([False, False]))
     D = straight_frame_map(bp)
-    corners = bp.S[1:-1][bp.corner[1:-1]]
-    mapped = map_runs(runs, D, tol, corners)
+    mapped = map_runs(runs, D, tol, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
     param, haus = worst_errors(runs, mapped, lambda q: D(q)[0])
     assert param <= tol * (1 + 1e-6)
     assert haus <= tol * (1 + 1e-6)
@@ -172,7 +174,7 @@ def test_a_dense_polyline_becomes_few_cubics():
     runs, _ = segment_runs(line_ctrl(ring), np.ones(len(ring) - 1, bool),
                            np.array([0, len(ring) - 1]), np.array([True]))
     D = straight_frame_map(bp)
-    mapped = map_runs(runs, D, 0.02, bp.S[1:-1][bp.corner[1:-1]])
+    mapped = map_runs(runs, D, 0.02, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
     assert len(mapped.run) < len(ring) / 5
     param, haus = worst_errors(runs, mapped, lambda q: D(q)[0])
     assert param <= 0.02 * (1 + 1e-6) and haus <= 0.02 * (1 + 1e-6)
@@ -197,6 +199,6 @@ def test_a_closed_smooth_polygon_is_one_loop():
     assert runs.count == 1 and runs.loop[0]
     bp = prepare(np.array([[-50.0, 0], [50, 0], [60, 80]]), None, "mitre", 4.0)
     D = straight_frame_map(bp)
-    mapped = map_runs(runs, D, 0.01, bp.S[1:-1][bp.corner[1:-1]])
+    mapped = map_runs(runs, D, 0.01, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
     param, _ = worst_errors(runs, mapped, lambda q: D(q)[0])
     assert param <= 0.01 * (1 + 1e-6)

@@ -12,7 +12,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from skeletal.defaults import Method
 from skeletal.deform.bend import BendPath
+from skeletal.deform.cubic_map import map_runs, ring_polylines, segment_runs
 from skeletal.deform.evaluation import Evaluation, evaluation_or_new
 from skeletal.deform.frame import anchored_frame, flipped, mirrors, sections, width_shear
 from skeletal.deform.higher import (
@@ -40,10 +42,14 @@ from skeletal.errors import RecursionLimitError
 from skeletal.limits import charge, check_magnitude
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
-from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
+from skeletal.model.picture import Picture, RingCurves, ShapeInfo, ring_signed_areas
 from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Stroke
 from skeletal.model.tint import tinted
+
+#: Share of the flesh's tolerance that directly mapped cubics may use against the exact
+#: map; the rest bounds the polylines flattened from them.
+CURVE_SHARE = 0.8
 
 
 def pieces(app: Application, bp: BendPath) -> list[Piece]:
@@ -98,22 +104,24 @@ class _Straight:
             angle[at] = np.arctan2(B[:, 1], B[:, 0])
         return angle
 
-    def frame(self, k: int, px: np.ndarray, py: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    def frame(self, k: int, px: np.ndarray, py: np.ndarray, ids: np.ndarray,
+              memo: bool = True) -> np.ndarray:
         """Rows ``(n, 3)`` of points ``(px, py)`` (along the definition's ``u``, ``v``) with
         anchors ``ids`` in piece ``k``, flipped as the application says.
 
         Without a width profile a piece's rows depend on its offset only by a shift,
-        so copies of one stroke and length share them (memoised per points array)."""
+        so copies of one stroke and length share them (memoised per points array,
+        unless ``memo`` is false)."""
         piece = self.pieces[k]
         shared = self.app.width_profile is None
         key = (id(piece.stroke), piece.length, id(px), id(ids))
-        hit = self._memo.get(key) if shared else None
+        hit = self._memo.get(key) if shared and memo else None
         if hit is not None and hit[0] is px and hit[1] is ids:
             X, Y, g = hit[2]
         else:
             X, Y, g = anchored_frame(piece.stroke, self.app, self.secs[k], px, py, ids,
                                      0.0 if shared else piece.offset, self.bp.length)
-            if shared:
+            if shared and memo:
                 self._memo[key] = (px, ids, (X, Y, g))
         X, Y = flipped(self.app, self.bp.length, X + piece.offset if shared else X, Y)
         return np.stack([X, Y, g], axis=1)
@@ -180,9 +188,16 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     def split_x(r):
         return frame.sheared(r)[0]
 
-    coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine,
+    curved = _curve_rings(app, flesh, rigid, ring_refine)
+    plain = ~curved
+    vplain = plain[flesh.vertex_ring()]
+    coords, offsets = refine(rows[vplain], np.concatenate([[0], np.cumsum(
+                                 np.diff(flesh.ring_offsets)[plain])]),
+                             flesh.ring_closed[plain], ring_refine[plain],
                              frame.page, split_x, bp.S[1:-1], tolerance,
                              pieces=app.subdivision, length=bp.length)
+    coords, offsets, curves = _with_curves(frame, flesh, owner, curved, coords, offsets,
+                                           tolerance)
     shapes = _scaled_shapes(flesh, [abs(app.nominal_width / frame.pieces[k].stroke.thickness)
                                     for k in owner])
     coords, offsets, shapes = warp_images(
@@ -191,10 +206,77 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     check_magnitude(coords, None, "the bent stroke")
     shapes = bend_paints(flesh, shapes, frame.page, split_x, bp.S[1:-1], tolerance,
                          lambda xy, ids, s: frame.rows(owner[s], xy, ids)[0])
-    out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes)
+    out = Picture(coords, offsets, flesh.ring_closed, flesh.shape_offsets, shapes,
+                  curves=curves)
     out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness), owner)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
+
+
+def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,
+                 ring_refine: np.ndarray) -> np.ndarray:
+    """Rings mapped directly to cubics (:mod:`skeletal.deform.cubic_map`): path rings
+    that have curves, are refined, follow one anchor and have no rigid vertex, when
+    ``app.curves`` asks for it. The naive method and fixed subdivisions keep refined
+    polylines."""
+    R = flesh.ring_count
+    if (not app.curves or flesh.curves is None or app.method == Method.NAIVE
+            or app.subdivision is not None):
+        return np.zeros(R, bool)
+    vring = flesh.vertex_ring()
+    stiff = np.zeros(R, bool)
+    np.logical_or.at(stiff, vring, rigid)
+    lo = np.full(R, np.iinfo(np.int32).max)
+    hi = np.full(R, np.iinfo(np.int32).min)
+    np.minimum.at(lo, vring, flesh.anchors)
+    np.maximum.at(hi, vring, flesh.anchors)
+    return flesh.curves.has & ring_refine & ~stiff & (lo == hi)
+
+
+def _with_curves(frame: _Straight, flesh: Picture, owner: list[int], curved: np.ndarray,
+                 coords: np.ndarray, offsets: np.ndarray, tolerance: float):
+    """The ``curved`` rings mapped to page cubics within ``CURVE_SHARE·tolerance`` and
+    flattened within the rest of ``tolerance``, merged in ring order with the refined
+    ``coords``/``offsets`` of the other rings. Returns all rings' points and offsets
+    and the page curves (``None`` without curved rings)."""
+    if not curved.any():
+        return coords, offsets, None
+    chosen = np.flatnonzero(curved)
+    src = flesh.curves.select(chosen)
+    closed = flesh.ring_closed[chosen]
+    runs, run_ring = segment_runs(src.ctrl, src.line, src.offsets, closed)
+    ring_piece = np.asarray(owner, np.int64)[flesh.ring_shape()[chosen]]
+    ring_anchor = flesh.anchors[flesh.ring_offsets[:-1][chosen]]
+    run_piece, run_anchor = ring_piece[run_ring], ring_anchor[run_ring]
+    bp = frame.bp
+
+    def point_map(q: np.ndarray, run: np.ndarray):
+        k, ids = run_piece[run], run_anchor[run]
+        rows = np.empty((len(q), 3))
+        for kk in (np.unique(k) if len(k) and k.min() != k.max() else k[:1]):
+            at = k == kk
+            px, py = frame.pieces[kk].stroke.local(q[at])
+            rows[at] = frame.frame(int(kk), px, py, ids[at], memo=False)
+        Xs, Ys = frame.sheared(rows)
+        return frame.kernel(bp, Xs, Ys), Xs
+
+    mapped = map_runs(runs, point_map, CURVE_SHARE * tolerance, bp.S[1:-1],
+                      bp.S[1:-1][bp.corner[1:-1]])
+    seg_sizes = np.bincount(run_ring[mapped.run], minlength=len(chosen))
+    seg_off = np.concatenate([[0], np.cumsum(seg_sizes)])
+    cpts, coff = ring_polylines(mapped.ctrl, mapped.line, seg_off, closed,
+                                (1.0 - CURVE_SHARE) * tolerance)
+    plain = np.flatnonzero(~curved)
+    sizes = np.zeros(flesh.ring_count, np.int64)
+    sizes[plain], sizes[chosen] = np.diff(offsets), np.diff(coff)
+    ring_of = np.concatenate([np.repeat(plain, np.diff(offsets)),
+                              np.repeat(chosen, np.diff(coff))])
+    pts = np.concatenate([coords, cpts])[np.argsort(ring_of, kind="stable")]
+    all_sizes = np.zeros(flesh.ring_count, np.int64)
+    all_sizes[chosen] = seg_sizes
+    curves = RingCurves(curved, np.concatenate([[0], np.cumsum(all_sizes)]), mapped.ctrl,
+                        mapped.line)
+    return pts, np.concatenate([[0], np.cumsum(sizes)]), curves
 
 
 def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:

@@ -19,7 +19,8 @@ A piece ``[u0, u1]`` of a run becomes the Hermite cubic with ends ``D(u0)``,
   cubics.
 
 Every cubic is checked against ``D`` at 13 or more interior parameters (every
-vertex and edge midpoint of a multi-segment piece); the distance at matching
+vertex of a multi-segment piece, and on pieces of at most 8 segments every edge
+midpoint); the distance at matching
 parameters bounds the distance between the curves both ways. A piece whose
 chord also passes the check becomes a straight segment. Failing pieces are
 split, all of a round in one vectorised pass: multi-segment pieces at their
@@ -44,7 +45,7 @@ from skeletal.limits import charge
 #: Pieces shorter than ``2^-MAX_DEPTH`` of a segment are written straight.
 MAX_DEPTH = 16
 #: Straight chains start as pieces of at most this many segments.
-CHUNK = 32
+CHUNK = 16
 #: Interior check samples of a piece within one segment (multi-segment pieces use
 #: every vertex and edge midpoint, and at least as many).
 SAMPLES = 13
@@ -103,10 +104,12 @@ class _Pieces(NamedTuple):
 
 
 def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
-             corners: np.ndarray) -> Mapped:
+             partitions: np.ndarray, corners: np.ndarray | None = None) -> Mapped:
     """Every run mapped to page cubics within ``tolerance`` of ``D`` (see the module
-    docstring). ``corners`` are the sorted arc lengths where the map has kinks (the
-    path's interior vertices): failing pieces are split there first."""
+    docstring). ``partitions`` are the sorted arc lengths where the map has kinks (the
+    path's interior vertices): failing pieces are split there first. Pieces crossing
+    one of the sorted ``corners`` (where a joint zone may reach out between samples,
+    e.g. to a mitre's tip) are always split there."""
     if runs.count == 0:
         z = np.zeros(0)
         return Mapped(np.zeros(0, np.int64), z, z, np.zeros((0, 4, 2)), np.zeros(0, bool))
@@ -114,12 +117,13 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     vq, vx, vt, voff = _vertex_values(runs, sizes, point_map)
     cur = _first_pieces(runs, sizes, vq, vx, voff)
     done: list[tuple] = []
-    corners = np.asarray(corners, dtype=np.float64)
+    partitions = np.asarray(partitions, dtype=np.float64)
+    corners = np.zeros(0) if corners is None else np.asarray(corners, dtype=np.float64)
     while len(cur.run):
         charge(SAMPLES * len(cur.run), "points", "tolerance",
                f"mapping flesh curves to tolerance {tolerance:g}; use a larger tolerance")
-        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vt, voff, point_map, tolerance,
-                                         corners)
+        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vq, vx, vt, voff, point_map,
+                                         tolerance, partitions, corners)
         tiny = (cur.u1 - cur.u0 <= 2.0**-MAX_DEPTH) & ~ok
         keep = ok | tiny
         done.append((cur.run[keep], cur.u0[keep], cur.u1[keep], ctrl[keep], (line | tiny)[keep]))
@@ -198,36 +202,44 @@ def _multi(runs: Runs, p: _Pieces) -> np.ndarray:
     return runs.line[runs.offsets[p.run]] & (p.u1 - p.u0 > 1.0)
 
 
-def _check(runs: Runs, sizes, p: _Pieces, vt, voff, point_map: PointMap, tol: float,
-           corners: np.ndarray):
+def _check(runs: Runs, sizes, p: _Pieces, vq, vx, vt, voff, point_map: PointMap, tol: float,
+           partitions: np.ndarray, corners: np.ndarray):
     """Hermite cubics of pieces ``p`` and their check: control polygons, whether the
     cubic (or its chord: ``line``) is within ``tol``,
     and a parameter where the piece crosses a corner (NaN if none)."""
     n = len(p.run)
     multi = _multi(runs, p)
     span = p.u1 - p.u0
-    # samples: vertices and midpoints of multi-segment pieces, else SAMPLES uniform
+    # samples: vertices (and on short pieces edge midpoints) of multi-segment pieces,
+    # else SAMPLES uniform
     wide = np.maximum(span, 1.0)
-    per = np.where(multi, 2 * wide * np.ceil((SAMPLES + 1) / (2 * wide)), SAMPLES + 1)
+    sub = np.where(wide <= 8, 2.0, 1.0)
+    per = np.where(multi, wide * sub * np.ceil((SAMPLES + 1) / (wide * sub)), SAMPLES + 1)
     per = per.astype(np.int64)
     cnt = per - 1
     owner = np.repeat(np.arange(n), cnt)
     j = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + 1
     s = j / per[owner]
     us = p.u0[owner] + s * span[owner]
+    at_vertex = multi[owner] & (us == np.round(us))
+    vi = np.flatnonzero(at_vertex)
+    ei = np.flatnonzero(~at_vertex)
     # difference points for derivatives inside single-segment pieces
     single = np.flatnonzero(~multi)
     h = STEP * span[single]
     du = np.concatenate([p.u0[single] + h, p.u0[single] + 2 * h,
                          p.u1[single] - h, p.u1[single] - 2 * h])
-    drun = np.tile(p.run[single], 4)
-    allrun = np.concatenate([p.run[owner], drun])
-    q, x = point_map(evaluate(runs, sizes, allrun, np.concatenate([us, du])), allrun)
-    qs, xs = q[: len(us)], x[: len(us)]
+    allrun = np.concatenate([p.run[owner[ei]], np.tile(p.run[single], 4)])
+    q, x = point_map(evaluate(runs, sizes, allrun, np.concatenate([us[ei], du])), allrun)
+    qs, xs = np.empty((len(us), 2)), np.empty(len(us))
+    qs[ei], xs[ei] = q[: len(ei)], x[: len(ei)]
+    vrow = voff[p.run[owner[vi]]] + np.round(us[vi]).astype(np.int64)
+    qs[vi], xs[vi] = vq[vrow], vx[vrow]
+    q = q[len(ei):]
     T0 = np.empty((n, 2))
     T1 = np.empty((n, 2))
     if len(single):
-        f1, f2, g1, g2 = np.split(q[len(us):], 4)
+        f1, f2, g1, g2 = np.split(q, 4)
         hh = (2.0 * h)[:, None]
         T0[single] = (-3.0 * p.q0[single] + 4.0 * f1 - f2) / hh
         T1[single] = (3.0 * p.q1[single] - 4.0 * g1 + g2) / hh
@@ -253,7 +265,10 @@ def _check(runs: Runs, sizes, p: _Pieces, vt, voff, point_map: PointMap, tol: fl
     line = (worst_line <= CHECK_SHARE * tol) & ~kinked
     ok = line | (worst_cubic <= CHECK_SHARE * tol) & ~kinked & np.all(np.isfinite(ctrl),
                                                                      axis=(1, 2))
-    return ctrl, ok, line, _corner_crossing(p, owner, us, xs, corners, n)
+    cross = _corner_crossing(p, owner, us, xs, partitions, n)
+    at_corner = _corner_crossing(p, owner, us, xs, corners, n)
+    must = (at_corner > p.u0 + 1e-6 * span) & (at_corner < p.u1 - 1e-6 * span)
+    return ctrl, ok & ~must, line & ~must, np.where(must, at_corner, cross)
 
 
 def _kinks(p: _Pieces, owner, qs, starts, cnt, tol: float) -> np.ndarray:
@@ -318,11 +333,11 @@ def _corner_crossing(p: _Pieces, owner, us, xs, corners, n: int) -> np.ndarray:
 
 def _split(runs: Runs, sizes, p: _Pieces, cross_u, point_map: PointMap) -> _Pieces:
     """Failing pieces in two: multi-segment ones at their middle vertex, others at a
-    partition crossing when there is one away from their ends, else in halves."""
+    partition crossing when there is one inside them, else in halves."""
     multi = _multi(runs, p)
     span = p.u1 - p.u0
     mid = 0.5 * (p.u0 + p.u1)
-    inner = (cross_u > p.u0 + 0.05 * span) & (cross_u < p.u1 - 0.05 * span)
+    inner = (cross_u > p.u0 + 1e-6 * span) & (cross_u < p.u1 - 1e-6 * span)
     um = np.where(multi, np.round(mid), np.where(inner, cross_u, mid))
     qm, xm = point_map(evaluate(runs, sizes, p.run, um), p.run)
     return _Pieces(np.concatenate([p.run, p.run]), np.concatenate([p.u0, um]),

@@ -132,5 +132,4 @@ def relayered(before: Picture, after: Picture, nominal: float, owner=None) -> Pi
             layers=tuple(copy(layer, s) for layer in info.style.layers)))
         if info.style.layers else info
         for s, info in enumerate(after.shapes))
-    return Picture(after.coords, after.ring_offsets, after.ring_closed, after.shape_offsets,
-                   shapes, after.anchors)
+    return after.with_shapes(shapes)

@@ -83,8 +83,10 @@ def fit_ring(
     return _fit_rings([prepare_ring(points, closed, tolerance, corner_angle)], tolerance)[0]
 
 
-def fit_picture_rings(picture, tolerance: float) -> tuple[Subpath | None, ...]:
-    """:func:`fit_ring` for every ring of the picture's ``path`` shapes (``None`` for others).
+def fit_picture_rings(picture, tolerance: float,
+                      skip=None) -> tuple[Subpath | None, ...]:
+    """:func:`fit_ring` for every ring of the picture's ``path`` shapes (``None`` for others,
+    and for rings where the optional ``(R,)`` mask ``skip`` is true).
 
     All rings are fitted together, in one set of vectorised passes.
     """
@@ -92,7 +94,8 @@ def fit_picture_rings(picture, tolerance: float) -> tuple[Subpath | None, ...]:
     kinds = [s.kind for s in picture.shapes]
     owner = picture.ring_shape()
     chosen = [r for r in range(picture.ring_count)
-              if kinds[owner[r]] == "path" and len(picture.ring(r))]
+              if kinds[owner[r]] == "path" and len(picture.ring(r))
+              and (skip is None or not skip[r])]
     rings = [prepare_ring(picture.ring(r), bool(picture.ring_closed[r]), tolerance, 35.0)
              for r in chosen]
     out: list[Subpath | None] = [None] * picture.ring_count

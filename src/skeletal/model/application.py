@@ -77,6 +77,7 @@ class Application:
     flip: str = FLIP
     tint: str | None = None
     subdivision: int | None = None
+    curves: bool = False
 
     def __post_init__(self):
         if not isinstance(self.stroke, Stroke):

@@ -8,10 +8,11 @@ import numpy as np
 
 from skeletal.errors import InputError
 from skeletal.geometry.dash import dash_polyline
-from skeletal.geometry.flatten import flatten
+from skeletal.geometry.flatten import DEGENERATE, flatten
 from skeletal.geometry.outline import stroke_outline
+from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.union import union_rings
-from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.picture import Picture, RingCurves, ShapeInfo
 from skeletal.model.shapes import (
     NEAREST,
     ApplicationShape,
@@ -40,12 +41,36 @@ def shapes_picture(shapes, tolerance: float,
     parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
     for shape in shapes:
         parts.extend(_shape_parts(anchor_index, shape, tolerance))
-    pic = Picture.build([(info, rings) for info, rings, _ in parts])
+    pic = Picture.build([(info, [ring[:2] for ring in rings]) for info, rings, _ in parts])
     anchors = np.concatenate([a for *_, a in parts]) if parts else np.zeros(0, np.int32)
     near = anchors == _NEAREST_ID
     if near.any():
         anchors[near] = -1 if nearest is None else nearest(pic.coords[near])
-    return pic.with_geometry(pic.coords, anchors=anchors)
+    curves = _ring_curves([ring[2] if len(ring) > 2 else None
+                           for _, rings, _ in parts for ring in rings])
+    return Picture(pic.coords, pic.ring_offsets, pic.ring_closed, pic.shape_offsets, pic.shapes,
+                   anchors, curves)
+
+
+def _ring_curves(segments: list) -> RingCurves | None:
+    """Curves of rings that have ``(ctrl, line)`` segments (``None`` for the others)."""
+    if not any(seg is not None for seg in segments):
+        return None
+    has = np.array([seg is not None for seg in segments], bool)
+    sizes = [0 if seg is None else len(seg[0]) for seg in segments]
+    ctrl = [seg[0] for seg in segments if seg is not None]
+    line = [seg[1] for seg in segments if seg is not None]
+    return RingCurves(has, np.concatenate([[0], np.cumsum(sizes)]), np.concatenate(ctrl),
+                      np.concatenate(line))
+
+
+def subpath_segments(sp: Subpath) -> tuple[np.ndarray, np.ndarray]:
+    """Control polygons ``(n, 4, 2)`` and straight flags of ``sp``'s segments, those whose
+    control points all coincide (up to rounding, as :func:`flatten` drops them) left out."""
+    cubics = sp.cubics()
+    eps = DEGENERATE * (float(np.abs(cubics).max()) if len(cubics) else 0.0)
+    keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
+    return cubics[keep], sp.kinds[keep] == LINE
 
 
 #: Placeholder index of vertices that follow their nearest anchor, until resolved.
@@ -84,13 +109,14 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
     offset = 0
     for sp in shape.subpaths:
         pts, _ = flatten(sp, tolerance)
-        rings.append((pts, sp.closed))
+        ctrl, line = subpath_segments(sp)
+        rings.append((pts, sp.closed, (ctrl, line)) if len(ctrl) else (pts, sp.closed))
         if per_vertex:
             nodes = sp.segment_count + (0 if sp.closed else 1)
             ids.append(_anchor_ids(anchor_index, shape.anchor[offset : offset + nodes], nodes))
             offset += nodes
     if not per_vertex:
-        ids = [_anchor_ids(anchor_index, shape.anchor, len(p)) for p, _ in rings]
+        ids = [_anchor_ids(anchor_index, shape.anchor, len(ring[0])) for ring in rings]
     hide = shape.backface == "hide"
     outline = style.stroke is not None and style.stroke_mode == "outline" and style.stroke_width > 0
     parts = []
@@ -103,7 +129,7 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
             raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
                              "use \"stroke_mode\": \"hairline\"", "anchor")
         pieces = []
-        for pts, closed in rings:
+        for pts, closed, *_ in rings:
             dashes = [(pts, closed)]
             if style.dash:
                 dashes = [(d, False) for d in dash_polyline(pts, closed, style.dash,

@@ -8,6 +8,10 @@ first vertex. Per-shape data: ``kinds`` (``"path"``, ``"points"``,
 ``"image"``), ``styles``, ``radii`` (dot radius for points), ``images``
 (image payload or ``None``), ``hide_backface``. Per-vertex ``anchors`` is an
 index into the owning stroke's anchor table, or -1.
+
+Optionally ``curves`` (:class:`RingCurves`) holds the exact outline of some
+rings as lines and cubic Béziers; where a ring has one, its polyline is that
+outline flattened, and writers that draw curves (SVG) use the curves.
 """
 
 from __future__ import annotations
@@ -27,6 +31,58 @@ def _ro(a, dtype) -> np.ndarray:
     a = np.ascontiguousarray(a, dtype=dtype)
     a.setflags(write=False)
     return a
+
+
+@dataclass(frozen=True, eq=False)
+class RingCurves:
+    """Lines and cubics outlining some rings of a Picture (same units as its coords).
+
+    ``has`` ``(R,)`` marks the rings that have curves; ring ``r``'s segments are
+    ``ctrl[offsets[r]:offsets[r+1]]`` (``(n, 4, 2)`` control polygons, consecutive
+    ones sharing end points, straight where ``line``); rings without curves hold
+    none. A closed ring's last segment ends at its first one's start.
+    """
+
+    has: np.ndarray
+    offsets: np.ndarray
+    ctrl: np.ndarray
+    line: np.ndarray
+
+    def __post_init__(self):
+        object.__setattr__(self, "has", _ro(self.has, bool))
+        object.__setattr__(self, "offsets", _ro(self.offsets, np.int64))
+        object.__setattr__(self, "ctrl", _ro(np.reshape(self.ctrl, (-1, 4, 2)), np.float64))
+        object.__setattr__(self, "line", _ro(self.line, bool))
+
+    @staticmethod
+    def none(rings: int) -> RingCurves:
+        return RingCurves(np.zeros(rings, bool), np.zeros(rings + 1, np.int64),
+                          np.zeros((0, 4, 2)), np.zeros(0, bool))
+
+    def segments(self, r: int) -> tuple[np.ndarray, np.ndarray]:
+        """Control polygons ``(n, 4, 2)`` and straight flags of ring ``r``."""
+        lo, hi = self.offsets[r], self.offsets[r + 1]
+        return self.ctrl[lo:hi], self.line[lo:hi]
+
+    @staticmethod
+    def concat(parts: Sequence[RingCurves]) -> RingCurves:
+        shift = np.cumsum([0] + [len(c.ctrl) for c in parts[:-1]])
+        return RingCurves(
+            np.concatenate([c.has for c in parts]),
+            np.concatenate([[0]] + [c.offsets[1:] + s for c, s in zip(parts, shift, strict=True)]),
+            np.concatenate([c.ctrl for c in parts]), np.concatenate([c.line for c in parts]))
+
+    def select(self, rings: np.ndarray) -> RingCurves:
+        """The curves of rings ``rings`` (indices, in order)."""
+        rings = np.asarray(rings, np.int64)
+        sizes = np.diff(self.offsets)[rings]
+        seg = np.repeat(self.offsets[rings] - np.cumsum(sizes) + sizes, sizes)
+        seg = seg + np.arange(int(sizes.sum()))
+        return RingCurves(self.has[rings], np.concatenate([[0], np.cumsum(sizes)]),
+                          self.ctrl[seg], self.line[seg])
+
+    def transformed(self, lin: np.ndarray, off: np.ndarray) -> RingCurves:
+        return RingCurves(self.has, self.offsets, self.ctrl @ lin.T + off, self.line)
 
 
 @dataclass(frozen=True)
@@ -54,6 +110,7 @@ class Picture:
     shape_offsets: np.ndarray
     shapes: tuple[ShapeInfo, ...]
     anchors: np.ndarray | None = None
+    curves: RingCurves | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "coords", _ro(np.reshape(self.coords, (-1, 2)), np.float64))
@@ -65,6 +122,8 @@ class Picture:
             object.__setattr__(self, "anchors", _ro(np.full(len(self.coords), -1), np.int32))
         else:
             object.__setattr__(self, "anchors", _ro(self.anchors, np.int32))
+        if self.curves is not None and len(self.curves.has) != len(self.ring_closed):
+            raise ValueError("curves must describe every ring")
 
     # -- construction -------------------------------------------------------
     @staticmethod
@@ -114,7 +173,11 @@ class Picture:
         closed = np.concatenate([p.ring_closed for p in pictures])
         shapes = tuple(s for p in pictures for s in p.shapes)
         anchors = np.concatenate([p.anchors for p in pictures])
-        return Picture(coords, ring_off, closed, shape_off, shapes, anchors)
+        curves = None
+        if any(p.curves is not None for p in pictures):
+            curves = RingCurves.concat([RingCurves.none(p.ring_count) if p.curves is None
+                                        else p.curves for p in pictures])
+        return Picture(coords, ring_off, closed, shape_off, shapes, anchors, curves)
 
     def __add__(self, other: Picture) -> Picture:
         if not isinstance(other, Picture):
@@ -258,11 +321,17 @@ class Picture:
 
     # -- derived pictures -----------------------------------------------------
     def with_geometry(self, coords, ring_offsets=None, anchors=None) -> Picture:
-        """Same shapes with new vertices (and ring sizes, if they changed)."""
+        """Same shapes with new vertices (and ring sizes, if they changed); curves are
+        dropped."""
         ro = self.ring_offsets if ring_offsets is None else ring_offsets
         if anchors is None and ring_offsets is None:
             anchors = self.anchors
         return Picture(coords, ro, self.ring_closed, self.shape_offsets, self.shapes, anchors)
+
+    def with_shapes(self, shapes: Sequence[ShapeInfo]) -> Picture:
+        """The same geometry (curves included) with new shape infos."""
+        return Picture(self.coords, self.ring_offsets, self.ring_closed, self.shape_offsets,
+                       tuple(shapes), self.anchors, self.curves)
 
     def transformed(self, matrix) -> Picture:
         """Apply a 2x3 affine matrix ``[[a, c, e], [b, d, f]]`` to every vertex."""
@@ -281,6 +350,7 @@ class Picture:
             self.shape_offsets,
             shapes,
             self.anchors,
+            None if self.curves is None else self.curves.transformed(m[:, :2], m[:, 2]),
         )
 
     def select(self, keep: np.ndarray) -> Picture:
@@ -292,8 +362,11 @@ class Picture:
         for s in np.flatnonzero(keep):
             parts.append((self.shapes[s], list(self.rings_of(int(s)))))
         pic = Picture.build(parts)
-        vkeep = keep[self.ring_shape()][self.vertex_ring()] if self.ring_count else keep[:0]
-        return pic.with_geometry(pic.coords, anchors=self.anchors[vkeep])
+        rkeep = keep[self.ring_shape()]
+        vkeep = rkeep[self.vertex_ring()] if self.ring_count else keep[:0]
+        curves = None if self.curves is None else self.curves.select(np.flatnonzero(rkeep))
+        return Picture(pic.coords, pic.ring_offsets, pic.ring_closed, pic.shape_offsets,
+                       pic.shapes, self.anchors[vkeep], curves)
 
 
 def new_layers(shapes, factor) -> dict[int, Layer]:

@@ -69,5 +69,4 @@ def tinted(picture: Picture, key: str) -> Picture:
         if image is not None and getattr(image, "pixels", None) is not None:
             image = dataclasses.replace(image, pixels=tint_pixels(image.pixels, key))
         shapes.append(dataclasses.replace(info, style=style, image=image))
-    return Picture(picture.coords, picture.ring_offsets, picture.ring_closed,
-                   picture.shape_offsets, tuple(shapes), picture.anchors)
+    return picture.with_shapes(shapes)

@@ -117,8 +117,7 @@ def faded(picture: Picture, amount: float) -> Picture:
         return picture
     shapes = tuple(ShapeInfo(s.kind, _faded_style(s.style, amount), s.radius, s.image,
                              s.hide_backface) for s in picture.shapes)
-    return Picture(picture.coords, picture.ring_offsets, picture.ring_closed,
-                   picture.shape_offsets, shapes, picture.anchors)
+    return picture.with_shapes(shapes)
 
 
 def _faded_style(style: Style, amount: float) -> Style:

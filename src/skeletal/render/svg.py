@@ -1,11 +1,14 @@
 """A Picture as an SVG 1.1 document, written directly (no SVG library).
 
 One ``<path>`` per visible shape, in drawing order, holding all its rings.
-With ``fit=True`` rings are written as lines and cubics fitted at
-``0.9·tolerance`` (:func:`skeletal.geometry.fit.fit_picture_rings`) and coordinates are
-rounded to at most ``0.1·tolerance`` (Euclidean), so the drawn outline stays
-within ``tolerance`` of the picture's polylines; with ``fit=False`` rings are
-written as straight segments, rounded the same way.
+With ``fit=True`` rings that carry curves (``Picture.curves``: flesh mapped
+directly to cubics by :mod:`skeletal.deform.cubic_map`) are written as those
+curves, the others as lines and cubics fitted at ``0.9·tolerance``
+(:func:`skeletal.geometry.fit.fit_picture_rings`); coordinates are rounded to
+at most ``0.1·tolerance`` (Euclidean), so a fitted outline stays within
+``tolerance`` of the picture's polylines (curves are within a tenth of the
+application's tolerance of theirs, the polylines being flattened from them).
+With ``fit=False`` rings are written as straight segments, rounded the same way.
 
 Dots (``points`` shapes) of one shape share one ``<path>``: each dot is a
 circle of two arcs while the shape has at most 20,000 dots; past that each
@@ -26,7 +29,7 @@ import numpy as np
 from skeletal.defaults import MITRE_LIMIT, TOLERANCE, Joint
 from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.fit import fit_picture_rings
-from skeletal.geometry.path import LINE, Subpath
+from skeletal.geometry.path import CUBIC, LINE, Subpath
 from skeletal.model.colour import parse_colour
 from skeletal.model.paint import Gradient, Layer, MeshPaint
 from skeletal.model.picture import Picture
@@ -71,7 +74,7 @@ def picture_to_svg(
             f'<rect x="{fmt.join([x])}" y="{fmt.join([y])}" width="{fmt.join([w])}" '
             f'height="{fmt.join([h])}"{_paint("fill", page.background)}/>\n'
         )
-    fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
+    fitted = _ring_outlines(picture, 0.9 * tolerance) if fit else None
     writer = _Writer(picture, fitted, fmt, (x, y, w, h))
     for event, value in walk(picture):
         if event == "open":
@@ -82,6 +85,26 @@ def picture_to_svg(
             out.append(writer.shape(value))
     out.append("</svg>\n")
     return "".join(out)
+
+
+def _ring_outlines(picture: Picture, tolerance: float) -> tuple[Subpath | None, ...]:
+    """Lines and cubics of every ``path`` ring: a ring's own curves where the picture has
+    them (directly mapped, :mod:`skeletal.deform.cubic_map`), else fitted to its polyline
+    within ``tolerance``."""
+    curves = picture.curves
+    fitted = fit_picture_rings(picture, tolerance,
+                               None if curves is None else curves.has)
+    if curves is None or not curves.has.any():
+        return fitted
+    out = list(fitted)
+    kinds = [s.kind for s in picture.shapes]
+    owner = picture.ring_shape()
+    for r in np.flatnonzero(curves.has):
+        ctrl, line = curves.segments(int(r))
+        if kinds[owner[r]] == "path" and len(ctrl):
+            out[r] = Subpath(ctrl[0, 0], np.where(line, LINE, CUBIC), ctrl[:, 1:],
+                             bool(picture.ring_closed[r]))
+    return tuple(out)
 
 
 class _Writer:
