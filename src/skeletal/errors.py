@@ -25,7 +25,9 @@ class InputError(SkeletalError):
 
 
 class PathDataError(InputError):
-    """SVG path data that cannot be parsed."""
+    """SVG path data that cannot be parsed; ``position`` is the character index, if known."""
+
+    position: int | None = None
 
 
 class GeometryError(InputError):

@@ -11,14 +11,16 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
+from skeletal.arrays import BoolArray, FloatArray, IntArray
 from skeletal.geometry.path import CUBIC, LINE, line_ctrl
 
 #: Radial error of an arc's cubic pieces, relative to the arc's larger radius.
 ARC_RELATIVE_ERROR = 1e-9
 
 
-def arc_error(angle) -> np.ndarray:
+def arc_error(angle: npt.ArrayLike) -> FloatArray:
     """Radial error, relative to the radius, of the standard cubic for a circular arc.
 
     The cubic with handles ``4/3 tan(angle/4)`` along the end tangents lies
@@ -26,35 +28,41 @@ def arc_error(angle) -> np.ndarray:
     (radii; e.g. 2.7e-4 for a quarter circle).
     """
     q = np.abs(np.asarray(angle, dtype=np.float64)) / 4.0
-    return (2.0 / 27.0) * np.sin(q) ** 6 / np.cos(q) ** 2
+    error: FloatArray = (2.0 / 27.0) * np.sin(q) ** 6 / np.cos(q) ** 2
+    return error
 
 
-def arc_piece_counts(sweep, relative_error: float = ARC_RELATIVE_ERROR) -> np.ndarray:
+def arc_piece_counts(sweep: npt.ArrayLike,
+                     relative_error: float = ARC_RELATIVE_ERROR) -> IntArray:
     """Fewest equal pieces of an arc of ``sweep`` radians with :func:`arc_error` ≤ the bound.
 
     Starts from the small-angle inverse ``angle ≈ 4 (27 e / 2)^(1/6)`` and
     corrects it against the exact formula. At least one piece.
     """
-    sweep = np.abs(np.asarray(sweep, dtype=np.float64))
+    angle = np.abs(np.asarray(sweep, dtype=np.float64))
     step = 4.0 * (13.5 * relative_error) ** (1.0 / 6.0)
-    n = np.maximum(np.ceil(sweep / step), 1.0)
+    n = np.maximum(np.ceil(angle / step), 1.0)
     for _ in range(8):
-        low = (n > 1) & (arc_error(sweep / np.maximum(n - 1, 1)) <= relative_error)
-        high = arc_error(sweep / n) > relative_error
+        low = (n > 1) & (arc_error(angle / np.maximum(n - 1, 1)) <= relative_error)
+        high = arc_error(angle / n) > relative_error
         if not (low.any() or high.any()):
             break
         n = n - low + high
-    return n.astype(np.int64)
+    counts: IntArray = n.astype(np.int64)
+    return counts
 
 
-def arc_segments(p0, p1, rx, ry, rotation, large_arc, sweep) -> tuple[np.ndarray, np.ndarray]:
+def arc_segments(p0: npt.ArrayLike, p1: npt.ArrayLike, rx: npt.ArrayLike, ry: npt.ArrayLike,
+                 rotation: npt.ArrayLike, large_arc: npt.ArrayLike,
+                 sweep: npt.ArrayLike) -> tuple[IntArray, FloatArray]:
     """Segments ``(kinds, ctrl)`` of SVG elliptical arcs (see :func:`arc_pieces`)."""
     kinds, ctrl, _ = arc_pieces(p0, p1, rx, ry, rotation, large_arc, sweep)
     return kinds, ctrl
 
 
-def arc_pieces(p0, p1, rx, ry, rotation, large_arc,
-               sweep) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def arc_pieces(p0: npt.ArrayLike, p1: npt.ArrayLike, rx: npt.ArrayLike, ry: npt.ArrayLike,
+               rotation: npt.ArrayLike, large_arc: npt.ArrayLike,
+               sweep: npt.ArrayLike) -> tuple[IntArray, FloatArray, IntArray]:
     """Segments ``(kinds, ctrl)`` of SVG elliptical arcs from ``p0`` to ``p1`` (``(k, 2)``),
     and the number of segments of each arc ``(k,)``.
 
@@ -63,27 +71,27 @@ def arc_pieces(p0, p1, rx, ry, rotation, large_arc,
     LINE, others :func:`arc_piece_counts` CUBIC pieces in order; the last
     piece ends exactly at ``p1``.
     """
-    p0 = np.asarray(p0, dtype=np.float64).reshape(-1, 2)
-    p1 = np.asarray(p1, dtype=np.float64).reshape(-1, 2)
-    rx, ry = np.abs(np.asarray(rx, dtype=np.float64)), np.abs(np.asarray(ry, dtype=np.float64))
+    a0 = np.asarray(p0, dtype=np.float64).reshape(-1, 2)
+    a1 = np.asarray(p1, dtype=np.float64).reshape(-1, 2)
+    rxa, rya = np.abs(np.asarray(rx, dtype=np.float64)), np.abs(np.asarray(ry, dtype=np.float64))
     phi = np.radians(np.asarray(rotation, dtype=np.float64))
-    large_arc, sweep = np.asarray(large_arc, bool), np.asarray(sweep, bool)
-    same = np.all(p0 == p1, axis=1)
-    line = ~same & ((rx == 0) | (ry == 0))
+    large, sw = np.asarray(large_arc, bool), np.asarray(sweep, bool)
+    same = np.all(a0 == a1, axis=1)
+    line = ~same & ((rxa == 0) | (rya == 0))
     arc = ~same & ~line
-    e = _centre_form(p0[arc], p1[arc], rx[arc], ry[arc], phi[arc], large_arc[arc], sweep[arc])
+    e = _centre_form(a0[arc], a1[arc], rxa[arc], rya[arc], phi[arc], large[arc], sw[arc])
     pieces = arc_piece_counts(e.dtheta)
-    counts = np.zeros(len(p0), np.int64)
+    counts = np.zeros(len(a0), np.int64)
     counts[line] = 1
     counts[arc] = pieces
     offsets = np.cumsum(counts) - counts
     kinds = np.full(int(counts.sum()), CUBIC, np.int8)
     ctrl = np.empty((len(kinds), 3, 2))
     kinds[offsets[line]] = LINE
-    ctrl[offsets[line]] = line_ctrl(p0[line], p1[line])
+    ctrl[offsets[line]] = line_ctrl(a0[line], a1[line])
     which = np.repeat(np.arange(len(pieces)), pieces)
     j = np.arange(len(which)) - (np.cumsum(pieces) - pieces)[which]
-    ctrl[offsets[arc][which] + j] = _arc_cubics(e, p0[arc], p1[arc], pieces)
+    ctrl[offsets[arc][which] + j] = _arc_cubics(e, a0[arc], a1[arc], pieces)
     kinds[offsets[arc][e.flat]] = LINE
     return kinds, ctrl, counts
 
@@ -105,7 +113,8 @@ class _CentreForm(NamedTuple):
     bad: np.ndarray  # not finite: reported by the caller as out of range
 
 
-def _centre_form(a0, a1, rxa, rya, phi, large_arc, sw) -> _CentreForm:
+def _centre_form(a0: FloatArray, a1: FloatArray, rxa: FloatArray, rya: FloatArray,
+                 phi: FloatArray, large_arc: BoolArray, sw: BoolArray) -> _CentreForm:
     cos, sin = np.cos(phi), np.sin(phi)
     # F.6.5 step 1: the half chord in the ellipse's axes
     hx, hy = (a0[:, 0] - a1[:, 0]) / 2.0, (a0[:, 1] - a1[:, 1]) / 2.0
@@ -137,7 +146,7 @@ def _centre_form(a0, a1, rxa, rya, phi, large_arc, sw) -> _CentreForm:
     return _CentreForm(cos, sin, rxa, rya, cx, cy, theta1, dtheta, flat, bad)
 
 
-def _arc_cubics(e: _CentreForm, a0, a1, pieces) -> np.ndarray:
+def _arc_cubics(e: _CentreForm, a0: FloatArray, a1: FloatArray, pieces: IntArray) -> FloatArray:
     """Control points ``(n, 3, 2)`` of the cubic pieces of every arc, in order; each arc
     ends exactly at its ``a1``."""
     which = np.repeat(np.arange(len(pieces)), pieces)
@@ -150,9 +159,10 @@ def _arc_cubics(e: _CentreForm, a0, a1, pieces) -> np.ndarray:
     c, s = e.cos[which], e.sin[which]
     rx_w, ry_w = e.rx[which], e.ry[which]
 
-    def page(vx, vy):  # a unit-circle vector through the ellipse's axes and rotation
+    def page(vx: FloatArray, vy: FloatArray) -> FloatArray:  # a unit-circle vector through the ellipse's axes and rotation
         ex, ey = vx * rx_w, vy * ry_w
-        return np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
+        out: FloatArray = np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
+        return out
 
     ends = page(np.cos(b1), np.sin(b1)) + np.stack([e.cx, e.cy], axis=-1)[which]
     ends[first + pieces - 1] = a1

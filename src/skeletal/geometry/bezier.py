@@ -9,11 +9,14 @@ A batch of cubics is an ``(n, 4, 2)`` float64 array of control points
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
+
+from skeletal.arrays import FloatArray, IntArray
 
 _MAX_PIECES = float(2**40)
 
 
-def _prepare(cubics, t) -> tuple[np.ndarray, np.ndarray]:
+def _prepare(cubics: npt.ArrayLike, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
     """Control points reshaped to broadcast against ``t[..., None]``."""
     c = np.asarray(cubics, dtype=np.float64)
     if c.ndim != 3 or c.shape[1:] != (4, 2):
@@ -25,7 +28,7 @@ def _prepare(cubics, t) -> tuple[np.ndarray, np.ndarray]:
     return p, t[..., None]
 
 
-def cubic_points(cubics, t) -> np.ndarray:
+def cubic_points(cubics: npt.ArrayLike, t: npt.ArrayLike) -> FloatArray:
     """Points ``B(t)`` (Bernstein form; exact ``p0`` at ``t = 0`` and ``p3`` at ``t = 1``)."""
     p, t = _prepare(cubics, t)
     s = 1.0 - t
@@ -33,7 +36,7 @@ def cubic_points(cubics, t) -> np.ndarray:
             + (3.0 * s * t * t) * p[..., 2, :] + (t * t * t) * p[..., 3, :])
 
 
-def cubic_derivative(cubics, t) -> np.ndarray:
+def cubic_derivative(cubics: npt.ArrayLike, t: npt.ArrayLike) -> FloatArray:
     """First derivatives ``B'(t)`` (coordinate units per unit of ``t``)."""
     p, t = _prepare(cubics, t)
     s = 1.0 - t
@@ -43,7 +46,7 @@ def cubic_derivative(cubics, t) -> np.ndarray:
     return 3.0 * ((s * s) * d0 + (2.0 * s * t) * d1 + (t * t) * d2)
 
 
-def cubic_second_derivative(cubics, t) -> np.ndarray:
+def cubic_second_derivative(cubics: npt.ArrayLike, t: npt.ArrayLike) -> FloatArray:
     """Second derivatives ``B''(t)``, linear in ``t``."""
     p, t = _prepare(cubics, t)
     a = p[..., 0, :] - 2.0 * p[..., 1, :] + p[..., 2, :]
@@ -51,7 +54,7 @@ def cubic_second_derivative(cubics, t) -> np.ndarray:
     return 6.0 * ((1.0 - t) * a + t * b)
 
 
-def cubic_split(cubics, t) -> tuple[np.ndarray, np.ndarray]:
+def cubic_split(cubics: npt.ArrayLike, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
     """De Casteljau split at ``t`` (``(n,)`` or scalar): ``(left, right)``, each ``(n, 4, 2)``.
 
     ``left`` covers ``[0, t]`` and ``right`` ``[t, 1]``, both reparametrised to
@@ -69,7 +72,7 @@ def cubic_split(cubics, t) -> tuple[np.ndarray, np.ndarray]:
     return np.stack([p0, a, ab, m], axis=1), np.stack([m, be, e, p3], axis=1)
 
 
-def second_derivative_bound(cubics) -> np.ndarray:
+def second_derivative_bound(cubics: npt.ArrayLike) -> FloatArray:
     """``(n,)`` upper bounds of ``max |B''(t)|`` over ``[0, 1]``.
 
     ``B''`` is the linear interpolation of ``6(p0 - 2p1 + p2)`` and
@@ -78,10 +81,11 @@ def second_derivative_bound(cubics) -> np.ndarray:
     c = np.asarray(cubics, dtype=np.float64)
     a = np.linalg.norm(c[:, 0] - 2.0 * c[:, 1] + c[:, 2], axis=-1)
     b = np.linalg.norm(c[:, 1] - 2.0 * c[:, 2] + c[:, 3], axis=-1)
-    return 6.0 * np.maximum(a, b)
+    bound: FloatArray = 6.0 * np.maximum(a, b)
+    return bound
 
 
-def uniform_piece_counts(cubics, tolerance: float) -> np.ndarray:
+def uniform_piece_counts(cubics: npt.ArrayLike, tolerance: float) -> IntArray:
     """Pieces per cubic so that uniform subdivision is within ``tolerance`` of the curve.
 
     On a parameter interval of width ``h`` the chord deviates from the curve by
@@ -97,7 +101,7 @@ def uniform_piece_counts(cubics, tolerance: float) -> np.ndarray:
     return np.clip(n, 1.0, _MAX_PIECES).astype(np.int64)
 
 
-def end_directions(cubics, eps: float) -> tuple[np.ndarray, np.ndarray]:
+def end_directions(cubics: npt.ArrayLike, eps: float) -> tuple[FloatArray, FloatArray]:
     """Unit tangent directions ``(start, end)``, each ``(n, 2)``.
 
     The direction is the first control-point difference longer than ``eps``
@@ -111,13 +115,13 @@ def end_directions(cubics, eps: float) -> tuple[np.ndarray, np.ndarray]:
     return start, end
 
 
-def _first_long(cands: np.ndarray, eps: float) -> np.ndarray:
+def _first_long(cands: FloatArray, eps: float) -> FloatArray:
     """Of ``(n, 3, 2)`` candidate vectors, the first longer than ``eps``, normalised."""
     length = np.linalg.norm(cands, axis=-1)
     long = length > eps
     idx = np.argmax(long, axis=1)
     rows = np.arange(len(cands))
-    v = cands[rows, idx]
+    v: FloatArray = cands[rows, idx]
     L = length[rows, idx]
     ok = long[rows, idx]
     out = np.zeros_like(v)

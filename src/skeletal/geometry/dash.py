@@ -11,6 +11,7 @@ SVG renderers draw it.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -20,7 +21,7 @@ from skeletal.errors import InputError
 MAX_DASHES = 200_000
 
 
-def normal_pattern(pattern) -> tuple[float, ...]:
+def normal_pattern(pattern: Iterable[float]) -> tuple[float, ...]:
     """The pattern as SVG uses it: ``()`` (solid) when it is empty, has a negative or
     non-finite value or sums to zero; an odd count repeated to an even one."""
     values = tuple(float(v) for v in pattern)
@@ -29,34 +30,34 @@ def normal_pattern(pattern) -> tuple[float, ...]:
     return values * 2 if len(values) % 2 else values
 
 
-def dash_polyline(points: np.ndarray, closed: bool, pattern, offset: float = 0.0
-                  ) -> list[np.ndarray]:
+def dash_polyline(points: np.ndarray, closed: bool, pattern: Iterable[float],
+                  offset: float = 0.0) -> list[np.ndarray]:
     """The dashes of ``points`` ``(n, 2)`` as open polylines (each at least two points).
 
     A zero-length dash is a two-point polyline of coincident points (drawn
     as a dot by round or square caps, as SVG does). Raises ``InputError``
     past :data:`MAX_DASHES` dashes.
     """
-    pattern = normal_pattern(pattern)
+    dashes = normal_pattern(pattern)
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if closed and len(pts) > 1:
         pts = np.vstack([pts, pts[:1]])
-    if not pattern:
+    if not dashes:
         return [pts] if len(pts) > 1 else []
     if len(pts) < 2:
         return []
     seg = np.hypot(*np.diff(pts, axis=0).T)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     total = float(s[-1])
-    period = float(sum(pattern))
+    period = float(sum(dashes))
     phase = float(offset) % period
-    count = (total + phase) / period * len(pattern) / 2
+    count = (total + phase) / period * len(dashes) / 2
     if count > MAX_DASHES:
         raise InputError(f"stroke-dasharray cuts a path of length {total:g} into about "
                          f"{count:,.0f} dashes; at most {MAX_DASHES:,} are drawn",
                          "stroke-dasharray")
-    ends = np.cumsum(pattern)  # ends of dash, gap, dash, gap, ... within one period
-    starts = ends - np.asarray(pattern)
+    ends = np.cumsum(dashes)  # ends of dash, gap, dash, gap, ... within one period
+    starts = ends - np.asarray(dashes)
     reps = int(math.ceil((total + phase) / period)) + 1
     base = np.arange(reps)[:, None] * period - phase
     a = (base + starts[0::2]).ravel()

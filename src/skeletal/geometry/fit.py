@@ -54,7 +54,11 @@ Units are those of the points; ``tolerance`` is a distance in the same units.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Protocol
+
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.errors import InputError
 from skeletal.geometry.fit_corners import Ring, end_tangents, mid_tangents, prepare_ring, units
@@ -68,7 +72,7 @@ _SPLIT = 0.8
 
 
 def fit_ring(
-    points, closed: bool, tolerance: float, *, corner_angle: float = 35.0
+    points: npt.ArrayLike, closed: bool, tolerance: float, *, corner_angle: float = 35.0
 ) -> Subpath:
     """Lines and cubics through ``points`` ``(m, 2)``, checked to ``tolerance``.
 
@@ -83,7 +87,25 @@ def fit_ring(
     return _fit_rings([prepare_ring(points, closed, tolerance, corner_angle)], tolerance)[0]
 
 
-def fit_picture_rings(picture, tolerance: float) -> tuple[Subpath | None, ...]:
+class _Shape(Protocol):
+    @property
+    def kind(self) -> str: ...
+
+
+class RingSource(Protocol):
+    """What :func:`fit_picture_rings` reads of a picture (see ``model.picture.Picture``)."""
+
+    @property
+    def shapes(self) -> Sequence[_Shape]: ...
+    @property
+    def ring_count(self) -> int: ...
+    @property
+    def ring_closed(self) -> np.ndarray: ...
+    def ring_shape(self) -> np.ndarray: ...
+    def ring(self, r: int) -> np.ndarray: ...
+
+
+def fit_picture_rings(picture: RingSource, tolerance: float) -> tuple[Subpath | None, ...]:
     """:func:`fit_ring` for every ring of the picture's ``path`` shapes (``None`` for others).
 
     All rings are fitted together, in one set of vectorised passes.
@@ -101,7 +123,7 @@ def fit_picture_rings(picture, tolerance: float) -> tuple[Subpath | None, ...]:
     return tuple(out)
 
 
-def _check_tolerance(tolerance) -> None:
+def _check_tolerance(tolerance: float) -> None:
     if not (np.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
 
@@ -134,7 +156,8 @@ def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
             for r, i, j in zip(rings, cut[:-1], cut[1:], strict=True)]
 
 
-def _fit_runs(pts, a, b, t0, t1, task, tol):
+def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.ndarray,
+              task: np.ndarray, tol: float) -> tuple[np.ndarray, ...]:
     """Pieces ``(kind, start, end, ctrl, task)`` covering every run, sorted by start,
     and the runs that failed, as ``start·len(p) + end``.
 
@@ -145,7 +168,7 @@ def _fit_runs(pts, a, b, t0, t1, task, tol):
     kinds, starts, ends = [np.zeros(0, np.int8)], [none], [none]
     ctrls, tasks, failed = [np.zeros((0, 4, 2))], [none], [none]
 
-    def emit(kind, keep, c):
+    def emit(kind: int, keep: np.ndarray, c: np.ndarray) -> None:
         kinds.append(np.full(len(c), kind, np.int8))
         starts.append(a[keep])
         ends.append(b[keep])
@@ -182,7 +205,9 @@ def _fit_runs(pts, a, b, t0, t1, task, tol):
             np.unique(np.concatenate(failed)))
 
 
-def _split_runs(p, arc, a, b, t0, t1, task, split, miss):
+def _split_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
+                t1: np.ndarray, task: np.ndarray, split: np.ndarray,
+                miss: np.ndarray) -> tuple[np.ndarray, ...]:
     """Runs ``a..b`` cut at ``split``, or into ``m = ⌊_SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
     equal arc length; new ends take the local tangent."""
     m = np.minimum(np.floor(_SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
@@ -211,7 +236,8 @@ def _split_runs(p, arc, a, b, t0, t1, task, split, miss):
     return na, nb, s0, s1, task[own]
 
 
-def _first_reaching(v, lo, hi, at):
+def _first_reaching(v: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                    at: np.ndarray) -> np.ndarray:
     """Per row, the first index ``i`` in ``lo..hi`` with ``v[i] ≥ at`` (``v`` rising there,
     ``v[hi] ≥ at``), by bisection."""
     lo, hi = lo.copy(), hi.copy()
@@ -228,7 +254,9 @@ def _first_reaching(v, lo, hi, at):
 # -- merging and assembly -----------------------------------------------------------
 
 
-def _merge_pieces(pts, kind, start, end, ctrl, task, ring, failed, tol):
+def _merge_pieces(pts: Points, kind: np.ndarray, start: np.ndarray, end: np.ndarray,
+                  ctrl: np.ndarray, task: np.ndarray, ring: np.ndarray, failed: np.ndarray,
+                  tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Merge neighbouring pieces pairwise, in rounds, while the check allows.
 
     Two cubics of one run are refitted as one cubic with the outer tangents
@@ -278,7 +306,8 @@ def _merge_pieces(pts, kind, start, end, ctrl, task, ring, failed, tol):
     return kind, start, end, ctrl
 
 
-def _assemble(p, p0, kind, start, end, ctrl, closed):
+def _assemble(p: np.ndarray, p0: np.ndarray, kind: np.ndarray, start: np.ndarray,
+              end: np.ndarray, ctrl: np.ndarray, closed: bool) -> Subpath:
     out = np.where((kind == LINE)[:, None, None], line_ctrl(p[start], p[end]), ctrl[:, 1:])
     out[:, 2] = p[end]
     return Subpath(p0, kind, out, closed)

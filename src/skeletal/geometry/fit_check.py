@@ -8,13 +8,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from skeletal.geometry.fit_runs import argmax_by, gather, horner
+from skeletal.arrays import FloatArray, IntArray
+from skeletal.geometry.fit_runs import Gather, Points, argmax_by, gather, horner
 
 #: Largest number of pairwise point–segment distances computed in one block.
 _CHUNK = 1 << 20
 
 
-def curve_gaps(pts, a, b, K, ox, oy, runs, g, u, err, tol):
+def curve_gaps(pts: Points, a: IntArray, b: IntArray, K: FloatArray, ox: FloatArray,
+               oy: FloatArray, runs: IntArray, g: Gather, u: FloatArray, err: FloatArray,
+               tol: float) -> IntArray:
     """Per run in ``runs``: -1 if its cubic (local coefficients ``K``, origin ``ox, oy``)
     lies within ``tol`` of its polyline, else the gather position of a point next
     to the worst place found.
@@ -90,7 +93,9 @@ def curve_gaps(pts, a, b, K, ox, oy, runs, g, u, err, tol):
     return worst
 
 
-def _chord_bounds(pts, K, ox, oy, centre, seg_lo, seg_hi, lo, hi, window=2):
+def _chord_bounds(pts: Points, K: FloatArray, ox: FloatArray, oy: FloatArray,
+                  centre: IntArray, seg_lo: IntArray, seg_hi: IntArray, lo: FloatArray,
+                  hi: FloatArray, window: int = 2) -> tuple[FloatArray, FloatArray]:
     """Per chord ``B(lo)→B(hi)`` of a cubic (local coefficients ``K``, origin ``ox, oy``):
     an upper bound of its distance to the polyline through points ``seg_lo`` to
     ``seg_hi + 1``, and the larger distance of its two ends.
@@ -108,12 +113,13 @@ def _chord_bounds(pts, K, ox, oy, centre, seg_lo, seg_hi, lo, hi, window=2):
     den = vx * vx + vy * vy
     inv = np.where(den > 0, 1.0 / den, 0.0)
 
-    def dist(t):
+    def dist(t: FloatArray) -> FloatArray:
         px, py = horner(K, t)
         px, py = px - sx, py - sy
         f = np.fmin(np.fmax((px * vx + py * vy) * inv, 0.0), 1.0)
         px, py = px - f * vx, py - f * vy
-        return np.sqrt(px * px + py * py)
+        distance: FloatArray = np.sqrt(px * px + py * py)
+        return distance
 
     d0, d1 = dist(lo), dist(hi)
     cols = np.arange(len(lo))
@@ -139,7 +145,8 @@ def segment_distances(q: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray
     t = np.einsum("...j,...j->...", aq, ab)
     t = np.clip(np.divide(t, den, out=np.zeros_like(t), where=den > 0), 0.0, 1.0)
     d = aq - t[..., None] * ab
-    return np.hypot(d[..., 0], d[..., 1])
+    distance: np.ndarray = np.hypot(d[..., 0], d[..., 1])
+    return distance
 
 
 def polyline_distances(q: np.ndarray, line: np.ndarray) -> np.ndarray:
@@ -151,7 +158,8 @@ def polyline_distances(q: np.ndarray, line: np.ndarray) -> np.ndarray:
     q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
     line = np.asarray(line, dtype=np.float64).reshape(-1, 2)
     if len(line) == 1:
-        return np.hypot(*(q - line[0]).T)
+        near: np.ndarray = np.hypot(*(q - line[0]).T)
+        return near
     a, b = line[:-1], line[1:]
     rows = max(1, _CHUNK // len(a))
     out = np.empty(len(q))

@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.errors import InputError
 
@@ -27,7 +28,8 @@ class Ring(NamedTuple):
     t1: np.ndarray
 
 
-def prepare_ring(points, closed, tolerance, corner_angle) -> Ring:
+def prepare_ring(points: npt.ArrayLike, closed: bool, tolerance: float,
+                 corner_angle: float) -> Ring:
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if not len(p):
         raise InputError("a ring needs at least one point", "points")
@@ -123,10 +125,11 @@ def _breaks(p: np.ndarray, closed: bool, corner: float,
     return np.flatnonzero(brk), smooth_dir
 
 
-def _angle(u, v):
+def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Unsigned angle (radians) between unit vectors ``u`` and ``v`` row by row."""
     cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-    return np.arctan2(np.abs(cross), np.einsum("ij,ij->i", u, v))
+    angle: np.ndarray = np.arctan2(np.abs(cross), np.einsum("ij,ij->i", u, v))
+    return angle
 
 
 def mid_tangents(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -157,4 +160,5 @@ def units(v: np.ndarray, fallback: np.ndarray) -> np.ndarray:
         if bad.any():
             v = np.where(bad[:, None], fallback, v)
             n = np.hypot(*v.T)
-        return v / n[:, None]
+        unit: np.ndarray = v / n[:, None]
+        return unit

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from skeletal.arrays import BoolArray, FloatArray, IntArray
 from skeletal.geometry.fit_check import curve_gaps
-from skeletal.geometry.fit_runs import argmax_by, gather, horner
+from skeletal.geometry.fit_runs import Gather, Points, argmax_by, gather, horner
 
 #: Least-squares solves per fit, each followed by ``_NEWTON`` reparameterisations.
 _ROUNDS = 4
@@ -28,7 +29,7 @@ _CUT = (50.0, 5.0, 1.5)
 _STALL = 0.95**2
 
 
-def chord_deviation(pts, a, b):
+def chord_deviation(pts: Points, a: IntArray, b: IntArray) -> FloatArray:
     """Per run, the largest distance of its points ``a..b`` to the segment from ``a`` to ``b``."""
     g = gather(a, b)
     rid = g.rid
@@ -40,10 +41,12 @@ def chord_deviation(pts, a, b):
     dx, dy, inv = dx[rid], dy[rid], inv[rid]
     t = np.fmin(np.fmax((px * dx + py * dy) * inv, 0.0), 1.0)
     ex, ey = px - t * dx, py - t * dy
-    return np.sqrt(np.maximum.reduceat(ex * ex + ey * ey, g.start))
+    deviation: FloatArray = np.sqrt(np.maximum.reduceat(ex * ex + ey * ey, g.start))
+    return deviation
 
 
-def fit_cubics(pts, a, b, t0, t1, tol):
+def fit_cubics(pts: Points, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray,
+               tol: float) -> tuple[BoolArray, FloatArray, IntArray, FloatArray]:
     """Checked cubics for the runs ``a..b`` (three points or more) with end tangents.
 
     Returns ``(ok, ctrl, split, err)``: which runs passed the check, their
@@ -85,7 +88,9 @@ def fit_cubics(pts, a, b, t0, t1, tol):
     return ~bad, ctrl, split, err
 
 
-def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
+def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatArray,
+            ey: FloatArray, t0: FloatArray, t1: FloatArray, chord: FloatArray,
+            span: FloatArray, tol: float) -> tuple[FloatArray, FloatArray]:
     """Least-squares cubics for the point runs ``g`` (local coordinates ``qx, qy``,
     initial parameters ``u``), solves alternating with Newton steps of the
     parameters; returns the best ``(α1, α2)`` ``(2, k)`` per run and its parameters.
@@ -103,7 +108,9 @@ def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
     active = np.ones(k, bool)
     tp = np.stack([t0[:, 0], t0[:, 1], t1[:, 0], t1[:, 1], ex, ey])[:, g.rid]
     t01 = t0[:, 0] * t1[:, 0] + t0[:, 1] * t1[:, 1]
-    nx = ny = None
+    nx: FloatArray | None = None
+    ny = np.zeros_like(u)
+    pos: slice | IntArray
     for rnd in range(_ROUNDS):
         runs = np.flatnonzero(active)
         if len(runs) == k:
@@ -121,7 +128,7 @@ def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
         inv = 1.0 / np.sqrt(dx * dx + dy * dy)
         inv[~np.isfinite(inv)] = 0.0
         if nx is None:
-            nx, ny = np.zeros_like(u), np.zeros_like(u)
+            nx = np.zeros_like(u)
         nx[pos], ny[pos] = -dy * inv, dx * inv
         u[pos] = us
         e2 = np.maximum.reduceat(err2, sub.start)
@@ -138,7 +145,9 @@ def _refine(qx, qy, u, g, ex, ey, t0, t1, chord, span, tol):
     return alpha, best_u
 
 
-def _least_squares(qx, qy, u, start, tp, t01, chord, span, normal=None):
+def _least_squares(qx: FloatArray, qy: FloatArray, u: FloatArray, start: IntArray,
+                   tp: FloatArray, t01: FloatArray, chord: FloatArray, span: FloatArray,
+                   normal: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
     """``(α1, α2)`` ``(2, k)`` per run, for ``c1 = α1·t0`` and ``c2 = e − α2·t1``, the run
     starting at the origin and ending at ``e``; ``tp`` holds ``t0, t1, e`` by
     coordinate, per point.
@@ -179,7 +188,8 @@ def _least_squares(qx, qy, u, start, tp, t01, chord, span, normal=None):
     return np.stack([np.where(fine, alpha1, guess), np.where(fine, alpha2, guess)])
 
 
-def _local_power(alpha, ex, ey, t0, t1):
+def _local_power(alpha: FloatArray, ex: FloatArray, ey: FloatArray, t0: FloatArray,
+                 t1: FloatArray) -> FloatArray:
     """Power-basis coefficients ``(6, k)`` (of ``t, t², t³``, by coordinate) of the cubics
     ``0, α1·t0, e − α2·t1, e``."""
     c1x, c1y = alpha[0] * t0[:, 0], alpha[0] * t0[:, 1]
@@ -188,13 +198,15 @@ def _local_power(alpha, ex, ey, t0, t1):
                      ex + 3.0 * (c1x - c2x), ey + 3.0 * (c1y - c2y)])
 
 
-def _err2(K, qx, qy, u):
+def _err2(K: FloatArray, qx: FloatArray, qy: FloatArray, u: FloatArray) -> FloatArray:
     x, y = horner(K, u)
     x, y = x - qx, y - qy
-    return x * x + y * y
+    err2: FloatArray = x * x + y * y
+    return err2
 
 
-def _newton(K, qx, qy, u, first, last):
+def _newton(K: FloatArray, qx: FloatArray, qy: FloatArray, u: FloatArray, first: IntArray,
+            last: IntArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """One Newton–Raphson step of every inner parameter towards its point's foot, kept if closer.
 
     Returns the parameters, their points' squared distances to the curve, and

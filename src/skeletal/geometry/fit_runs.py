@@ -41,7 +41,7 @@ class Points(NamedTuple):
     arc: np.ndarray
 
 
-def argmax_by(v, grp):
+def argmax_by(v: np.ndarray, grp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """For ``grp`` sorted: its distinct values and, for each, the position of its largest ``v``."""
     head = np.flatnonzero(np.r_[True, grp[1:] != grp[:-1]])
     size = np.diff(np.r_[head, len(v)])
@@ -54,6 +54,6 @@ def argmax_by(v, grp):
     return grp[head], pos
 
 
-def horner(K, t):
+def horner(K: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Points ``(x, y)`` at ``t`` of the cubics with local power coefficients ``K``."""
     return (t * (K[0] + t * (K[2] + t * K[4])), t * (K[1] + t * (K[3] + t * K[5])))

@@ -9,6 +9,7 @@ between curve and polyline is then at most ``tolerance``, in coordinate units.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -23,10 +24,10 @@ CORNER_ANGLE = 1e-4
 DEGENERATE = 1e-13
 
 
-def check_tolerance(tolerance) -> float:
+def check_tolerance(tolerance: object) -> float:
     """``tolerance`` as a positive finite float, else :class:`InputError`."""
     try:
-        tol = float(tolerance)
+        tol = float(tolerance)  # type: ignore[arg-type]  # any value: failures are caught
     except (TypeError, ValueError):
         tol = math.nan
     if not (math.isfinite(tol) and tol > 0):
@@ -84,7 +85,8 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     return _frozen(pts), _frozen(corner)
 
 
-def flatten_path(subpaths, tolerance: float) -> list[tuple[np.ndarray, np.ndarray]]:
+def flatten_path(subpaths: Iterable[Subpath],
+                 tolerance: float) -> list[tuple[np.ndarray, np.ndarray]]:
     """:func:`flatten` applied to each subpath, in order."""
     return [flatten(sp, tolerance) for sp in subpaths]
 
@@ -93,10 +95,12 @@ def _turn(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Angles (radians, in ``[0, π]``) between unit direction rows ``a`` and ``b``."""
     cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     dot = np.sum(a * b, axis=1)
-    return np.arctan2(np.abs(cross), dot)
+    angle: np.ndarray = np.arctan2(np.abs(cross), dot)
+    return angle
 
 
-def drop_repeats(pts: np.ndarray, flags: np.ndarray, closed: bool):
+def drop_repeats(pts: np.ndarray, flags: np.ndarray,
+                 closed: bool) -> tuple[np.ndarray, np.ndarray]:
     """``(pts, flags)`` without consecutive equal points (nor, if ``closed``, a last point
     equal to the first); the flags of each dropped run are or-ed into the kept point."""
     if len(pts) == 0:

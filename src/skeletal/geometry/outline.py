@@ -15,6 +15,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.defaults import Cap, Joint
 from skeletal.errors import InputError
@@ -30,8 +31,9 @@ _A_RIGHT, _B_RIGHT, _ARC_RIGHT, _B_RIGHT_NEXT, _CENTRE, _B_LEFT_NEXT, _ARC_LEFT,
 _NEGLIGIBLE = 1e-3
 
 
-def stroke_outline(points, closed: bool, width: float, join: str, cap: str, miterlimit: float,
-                   tolerance: float, *, corners=None) -> list[np.ndarray]:
+def stroke_outline(points: npt.ArrayLike, closed: bool, width: float, join: str, cap: str,
+                   miterlimit: float, tolerance: float, *,
+                   corners: npt.ArrayLike | None = None) -> list[np.ndarray]:
     """Rings ``(k, 2)`` (first point not repeated) whose nonzero union is the stroke's area.
 
     ``points`` ``(m, 2)`` is the polyline (``closed``: the last point joins the
@@ -194,9 +196,9 @@ def _rings(seg: _Segments, joins: _Joins, h: float, cap: Cap, step: float) -> li
     return np.split(out, np.cumsum(counts.sum(axis=1))[:-1])
 
 
-def _number(value, low: float, where: str, expected: str) -> float:
+def _number(value: object, low: float, where: str, expected: str) -> float:
     try:
-        x = float(value)
+        x = float(value)  # type: ignore[arg-type]  # any value: failures are caught
     except (TypeError, ValueError):
         x = math.nan
     if not (math.isfinite(x) and x >= low):
@@ -208,7 +210,8 @@ def _on_circle(centre: np.ndarray, r0: np.ndarray, angle: np.ndarray, h: float) 
     """``centre + h R(angle) r0`` (counter-clockwise in the shoelace sense)."""
     c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
     perp = np.stack([-r0[:, 1], r0[:, 0]], axis=1)
-    return centre + h * (c * r0 + s * perp)
+    on: np.ndarray = centre + h * (c * r0 + s * perp)
+    return on
 
 
 def _dot(q: np.ndarray, h: float, cap: str, step: float) -> list[np.ndarray]:

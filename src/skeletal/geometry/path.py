@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 LINE = 0
 CUBIC = 1
@@ -35,7 +36,7 @@ class Subpath:
     ctrl: np.ndarray
     closed: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "start", _readonly(np.array(self.start, dtype=np.float64)))
         object.__setattr__(self, "kinds", _readonly(np.array(self.kinds, dtype=np.int8)))
         ctrl = np.array(self.ctrl, dtype=np.float64).reshape(-1, 3, 2)
@@ -61,7 +62,7 @@ class Subpath:
         return Subpath(self.start @ lin.T + off, self.kinds, self.ctrl @ lin.T + off, self.closed)
 
     @staticmethod
-    def polyline(points, closed: bool = False) -> Subpath:
+    def polyline(points: npt.ArrayLike, closed: bool = False) -> Subpath:
         """A subpath of straight lines through ``points`` (``(n, 2)``, n ≥ 1)."""
         p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if closed and len(p) > 1 and not np.array_equal(p[0], p[-1]):

@@ -10,7 +10,7 @@ from skeletal.geometry.spline import smooth_through
 from skeletal.geometry.svgpath import parse_path
 
 
-def to_subpath(path, where: str = "path") -> Subpath:
+def to_subpath(path: object, where: str = "path") -> Subpath:
     """A path from SVG data, a :class:`Subpath`, points ``(n, 2)`` or ``{"points", "smooth"}``.
 
     Application paths are one subpath; ``{"smooth": true}`` passes a smooth

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
+from skeletal.arrays import FloatArray
 from skeletal.geometry.path import CUBIC, Subpath
 
 
-def smooth_through(points, closed: bool = False) -> Subpath:
+def smooth_through(points: npt.ArrayLike, closed: bool = False) -> Subpath:
     """A C1 piecewise cubic through every point of ``points`` (``(n, 2)``, n ≥ 1).
 
     Centripetal Catmull–Rom (knot steps ``sqrt(chord)``; no cusps or
@@ -48,17 +50,20 @@ def smooth_through(points, closed: bool = False) -> Subpath:
     return Subpath(nodes[0], np.full(len(ctrl), CUBIC, np.int8), ctrl, closed)
 
 
-def _node_tangents(before, after, d0, d1) -> np.ndarray:
+def _node_tangents(before: FloatArray, after: FloatArray, d0: FloatArray,
+                   d1: FloatArray) -> FloatArray:
     """Catmull–Rom tangents (per unit knot) at nodes between chords ``before`` and ``after``.
 
     With knot steps ``d0``, ``d1``: ``(P1-P0)/d0 - (P2-P0)/(d0+d1) + (P2-P1)/d1``,
     the derivative of the Barry–Goldman pyramid at the node.
     """
-    d0, d1 = d0[:, None], d1[:, None]
-    return before / d0 - (before + after) / (d0 + d1) + after / d1
+    k0, k1 = d0[:, None], d1[:, None]
+    tangents: FloatArray = before / k0 - (before + after) / (k0 + k1) + after / k1
+    return tangents
 
 
 def _mirror(v: np.ndarray, chord: np.ndarray) -> np.ndarray:
     """``v`` reflected in the line of ``chord`` (keeps the along-chord part)."""
     u = chord / np.linalg.norm(chord)
-    return 2.0 * np.dot(v, u) * u - v
+    mirrored: FloatArray = 2.0 * np.dot(v, u) * u - v
+    return mirrored

@@ -85,7 +85,7 @@ def _build(tok: Tokens) -> tuple[Subpath, ...] | None:
     return _subpaths(letter, end, prev, kinds, ctrl, offsets)
 
 
-def _commands(tok: Tokens):
+def _commands(tok: Tokens) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One row per command instance (repetitions split, extra moveto pairs as linetos):
     upper-case letter, relative flag, arguments ``(n, 7)`` and the run it came from."""
     arity = ARITY[tok.letters]
@@ -105,7 +105,8 @@ def _commands(tok: Tokens):
     return letter, rel, args, run
 
 
-def _positions(letter, rel, args):
+def _positions(letter: np.ndarray, rel: np.ndarray,
+               args: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """End point of every instance and the current point before it ``(n, 2)`` each.
 
     Each axis is a chain: an absolute coordinate restarts it, a relative one
@@ -136,7 +137,8 @@ def _positions(letter, rel, args):
     return end, prev
 
 
-def _chain(value, absolute, keep, z, moveto):
+def _chain(value: np.ndarray, absolute: np.ndarray, keep: np.ndarray, z: np.ndarray,
+           moveto: np.ndarray) -> np.ndarray:
     """One axis of the current point after every instance (see :func:`_positions`)."""
     out = np.where(absolute, value, 0.0)
     delta = np.where(absolute | keep, 0.0, value)
@@ -164,7 +166,8 @@ def _run_sum(origin: float, delta: np.ndarray, keep: np.ndarray) -> np.ndarray:
     return s
 
 
-def _segments(letter, rel, args, run, end, prev):
+def _segments(letter: np.ndarray, rel: np.ndarray, args: np.ndarray, run: np.ndarray,
+              end: np.ndarray, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Segments ``(kinds, ctrl)`` of all instances and each instance's first segment index."""
     n = len(letter)
     off = np.where(rel[:, None], prev, 0.0)
@@ -214,7 +217,9 @@ def _segments(letter, rel, args, run, end, prev):
     return kinds, ctrl, offsets
 
 
-def _quadratic_controls(letter, rel, args, run, end, prev, off):
+def _quadratic_controls(letter: np.ndarray, rel: np.ndarray, args: np.ndarray,
+                        run: np.ndarray, end: np.ndarray, prev: np.ndarray,
+                        off: np.ndarray) -> list[tuple[int, np.ndarray]]:
     """The quadratic control point of every Q and T instance, as ``[(code, (k, 2))]``."""
     out = []
     is_q, is_t = letter == ord("Q"), letter == ord("T")
@@ -237,7 +242,8 @@ def _quadratic_controls(letter, rel, args, run, end, prev, off):
     return out
 
 
-def _subpaths(letter, end, prev, kinds, ctrl, offsets) -> tuple[Subpath, ...]:
+def _subpaths(letter: np.ndarray, end: np.ndarray, prev: np.ndarray, kinds: np.ndarray,
+              ctrl: np.ndarray, offsets: np.ndarray) -> tuple[Subpath, ...]:
     """Cut the segments into subpaths: at every moveto and at a drawing command after ``Z``."""
     n = len(letter)
     z = letter == _Z

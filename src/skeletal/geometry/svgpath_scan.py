@@ -11,6 +11,7 @@ import math
 import re
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.errors import PathDataError
 from skeletal.geometry.arcs import arc_segments
@@ -53,13 +54,13 @@ def scan_runs(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
     if not isinstance(d, str):
         raise PathDataError(f"expected path data as a string, got {type(d).__name__}", where)
     n = len(d)
-    i = _SPACE.match(d, 0).end()
+    i = _space_end(d, 0)
     if i == n:
         got = "an empty string" if n == 0 else "only whitespace"
         raise _error(where, i, f"expected path data, got {got}")
-    runs = []
+    runs: list[tuple[str, int, np.ndarray]] = []
     while True:
-        i = _SPACE.match(d, i).end()
+        i = _space_end(d, i)
         if i == n:
             return runs
         letter = d[i]
@@ -75,7 +76,7 @@ def scan_runs(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
             runs.append((letter, pos, np.zeros((1, 0))))
             continue
         values: list[float] = []
-        i = _SPACE.match(d, i).end()
+        i = _space_end(d, i)
         lead = f"after {letter!r}"
         while True:
             for k in range(arity):
@@ -96,9 +97,9 @@ def scan_runs(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
                     raise _error(where, i, f"number {m.group()!r} is out of range")
                 values.append(value)
                 i = m.end()
-            j = _SPACE.match(d, i).end()
+            j = _space_end(d, i)
             if j < n and d[j] == ",":
-                i = _SPACE.match(d, j + 1).end()
+                i = _space_end(d, j + 1)
                 lead = "after ','"
             elif j < n and d[j] in _NUMBER_START:
                 i = j
@@ -109,11 +110,18 @@ def scan_runs(d: str, where: str) -> list[tuple[str, int, np.ndarray]]:
         runs.append((letter, pos, np.array(values).reshape(-1, arity)))
 
 
+def _space_end(d: str, i: int) -> int:
+    """The index after the whitespace starting at ``i`` (``_SPACE`` matches the empty string)."""
+    m = _SPACE.match(d, i)
+    assert m is not None
+    return m.end()
+
+
 def _separator(d: str, i: int) -> int:
     """Skip an optional comma-wsp between two arguments."""
-    i = _SPACE.match(d, i).end()
+    i = _space_end(d, i)
     if i < len(d) and d[i] == ",":
-        i = _SPACE.match(d, i + 1).end()
+        i = _space_end(d, i + 1)
     return i
 
 
@@ -228,10 +236,11 @@ class _Builder:
             raise _error(self.where, pos, "coordinates are out of range")
 
 
-def _chain(origin, offsets: np.ndarray) -> np.ndarray:
+def _chain(origin: npt.ArrayLike, offsets: np.ndarray) -> np.ndarray:
     """Absolute positions of relative ``offsets`` added one after another to ``origin``."""
-    origin = np.asarray(origin, dtype=np.float64)
-    return np.cumsum(np.concatenate([origin[None], offsets]), axis=0)[1:]
+    start = np.asarray(origin, dtype=np.float64)
+    chained: np.ndarray = np.cumsum(np.concatenate([start[None], offsets]), axis=0)[1:]
+    return chained
 
 
 def _lines(cur: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

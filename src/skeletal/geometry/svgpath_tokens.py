@@ -183,7 +183,8 @@ def _horner(mat: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-def _flags_ok(b, letters, counts, first, starts, ends) -> bool:
+def _flags_ok(b: np.ndarray, letters: np.ndarray, counts: np.ndarray, first: np.ndarray,
+              starts: np.ndarray, ends: np.ndarray) -> bool:
     """Arc flags must be single ``0``/``1`` tokens (``a1 1 0 01 5 5`` goes to the scanner)."""
     arcs = np.flatnonzero((letters == ord("A")) | (letters == ord("a")))
     if not len(arcs):

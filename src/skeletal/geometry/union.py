@@ -59,7 +59,7 @@ def _exact_inputs(points: np.ndarray, inputs: np.ndarray, originals: np.ndarray,
                   centre: np.ndarray) -> np.ndarray:
     """``points + centre``, where a point equals an (centred) input vertex in single
     precision, that vertex's original double instead."""
-    def key(a):
+    def key(a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(a.astype(np.float32)).view(np.uint64).ravel()
 
     keys = key(inputs)
@@ -68,6 +68,6 @@ def _exact_inputs(points: np.ndarray, inputs: np.ndarray, originals: np.ndarray,
     found = key(points)
     at = np.minimum(np.searchsorted(sorted_keys, found), len(sorted_keys) - 1)
     hit = sorted_keys[at] == found
-    out = points + centre
+    out: np.ndarray = points + centre
     out[hit] = originals[order[at[hit]]]
     return out
