@@ -159,7 +159,8 @@ def _arc_cubics(e: _CentreForm, a0: FloatArray, a1: FloatArray, pieces: IntArray
     c, s = e.cos[which], e.sin[which]
     rx_w, ry_w = e.rx[which], e.ry[which]
 
-    def page(vx: FloatArray, vy: FloatArray) -> FloatArray:  # a unit-circle vector through the ellipse's axes and rotation
+    def page(vx: FloatArray, vy: FloatArray) -> FloatArray:
+        """A unit-circle vector through the ellipse's axes and rotation."""
         ex, ey = vx * rx_w, vy * ry_w
         out: FloatArray = np.stack([c * ex - s * ey, s * ex + c * ey], axis=-1)
         return out
