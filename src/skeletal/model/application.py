@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,7 +79,7 @@ class Application:
     tint: str | None = None
     subdivision: int | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.stroke, Stroke):
             raise InputError(f"expected a Stroke, got {type(self.stroke).__name__}", "stroke")
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -151,7 +152,7 @@ def _check_brush(app: Application) -> None:
             raise InputError(f"tint must be a CSS colour, got {app.tint!r}", "tint") from None
 
 
-def _check_reference_points(refs) -> None:
+def _check_reference_points(refs: Sequence[Sequence[float]]) -> None:
     prev_r = prev_R = 0.0
     for i, rp in enumerate(refs):
         where = f"reference_points/{i}"

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable
 from functools import lru_cache
 
 from skeletal.errors import InputError
@@ -306,7 +307,7 @@ def parse_colour(text: str, current: str | None = None) -> RGBA:
     return _parse(key, text)
 
 
-def rgba_text(rgba) -> str:
+def rgba_text(rgba: Iterable[float]) -> str:
     """``#rrggbb`` for an opaque colour, ``#rrggbbaa`` otherwise (components 0..1, each
     rounded to the nearest of 256 levels)."""
     levels = [round(255 * min(1.0, max(0.0, float(c)))) for c in rgba]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -22,7 +22,7 @@ from skeletal.model.shapes import (
 )
 
 
-def shapes_picture(shapes, tolerance: float,
+def shapes_picture(shapes: Iterable[Shape], tolerance: float,
                    anchor_index: Callable[[str], int] | None = None,
                    nearest: Callable[[np.ndarray], np.ndarray] | None = None) -> Picture:
     """Shapes flattened to ``tolerance`` into one Picture (same units as the shapes).
@@ -37,7 +37,7 @@ def shapes_picture(shapes, tolerance: float,
     ``nearest`` maps points ``(n, 2)`` to the index of the anchor each follows
     in shapes anchored :data:`~skeletal.model.shapes.NEAREST`.
     """
-    parts: list[tuple[ShapeInfo, list, np.ndarray]] = []
+    parts: list[_Part] = []
     for shape in shapes:
         parts.extend(_shape_parts(anchor_index, shape, tolerance))
     pic = Picture.build([(info, rings) for info, rings, _ in parts])
@@ -51,8 +51,15 @@ def shapes_picture(shapes, tolerance: float,
 #: Placeholder index of vertices that follow their nearest anchor, until resolved.
 _NEAREST_ID = -2
 
+#: Maps an anchor ID to its index in the stroke's anchor table.
+_AnchorIndex = Callable[[str], int] | None
+#: A shape's part of a Picture: its info, its rings ``[(points, closed)]`` and the
+#: anchor index of every vertex.
+_Part = tuple[ShapeInfo, list[tuple[np.ndarray, bool]], np.ndarray]
 
-def _anchor_ids(anchor_index, anchor, n: int) -> np.ndarray:
+
+def _anchor_ids(anchor_index: _AnchorIndex, anchor: str | Sequence[str | None] | None,
+                n: int) -> np.ndarray:
     if anchor is None or anchor_index is None:
         return np.full(n, -1, np.int32)
     if anchor == NEAREST:
@@ -62,7 +69,7 @@ def _anchor_ids(anchor_index, anchor, n: int) -> np.ndarray:
     return np.array([-1 if a is None else anchor_index(a) for a in anchor], np.int32)
 
 
-def _shape_parts(anchor_index, shape: Shape, tolerance: float):
+def _shape_parts(anchor_index: _AnchorIndex, shape: Shape, tolerance: float) -> list[_Part]:
     if isinstance(shape, ApplicationShape):
         return []  # applications are evaluated by the deform layer, not drawn here
     if isinstance(shape, PointsShape):
@@ -77,23 +84,25 @@ def _shape_parts(anchor_index, shape: Shape, tolerance: float):
     return _path_parts(anchor_index, shape, tolerance)
 
 
-def _path_parts(anchor_index, shape: PathShape, tolerance: float):
+def _path_parts(anchor_index: _AnchorIndex, shape: PathShape, tolerance: float) -> list[_Part]:
     style = shape.style
-    per_vertex = isinstance(shape.anchor, tuple)
-    rings, ids = [], []
+    anchor = shape.anchor
+    rings: list[tuple[np.ndarray, bool]] = []
+    ids: list[np.ndarray] = []
     offset = 0
     for sp in shape.subpaths:
         pts, _ = flatten(sp, tolerance)
         rings.append((pts, sp.closed))
-        if per_vertex:
+        if isinstance(anchor, tuple):
             nodes = sp.segment_count + (0 if sp.closed else 1)
-            ids.append(_anchor_ids(anchor_index, shape.anchor[offset : offset + nodes], nodes))
+            ids.append(_anchor_ids(anchor_index, anchor[offset : offset + nodes], nodes))
             offset += nodes
+    per_vertex = isinstance(anchor, tuple)
     if not per_vertex:
-        ids = [_anchor_ids(anchor_index, shape.anchor, len(p)) for p, _ in rings]
+        ids = [_anchor_ids(anchor_index, anchor, len(p)) for p, _ in rings]
     hide = shape.backface == "hide"
     outline = style.stroke is not None and style.stroke_mode == "outline" and style.stroke_width > 0
-    parts = []
+    parts: list[_Part] = []
     if style.fill is not None or (style.stroke is not None and not outline):
         kept = style.with_(stroke=None) if outline else style
         parts.append((ShapeInfo("path", kept, hide_backface=hide), rings,
@@ -102,7 +111,7 @@ def _path_parts(anchor_index, shape: PathShape, tolerance: float):
         if per_vertex:
             raise InputError("a shape anchored per vertex cannot have its stroke outlined; "
                              "use \"stroke_mode\": \"hairline\"", "anchor")
-        pieces = []
+        pieces: list[np.ndarray] = []
         for pts, closed in rings:
             dashes = [(pts, closed)]
             if style.dash:

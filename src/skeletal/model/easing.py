@@ -10,7 +10,10 @@ other one. Béziers are inverted by bisection to ``1e-12`` in ``u``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
+import numpy.typing as npt
 
 #: CSS cubic-bezier control points ``(x1, y1, x2, y2)`` of the named easings.
 BEZIERS = {
@@ -27,21 +30,22 @@ _BISECTIONS = 42  # 2**-42 < 1e-12
 def _bezier(p1: float, p2: float, s: np.ndarray) -> np.ndarray:
     """One coordinate of the cubic Bézier from 0 to 1 with inner controls ``p1``, ``p2``."""
     r = 1.0 - s
-    return 3.0 * r * r * s * p1 + 3.0 * r * s * s * p2 + s ** 3
+    value: np.ndarray = 3.0 * r * r * s * p1 + 3.0 * r * s * s * p2 + s ** 3
+    return value
 
 
-def ease(easing, u) -> np.ndarray:
+def ease(easing: str | Sequence[float], u: npt.ArrayLike) -> np.ndarray:
     """``easing`` (a name of :data:`EASINGS` or ``[x1, y1, x2, y2]``) at ``u`` in ``[0, 1]``."""
-    u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0)
+    t: np.ndarray = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0)
     if easing == "linear":
-        return u
+        return t
     if easing == "step":
-        return np.where(u >= 1.0, 1.0, 0.0)
+        return np.where(t >= 1.0, 1.0, 0.0)
     x1, y1, x2, y2 = BEZIERS[easing] if isinstance(easing, str) else easing
-    lo, hi = np.zeros_like(u), np.ones_like(u)
+    lo, hi = np.zeros_like(t), np.ones_like(t)
     for _ in range(_BISECTIONS):  # x(s) is monotonic for 0 <= x1, x2 <= 1
         mid = 0.5 * (lo + hi)
-        below = _bezier(x1, x2, mid) < u
+        below = _bezier(x1, x2, mid) < t
         lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
     y = _bezier(y1, y2, 0.5 * (lo + hi))
-    return np.where(u <= 0.0, 0.0, np.where(u >= 1.0, 1.0, y))  # exact ends
+    return np.where(t <= 0.0, 0.0, np.where(t >= 1.0, 1.0, y))  # exact ends

@@ -11,26 +11,33 @@ Vandermonde system), which is exactly an anchor chain of order ``m − 1``:
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import numpy as np
 
 from skeletal.errors import InputError
 from skeletal.geometry.bezier import cubic_points, uniform_piece_counts
 from skeletal.geometry.path import LINE, Subpath
-from skeletal.model.shapes import PathShape, PointsShape
+from skeletal.model.shapes import PathShape, PointsShape, Shape
 
 #: Curved keyframed flesh is flattened to this fraction of the backbone length.
 CURVE_TOLERANCE = 2e-4
 
 
-def solve_coefficients(deltas, base: np.ndarray, keys: list[np.ndarray]) -> np.ndarray:
+def solve_coefficients(deltas: Sequence[float], base: np.ndarray,
+                       keys: list[np.ndarray]) -> np.ndarray:
     """Coefficients ``c`` ``(m, n, 2)`` with ``keys[k] = base + Σᵢ cᵢ·deltas[k]^i``."""
     d = np.asarray(deltas, dtype=np.float64)
     V = d[:, None] ** np.arange(1, len(d) + 1)[None, :]
     rhs = np.stack([k - base for k in keys]).reshape(len(d), -1)
-    return np.linalg.solve(V, rhs).reshape(len(d), *base.shape)
+    coeff: np.ndarray = np.linalg.solve(V, rhs).reshape(len(d), *base.shape)
+    return coeff
 
 
-def keyframed_shapes(shapes, keyframes, backbone: np.ndarray, frame) -> tuple[list, list]:
+def keyframed_shapes(
+    shapes: Sequence[Shape], keyframes: Sequence[tuple[float, Sequence[Shape]]],
+    backbone: np.ndarray, frame: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+) -> tuple[list[PathShape | PointsShape], list[tuple[str, np.ndarray, str | None]]]:
     """Flesh with per-vertex anchor chains from ``keyframes`` ``[(delta, shapes), ...]``.
 
     ``frame(coords) -> (px, py)`` gives definition-unit coordinates along the
@@ -52,7 +59,8 @@ def keyframed_shapes(shapes, keyframes, backbone: np.ndarray, frame) -> tuple[li
             raise InputError(f"has {len(key_shapes)} shapes, the definition has {len(shapes)}",
                              f"keyframes/{k}/flesh")
     b = float(np.hypot(*(backbone[1] - backbone[0])))
-    out_shapes, specs = [], []
+    out_shapes: list[PathShape | PointsShape] = []
+    specs: list[tuple[str, np.ndarray, str | None]] = []
     for i, shape in enumerate(shapes):
         variants = [shape] + [ks[i] for _, ks in keyframes]
         points = _common_vertices(variants, i, CURVE_TOLERANCE * b)
@@ -60,9 +68,9 @@ def keyframed_shapes(shapes, keyframes, backbone: np.ndarray, frame) -> tuple[li
         base = np.concatenate(local) if local else np.zeros((0, 2))
         keys = [np.concatenate([np.stack(frame(p), axis=1) for p in pv]) for pv in points[1:]]
         coeff = solve_coefficients(deltas, base, keys)
-        names = []
+        names: list[str | None] = []
         for v in range(len(base)):
-            parent = None
+            parent: str | None = None
             for order in range(len(deltas) - 1, -1, -1):  # a⁰ = c_m is the root
                 name = f"~key{i}.{v}.{order}"
                 specs.append((name, coeff[order, v], parent))
@@ -72,12 +80,14 @@ def keyframed_shapes(shapes, keyframes, backbone: np.ndarray, frame) -> tuple[li
     return out_shapes, specs
 
 
-def _common_vertices(variants, index: int, tolerance: float) -> list[list[np.ndarray]]:
+def _common_vertices(variants: Sequence[Shape], index: int,
+                     tolerance: float) -> list[list[np.ndarray]]:
     """Vertices of each variant of one shape, flattened with one common topology."""
     first = variants[0]
     where = f"flesh/{index}"
     if isinstance(first, PointsShape):
-        pts = [np.asarray(v.points, float).reshape(-1, 2) for v in variants]
+        pts = [np.asarray(v.points, float).reshape(-1, 2) if isinstance(v, PointsShape)
+               else np.zeros((0, 2)) for v in variants]  # a mismatch is reported below
         for k, p in enumerate(pts[1:], 1):
             if not isinstance(variants[k], PointsShape) or len(p) != len(pts[0]):
                 raise InputError(f"keyframe {k} does not match the definition's points "
@@ -95,7 +105,7 @@ def _common_vertices(variants, index: int, tolerance: float) -> list[list[np.nda
                                  f"definition has {a.segment_count}", where)
     result: list[list[np.ndarray]] = [[] for _ in variants]
     for s in range(len(first.subpaths)):
-        subs = [v.subpaths[s] for v in variants]
+        subs = [v.subpaths[s] for v in variants if isinstance(v, PathShape)]
         counts = np.max([uniform_piece_counts(sp.cubics(), tolerance) for sp in subs], axis=0)
         counts = np.where(np.any([sp.kinds != LINE for sp in subs], axis=0), counts, 1)
         for k, sp in enumerate(subs):
@@ -113,9 +123,11 @@ def _sample(sp: Subpath, counts: np.ndarray) -> np.ndarray:
     return pts
 
 
-def _anchored_copy(shape, rings: list[np.ndarray], names: tuple[str, ...]):
+def _anchored_copy(shape: Shape, rings: list[np.ndarray],
+                   names: tuple[str | None, ...]) -> PathShape | PointsShape:
     if isinstance(shape, PointsShape):
         return PointsShape(rings[0], shape.radius, shape.style, names)
+    assert isinstance(shape, PathShape)  # _common_vertices accepts only these two
     subs = tuple(Subpath.polyline(r, closed=sp.closed) for r, sp in zip(rings, shape.subpaths,
                                                                         strict=True))
     return PathShape(subs, shape.style, names, shape.backface)

@@ -18,11 +18,13 @@ application of a stroke draws its own copies.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
 
 import numpy as np
+import numpy.typing as npt
 
-from skeletal.model.colour import parse_colour, rgba_text
+from skeletal.model.colour import RGBA, parse_colour, rgba_text
 
 SPREADS = ("pad", "reflect", "repeat")
 KINDS = ("linear", "radial")
@@ -30,19 +32,21 @@ IDENTITY = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0)
 
 #: One gradient stop: ``(offset, r, g, b, a)``, offset in ``0..1``, colour not premultiplied.
 Stop = tuple[float, float, float, float, float]
+#: A colour change: straight ``(r, g, b, a)`` in ``0..1`` to new components.
+ColourChange = Callable[[RGBA], RGBA]
 
 
-def matrix_3x3(m) -> np.ndarray:
+def matrix_3x3(m: Iterable[float]) -> np.ndarray:
     """An SVG matrix ``(a, b, c, d, e, f)`` as a 3×3 array (column vectors)."""
     a, b, c, d, e, f = (float(v) for v in m)
     return np.array([[a, c, e], [b, d, f], [0.0, 0.0, 1.0]])
 
 
-def svg_matrix(m: np.ndarray) -> tuple[float, ...]:
+def svg_matrix(m: npt.ArrayLike) -> tuple[float, ...]:
     """A 2×3 or 3×3 array as an SVG matrix ``(a, b, c, d, e, f)``."""
-    m = np.asarray(m, dtype=np.float64)
-    return (float(m[0, 0]), float(m[1, 0]), float(m[0, 1]), float(m[1, 1]),
-            float(m[0, 2]), float(m[1, 2]))
+    a = np.asarray(m, dtype=np.float64)
+    return (float(a[0, 0]), float(a[1, 0]), float(a[0, 1]), float(a[1, 1]),
+            float(a[0, 2]), float(a[1, 2]))
 
 
 @dataclass(frozen=True)
@@ -62,10 +66,10 @@ class Gradient:
     matrix: tuple[float, ...] = IDENTITY
     spread: str = "pad"
 
-    def transformed(self, m) -> Gradient:
+    def transformed(self, m: npt.ArrayLike) -> Gradient:
         """The gradient after the affine map ``m`` (2×3 or 3×3) of the shape's coordinates."""
-        m = np.asarray(m, dtype=np.float64)
-        full = np.vstack([m[:2], [0.0, 0.0, 1.0]])
+        a = np.asarray(m, dtype=np.float64)
+        full = np.vstack([a[:2], [0.0, 0.0, 1.0]])
         return replace(self, matrix=svg_matrix(full @ matrix_3x3(self.matrix)))
 
     def with_alpha(self, alpha: float) -> Gradient:
@@ -74,7 +78,7 @@ class Gradient:
             return self
         return replace(self, stops=tuple((o, r, g, b, a * alpha) for o, r, g, b, a in self.stops))
 
-    def with_colours(self, change) -> Gradient:
+    def with_colours(self, change: ColourChange) -> Gradient:
         """Every stop's ``(r, g, b, a)`` replaced by ``change((r, g, b, a))``."""
         return replace(self, stops=tuple((o, *change((r, g, b, a)))
                                          for o, r, g, b, a in self.stops))
@@ -83,21 +87,23 @@ class Gradient:
         """The average stop colour, weighted by the offset spans (a flat stand-in)."""
         s = np.array(self.stops, dtype=np.float64).reshape(-1, 5)
         if len(s) == 1:
-            return tuple(float(v) for v in s[0, 1:])
+            r, g, b, a = (float(v) for v in s[0, 1:])
+            return r, g, b, a
         offs = np.clip(s[:, 0], 0.0, 1.0)
         w = np.diff(np.concatenate([[0.0], 0.5 * (offs[:-1] + offs[1:]), [1.0]]))
         w = w / w.sum() if w.sum() > 0 else np.full(len(s), 1.0 / len(s))
-        return tuple(float(v) for v in w @ s[:, 1:])
+        r, g, b, a = (float(v) for v in w @ s[:, 1:])
+        return r, g, b, a
 
     @property
     def opaque(self) -> bool:
         return all(a >= 1.0 for *_, a in self.stops)
 
 
-def _ro(a, dtype) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
+def _ro(a: npt.ArrayLike, dtype: npt.DTypeLike) -> np.ndarray:
+    out: np.ndarray = np.ascontiguousarray(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,18 +122,18 @@ class MeshPaint:
     triangles: np.ndarray
     outline: np.ndarray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "vertices", _ro(np.reshape(self.vertices, (-1, 2)), np.float64))
         object.__setattr__(self, "source", _ro(np.reshape(self.source, (-1, 2)), np.float64))
         object.__setattr__(self, "triangles", _ro(np.reshape(self.triangles, (-1, 3)), np.int64))
         object.__setattr__(self, "outline", _ro(self.outline, np.int64))
 
-    def transformed(self, m) -> MeshPaint:
+    def transformed(self, m: npt.ArrayLike) -> MeshPaint:
         """The mesh after the affine map ``m`` (2×3) of the page."""
-        m = np.asarray(m, dtype=np.float64)
-        return replace(self, vertices=self.vertices @ m[:2, :2].T + m[:2, 2])
+        a = np.asarray(m, dtype=np.float64)
+        return replace(self, vertices=self.vertices @ a[:2, :2].T + a[:2, 2])
 
-    def with_colours(self, change) -> MeshPaint:
+    def with_colours(self, change: ColourChange) -> MeshPaint:
         return replace(self, gradient=self.gradient.with_colours(change))
 
 
@@ -156,7 +162,7 @@ class Layer:
         return self.blur[0] > 0 or self.blur[1] > 0
 
 
-def paint_colours(paint: Paint, change) -> Paint:
+def paint_colours(paint: Paint, change: ColourChange) -> Paint:
     """``paint`` with every colour ``(r, g, b, a)`` replaced by ``change(rgba)``.
 
     Flat colours come back as ``rgba()`` strings; ``None`` stays ``None``.
@@ -168,7 +174,7 @@ def paint_colours(paint: Paint, change) -> Paint:
     return rgba_text(change(parse_colour(paint)))
 
 
-def transformed_paint(paint: Paint, m) -> Paint:
+def transformed_paint(paint: Paint, m: npt.ArrayLike) -> Paint:
     """``paint`` after the affine map ``m`` (2×3) of its shape's coordinates."""
     if isinstance(paint, (Gradient, MeshPaint)):
         return paint.transformed(m)

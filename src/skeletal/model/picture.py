@@ -12,21 +12,25 @@ index into the owning stroke's anchor table, or -1.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.model.paint import Layer, transformed_paint
+from skeletal.model.shapes import ImageShape
 from skeletal.model.style import Style
+from skeletal.model.warped_image import WarpedImage
 
 KINDS = ("path", "points", "image")
 
 
-def _ro(a, dtype) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
+def _ro(a: npt.ArrayLike, dtype: npt.DTypeLike) -> np.ndarray:
+    out: np.ndarray = np.ascontiguousarray(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
 
 
 @dataclass(frozen=True)
@@ -36,7 +40,7 @@ class ShapeInfo:
     kind: str = "path"
     style: Style = field(default_factory=Style)
     radius: float = 0.0
-    image: object | None = None
+    image: ImageShape | WarpedImage | None = None
     hide_backface: bool = False
 
 
@@ -55,7 +59,7 @@ class Picture:
     shapes: tuple[ShapeInfo, ...]
     anchors: np.ndarray | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "coords", _ro(np.reshape(self.coords, (-1, 2)), np.float64))
         object.__setattr__(self, "ring_offsets", _ro(self.ring_offsets, np.int64))
         object.__setattr__(self, "ring_closed", _ro(self.ring_closed, bool))
@@ -69,12 +73,14 @@ class Picture:
     # -- construction -------------------------------------------------------
     @staticmethod
     def empty() -> Picture:
-        return Picture(np.zeros((0, 2)), [0], [], [0], ())
+        return Picture(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros(0, bool),
+                       np.zeros(1, np.int64), ())
 
     @staticmethod
     def build(parts: Sequence[tuple[ShapeInfo, Sequence[tuple[np.ndarray, bool]]]]) -> Picture:
         """From ``[(info, [(ring_coords, closed), ...]), ...]``."""
-        coords, ring_off, closed, shape_off = [], [0], [], [0]
+        coords: list[np.ndarray] = []
+        ring_off, closed, shape_off = [0], [], [0]
         n = 0
         for _, rings in parts:
             for pts, is_closed in rings:
@@ -85,7 +91,8 @@ class Picture:
                 closed.append(bool(is_closed))
             shape_off.append(len(closed))
         xy = np.concatenate(coords) if coords else np.zeros((0, 2))
-        return Picture(xy, ring_off, closed, shape_off, tuple(info for info, _ in parts))
+        return Picture(xy, np.array(ring_off), np.array(closed, bool), np.array(shape_off),
+                       tuple(info for info, _ in parts))
 
     @staticmethod
     def concat(pictures: Sequence[Picture] | Picture, *more: Picture) -> Picture:
@@ -113,7 +120,7 @@ class Picture:
         )
         closed = np.concatenate([p.ring_closed for p in pictures])
         shapes = tuple(s for p in pictures for s in p.shapes)
-        anchors = np.concatenate([p.anchors for p in pictures])
+        anchors = np.concatenate([p.vertex_anchors for p in pictures])
         return Picture(coords, ring_off, closed, shape_off, shapes, anchors)
 
     def __add__(self, other: Picture) -> Picture:
@@ -122,6 +129,11 @@ class Picture:
         return Picture.concat([self, other])
 
     # -- access -------------------------------------------------------------
+    @property
+    def vertex_anchors(self) -> np.ndarray:
+        """``anchors`` as built: ``(N,)`` int32, -1 for a vertex without an anchor."""
+        assert self.anchors is not None  # __post_init__ fills it in
+        return self.anchors
     @property
     def shape_count(self) -> int:
         return len(self.shapes)
@@ -172,13 +184,14 @@ class Picture:
             text += ", bounds [" + ", ".join(f"{v:.6g}" for v in self.bounds()) + "]"
         return text + ">"
 
-    def __eq__(self, other) -> bool:
+    def __eq__(self, other: object) -> bool:
         """Exactly equal: the same shapes (kinds, styles, radii, payloads) in the same order
         with the same rings and the same coordinates and anchors. For a comparison within
         a tolerance, see :meth:`equals_exact`."""
         if not isinstance(other, Picture):
             return NotImplemented
-        return self.equals_exact(other, 0.0) and np.array_equal(self.anchors, other.anchors)
+        return (self.equals_exact(other, 0.0)
+                and np.array_equal(self.vertex_anchors, other.vertex_anchors))
 
     def __hash__(self) -> int:
         return hash((self.coords.tobytes(), self.ring_offsets.tobytes(),
@@ -206,7 +219,7 @@ class Picture:
         return bool(np.abs(self.coords - other.coords).max() <= tolerance)
 
     @property
-    def __geo_interface__(self) -> dict:
+    def __geo_interface__(self) -> dict[str, Any]:
         """The picture as a GeoJSON-like ``GeometryCollection`` (page coordinates; the
         ``__geo_interface__`` protocol that shapely's ``shape()`` and GeoPandas read).
 
@@ -220,7 +233,7 @@ class Picture:
                 "geometries": [self._geometry(s) for s in range(self.shape_count)]}
 
     @property
-    def geo_features(self) -> dict:
+    def geo_features(self) -> dict[str, Any]:
         """A GeoJSON-like ``FeatureCollection``: one feature per shape, its geometry as
         in :attr:`__geo_interface__` and its style as properties (``kind``, ``fill``,
         ``stroke``, ``stroke_width``, ``opacity``, ``fill_rule``, ``radius``), e.g. for
@@ -235,7 +248,7 @@ class Picture:
                              "properties": props})
         return {"type": "FeatureCollection", "features": features}
 
-    def _geometry(self, s: int) -> dict:
+    def _geometry(self, s: int) -> dict[str, Any]:
         rings = list(self.rings_of(s))
         if self.shapes[s].kind == "points":
             pts = [p.tolist() for r, _ in rings for p in r]
@@ -257,14 +270,16 @@ class Picture:
         return {"type": "GeometryCollection", "geometries": members}
 
     # -- derived pictures -----------------------------------------------------
-    def with_geometry(self, coords, ring_offsets=None, anchors=None) -> Picture:
+    def with_geometry(self, coords: npt.ArrayLike, ring_offsets: npt.ArrayLike | None = None,
+                      anchors: npt.ArrayLike | None = None) -> Picture:
         """Same shapes with new vertices (and ring sizes, if they changed)."""
         ro = self.ring_offsets if ring_offsets is None else ring_offsets
         if anchors is None and ring_offsets is None:
             anchors = self.anchors
-        return Picture(coords, ro, self.ring_closed, self.shape_offsets, self.shapes, anchors)
+        return Picture(np.asarray(coords), np.asarray(ro), self.ring_closed, self.shape_offsets,
+                       self.shapes, None if anchors is None else np.asarray(anchors))
 
-    def transformed(self, matrix) -> Picture:
+    def transformed(self, matrix: npt.ArrayLike) -> Picture:
         """Apply a 2x3 affine matrix ``[[a, c, e], [b, d, f]]`` to every vertex."""
         m = np.asarray(matrix, dtype=np.float64)
         scale = float(np.sqrt(abs(np.linalg.det(m[:, :2]))))
@@ -283,7 +298,7 @@ class Picture:
             self.anchors,
         )
 
-    def select(self, keep: np.ndarray) -> Picture:
+    def select(self, keep: npt.ArrayLike) -> Picture:
         """Only the shapes where ``keep`` (``(S,)`` bool) is true."""
         keep = np.asarray(keep, dtype=bool)
         if keep.all():
@@ -293,10 +308,11 @@ class Picture:
             parts.append((self.shapes[s], list(self.rings_of(int(s)))))
         pic = Picture.build(parts)
         vkeep = keep[self.ring_shape()][self.vertex_ring()] if self.ring_count else keep[:0]
-        return pic.with_geometry(pic.coords, anchors=self.anchors[vkeep])
+        return pic.with_geometry(pic.coords, anchors=self.vertex_anchors[vkeep])
 
 
-def new_layers(shapes, factor) -> dict[int, Layer]:
+def new_layers(shapes: Iterable[ShapeInfo],
+               factor: Callable[[Layer], float]) -> dict[int, Layer]:
     """A fresh copy of every layer of ``shapes``, by ``id`` of the old one, its blur
     scaled by ``factor(layer)``."""
     out: dict[int, Layer] = {}
@@ -334,14 +350,15 @@ def ring_signed_areas(coords: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     return 0.5 * out
 
 
-def _same_payload(a, b) -> bool:
+def _same_payload(a: object, b: object) -> bool:
     if a is b:
         return True
     pa, pb = getattr(a, "pixels", None), getattr(b, "pixels", None)
     if pa is None or pb is None:
         return False
     va, vb = getattr(a, "vertices", None), getattr(b, "vertices", None)
-    same_mesh = (va is None) == (vb is None) and (va is None or np.array_equal(va, vb))
+    same_mesh = (va is None) == (vb is None) and (va is None or vb is None
+                                                  or np.array_equal(va, vb))
     return same_mesh and np.array_equal(pa, pb)
 
 
@@ -356,7 +373,7 @@ def _inside(point: np.ndarray, ring: np.ndarray) -> bool:
     return bool(np.count_nonzero(crosses & (xs > x)) % 2)
 
 
-def _polygons(rings: list[np.ndarray], evenodd: bool) -> list[list]:
+def _polygons(rings: list[np.ndarray], evenodd: bool) -> list[list[Any]]:
     """GeoJSON polygon coordinates of one shape's closed rings. A ring is a hole where
     the fill ends just inside it: under ``evenodd`` when an odd number of the other
     rings hold it, under ``nonzero`` when the others' winding there is cancelled by
@@ -385,8 +402,9 @@ def _polygons(rings: list[np.ndarray], evenodd: bool) -> list[list]:
     return list(polys.values())
 
 
-def _closed(ring: np.ndarray, area: float, shell: bool) -> list:
+def _closed(ring: np.ndarray, area: float, shell: bool) -> list[Any]:
     """``ring`` with its first point repeated, turned counter-clockwise (in x-right,
     y-up axes: negative shoelace area here) for a shell, clockwise for a hole."""
     pts = ring if (area < 0) == shell else ring[::-1]
-    return np.vstack([pts, pts[:1]]).tolist()
+    closed: list[Any] = np.vstack([pts, pts[:1]]).tolist()
+    return closed

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
+from skeletal.arrays import FloatArray
 from skeletal.errors import InputError
 
 
@@ -21,10 +24,10 @@ class Profile:
     """
 
     samples: np.ndarray | None = None
-    function: Callable | None = None
+    function: Callable[..., Any] | None = None
 
     @staticmethod
-    def linear(samples, where: str = "profile") -> Profile:
+    def linear(samples: object, where: str = "profile") -> Profile:
         try:
             a = np.asarray(samples, dtype=np.float64)
         except (TypeError, ValueError):
@@ -39,7 +42,7 @@ class Profile:
         return Profile(samples=a)
 
     @staticmethod
-    def of(value, where: str = "profile") -> Profile | None:
+    def of(value: object, where: str = "profile") -> Profile | None:
         """A profile from samples, a callable, a ``Profile`` or ``None``."""
         if value is None or isinstance(value, Profile):
             return value
@@ -47,16 +50,19 @@ class Profile:
             return Profile(function=value)
         return Profile.linear(value, where)
 
-    def __call__(self, u: np.ndarray) -> np.ndarray:
+    def __call__(self, u: npt.ArrayLike) -> FloatArray:
         u = np.asarray(u, dtype=np.float64)
         if self.samples is not None:
-            return np.interp(u, self.samples[:, 0], self.samples[:, 1])
+            sampled: FloatArray = np.interp(u, self.samples[:, 0], self.samples[:, 1])
+            return sampled
+        function = self.function
+        assert function is not None  # a profile has samples or a function
         try:
-            out = np.asarray(self.function(u), dtype=np.float64)
+            out = np.asarray(function(u), dtype=np.float64)
             if out.shape != u.shape:
                 out = np.broadcast_to(out, u.shape).astype(np.float64)
         except (TypeError, ValueError):
-            out = np.array([float(self.function(float(x))) for x in u.ravel()]).reshape(u.shape)
+            out = np.array([float(function(float(x))) for x in u.ravel()]).reshape(u.shape)
         if not np.all(np.isfinite(out)):
             raise InputError("profile function returned a non-finite value", "profile")
         return out

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.geometry.path import Path
 from skeletal.model.style import Style
@@ -31,12 +33,13 @@ class PathShape:
 
 @dataclass(frozen=True, eq=False)
 class PointsShape:
-    """Dots of ``radius`` (definition units) centred at ``points`` ``(n, 2)``."""
+    """Dots of ``radius`` (definition units) centred at ``points`` ``(n, 2)``; ``anchor``
+    as for :class:`PathShape` (a tuple has one ID or ``None`` per point)."""
 
     points: np.ndarray
     radius: float = 1.0
     style: Style = field(default_factory=Style)
-    anchor: str | None = None
+    anchor: str | tuple[str | None, ...] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,14 +70,15 @@ class ApplicationShape:
 
     stroke: str
     path: object
-    params: dict = field(default_factory=dict)
+    params: dict[str, Any] = field(default_factory=dict)
 
 
 Shape = PathShape | PointsShape | ImageShape | ApplicationShape
 
 
-def shape_numbers(shape) -> np.ndarray:
+def shape_numbers(shape: Shape) -> np.ndarray:
     """Every coordinate and size of ``shape`` in one flat array (for magnitude checks)."""
+    parts: list[npt.ArrayLike]
     if isinstance(shape, PathShape):
         parts = [np.concatenate([sp.start.ravel(), sp.ctrl.ravel()]) for sp in shape.subpaths]
         parts.append([shape.style.stroke_width])
@@ -83,7 +87,7 @@ def shape_numbers(shape) -> np.ndarray:
     elif isinstance(shape, ImageShape):
         parts = [[shape.x, shape.y, shape.width, shape.height]]
     else:
-        path = getattr(shape, "path", None)
+        path: Any = getattr(shape, "path", None)  # an application's path, if a Subpath yet
         parts = [np.concatenate([path.start.ravel(), path.ctrl.ravel()])] \
             if hasattr(path, "ctrl") else []
     return np.concatenate([np.asarray(p, float).ravel() for p in parts]) if parts \

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.defaults import MODE, BrushMode
 from skeletal.errors import GeometryError, InputError
@@ -26,6 +28,9 @@ from skeletal.model.shapes import (
 
 #: Brush modes a definition may prefer (DESIGN §8); the same as an application's.
 STROKE_MODES = BrushMode.names()
+
+#: A keyframe ``(delta, shapes)``: the flesh's look at the application parameter ``delta``.
+Keyframe = tuple[float, Sequence[Shape]]
 
 #: Flesh curves are flattened to this fraction of the backbone length when the
 #: default thickness is measured.
@@ -64,11 +69,11 @@ class Stroke:
     thickness: float
     shapes: tuple[Shape, ...]
     anchors: tuple[Anchor, ...] = ()
-    keyframes: tuple = ()
-    recursion: dict | None = None
+    keyframes: tuple[Keyframe, ...] = ()
+    recursion: Mapping[str, Any] | None = None
     name: str = ""
     mode: str = MODE
-    scope: dict = field(default_factory=dict, repr=False, compare=False)
+    scope: dict[str, Stroke] = field(default_factory=dict, repr=False, compare=False)
     _anchor_index: Mapping[str, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -76,8 +81,10 @@ class Stroke:
         object.__setattr__(self, "_anchor_index", MappingProxyType(index))
 
     @staticmethod
-    def create(backbone, shapes, thickness: float | None = None, anchors=(), keyframes=(),
-               recursion=None, name: str = "", scope: dict | None = None,
+    def create(backbone: npt.ArrayLike, shapes: Sequence[Shape],
+               thickness: float | None = None, anchors: Sequence[Anchor] = (),
+               keyframes: Iterable[Keyframe] = (), recursion: Mapping[str, Any] | None = None,
+               name: str = "", scope: dict[str, Stroke] | None = None,
                mode: str = MODE) -> Stroke:
         """Check and build a definition.
 
@@ -95,28 +102,29 @@ class Stroke:
         if np.hypot(*(bb[1] - bb[0])) <= 1e-12:
             raise GeometryError("backbone has zero length", "backbone")
         _check_parts(shapes, thickness, anchors, recursion, name)
-        shapes = tuple(shapes)
-        if not shapes:
+        flesh = tuple(shapes)
+        if not flesh:
             raise GeometryError("stroke has no flesh", "flesh")
         check_magnitude(bb, "backbone", "the backbone")
-        for i, shape in enumerate(shapes):
+        for i, shape in enumerate(flesh):
             check_magnitude(shape_numbers(shape), f"flesh/{i}", "the flesh item")
-        anchors = tuple(anchors)
-        if keyframes:
-            shapes, anchors = _solve_keyframes(bb, shapes, anchors, keyframes)
+        table = tuple(anchors)
+        keys = tuple(keyframes)
+        if keys:
+            flesh, table = _solve_keyframes(bb, flesh, table, keys)
         bb.setflags(write=False)
-        for a in anchors:
-            if a.parent is not None and not 0 <= a.parent < len(anchors):
+        for a in table:
+            if a.parent is not None and not 0 <= a.parent < len(table):
                 raise InputError(f"anchor {a.name!r} has no parent number {a.parent}", "anchors")
         mode = BrushMode.of(mode, "mode")
-        stroke = Stroke(bb, 1.0, shapes, anchors, tuple(keyframes), recursion, name, mode,
+        stroke = Stroke(bb, 1.0, flesh, table, keys, recursion, name, mode,
                         {} if scope is None else scope)
         if thickness is None:
             b = stroke.backbone_length
             pic = stroke.flesh(_MEASURE_TOLERANCE * b)
             pic = pic.select([s.style.role == "paint" for s in pic.shapes])  # no clips, masks
             _, py = stroke.local(pic.coords)
-            py = np.concatenate([py, *(_application_reach(stroke, sh) for sh in shapes
+            py = np.concatenate([py, *(_application_reach(stroke, sh) for sh in flesh
                                        if isinstance(sh, ApplicationShape))])
             extent = float(py.max() - py.min()) if len(py) else 0.0
             radii = [s.radius for s in pic.shapes if s.kind == "points"]
@@ -129,7 +137,7 @@ class Stroke:
                                 "thickness")
         object.__setattr__(stroke, "thickness", float(thickness))
         stroke.anchor_tree()  # parents must form a forest
-        known = {a.name for a in anchors}
+        known = {a.name for a in table}
         for i, shape in enumerate(stroke.shapes):
             names = getattr(shape, "anchor", None)
             for n in (names,) if isinstance(names, str) else (names or ()):
@@ -138,7 +146,8 @@ class Stroke:
         return stroke
 
     @staticmethod
-    def from_keyframes(backbone, shapes, keyframes, **kw) -> Stroke:
+    def from_keyframes(backbone: npt.ArrayLike, shapes: Sequence[Shape],
+                       keyframes: Iterable[Keyframe], **kw: Any) -> Stroke:
         """A definition whose flesh at Δ = 0 is ``shapes`` and at each ``delta`` looks like
         the matching ``shapes`` of ``keyframes = [(delta, shapes), ...]`` (same topology).
         """
@@ -176,7 +185,9 @@ class Stroke:
             return np.full(len(coords), -1, np.int32)
         ax, _ = self.local(np.array([self.anchors[i].at for i in placed], np.float64))
         px, _ = self.local(coords)
-        return np.asarray(placed, np.int32)[np.argmin(np.abs(px[:, None] - ax[None, :]), axis=1)]
+        nearest: np.ndarray = np.asarray(placed, np.int32)[
+            np.argmin(np.abs(px[:, None] - ax[None, :]), axis=1)]
+        return nearest
 
     def anchor_tree(self) -> tuple[np.ndarray, np.ndarray]:
         """Parent index (-1 for roots) and depth of every anchor; a cycle raises."""
@@ -195,8 +206,8 @@ class Stroke:
         while k not in chain:
             chain.append(k)
             k = int(parent[k])
-        chain = [self.anchors[i].name for i in chain[chain.index(k):]]
-        raise InputError(f"anchor parents form a cycle: {' → '.join(chain + chain[:1])}", "anchors")
+        names = [self.anchors[i].name for i in chain[chain.index(k):]]
+        raise InputError(f"anchor parents form a cycle: {' → '.join(names + names[:1])}", "anchors")
 
     # -- flesh ----------------------------------------------------------------
     def flesh(self, tolerance: float) -> Picture:
@@ -219,7 +230,7 @@ def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:
 
     nodes = to_subpath(shape.path, "flesh/path").nodes()
     _, py = stroke.local(nodes)
-    width = shape.params.get("width")
+    width: Any = shape.params.get("width")  # a number, checked by the application
     if width is None:
         target = stroke.scope.get(shape.stroke)
         width = getattr(target, "thickness", 0.0)
@@ -227,29 +238,32 @@ def _application_reach(stroke: Stroke, shape: ApplicationShape) -> np.ndarray:
     return np.concatenate([py - half, py + half])
 
 
-def _solve_keyframes(bb: np.ndarray, shapes, anchors, keyframes):
+def _solve_keyframes(bb: np.ndarray, shapes: tuple[Shape, ...], anchors: tuple[Anchor, ...],
+                     keyframes: tuple[Keyframe, ...]
+                     ) -> tuple[tuple[Shape, ...], tuple[Anchor, ...]]:
     from skeletal.model.keyframes import keyframed_shapes
 
     b = float(np.hypot(*(bb[1] - bb[0])))
     u = (bb[1] - bb[0]) / b
     v = np.array([-u[1], u[0]])
 
-    def frame(coords):
+    def frame(coords: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         d = np.asarray(coords, dtype=np.float64) - bb[0]
         return d @ u, d @ v
 
     new_shapes, specs = keyframed_shapes(shapes, keyframes, bb, frame)
-    anchors = list(anchors)
-    index = {a.name: i for i, a in enumerate(anchors)}
+    table = list(anchors)
+    index = {a.name: i for i, a in enumerate(table)}
     for name, coeff, parent in specs:
         at = bb[0] + coeff[0] * u + coeff[1] * v
-        index[name] = len(anchors)
-        anchors.append(Anchor(name, (float(at[0]), float(at[1])),
-                              None if parent is None else index[parent], relative=True))
-    return tuple(new_shapes), tuple(anchors)
+        index[name] = len(table)
+        table.append(Anchor(name, (float(at[0]), float(at[1])),
+                            None if parent is None else index[parent], relative=True))
+    return tuple(new_shapes), tuple(table)
 
 
-def _check_parts(shapes, thickness, anchors, recursion, name) -> None:
+def _check_parts(shapes: object, thickness: object, anchors: object, recursion: object,
+                 name: object) -> None:
     """``InputError`` naming the argument for values of the wrong kind (Stroke.create)."""
     if not isinstance(shapes, list | tuple):
         raise InputError(f"expected a list of shapes, got {type(shapes).__name__}", "flesh")

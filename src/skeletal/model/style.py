@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 from skeletal.defaults import (
     CAP,
@@ -57,12 +58,12 @@ class Style:
     layers: tuple[Layer, ...] = ()
     role: str = "paint"
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name, kind in (("fill_rule", FillRule), ("stroke_mode", StrokeMode),
                            ("stroke_linejoin", Joint), ("stroke_linecap", Cap)):
             object.__setattr__(self, name, kind.of(getattr(self, name), name))
 
-    def with_(self, **changes) -> Style:
+    def with_(self, **changes: Any) -> Style:
         """A copy with some fields changed."""
         return replace(self, **changes)
 

@@ -9,14 +9,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.model.shapes import ImageShape
 
 
-def _ro(a, dtype) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=dtype)
-    a.setflags(write=False)
-    return a
+def _ro(a: npt.ArrayLike, dtype: npt.DTypeLike) -> np.ndarray:
+    out: np.ndarray = np.ascontiguousarray(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -38,7 +39,7 @@ class WarpedImage:
     outline: np.ndarray
     source: ImageShape | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "vertices", _ro(np.reshape(self.vertices, (-1, 2)), np.float64))
         object.__setattr__(self, "uv", _ro(np.reshape(self.uv, (-1, 2)), np.float64))
         object.__setattr__(self, "triangles", _ro(np.reshape(self.triangles, (-1, 3)), np.int64))
