@@ -52,6 +52,10 @@ def pieces(app: Application, bp: BendPath) -> list[Piece]:
     return [Piece(app.stroke, 0.0, bp.length)]
 
 
+#: Straight-frame ``X``, ``Y`` and width-profile weight ``g`` of some points, each ``(n,)``.
+_Rows = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
 class _Straight:
     """The straight frame of every piece of an application, and its page mapping.
 
@@ -70,10 +74,10 @@ class _Straight:
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
-        self._memo: dict = {}
+        self._memo: dict[tuple[int, float, int, int], tuple[np.ndarray, np.ndarray, _Rows]] = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
-    def sheared(self, rows: np.ndarray):
+    def sheared(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return width_shear(self.app, self.whole, self.theta, rows[:, 0], rows[:, 1], rows[:, 2])
 
     def page(self, rows: np.ndarray) -> np.ndarray:
@@ -143,7 +147,7 @@ class _Straight:
         for k, piece in enumerate(self.pieces):
             pic = flesh_picture(piece.stroke, tol[id(piece.stroke)], self.evaluation)
             charge(len(pic.coords), "points", None, "bending the flesh")
-            r, rg = self.rows(k, pic.coords, pic.anchors)
+            r, rg = self.rows(k, pic.coords, pic.vertex_anchors)
             pics.append(pic)
             rows.append(r)
             rigid.append(rg)
@@ -176,7 +180,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
         ring_refine = (kinds[flesh.ring_shape()] != "points") & ~_one_rigid_part(flesh, rigid)
     tolerance = (1 - PATH_SHARE) * app.tolerance
 
-    def split_x(r):
+    def split_x(r: np.ndarray) -> np.ndarray:
         return frame.sheared(r)[0]
 
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine,
@@ -199,12 +203,13 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
 def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
     """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
     vring = flesh.vertex_ring()
-    ids = np.where(rigid, flesh.anchors, -1).astype(np.int64)
+    ids = np.where(rigid, flesh.vertex_anchors, -1).astype(np.int64)
     lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
     hi = np.full(flesh.ring_count, -1)
     np.minimum.at(lo, vring, ids)
     np.maximum.at(hi, vring, ids)
-    return (lo == hi) & (hi >= 0)
+    one: np.ndarray = (lo == hi) & (hi >= 0)
+    return one
 
 
 def _scaled_shapes(flesh: Picture, k: list[float]) -> tuple[ShapeInfo, ...]:
@@ -243,7 +248,7 @@ def flesh_picture(stroke: Stroke, tolerance: float,
     applies itself is drawn by ``evaluation.recursion``; strokes applying
     each other in a cycle raise ``InputError`` naming the cycle.
     """
-    if isinstance(stroke, _GivenFlesh):
+    if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return stroke.picture
     evaluation = evaluation_or_new(evaluation)
     key = (stroke, float(tolerance))

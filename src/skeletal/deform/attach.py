@@ -3,7 +3,9 @@ onto their parents' points (2-D models, DESIGN §7)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
+from typing import TypeVar
 
 import numpy as np
 
@@ -12,6 +14,8 @@ from skeletal.errors import InputError
 from skeletal.geometry.path import LINE, Subpath, line_ctrl
 from skeletal.model.application import Application
 from skeletal.model.attachment import Attachment
+
+T = TypeVar("T")
 
 
 def attachment_order(links: dict[int, Attachment]) -> list[int]:
@@ -43,7 +47,8 @@ def attachment_order(links: dict[int, Attachment]) -> list[int]:
 def attachment_point(parent: Application, link: Attachment) -> np.ndarray:
     """Where ``link`` puts its child's start on ``parent`` (page units)."""
     if link.anchor is not None:
-        return anchor_landings(parent, [link.anchor])[0]
+        landing: np.ndarray = anchor_landings(parent, [link.anchor])[0]
+        return landing
     return path_point(parent, 0.0 if link.at is None else link.at)
 
 
@@ -69,7 +74,7 @@ def moved_path(path: Subpath, point: np.ndarray, move: str) -> Subpath:
     return Subpath(nodes[0], path.kinds, ctrl, path.closed)
 
 
-def resolve_attachments(items: list, links: dict[int, Attachment]) -> list:
+def resolve_attachments(items: Sequence[T], links: dict[int, Attachment]) -> list[T]:
     """``items`` with every attached application's path moved onto its parent's point,
     parents resolved before children (so moving a parent moves its whole chain)."""
     out = list(items)

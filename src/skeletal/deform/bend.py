@@ -9,9 +9,11 @@ straight continuation past the free ends.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import GeometryError
@@ -80,7 +82,8 @@ class BendPath:
 
 
 def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = JOINT,
-            mitre_limit: float = MITRE_LIMIT, end_tangents=None) -> BendPath:
+            mitre_limit: float = MITRE_LIMIT,
+            end_tangents: np.ndarray | Sequence[npt.ArrayLike] | None = None) -> BendPath:
     """Frames for the polyline ``points`` ``(m, 2)``.
 
     ``end_tangents`` (the path's own unit tangents at its two ends, e.g. of the
@@ -147,7 +150,8 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = J
     return BendPath(*(_ro(a) for a in arrays))
 
 
-def _vertex_limits(L, a0, b0, a1, b1, code):
+def _vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray,
+                   b1: np.ndarray, code: np.ndarray) -> list[np.ndarray]:
     """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits,
     lowered where needed so that it changes by at most one unit per unit of arc length.
 
@@ -208,7 +212,7 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     Yp = (1.0 - xc)[:, None] * bp.B[j] + xc[:, None] * bp.B[j + 1]
     base = bp.points[j] + (X - bp.S[j])[:, None] * T
     k = np.where(flat, 0.0, Yc / Ds)
-    out = base + k[:, None] * Yp
+    out: np.ndarray = base + k[:, None] * Yp
     idx, q = joint_zone_points(bp, j, xi, Yc, Yp, base)
     out[idx] = q
     return out
@@ -284,4 +288,5 @@ def naive(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     n = (1.0 - xc) * bp.B[j] + xc * bp.B[j + 1]
     n /= np.maximum(np.hypot(n[:, 0], n[:, 1]), 1e-300)[:, None]
     base = bp.points[j] + (np.asarray(X) - bp.S[j])[:, None] * bp.T[j]
-    return base + np.asarray(Y)[:, None] * n
+    naive_points: np.ndarray = base + np.asarray(Y)[:, None] * n
+    return naive_points

@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 import threading
 import types
+from collections.abc import Callable
+from typing import Any
 
 import numba
 import numpy as np
@@ -26,8 +28,11 @@ from skeletal.errors import GeometryError
 PARALLEL_MIN_POINTS = 100_000
 
 
-def _bend_points(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, table,
-                 out):  # pragma: no cover
+def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: np.ndarray,
+                 joint: np.ndarray, T: np.ndarray, Lseg: np.ndarray, a0s: np.ndarray,
+                 b0s: np.ndarray, a1s: np.ndarray, b1s: np.ndarray, lpos: np.ndarray,
+                 lneg: np.ndarray, table: np.ndarray, out: np.ndarray
+                 ) -> None:  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
@@ -100,7 +105,7 @@ def _bend_points(X, Y, P, S, B, joint, T, Lseg, a0s, b0s, a1s, b1s, lpos, lneg, 
         out[i, 1] = qy
 
 
-def _named(fn, name: str):
+def _named(fn: Callable[..., Any], name: str) -> Callable[..., Any]:
     """A copy of ``fn`` under another name (numba's cache files are named after it)."""
     copy = types.FunctionType(fn.__code__, fn.__globals__, name, fn.__defaults__, fn.__closure__)
     copy.__qualname__ = name

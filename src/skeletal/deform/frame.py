@@ -9,6 +9,7 @@ evaluated at every refined point.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,7 +74,7 @@ def _anchor_local(stroke: Stroke) -> np.ndarray:
 
 def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarray,
                    py: np.ndarray, anchors: np.ndarray, offset: float = 0.0,
-                   length: float | None = None):
+                   length: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Straight-frame ``X``, ``Y`` before width/shear, and per-point weight ``g``.
 
     Plain points: ``X = x·s``, ``Y = y·t·K`` within their section. Anchored
@@ -115,7 +116,8 @@ def anchored_frame(stroke: Stroke, app: Application, sec: Sections, px: np.ndarr
     return X + offset, Y, plain.astype(np.float64)
 
 
-def flipped(app: Application, length: float, X: np.ndarray, Y: np.ndarray):
+def flipped(app: Application, length: float, X: np.ndarray,
+            Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``X``, ``Y`` mirrored as ``app.flip`` says: ``along`` maps ``X`` to ``length − X``,
     ``across`` ``Y`` to ``−Y``, ``both`` does both (a half turn: the reversed path)."""
     if app.flip in ("along", "both"):
@@ -130,7 +132,8 @@ def mirrors(app: Application) -> bool:
     return app.flip in ("along", "across")
 
 
-def width_shear(app: Application, sec: Sections, theta, X, Y, g):
+def width_shear(app: Application, sec: Sections, theta: Callable[[np.ndarray], np.ndarray],
+                X: np.ndarray, Y: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Apply width profile and shear in the straight frame: returns ``X'``, ``Y'``.
 
     ``theta(X)`` gives the normal's page angle (radians) for the ribbon style.

@@ -38,6 +38,10 @@ _CROSSING_SAMPLES = 65
 #: Breakpoints closer than this (fraction of the image side) are merged.
 _MERGE = 1e-9
 
+#: A mesh: page vertices ``(n, 2)``, their texture parameters ``(n, 2)``, triangles
+#: ``(m, 3)`` and the outline's vertex indices ``(k,)``.
+_Mesh = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
 
 # -- the grid --------------------------------------------------------------------
 
@@ -45,11 +49,13 @@ _MERGE = 1e-9
 def _bilinear(corners: np.ndarray, s: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Rows at parameters ``(s, t)``; ``corners`` at (0,0), (1,0), (1,1), (0,1)."""
     s, t = s[:, None], t[:, None]
-    return ((1 - s) * (1 - t) * corners[0] + s * (1 - t) * corners[1]
-            + s * t * corners[2] + (1 - s) * t * corners[3])
+    rows: np.ndarray = ((1 - s) * (1 - t) * corners[0] + s * (1 - t) * corners[1]
+                        + s * t * corners[2] + (1 - s) * t * corners[3])
+    return rows
 
 
-def _crossings(corners, split_x, partitions, along: int) -> np.ndarray:
+def _crossings(corners: np.ndarray, split_x: Callable[[np.ndarray], np.ndarray],
+               partitions: np.ndarray, along: int) -> np.ndarray:
     """Parameters (along axis ``along``) where lines at the other parameter 0, ½, 1
     cross a partition boundary (linear interpolation between samples)."""
     if not len(partitions):
@@ -78,7 +84,8 @@ def _breaks(values: np.ndarray) -> np.ndarray:
 
 
 def _dist(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    return np.hypot(p[..., 0] - q[..., 0], p[..., 1] - q[..., 1])
+    dist: np.ndarray = np.hypot(p[..., 0] - q[..., 0], p[..., 1] - q[..., 1])
+    return dist
 
 
 def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
@@ -148,7 +155,8 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
     return _triangulate(np.concatenate(done), corners, mapping)
 
 
-def _ranges(order: np.ndarray, lo: np.ndarray, n: np.ndarray, reverse: bool):
+def _ranges(order: np.ndarray, lo: np.ndarray, n: np.ndarray,
+            reverse: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``order[lo:lo+n]`` for every row (reversed if asked), concatenated, and the row of each."""
     row = np.repeat(np.arange(len(lo)), n)
     j = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
@@ -156,7 +164,8 @@ def _ranges(order: np.ndarray, lo: np.ndarray, n: np.ndarray, reverse: bool):
     return order[pick], row, j
 
 
-def _triangulate(cells: np.ndarray, corners, mapping):
+def _triangulate(cells: np.ndarray, corners: np.ndarray,
+                 mapping: Callable[[np.ndarray], np.ndarray]) -> _Mesh:
     """Vertices, parameters, triangles and outline of leaf cells ``(c, 4)`` (s0 s1 t0 t1).
 
     A side that holds corners of smaller neighbouring cells keeps them (no
@@ -182,7 +191,8 @@ def _triangulate(cells: np.ndarray, corners, mapping):
     q = ti.reshape(-1, 4)
     rs0, rs1, rt0, rt1 = r[:, 0], r[:, 1], q[:, 0], q[:, 2]
 
-    def side(keys, fixed, a, b, width):
+    def side(keys: np.ndarray, fixed: np.ndarray, a: np.ndarray, b: np.ndarray,
+             width: int) -> tuple[np.ndarray, np.ndarray]:
         lo = np.searchsorted(keys, fixed * width + a, side="right")
         hi = np.searchsorted(keys, fixed * width + b, side="left")
         return lo, np.maximum(hi - lo, 0)
@@ -235,7 +245,7 @@ def _triangulate(cells: np.ndarray, corners, mapping):
 
 def subdivided_mesh(rows: np.ndarray, uv: np.ndarray, triangles: np.ndarray,
                     outline: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
-                    tolerance: float):
+                    tolerance: float) -> _Mesh:
     """A triangle mesh (straight-frame ``rows``) mapped to the page and refined.
 
     Every edge whose mapped midpoint lies farther than ``tolerance`` from its
@@ -300,7 +310,8 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
                 shapes: tuple[ShapeInfo, ...], mapping: Callable[[np.ndarray], np.ndarray],
                 split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
                 tolerance: float,
-                frame: Callable[[np.ndarray, np.ndarray, int], np.ndarray] | None = None):
+                frame: Callable[[np.ndarray, np.ndarray, int], np.ndarray] | None = None
+                ) -> tuple[np.ndarray, np.ndarray, tuple[ShapeInfo, ...]]:
     """Replace the refined rings of ``flesh``'s image shapes by warped meshes.
 
     ``rows`` are the straight-frame rows of ``flesh.coords``; ``coords`` and
@@ -315,9 +326,9 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
     if not images:
         return coords, offsets, shapes
     rings = [coords[offsets[r]:offsets[r + 1]] for r in range(len(offsets) - 1)]
-    shapes = list(shapes)
+    out = list(shapes)
     for s in images:
-        info = shapes[s]
+        info = out[s]
         r0, r1 = int(flesh.shape_offsets[s]), int(flesh.shape_offsets[s + 1])
         if r1 - r0 != 1:
             continue
@@ -329,7 +340,8 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
             warped = WarpedImage(image.pixels, P, st * [w, h], tri, outline, image)
         elif isinstance(image, WarpedImage) and frame is not None:
             image = image.fitted(flesh.coords[lo:hi])
-            ids = np.full(len(image.vertices), flesh.anchors[lo] if hi > lo else -1, np.int32)
+            ids = np.full(len(image.vertices), flesh.vertex_anchors[lo] if hi > lo else -1,
+                          np.int32)
             P, uv, tri, outline = subdivided_mesh(frame(image.vertices, ids, s), image.uv,
                                                   image.triangles, image.outline, mapping,
                                                   tolerance)
@@ -337,7 +349,7 @@ def warp_images(flesh: Picture, rows: np.ndarray, coords: np.ndarray, offsets: n
         else:
             continue
         rings[r0] = warped.vertices[warped.outline]
-        shapes[s] = ShapeInfo(info.kind, info.style, info.radius, warped, info.hide_backface)
+        out[s] = ShapeInfo(info.kind, info.style, info.radius, warped, info.hide_backface)
     sizes = [len(r) for r in rings]
     new_coords = np.concatenate(rings) if rings else np.zeros((0, 2))
-    return new_coords, np.concatenate([[0], np.cumsum(sizes)]), tuple(shapes)
+    return new_coords, np.concatenate([[0], np.cumsum(sizes)]), tuple(out)

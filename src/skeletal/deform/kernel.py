@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import os
+from collections.abc import Callable
 
 import numpy as np
 
@@ -21,12 +22,13 @@ def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     if len(X) >= JIT_MIN_POINTS:
         kernel = _compiled()
         if kernel is not None:
-            return kernel(bp, X, Y)
+            bent: np.ndarray = kernel(bp, X, Y)
+            return bent
     return bend(bp, X, Y)
 
 
 @functools.cache
-def _compiled():
+def _compiled() -> Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray] | None:
     if os.environ.get("SKELETAL_NO_JIT"):
         return None
     try:

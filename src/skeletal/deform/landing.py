@@ -8,6 +8,8 @@ moves with the anchored parts of the parent's flesh.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from skeletal.deform.frame import anchored_frame, sections, width_shear
@@ -21,7 +23,7 @@ def anchor_names(app: Application) -> tuple[str, ...]:
     return tuple(a.name for a in app.stroke.anchors if not a.relative)
 
 
-def anchor_landings(app: Application, names=None) -> np.ndarray:
+def anchor_landings(app: Application, names: Sequence[str] | None = None) -> np.ndarray:
     """Page positions ``(n, 2)`` of the anchor-origins ``names`` (default: all of
     :func:`anchor_names`) after ``app``; exact up to the path's flattening
     (half of ``app.tolerance``)."""

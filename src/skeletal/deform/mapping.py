@@ -45,12 +45,16 @@ def _scale(pts: np.ndarray) -> float:
     return max(float(np.abs(pts).max()), 1.0)
 
 
-def bend_kernel(app: Application):
+#: A bend kernel: straight-frame ``X``, ``Y`` ``(n,)`` to page points ``(n, 2)``.
+Kernel = Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray]
+
+
+def bend_kernel(app: Application) -> Kernel:
     """The bend of ``app.method``: the skeletal model, or naive normal offsets."""
     return naive if app.method == Method.NAIVE else bend_many
 
 
-def normal_angle(bp: BendPath):
+def normal_angle(bp: BendPath) -> Callable[[np.ndarray], np.ndarray]:
     """θ(X): the path normal's page angle (radians, unwrapped), continuous along smooth
     stretches; at corners it jumps from one segment's normal to the next."""
     theta = np.unwrap(np.arctan2(bp.N[:, 1], bp.N[:, 0]))
@@ -67,10 +71,11 @@ def normal_angle(bp: BendPath):
         n, b = bp.N[seg], bp.B[k]
         out[k] = theta[seg] + np.arctan2(n[0] * b[1] - n[1] * b[0], n @ b)
 
-    def angle(X):
+    def angle(X: np.ndarray) -> np.ndarray:
         j, xi = bp.locate(np.asarray(X, dtype=np.float64))
         xi = np.clip(xi, 0.0, 1.0)
-        return (1.0 - xi) * t_start[j] + xi * t_end[j]
+        theta_x: np.ndarray = (1.0 - xi) * t_start[j] + xi * t_end[j]
+        return theta_x
 
     return angle
 

@@ -23,9 +23,10 @@ from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.deform.image import grid_mesh, subdivided_mesh
-from skeletal.model.paint import Gradient, Layer, MeshPaint
+from skeletal.model.paint import Gradient, Layer, MeshPaint, Paint
 from skeletal.model.picture import Picture, ShapeInfo, ring_signed_areas
 
 #: A mesh whose least-squares affine map misses a vertex by at most this (relative
@@ -40,18 +41,22 @@ def _affine_fit(source: np.ndarray, page: np.ndarray) -> np.ndarray | None:
     size = 1.0 + float(np.abs(page).max())
     if float(np.abs(a @ m - page).max()) > AFFINE_TOLERANCE * size:
         return None
-    return m.T
+    fit: np.ndarray = m.T
+    return fit
 
 
-def _bent(paint, corners, ids, s, mapping, split_x, partitions, tolerance, frame):
+def _bent(paint: Paint, corners: np.ndarray, ids: int, s: int,
+          mapping: Callable[[np.ndarray], np.ndarray],
+          split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray, tolerance: float,
+          frame: Callable[[np.ndarray, np.ndarray, int], np.ndarray]) -> Paint:
     """``paint`` after the application; ``corners`` is the shape's definition bounding box
     (ring order) and ``ids`` the anchor of its vertices."""
     if isinstance(paint, Gradient):
         rows = frame(corners, np.full(4, ids, np.int32), s)
         P, st, tri, outline = grid_mesh(rows, mapping, split_x, partitions, tolerance)
-        s, t = st[:, :1], st[:, 1:]
-        source = ((1 - s) * (1 - t) * corners[0] + s * (1 - t) * corners[1]
-                  + s * t * corners[2] + (1 - s) * t * corners[3])
+        u, v = st[:, :1], st[:, 1:]
+        source = ((1 - u) * (1 - v) * corners[0] + u * (1 - v) * corners[1]
+                  + u * v * corners[2] + (1 - u) * v * corners[3])
     elif isinstance(paint, MeshPaint):
         vid = np.full(len(paint.vertices), ids, np.int32)
         P, source, tri, outline = subdivided_mesh(frame(paint.vertices, vid, s), paint.source,
@@ -91,14 +96,15 @@ def bend_paints(flesh: Picture, shapes: tuple[ShapeInfo, ...],
         pad = 1e-9 * (1.0 + max(x1 - x0, y1 - y0))
         x0, y0, x1, y1 = x0 - pad, y0 - pad, x1 + pad, y1 + pad
         corners = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
-        ids = int(flesh.anchors[lo])
+        ids = int(flesh.vertex_anchors[lo])
         args = (corners, ids, s, mapping, split_x, partitions, tolerance, frame)
         out[s] = replace(info, style=style.with_(fill=_bent(style.fill, *args),
                                                  stroke=_bent(style.stroke, *args)))
     return tuple(out)
 
 
-def relayered(before: Picture, after: Picture, nominal: float, owner=None) -> Picture:
+def relayered(before: Picture, after: Picture, nominal: float,
+              owner: npt.ArrayLike | None = None) -> Picture:
     """``after`` (``before`` applied) with fresh layers whose blur follows the local scale.
 
     ``owner`` gives every shape's copy of the stroke (tile mode); each copy gets

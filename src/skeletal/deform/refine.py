@@ -70,7 +70,8 @@ class _Edges(NamedTuple):
     e: np.ndarray
 
 
-def _edges(n: int, ring_offsets, ring_closed, ring_refine) -> _Edges:
+def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
+           ring_refine: np.ndarray) -> _Edges:
     sizes = np.diff(ring_offsets)
     ring = np.repeat(np.arange(len(sizes)), sizes)
     start = ring_offsets[:-1][ring]
@@ -92,7 +93,9 @@ class _Pieces(NamedTuple):
     q1: np.ndarray
 
 
-def _first_pieces(edges: _Edges, a, b, mapped, mapping, rep, tcut) -> _Pieces:
+def _first_pieces(edges: _Edges, a: np.ndarray, b: np.ndarray, mapped: np.ndarray,
+                  mapping: Callable[[np.ndarray], np.ndarray], rep: np.ndarray,
+                  tcut: np.ndarray) -> _Pieces:
     """The edges cut at the fractions ``tcut`` of edges ``rep`` (partition boundaries,
     fixed cuts); repeated cuts are dropped, the first piece of an edge always kept."""
     e = edges.e
@@ -120,7 +123,9 @@ def _first_pieces(edges: _Edges, a, b, mapped, mapping, rep, tcut) -> _Pieces:
     return _Pieces(pe, t0, t1, q0, q1)
 
 
-def _halved(cur: _Pieces, a, b, mapping, tolerance: float, depth: int):
+def _halved(cur: _Pieces, a: np.ndarray, b: np.ndarray,
+            mapping: Callable[[np.ndarray], np.ndarray], tolerance: float,
+            depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Pieces halved (up to ``depth`` times) until every mapped midpoint is within
     ``tolerance`` of the mapped chord; returns the edge, fraction and mapped point of
     every piece start, unsorted."""
@@ -147,7 +152,8 @@ def _halved(cur: _Pieces, a, b, mapping, tolerance: float, depth: int):
 
 
 def _at(a: np.ndarray, b: np.ndarray, edges: np.ndarray, t: np.ndarray) -> np.ndarray:
-    return a[edges] + t[:, None] * (b[edges] - a[edges])
+    at: np.ndarray = a[edges] + t[:, None] * (b[edges] - a[edges])
+    return at
 
 
 def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,

@@ -24,6 +24,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from skeletal.deform.bend import BendPath, prepare
 from skeletal.model.application import Application
@@ -94,22 +95,22 @@ def layout(app: Application, length: float, corners: np.ndarray) -> list[Piece]:
     return sorted((p for p in pieces if p.length > _EMPTY), key=lambda p: p.offset)
 
 
-def split_at(bp: BendPath, cuts: np.ndarray, joint: str, mitre_limit: float) -> BendPath:
+def split_at(bp: BendPath, cuts: npt.ArrayLike, joint: str, mitre_limit: float) -> BendPath:
     """``bp`` with extra smooth vertices at the arc lengths ``cuts`` (those strictly inside
     a segment): the same polyline, whose constant-``X`` lines no longer turn across
     the cut."""
     S = bp.S
-    cuts = np.unique(np.asarray(cuts, dtype=np.float64))
+    at = np.unique(np.asarray(cuts, dtype=np.float64))
     scale = max(bp.length, 1.0)
-    j = np.clip(np.searchsorted(S, cuts, side="right") - 1, 0, bp.segment_count - 1)
-    inside = (cuts - S[j] > 1e-9 * scale) & (S[j + 1] - cuts > 1e-9 * scale)
-    cuts, j = cuts[inside], j[inside]
-    if not len(cuts):
+    j = np.clip(np.searchsorted(S, at, side="right") - 1, 0, bp.segment_count - 1)
+    inside = (at - S[j] > 1e-9 * scale) & (S[j + 1] - at > 1e-9 * scale)
+    at, j = at[inside], j[inside]
+    if not len(at):
         return bp
-    new = bp.points[j] + (cuts - S[j])[:, None] * bp.T[j]
-    key = np.concatenate([S, cuts])
+    new = bp.points[j] + (at - S[j])[:, None] * bp.T[j]
+    key = np.concatenate([S, at])
     order = np.argsort(key, kind="stable")
     pts = np.concatenate([bp.points, new])[order]
-    corner = np.concatenate([bp.corner, np.zeros(len(cuts), bool)])[order]
+    corner = np.concatenate([bp.corner, np.zeros(len(at), bool)])[order]
     ends = [(b[1], -b[0]) for b in (bp.B[0], bp.B[-1])]  # tangents of the end normals
     return prepare(pts, corner, joint, mitre_limit, ends)

@@ -55,7 +55,7 @@ class Subpath:
         p0 = self.nodes()[:-1]
         return np.concatenate([p0[:, None, :], self.ctrl], axis=1)
 
-    def transformed(self, matrix: np.ndarray) -> Subpath:
+    def transformed(self, matrix: npt.ArrayLike) -> Subpath:
         """Apply a 2x3 affine ``[[a, c, e], [b, d, f]]`` (exact for lines and cubics)."""
         m = np.asarray(matrix, dtype=np.float64)
         lin, off = m[:, :2], m[:, 2]
