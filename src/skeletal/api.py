@@ -218,7 +218,7 @@ def _pick(strokes: dict[str, Stroke], name: str | None, where: str | None) -> St
     return next(iter(strokes.values()))
 
 
-def render_bytes(obj: Document | Picture, fmt: str, *, fit: bool = True,
+def render_bytes(obj: _document.Document | Picture, fmt: str, *, fit: bool = True,
                  tolerance: float = TOLERANCE, scale: float = SCALE,
                  canvas: dict | None = None, limit: float | str | None = None) -> bytes:
     """The bytes of ``obj`` as ``fmt`` (``.svg``, ``.json``, ``.png`` or ``.pdf``).

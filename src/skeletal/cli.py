@@ -355,7 +355,8 @@ def _apply(args) -> None:
     try:
         app = Application(stroke, args.path, **params)
     except InputError as e:
-        where = "--path" if e.where in (None, "path") else "--" + e.where.replace("_", "-")
+        where = ("--path" if e.where is None or e.where == "path"
+                 else "--" + e.where.replace("_", "-"))
         raise InputError(e.message, where) from None
     picture, canvas = framed(apply(app), margin=APPLY_MARGIN)
     save(picture, args.output, fit=args.fit, tolerance=args.tolerance, scale=args.scale,

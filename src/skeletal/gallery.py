@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import html
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -208,7 +209,7 @@ pre { background: #f3f2ee; padding: .8em; overflow: auto; max-height: 28em;
 """
 
 
-def index_html(figures: list[Figure], animations: list[Figure] = ()) -> str:
+def index_html(figures: Sequence[Figure], animations: Sequence[Figure] = ()) -> str:
     """The gallery page: every figure's PNG with its title, caption, files and document,
     then every animation's GIF likewise."""
     e = html.escape

@@ -37,7 +37,7 @@ class FrameJob:
     """One frame to render: frame number ``k`` at ``t`` seconds, output ``fmt``
     (``.png`` or ``.svg``), PNG ``scale`` and ``tolerance`` (page units)."""
 
-    animation: Animation
+    animation: Animation | None  # None only while the job travels to a worker without it
     k: int
     t: float
     fmt: str = ".png"
@@ -80,6 +80,7 @@ def document_at_time(animation: Animation, t: float) -> Document:
 
 def render_frame(job: FrameJob) -> bytes:
     """The bytes of one frame (``job.fmt``), as :func:`skeletal.api.render_bytes` makes them."""
+    assert job.animation is not None  # workers put the animation back (see cluster)
     document = document_at_time(job.animation, job.t)
     return render_bytes(document, job.fmt, tolerance=job.tolerance, scale=job.scale)
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import io
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -75,7 +76,7 @@ class Writer:
         self.output, self.fps, self.count = output, fps, count
         self.kind = output_kind(output)
         self.frames: list = []
-        self._video = None
+        self._video: Any = None  # an imageio plugin (untyped)
         if self.kind == "dir":
             Path(output).mkdir(parents=True, exist_ok=True)
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+from typing import Any
 
 from skeletal.errors import InputError
 
@@ -73,7 +74,8 @@ def make_stroke(data: dict, request: dict) -> dict:
                 and thickness > 0):
             raise InputError("expected a positive thickness", "thickness")
         definition["thickness"] = float(thickness)
-    flesh, anchors = [], {}
+    flesh: list[Any] = []
+    anchors: dict[str, Any] = {}
     wanted = request.get("anchors") or {}
     if not isinstance(wanted, dict):
         raise InputError("expected anchors as {index: place}", "anchors")

@@ -23,6 +23,7 @@ import struct
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -207,7 +208,8 @@ class Engine:
         parsed = parse_item(ctx, item, pointer)
         if p.items:
             raise ValidationError(p.items, self.source)
-        fixed, evaluation = frozenset(), None
+        fixed: frozenset[int] = frozenset()
+        evaluation = None
         if isinstance(parsed, ApplicationSpec):
             try:
                 stroke, evaluation = self._stroke(parsed.stroke, strokes, f"{pointer}/stroke")
@@ -276,7 +278,7 @@ class Engine:
             attrs = self.attributes(info)
             if attrs is None:
                 continue
-            entry = {"kind": info.kind, "attrs": attrs,
+            entry: dict[str, Any] = {"kind": info.kind, "attrs": attrs,
                      "rings": [[int(offsets[r]), int(offsets[r + 1] - offsets[r]),
                                 bool(picture.ring_closed[r])] for r in range(first, last)
                                if offsets[r + 1] > offsets[r]]}

@@ -12,6 +12,7 @@ from __future__ import annotations
 from skeletal import library
 from skeletal.api import Application, apply, render_bytes
 from skeletal.editor.engine import Engine
+from skeletal.geometry.path_input import to_subpath
 from skeletal.io.items import LIBRARY_PREFIX
 
 THUMB_PATH = "M 10 40 C 60 5 120 75 190 30"
@@ -43,7 +44,7 @@ class Thumbnails:
             stroke = self.engine.stroke(name, strokes, "stroke")
             b = stroke.backbone_length
             width = min(max(stroke.thickness * THUMB_LENGTH / b, THUMB_WIDTH[0]), THUMB_WIDTH[1])
-            picture = apply(Application(stroke, THUMB_PATH, width=width,
+            picture = apply(Application(stroke, to_subpath(THUMB_PATH), width=width,
                                         tolerance=THUMB_TOLERANCE))
             self._cache[key] = render_bytes(picture, ".svg", tolerance=THUMB_TOLERANCE, fit=False)
         return self._cache[key]

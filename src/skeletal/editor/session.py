@@ -19,6 +19,7 @@ import copy
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from skeletal.api import load, read_json
 from skeletal.editor.guard import check_references
@@ -26,8 +27,8 @@ from skeletal.errors import InputError, SkeletalError, error_line
 from skeletal.io.atomic import write_atomic
 
 #: What a new document starts as (A4-ish landscape canvas in page units).
-NEW_DOCUMENT = {"skeletal": 1, "canvas": {"width": 800, "height": 600}, "strokes": {},
-                "items": []}
+NEW_DOCUMENT: dict[str, Any] = {"skeletal": 1, "canvas": {"width": 800, "height": 600},
+                                "strokes": {}, "items": []}
 ORDERS = ("front", "back", "forward", "backward")
 
 
@@ -80,16 +81,19 @@ class Session:
 
     # -- views --------------------------------------------------------------
     @property
-    def items(self) -> list:
-        return self.data["items"]
+    def items(self) -> list[Any]:
+        items: list[Any] = self.data["items"]
+        return items
 
     @property
-    def strokes(self) -> dict:
-        return self.data.setdefault("strokes", {})
+    def strokes(self) -> dict[str, Any]:
+        strokes: dict[str, Any] = self.data.setdefault("strokes", {})
+        return strokes
 
     @property
-    def canvas(self) -> dict:
-        return self.data["canvas"]
+    def canvas(self) -> dict[str, Any]:
+        canvas: dict[str, Any] = self.data["canvas"]
+        return canvas
 
     def can_undo(self) -> bool:
         return bool(self._undo)
@@ -106,7 +110,7 @@ class Session:
         self.data["canvas"] = state.canvas
 
     # -- changes ------------------------------------------------------------
-    def change(self, change: dict) -> bool:
+    def change(self, change: object) -> bool:
         """Apply one change (see :func:`apply_change`) as one undo step and save;
         ``False`` (nothing kept) when it leaves the document as it was.
 
@@ -172,7 +176,7 @@ def document_text(value, depth: int = 0) -> str:
     return json.dumps(value, ensure_ascii=False, allow_nan=False)
 
 
-def apply_change(data: dict, change: dict) -> None:
+def apply_change(data: dict, change: object) -> None:
     """Change the document JSON ``data`` in place by one change object:
 
     - ``{"kind": "add", "items": [...], "at": i?}`` (default: on top)

@@ -14,13 +14,15 @@ import io
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from fontTools.ttLib import TTFont
 
 from skeletal.errors import InputError
-from skeletal.font.design import FontDesign
+from skeletal.font.design import FontDesign, GlyphSpec, Master
 from skeletal.font.glyphs import TOLERANCE, interpolatable_glyph, static_glyphs
+from skeletal.font.outline import Contour
 from skeletal.font.ufo import build_ufo
 from skeletal.io.atomic import write_atomic
 
@@ -45,8 +47,10 @@ def master_ufos(design: FontDesign, *, tolerance: float = TOLERANCE) -> list:
     """One UFO per master with interpolation-compatible (overlapping) outlines."""
     per_glyph = {g.name: interpolatable_glyph(design, g, tolerance=tolerance)
                  for g in design.glyphs}
-    return [build_ufo(design, lambda g, m=m: per_glyph[g.name][m.name], m)
-            for m in design.masters]
+    def outlines_of(m: Master) -> Callable[[GlyphSpec], list[Contour]]:
+        return lambda g: per_glyph[g.name][m.name]
+
+    return [build_ufo(design, outlines_of(m), m) for m in design.masters]
 
 
 def compile_static(ufo, fmt: str) -> TTFont:

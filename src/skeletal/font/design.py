@@ -326,7 +326,8 @@ def _glyphs(p: Problems, value, pointer: str, components: dict) -> tuple[GlyphSp
     value = _object(p, value, pointer, "glyphs by name")
     if not value:
         p.add(pointer, "expected at least one glyph")
-    out, codes = [], {}
+    out: list[GlyphSpec] = []
+    codes: dict[int, str] = {}
     for name, spec in value.items():
         where = child(pointer, name)
         if not _GLYPH_NAME.match(name):
@@ -427,13 +428,13 @@ def glyph_document(p: Problems, design: FontDesign, glyph: GlyphSpec,
             p.add(*problem)
     names = frozenset(defs)
     before = len(p)
-    items, fixed = page_items(p, glyph.items_json, strokes, names, design.base_dir,
+    items, own_tolerance = page_items(p, glyph.items_json, strokes, names, design.base_dir,
                               child(gp, "items"), resolve=library.resolve)
     for placed in glyph.placements:
         own = child(child("/components", placed.component), "items")
         parts, part_fixed = page_items(p, design.components[placed.component], strokes,
                                        names, design.base_dir, own, resolve=library.resolve)
-        fixed.update(len(items) + k for k in part_fixed)
+        own_tolerance.update(len(items) + k for k in part_fixed)
         items.extend(_placed(item, placed.matrix) for item in parts)
     for i, item in enumerate(items):
         if isinstance(item, ImageShape):
@@ -443,7 +444,7 @@ def glyph_document(p: Problems, design: FontDesign, glyph: GlyphSpec,
         return None
     upm = design.info["unitsPerEm"]
     canvas = {"width": max(glyph.advance, 1.0), "height": float(upm)}
-    return Document(canvas, strokes, tuple(items), design.source, frozenset(fixed),
+    return Document(canvas, strokes, tuple(items), design.source, frozenset(own_tolerance),
                     title=glyph.name)
 
 

@@ -95,7 +95,7 @@ def static_glyphs(design: FontDesign, master: Master | None = None, *,
     problems = [p for part in parts for _, c in part if isinstance(c, tuple) for p in c]
     if problems:
         raise ValidationError(list(dict.fromkeys(problems)), design.source)
-    return {n: c for part in parts for n, c in part}
+    return {n: c for part in parts for n, c in part if not isinstance(c, tuple)}  # none are
 
 
 #: Glyphs per task of a parallel build; the design a worker process checked.
@@ -108,7 +108,9 @@ def _start(raw: dict, base_dir, source) -> None:
     _WORKER_DESIGN = parse_design(raw, base_dir=base_dir, source=source, check_glyphs=False)
 
 
-def _worker_chunk(names: list[str], master_name: str, tolerance: float):
+def _worker_chunk(names: list[str], master_name: str,
+                  tolerance: float) -> list[tuple[str, list[Contour] | tuple]]:
+    assert _WORKER_DESIGN is not None  # set by the pool's initializer
     return _chunk(_WORKER_DESIGN, master_name, tolerance, names)
 
 
@@ -118,7 +120,7 @@ def _chunk(design: FontDesign, master_name: str, tolerance: float,
     ``(pointer, message)``: plain data, so that it crosses process boundaries)."""
     by_name = {g.name: g for g in design.glyphs}
     master = next(m for m in design.masters if m.name == master_name)
-    out = []
+    out: list[tuple[str, list[Contour] | tuple]] = []
     for n in names:
         try:
             out.append((n, static_glyph(design, by_name[n], master, tolerance=tolerance)))

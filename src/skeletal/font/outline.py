@@ -64,7 +64,7 @@ def filled_rings(picture: Picture, tolerance: float) -> list[tuple[str, list[np.
     for s, info in enumerate(flipped.shapes):
         if not _inked(info):
             continue
-        rings = []
+        rings: list[np.ndarray] = []
         for pts, closed in flipped.rings_of(s):
             if info.kind == "points":
                 rings.extend(_dot(c, info.radius, tolerance) for c in pts)
@@ -138,7 +138,7 @@ def static_contours(picture: Picture, tolerance: float) -> list[Contour]:
     pic = Picture.build([(ShapeInfo(), [(r, True) for r in rings])])
     out = []
     for sp in fit_picture_rings(pic, tolerance):
-        contour = _rounded(sp)
+        contour = _rounded(sp) if sp is not None else None  # every ring here is a path's
         if contour is not None:
             out.append(_lowest_start(contour))
     return out

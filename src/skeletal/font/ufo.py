@@ -44,6 +44,7 @@ def add_notdef(font: ufoLib2.Font) -> None:
         return
     info = font.info
     upm = info.unitsPerEm
+    assert upm is not None  # every design sets unitsPerEm
     w, s = round(_NOTDEF_ADVANCE * upm), max(1, round(_NOTDEF_STEM * upm))
     top = round(info.capHeight or info.ascender or 0.7 * upm)
     g = font.newGlyph(NOTDEF)

@@ -14,6 +14,7 @@ the first value, after the last key the last; so the static document (what
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from skeletal.errors import InputError
 from skeletal.geometry.tween import structure_difference
@@ -47,9 +48,10 @@ def parse_timeline(p: Problems, value, pointer: str) -> Timeline | None:
     """``{"duration": s, "fps": n}`` (both positive; at most :data:`MAX_FRAMES` frames)."""
     if not obj(p, value, pointer, ("duration", "fps"), (), 'a timeline {"duration", "fps"}'):
         return None
-    duration = p.check(positive, value["duration"], child(pointer, "duration")) \
+    duration: Any = p.check(positive, value["duration"], child(pointer, "duration")) \
         if "duration" in value else INVALID
-    fps = p.check(positive, value["fps"], child(pointer, "fps")) if "fps" in value else INVALID
+    fps: Any = p.check(positive, value["fps"], child(pointer, "fps")) if "fps" in value \
+        else INVALID
     if invalid(duration, fps):
         return None
     if frame_count(duration, fps) > MAX_FRAMES:

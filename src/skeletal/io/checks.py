@@ -291,7 +291,7 @@ def pairs(problems: Problems, value, pointer: str, what: str, check_u: Callable 
     if not array(problems, value, pointer, f"a list of {what} pairs"):
         return INVALID
     before = len(problems)
-    out = []
+    out: list[tuple[float, float]] = []
     for i, item in enumerate(value):
         where = child(pointer, i)
         if not isinstance(item, list) or len(item) != 2:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -206,7 +207,9 @@ def page_items(p: Problems, value, strokes: dict, names: frozenset, base: Path |
     applied, built or not). Also returns the indices of applications that give
     their own ``tolerance``."""
     ctx = ItemContext(p, base, None, names, library_names(resolve))
-    items, fixed, specs = [], set(), {}
+    items: list[Any] = []
+    fixed: set[int] = set()
+    specs: dict[int, ApplicationSpec] = {}
     for item in parse_items(ctx, value, pointer):
         if isinstance(item, ApplicationSpec):
             specs[len(items)] = item
@@ -252,29 +255,31 @@ def _attached(p: Problems, items: list, specs: dict[int, ApplicationSpec]) -> li
     try:
         attachment_order(links)
     except InputError as e:
-        p.add(child(specs[int(e.where)].pointer, "attach"), e.message)
+        p.add(child(specs[int(str(e.where))].pointer, "attach"), e.message)
         return items
     return resolve_attachments(items, links)
 
 
 def _link(p: Problems, spec: ApplicationSpec, ids: dict, items: list) -> Attachment | None:
     where = child(spec.pointer, "attach")
-    parent = ids.get(spec.attach["to"])
+    attach = spec.attach
+    assert attach is not None  # only applications with an attach are linked
+    parent = ids.get(attach["to"])
     if parent is None:
         if p.items:
             return None  # the parent may be an item with problems of its own
         known = ", ".join(f'"{n}"' for n in ids) or "no application has an id"
-        p.add(child(where, "to"), f'unknown application id "{spec.attach["to"]}"; known: {known}')
+        p.add(child(where, "to"), f'unknown application id "{attach["to"]}"; known: {known}')
         return None
     if not isinstance(items[parent], Application):
         return None
-    anchor = spec.attach.get("anchor")
+    anchor = attach.get("anchor")
     if anchor is not None and anchor not in anchor_names(items[parent]):
         have = ", ".join(f'"{n}"' for n in anchor_names(items[parent])) or "none"
         p.add(child(where, "anchor"), f'unknown anchor "{anchor}" of stroke '
                                       f'"{items[parent].stroke.name}"; it has {have}')
         return None
-    return Attachment(parent, anchor, spec.attach.get("at"), spec.attach["move"])
+    return Attachment(parent, anchor, attach.get("at"), attach["move"])
 
 
 
@@ -510,7 +515,8 @@ def _parent(value, pointer: str, names: list[str]) -> int:
 def _anchor_cycles(p: Problems, anchors: list[Anchor], pointer: str) -> None:
     reported: set[int] = set()
     for start in range(len(anchors)):
-        chain, i = [], start
+        chain: list[int] = []
+        i: int | None = start
         while i is not None and i not in chain and i not in reported:
             chain.append(i)
             i = anchors[i].parent
@@ -591,11 +597,12 @@ def parse_recursion(p: Problems, value, pointer: str):
         raise Problem(pointer, 'expected {"mode": "ifs", …} or {"mode": "expand", …}, '
                                f"got {describe(value)}")
     mode = choice(value["mode"], child(pointer, "mode"), RecursionMode)
-    checks = {
+    by_mode: dict[str, dict[str, Callable[[Any, str], object]]] = {
         "ifs": {"points": lambda v, w: integer(v, w, 1), "seed": lambda v, w: integer(v, w, 0),
                 "burn_in": lambda v, w: integer(v, w, 0), "radius": positive, "fill": colour},
         "expand": {"depth": lambda v, w: integer(v, w, 0), "fade": unit_interval},
-    }[mode]
+    }
+    checks = by_mode[mode]
     before = len(p)
     obj(p, value, pointer, ("mode",), tuple(checks))
     out = {"mode": mode}

@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -286,12 +287,13 @@ def _anchor(ctx: ItemContext, value: dict, pointer: str, vertices: int | None, s
 def _anchor_id(ctx: ItemContext, value, pointer: str) -> str:
     if not isinstance(value, str):
         raise Problem(pointer, f"expected an anchor ID, got {describe(value)}")
-    if value not in ctx.anchors:
+    anchors = ctx.anchors or frozenset()  # None on the page, where no anchor is asked for
+    if value not in anchors:
         known = "no anchors are defined"
-        if ctx.anchors:
-            known = f"known anchors: {quoted(sorted(ctx.anchors))}"
+        if anchors:
+            known = f"known anchors: {quoted(sorted(anchors))}"
         raise Problem(pointer, f'unknown anchor "{value}"; {known}'
-                               f"{did_you_mean(value, ctx.anchors)}")
+                               f"{did_you_mean(value, anchors)}")
     return value
 
 
@@ -367,7 +369,7 @@ def _application(ctx: ItemContext, value: dict, pointer: str):
     model = MODEL_KEYS if ctx.anchors is None else ()
     obj(p, value, pointer, ("type", "stroke", "path"),
         APPLICATION_KEYS + BRUSH_KEYS + model + (ANIMATE_KEY,))
-    name = INVALID
+    name: Any = INVALID
     if "stroke" in value:
         name = p.check(_stroke_name, ctx, value["stroke"], child(pointer, "stroke"))
     path = _field(ctx, value, pointer, "path", application_path)
@@ -433,7 +435,7 @@ def _shear(value, pointer: str) -> float:
 
 def application_params(problems: Problems, value: dict, pointer: str) -> dict:
     """The checked optional parameters present in ``value``, as ``Application`` keywords."""
-    checks = {
+    checks: dict[str, Callable[[Any, str], object]] = {
         "width": nonzero, "shear": _shear, "mitre_limit": _at_least_one, "tolerance": positive,
     }
     out = {}
@@ -446,8 +448,9 @@ def application_params(problems: Problems, value: dict, pointer: str) -> dict:
         out["joint"] = problems.check(choice, value["joint"], child(pointer, "joint"), Joint)
     if "method" in value:
         out["method"] = problems.check(choice, value["method"], child(pointer, "method"), Method)
-    brush = {"mode": lambda v, w: choice(v, w, BrushMode), "spacing": nonnegative,
-             "flip": lambda v, w: choice(v, w, Flip), "tint": _tint}
+    brush: dict[str, Callable[[Any, str], object]] = {
+        "mode": lambda v, w: choice(v, w, BrushMode), "spacing": nonnegative,
+        "flip": lambda v, w: choice(v, w, Flip), "tint": _tint}
     for key, fn in brush.items():
         if key in value:
             out[key] = problems.check(fn, value[key], child(pointer, key))

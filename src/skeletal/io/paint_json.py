@@ -68,8 +68,9 @@ def paint_from_json(value: dict, where: str, problems: list):
                       problems)
     if stops is not None and not len(stops):
         problems.append((f"{where}/stops", "expected at least one stop"))
-    if len(problems) > before:
-        return None
+    if len(problems) > before or geometry is None or stops is None or matrix is None:
+        return None  # (a missing array has been reported)
+    assert isinstance(kind, str)  # checked against KINDS above
     gradient = Gradient(kind, tuple(geometry.tolist()), tuple(map(tuple, stops.tolist())),
                         tuple(matrix.tolist()), spread)
     mesh = value.get("mesh")
@@ -83,8 +84,9 @@ def paint_from_json(value: dict, where: str, problems: list):
     source = _numbers(mesh.get("source"), (0, 2), f"{at}/source", problems)
     tris = _numbers(mesh.get("triangles"), (0, 3), f"{at}/triangles", problems)
     outline = _numbers(mesh.get("outline"), (0,), f"{at}/outline", problems)
-    if len(problems) > before:
-        return None
+    if (len(problems) > before or verts is None or source is None or tris is None
+            or outline is None):
+        return None  # (a missing array has been reported)
     count = len(verts)
     bad = (len(source) != count or (tris.size and (tris.min() < 0 or tris.max() >= count))
            or (outline.size and (outline.min() < 0 or outline.max() >= count)))
@@ -121,7 +123,7 @@ def layers_from_json(value, problems: list) -> list[Layer]:
               and isinstance(blur, list) and len(blur) == 2
               and all(isinstance(b, (int, float)) and math.isfinite(b) and b >= 0
                       for b in blur))
-        if not ok:
+        if not ok or opacity is None or blur is None:
             problems.append((where, "expected {\"opacity\": 0..1, \"blur\": [sx, sy]}"))
             out.append(Layer())
             continue

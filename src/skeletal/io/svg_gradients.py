@@ -85,13 +85,15 @@ class GradientTable:
         if not stops:
             return None
         user = (attr("gradientUnits") or "").strip() == "userSpaceOnUse"
-        geometry = []
+        geometry: list[float] = []
         for name, default in _GEOMETRY[kind]:
             text = attr(name, same_kind=True)
-            if text is None and default is None:  # fx, fy default to cx, cy
+            if text is None:
+                text = default
+            if text is None:  # fx, fy default to cx, cy
                 geometry.append(geometry[0 if name == "fx" else 1])
                 continue
-            geometry.append(self._length(text if text is not None else default, name, user))
+            geometry.append(self._length(text, name, user))
         m = np.eye(3)
         if not user:
             box = bbox()
@@ -154,7 +156,7 @@ class GradientTable:
             out.append((offset, r, g, b, a * opacity))
         return tuple(out)
 
-    def _current(self, el: ET.Element) -> str | None:
+    def _current(self, el: ET.Element | None) -> str | None:
         """The inherited ``color`` of ``el`` (``None``: the initial black)."""
         while el is not None:
             value = style_value(el, "color")

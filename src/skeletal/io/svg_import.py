@@ -280,8 +280,9 @@ class _Reader:
         layer = Layer(opacity, (blur[0] * scale, blur[1] * scale), label)
         sub.layers = (*ctx.layers, layer)
         for key, kind in (("clip-path", "clip"), ("mask", "mask")):
-            if effects[key]:
-                self.content(effects[key], kind, node, label, sub)
+            ident = effects[key]
+            if ident:
+                self.content(ident, kind, node, label, sub)
         return sub
 
     def filter(self, ident: str, label: str) -> tuple[tuple[float, float], bool]:
@@ -418,7 +419,8 @@ class _Reader:
                 width = number_or(node.stroke_width, 1.0) * scale
             if not width > 0:
                 stroke = None
-        dash, offset = (), 0.0
+        dash: tuple[float, ...] = ()
+        offset = 0.0
         if stroke is not None:
             dash, offset = self.dashes(values, label, 1.0 if mode == "hairline" else scale)
             for key in ("marker-start", "marker-mid", "marker-end", "marker"):

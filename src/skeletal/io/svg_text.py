@@ -80,7 +80,7 @@ def outline_texts(root: ET.Element, log: WarningLog) -> bool:
     return bool(texts)
 
 
-def _inherited(el: ET.Element, key: str, parents: dict) -> str | None:
+def _inherited(el: ET.Element | None, key: str, parents: dict) -> str | None:
     while el is not None:
         value = style_value(el, key)
         if value is not None and value.strip() != "inherit":
@@ -94,7 +94,7 @@ def _first_family(family: str) -> str:
     return next((n for n in names if n), family)
 
 
-def _font_size(el: ET.Element, parents: dict) -> float:
+def _font_size(el: ET.Element | None, parents: dict) -> float:
     chain = []
     while el is not None:
         chain.append(el)

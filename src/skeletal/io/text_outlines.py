@@ -125,13 +125,16 @@ class _SubpathPen(BasePen):
         self._curveToOne(p0 + 2 / 3 * (q - p0), p + 2 / 3 * (q - p), p)
 
     def _cur(self) -> np.ndarray:
-        return self._ctrl[-1][2] if self._ctrl else self._start
+        cur = self._ctrl[-1][2] if self._ctrl else self._start
+        assert cur is not None  # pens draw inside a contour
+        return cur
 
     def _closePath(self):
         if self._start is not None and self._kinds:
             if not np.array_equal(self._cur(), self._start):
                 self._lineTo(tuple(self._start))
-            self.subpaths.append(Subpath(self._start, self._kinds, self._ctrl, True))
+            self.subpaths.append(Subpath(self._start, np.array(self._kinds, np.int8),
+                                         np.array(self._ctrl, np.float64), True))
         self._start = None
 
     _endPath = _closePath

@@ -91,19 +91,26 @@ def title(name: str) -> str:
     return _metadata(_check(name))[0] or name
 
 
-def resolve(name: str, pointer: str) -> Stroke:
-    """The stroke ``library:NAME`` (or plain ``NAME``), raising ``InputError`` at
-    ``pointer``: the library resolver that documents are parsed with."""
-    short = name[len(PREFIX):] if name.startswith(PREFIX) else name
-    if short not in _names():
-        raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}'
-                         f"{did_you_mean(short, _names(), PREFIX)}", pointer)
-    try:
-        return load(short)
-    except InputError as e:
-        raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
-                         pointer) from None
+class _Resolver:
+    """The library resolver that documents are parsed with: called with a name and a
+    pointer it gives the stroke ``library:NAME`` (or plain ``NAME``), raising
+    ``InputError`` at ``pointer``; like every resolver it may list the names it knows
+    (documents offer them for unknown names)."""
+
+    def __call__(self, name: str, pointer: str) -> Stroke:
+        short = name[len(PREFIX):] if name.startswith(PREFIX) else name
+        if short not in _names():
+            raise InputError(f'unknown library stroke "{name}"; known: {", ".join(_names())}'
+                             f"{did_you_mean(short, _names(), PREFIX)}", pointer)
+        try:
+            return load(short)
+        except InputError as e:
+            raise InputError(e.message if e.where is None else f"{e.where}: {e.message}",
+                             pointer) from None
+
+    @staticmethod
+    def names() -> list[str]:
+        return names()
 
 
-#: Resolvers may list the names they know (documents offer them for unknown names).
-resolve.names = names
+resolve = _Resolver()

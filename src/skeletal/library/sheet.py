@@ -13,6 +13,7 @@ import numpy as np
 from skeletal import library
 from skeletal.deform.apply import apply
 from skeletal.geometry.path import Subpath
+from skeletal.geometry.path_input import to_subpath
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
@@ -113,7 +114,7 @@ def sheet(names=None, *, columns: int = 3, tolerance: float = 0.1) -> tuple[Pict
         ox, oy = (k % columns) * cw, (k // columns) * ch
         stroke = library.load(name)
         width = WIDTH * stroke.thickness / _extent(stroke)
-        app = Application(stroke, S_CURVE, width=width, tolerance=tolerance)
+        app = Application(stroke, to_subpath(S_CURVE), width=width, tolerance=tolerance)
         parts.append(apply(app, ev).transformed([[1.0, 0.0, ox], [0.0, 1.0, oy]]))
         label = text_shape(name, ox + (cw - text_width(name)) / 2, oy + ch - 8.0)
         if label is not None:

@@ -81,7 +81,7 @@ class Stroke:
         object.__setattr__(self, "_anchor_index", MappingProxyType(index))
 
     @staticmethod
-    def create(backbone: npt.ArrayLike, shapes: Sequence[Shape],
+    def create(backbone: object, shapes: Sequence[Shape],
                thickness: float | None = None, anchors: Sequence[Anchor] = (),
                keyframes: Iterable[Keyframe] = (), recursion: Mapping[str, Any] | None = None,
                name: str = "", scope: dict[str, Stroke] | None = None,

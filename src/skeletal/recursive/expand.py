@@ -36,7 +36,7 @@ from skeletal.deform.higher import self_applications
 from skeletal.deform.mapping import application_scale
 from skeletal.errors import InputError
 from skeletal.limits import charge
-from skeletal.model.colour import parse_colour
+from skeletal.model.colour import RGBA, parse_colour
 from skeletal.model.paint import paint_colours
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.stroke import Stroke
@@ -131,7 +131,11 @@ def mix_white(colour, amount: float):
     if colour is None:
         return None
     if not isinstance(colour, str):
-        return paint_colours(colour, lambda c: (*(v + (1.0 - v) * amount for v in c[:3]), c[3]))
+        def whiter(c: RGBA) -> RGBA:
+            r, g, b, a = c
+            return r + (1.0 - r) * amount, g + (1.0 - g) * amount, b + (1.0 - b) * amount, a
+
+        return paint_colours(colour, whiter)
     r, g, b, a = parse_colour(colour)
     rgb = [round(255 * (c + (1.0 - c) * amount)) for c in (r, g, b)]
     if a >= 1.0:

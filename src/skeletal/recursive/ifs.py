@@ -178,7 +178,7 @@ def chaos_game(maps: list[ParametricMap], probabilities: np.ndarray, points: int
     cum /= cum[-1]
     affine = all(f.matrix is not None for f in maps)
     if affine:
-        A = np.stack([f.matrix for f in maps])
+        A = np.stack([f.matrix for f in maps if f.matrix is not None])  # all of them
         a, c, e, b, d, f_ = (np.ascontiguousarray(A[:, i, j])
                              for i, j in ((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)))
     xy = rng.random((n, 2))

@@ -60,7 +60,7 @@ def extras(picture: Picture) -> Extras:
     return out
 
 
-def walk(picture: Picture) -> Iterator[tuple[str, object]]:
+def walk(picture: Picture) -> Iterator[tuple[str, Layer | int]]:
     """``("open", layer)``, ``("shape", index)`` and ``("close", layer)`` events in order.
 
     Every opened layer is closed, the last ones at the end.

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from numbers import Real
+from typing import Any
 
 import numpy as np
 import skia
@@ -59,7 +60,7 @@ DOT_TOLERANCE = 0.02
 _POINT_CHUNK = 1 << 16
 
 _FILL_TYPES = {"nonzero": skia.PathFillType.kWinding, "evenodd": skia.PathFillType.kEvenOdd}
-_JOINS = {
+_JOINS: dict[str, Any] = {
     Joint.MITRE: skia.Paint.kMiter_Join,
     Joint.ROUND: skia.Paint.kRound_Join,
     Joint.BEVEL: skia.Paint.kBevel_Join,
@@ -329,12 +330,12 @@ def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) ->
     """
     table = extras(picture)
     for event, value in walk(picture):
-        if event == "open":
-            _open_layer(skia_canvas, value, _layer_bounds(picture, value, table))
-        elif event == "close":
-            _close_layer(skia_canvas, picture, value, table, vector)
-        else:
+        if isinstance(value, int):  # a shape
             _draw_shape(skia_canvas, picture, value, vector)
+        elif event == "open":
+            _open_layer(skia_canvas, value, _layer_bounds(picture, value, table))
+        else:
+            _close_layer(skia_canvas, picture, value, table, vector)
 
 
 def _draw_shape(sk: skia.Canvas, picture: Picture, s: int, vector: bool) -> None:

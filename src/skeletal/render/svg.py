@@ -28,7 +28,7 @@ from skeletal.errors import GeometryError, InputError
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.colour import parse_colour
-from skeletal.model.paint import Gradient, Layer, MeshPaint
+from skeletal.model.paint import Gradient, Layer, MeshPaint, Paint
 from skeletal.model.picture import Picture
 from skeletal.model.style import Style
 from skeletal.render.layers import extras, walk
@@ -74,12 +74,12 @@ def picture_to_svg(
     fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
     writer = _Writer(picture, fitted, fmt, (x, y, w, h))
     for event, value in walk(picture):
-        if event == "open":
-            out.append(writer.open(value))
-        elif event == "close":
-            out.append("</g>\n")
-        else:
+        if isinstance(value, int):  # a shape
             out.append(writer.shape(value))
+        elif event == "open":
+            out.append(writer.open(value))
+        else:
+            out.append("</g>\n")
     out.append("</svg>\n")
     return "".join(out)
 
@@ -142,6 +142,7 @@ class _Writer:
         from skeletal.render.texture import MIN_DENSITY, gradient_image, mesh_raster  # skia
 
         style = self.picture.shapes[s].style
+        assert isinstance(style.fill, MeshPaint)  # :meth:`shape` sends only these here
         image, (x, y, w, h) = mesh_raster(gradient_image(style.fill, MIN_DENSITY))
         data = image.encodeToData()
         out = []
@@ -353,9 +354,10 @@ def _style_attributes(style: Style, fill: str | None = None, stroke: str | None 
     return "".join(out)
 
 
-def _paint(name: str, colour: str | None) -> str:
-    """``name="…"`` (and ``name-opacity`` for a translucent colour)."""
-    if colour is None:
+def _paint(name: str, colour: Paint) -> str:
+    """``name="…"`` (and ``name-opacity`` for a translucent colour); ``none`` for no
+    paint (gradients are written as paint servers, not here)."""
+    if not isinstance(colour, str):
         return f' {name}="none"'
     try:
         r, g, b, a = parse_colour(colour)

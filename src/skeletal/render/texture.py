@@ -93,7 +93,7 @@ def mesh_of(picture: Picture, s: int) -> WarpedImage | None:
         mesh = image.fitted(ring)
     elif isinstance(image, ImageShape) and len(ring) == 4:
         mesh = WarpedImage(image.pixels, ring, rectangle_uv(image.pixels),
-                           [[0, 1, 2], [0, 2, 3]], [0, 1, 2, 3], image)
+                           np.array([[0, 1, 2], [0, 2, 3]]), np.arange(4), image)
     else:
         return None
     pixels = np.asarray(mesh.pixels)
