@@ -202,7 +202,23 @@ def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.
     order = np.argsort(start, kind="stable")
     return (np.concatenate(kinds)[order], start[order], np.concatenate(ends)[order],
             np.concatenate(ctrls)[order], np.concatenate(tasks)[order],
-            np.unique(np.concatenate(failed)))
+            _unique(np.concatenate(failed)))
+
+
+def _unique(a: np.ndarray) -> np.ndarray:
+    """``np.unique(a)`` of a 1-d array, without numpy 2.4's import of ``numpy.ma``
+    (about 0.1 s: a third of a small document's whole command-line run)."""
+    a = np.sort(a)
+    return a[np.concatenate([[True], a[1:] != a[:-1]])] if len(a) else a
+
+
+def _member(x: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """``np.isin(x, table)`` for a sorted ``table`` without duplicates (see :func:`_unique`)."""
+    if not len(table):
+        return np.zeros(len(x), bool)
+    i = np.minimum(np.searchsorted(table, x), len(table) - 1)
+    member: np.ndarray = table[i] == x
+    return member
 
 
 def _split_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
@@ -271,7 +287,7 @@ def _merge_pieces(pts: Points, kind: np.ndarray, start: np.ndarray, end: np.ndar
     while len(kind) > 1:
         cand = (kind[1:] == kind[:-1]) & (ring[1:] == ring[:-1]) & ~tried[:-1]
         cand &= (kind[:-1] == LINE) | (task[1:] == task[:-1])
-        cand[cand] = ~np.isin(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
+        cand[cand] = ~_member(start[:-1][cand] * len(pts.p) + end[1:][cand], failed)
         if not cand.any():
             break
         idx = np.arange(len(cand))
