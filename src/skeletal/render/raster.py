@@ -37,6 +37,7 @@ from skeletal.render.shaders import fill_paint
 from skeletal.render.texture import (
     MIN_DENSITY,
     SAMPLING,
+    ImageCache,
     draw_mesh,
     draw_mesh_vector,
     gradient_image,
@@ -296,27 +297,29 @@ def _draw_points(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vec
         sk.restore()
 
 
-def _draw_image(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool) -> None:
+def _draw_image(sk: skia.Canvas, picture: Picture, s: int, info: ShapeInfo, vector: bool,
+                images: ImageCache) -> None:
     """A sampled image (plain or warped) through its triangle mesh, clipped to its ring.
 
     Raster devices draw every triangle (:func:`skeletal.render.texture.draw_mesh`);
     vector devices get one raster of the warped image clipped to its outline
     (:func:`skeletal.render.texture.draw_mesh_vector`). Shapes without pixels
-    are skipped.
+    are skipped; ``images`` holds the pixels converted for skia.
     """
     mesh = mesh_of(picture, s)
     if mesh is None:
         return
     if vector:
-        draw_mesh_vector(sk, mesh, info.style.opacity)
+        draw_mesh_vector(sk, mesh, info.style.opacity, images)
     else:
-        draw_mesh(sk, mesh, info.style.opacity)
+        draw_mesh(sk, mesh, info.style.opacity, images=images)
 
 
-_DRAWERS = {"path": _draw_path, "points": _draw_points, "image": _draw_image}
+_DRAWERS = {"path": _draw_path, "points": _draw_points}
 
 
-def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) -> None:
+def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False,
+         images: ImageCache | None = None) -> None:
     """Paint every visible shape of ``picture`` in order, in the canvas's current coordinates.
 
     Layers (group opacity, clip, mask, blur) are drawn as skia layers: the
@@ -326,27 +329,33 @@ def draw(picture: Picture, skia_canvas: skia.Canvas, *, vector: bool = False) ->
     through a luma colour filter), then composited with the opacity.
     ``vector`` is for devices whose output is rasterised later, at any zoom
     (PDF): curves are then kept as curves instead of being fitted to the
-    device's pixel grid.
+    device's pixel grid. ``images`` holds the images' pixels converted for skia
+    (:class:`~skeletal.render.texture.ImageCache`; none: a fresh cache for this call).
     """
     table = extras(picture)
+    cache = ImageCache() if images is None else images
     for event, value in walk(picture):
         if isinstance(value, int):  # a shape
-            _draw_shape(skia_canvas, picture, value, vector)
+            _draw_shape(skia_canvas, picture, value, vector, cache)
         elif event == "open":
             _open_layer(skia_canvas, value, _layer_bounds(picture, value, table))
         else:
-            _close_layer(skia_canvas, picture, value, table, vector)
+            _close_layer(skia_canvas, picture, value, table, vector, cache)
 
 
-def _draw_shape(sk: skia.Canvas, picture: Picture, s: int, vector: bool) -> None:
+def _draw_shape(sk: skia.Canvas, picture: Picture, s: int, vector: bool,
+                images: ImageCache) -> None:
     info = picture.shapes[s]
     if info.style.opacity <= 0:
         return
     drawer = _DRAWERS.get(info.kind)
-    if drawer is None:
+    if drawer is None and info.kind != "image":
         raise InputError(f"unknown shape kind {info.kind!r}", f"shape {s}")
     sk.save()
-    drawer(sk, picture, s, info, vector)
+    if drawer is None:
+        _draw_image(sk, picture, s, info, vector, images)
+    else:
+        drawer(sk, picture, s, info, vector)
     sk.restore()
 
 
@@ -373,7 +382,7 @@ def _open_layer(sk: skia.Canvas, layer: Layer, bounds: skia.Rect | None) -> None
 
 
 def _close_layer(sk: skia.Canvas, picture: Picture, layer: Layer, table: Extras,
-                 vector: bool) -> None:
+                 vector: bool, images: ImageCache) -> None:
     if layer.blurred:
         sk.restore()
     clip = table.clip_of(layer)
@@ -393,7 +402,7 @@ def _close_layer(sk: skia.Canvas, picture: Picture, layer: Layer, table: Extras,
         keep.setColorFilter(skia.LumaColorFilter.Make())
         sk.saveLayer(None, keep)
         for s in mask:
-            _draw_shape(sk, picture, s, vector)
+            _draw_shape(sk, picture, s, vector, images)
         sk.restore()
     sk.restore()
 
@@ -401,8 +410,10 @@ def _close_layer(sk: skia.Canvas, picture: Picture, layer: Layer, table: Extras,
 # -- output -----------------------------------------------------------------
 
 
-def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0) -> bytes:
-    """PNG bytes of ``picture`` (transparent unless the canvas has a background)."""
+def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0,
+               images: ImageCache | None = None) -> bytes:
+    """PNG bytes of ``picture`` (transparent unless the canvas has a background);
+    ``images`` as for :func:`draw`."""
     x0, y0, width, height, background, scale = _page(picture, canvas, scale)
     pw = max(1, math.ceil(width * scale - 1e-9))
     ph = max(1, math.ceil(height * scale - 1e-9))
@@ -410,21 +421,23 @@ def render_png(picture: Picture, canvas: dict | None = None, *, scale: float = 1
     sk = surface.getCanvas()
     sk.clear(skia.ColorTRANSPARENT)
     _begin(sk, x0, y0, scale, background)
-    draw(picture, sk)
+    draw(picture, sk, images=images)
     data = surface.makeImageSnapshot().encodeToData()
     if data is None:
         raise InputError("PNG encoding failed", "picture")
     return bytes(data)
 
 
-def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0) -> bytes:
-    """One-page PDF bytes of ``picture``; one page unit is ``scale`` points."""
+def render_pdf(picture: Picture, canvas: dict | None = None, *, scale: float = 1.0,
+               images: ImageCache | None = None) -> bytes:
+    """One-page PDF bytes of ``picture``; one page unit is ``scale`` points; ``images``
+    as for :func:`draw`."""
     x0, y0, width, height, background, scale = _page(picture, canvas, scale, vector=True)
     stream = skia.DynamicMemoryWStream()
     document = skia.PDF.MakeDocument(stream, Creator="skeletal", Producer="skeletal")
     sk = document.beginPage(width * scale, height * scale)
     _begin(sk, x0, y0, scale, background)
-    draw(picture, sk, vector=True)
+    draw(picture, sk, vector=True, images=images)
     document.endPage()
     document.close()
     return bytes(stream.detachAsData())

@@ -20,6 +20,7 @@ from __future__ import annotations
 import base64
 import math
 import re
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +36,9 @@ from skeletal.render.layers import extras, walk
 from skeletal.render.numbers import decimals_for, format_numbers, strip_number
 from skeletal.render.page import page_of
 
+if TYPE_CHECKING:
+    from skeletal.render.texture import ImageCache  # (skia is loaded only for images)
+
 #: Dots per shape up to which they are drawn as circles (squares past it).
 MAX_ROUND_DOTS = 20_000
 _SQUARE_SIDE = math.sqrt(math.pi) / 2.0  # side / (2·radius) for a square of the disc's area
@@ -43,7 +47,8 @@ _XML_INVALID = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
 
 
 def picture_to_svg(
-    picture: Picture, canvas: dict | None = None, *, fit: bool = True, tolerance: float = TOLERANCE
+    picture: Picture, canvas: dict | None = None, *, fit: bool = True, tolerance: float = TOLERANCE,
+    images: ImageCache | None = None,
 ) -> str:
     """The SVG document text of ``picture``.
 
@@ -52,6 +57,8 @@ def picture_to_svg(
     page of :func:`skeletal.render.page.page_of`, shared with PNG and PDF.
     ``tolerance`` (page units) bounds the distance between the written outlines
     and the picture's rings; it also sets how many decimals are written.
+    ``images`` holds image pixels converted for skia
+    (:class:`~skeletal.render.texture.ImageCache`; none: a fresh one if needed).
     """
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
         raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
@@ -72,7 +79,7 @@ def picture_to_svg(
             f'height="{fmt.join([h])}"{_paint("fill", page.background)}/>\n'
         )
     fitted = fit_picture_rings(picture, 0.9 * tolerance) if fit else None
-    writer = _Writer(picture, fitted, fmt, (x, y, w, h))
+    writer = _Writer(picture, fitted, fmt, (x, y, w, h), images)
     for event, value in walk(picture):
         if isinstance(value, int):  # a shape
             out.append(writer.shape(value))
@@ -87,10 +94,20 @@ def picture_to_svg(
 class _Writer:
     """Elements of one picture's shapes and layers; ids numbered in writing order."""
 
-    def __init__(self, picture: Picture, fitted, fmt: _Formatter, box):
+    def __init__(self, picture: Picture, fitted, fmt: _Formatter, box,
+                 images: ImageCache | None = None):
         self.picture, self.fitted, self.fmt, self.box = picture, fitted, fmt, box
         self.extras = extras(picture)
         self.count = 0
+        self._images = images
+
+    def images(self) -> ImageCache:
+        """The image cache of this picture's raster images (made on first use)."""
+        if self._images is None:
+            from skeletal.render.texture import ImageCache  # loads skia: only for images
+
+            self._images = ImageCache()
+        return self._images
 
     def ident(self, kind: str) -> str:
         self.count += 1
@@ -113,7 +130,8 @@ class _Writer:
         picture = self.picture
         info = picture.shapes[s]
         if info.kind == "image":  # an image is its own paint: fill/stroke do not apply
-            return _image_element(picture, s, self.fmt) if info.style.opacity > 0 else ""
+            return (_image_element(picture, s, self.fmt, self.images())
+                    if info.style.opacity > 0 else "")
         if not info.style.visible:
             return ""
         d = self.path_data(s)
@@ -235,7 +253,7 @@ def _gradient_element(gradient: Gradient, ident: str) -> str:
             f'gradientTransform="matrix({matrix})"{spread}>{"".join(stops)}</{tag}>')
 
 
-def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
+def _image_element(picture: Picture, shape: int, fmt: _Formatter, images: ImageCache) -> str:
     """SVG for an ``image`` shape: its (warped) image once, as a PNG ``data:`` URL.
 
     The mesh is drawn into one raster covering the outline's bounding box
@@ -249,7 +267,7 @@ def _image_element(picture: Picture, shape: int, fmt: _Formatter) -> str:
     mesh = mesh_of(picture, shape)
     if mesh is None:
         return ""
-    image, (x, y, w, h) = mesh_raster(mesh)
+    image, (x, y, w, h) = mesh_raster(mesh, images)
     data = image.encodeToData()
     if data is None:
         return ""

@@ -69,10 +69,10 @@ RASTER_BLEED = 2.0
 _DEGENERATE = 1e-12
 #: Vertex bleed offsets are at most this many times the bleed (sharp outline corners).
 _MITRE = 4.0
-_CACHE_SIZE = 8
+#: Images an :class:`ImageCache` holds by default.
+IMAGE_CACHE_SIZE = 8
 #: Vertices per ``drawVertices`` call (three per triangle).
 _VERTEX_CHUNK = 3 << 14
-_images: dict[int, tuple[weakref.ref, skia.Image]] = {}
 
 #: Largest side (pixels) of the raster a bent gradient is sampled from.
 MAX_GRADIENT_SIDE = 2048
@@ -104,30 +104,58 @@ def mesh_of(picture: Picture, s: int) -> WarpedImage | None:
     return mesh
 
 
-def skia_image(pixels: np.ndarray) -> skia.Image:
-    """The premultiplied, mipmapped skia image of RGBA ``uint8`` pixels.
+class ImageCache:
+    """The skia images of pixel arrays, each converted once while its array lives.
 
-    Memoised per pixel array while the array lives (at most ``_CACHE_SIZE``),
-    so a flesh image drawn by many applications is converted once.
+    One render call owns one (``render_png``, ``render_pdf`` and ``picture_to_svg``
+    make a fresh cache unless given one), so a flesh image drawn by many
+    applications is converted once per render and nothing outlives the call;
+    renders given the same cache share its images. Entries are keyed by the
+    array's identity, checked through a weak reference (a dead array's entry is
+    never returned, and a new array at the same address gets its own). At most
+    ``size`` images are held; a new one past that drops the oldest.
     """
-    key = id(pixels)
-    hit = _images.get(key)
-    if hit is not None and hit[0]() is pixels:
-        return hit[1]
+
+    def __init__(self, size: int = IMAGE_CACHE_SIZE) -> None:
+        if size < 1:
+            raise ValueError(f"an image cache holds at least one image, got {size}")
+        self.size = size
+        self._images: dict[int, tuple[weakref.ref[np.ndarray], skia.Image]] = {}
+        self.hits = 0
+        self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._images)
+
+    def image(self, pixels: np.ndarray) -> skia.Image:
+        """:func:`skia_image` of ``pixels``, from the cache when it holds that array."""
+        key = id(pixels)
+        hit = self._images.get(key)
+        if hit is not None and hit[0]() is pixels:
+            self.hits += 1
+            return hit[1]
+        self.misses += 1
+        image = skia_image(pixels)
+        try:
+            ref = weakref.ref(pixels)
+        except TypeError:  # not weakly referenceable: not memoised
+            return image
+        self._images.pop(key, None)
+        while len(self._images) >= self.size:
+            del self._images[next(iter(self._images))]
+        self._images[key] = (ref, image)
+        return image
+
+
+def skia_image(pixels: np.ndarray) -> skia.Image:
+    """The premultiplied, mipmapped skia image of RGBA ``uint8`` pixels (not memoised:
+    see :class:`ImageCache`)."""
     rgba = np.asarray(pixels, dtype=np.uint8)
     alpha = rgba[..., 3:4].astype(np.uint16)
     premul = rgba.copy()
     premul[..., :3] = ((rgba[..., :3].astype(np.uint16) * alpha + 127) // 255).astype(np.uint8)
-    image = skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.kRGBA_8888_ColorType,
-                                 alphaType=skia.kPremul_AlphaType).withDefaultMipmaps()
-    if len(_images) >= _CACHE_SIZE:
-        _images.clear()
-    try:
-        _images[key] = (weakref.ref(pixels), image)
-        weakref.finalize(pixels, _images.pop, key, None)
-    except TypeError:  # not weakly referenceable: not memoised
-        _images.pop(key, None)
-    return image
+    return skia.Image.fromarray(np.ascontiguousarray(premul), colorType=skia.kRGBA_8888_ColorType,
+                                alphaType=skia.kPremul_AlphaType).withDefaultMipmaps()
 
 
 def outline_path(mesh: WarpedImage) -> skia.Path:
@@ -238,11 +266,12 @@ def _draw_each(sk: skia.Canvas, paint: skia.Paint, maps: list, owners: np.ndarra
 
 
 def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip: bool = True,
-              bleed: float = BLEED) -> None:
+              bleed: float = BLEED, images: ImageCache | None = None) -> None:
     """Paint ``mesh`` on a raster canvas in its current (page) coordinates.
 
     ``clip`` masks the result by the outline with anti-aliasing; ``bleed``
-    (device pixels) is how far the texture reaches past the outline.
+    (device pixels) is how far the texture reaches past the outline; ``images``
+    holds the converted pixels (none: converted for this call only).
     Triangles are painted into a layer with the ``src`` blend mode, so a pixel
     claimed by two triangles (a vertex exactly on a pixel centre) is painted
     once; the layer is composited once, with ``opacity``. Triangles where the
@@ -252,7 +281,7 @@ def draw_mesh(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0, *, clip:
     matrix, so that each gets its mipmap level.
     """
     maps, ok = _affine(mesh)
-    image = skia_image(mesh.pixels)
+    image = skia_image(mesh.pixels) if images is None else images.image(mesh.pixels)
     # (``Paint.setShader`` costs time in proportion to the image: 150 ms at 4096×1024;
     # the constructor's keyword does not)
     paint = skia.Paint(
@@ -324,9 +353,11 @@ def raster_density(mesh: WarpedImage) -> float:
     return density
 
 
-def mesh_raster(mesh: WarpedImage) -> tuple[skia.Image, tuple[float, float, float, float]]:
+def mesh_raster(mesh: WarpedImage, images: ImageCache | None = None
+                ) -> tuple[skia.Image, tuple[float, float, float, float]]:
     """The mesh drawn once (not clipped, bleeding ``RASTER_BLEED`` pixels past its outline)
-    into a raster; returns the image and the page box ``(x, y, width, height)`` it fills."""
+    into a raster; returns the image and the page box ``(x, y, width, height)`` it fills.
+    ``images`` as for :func:`draw_mesh`."""
     density = raster_density(mesh)
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     pad = (RASTER_BLEED + 1.0) / density
@@ -339,13 +370,15 @@ def mesh_raster(mesh: WarpedImage) -> tuple[skia.Image, tuple[float, float, floa
     sk.clear(skia.ColorTRANSPARENT)
     sk.scale(density, density)
     sk.translate(-x0, -y0)
-    draw_mesh(sk, mesh, clip=False, bleed=RASTER_BLEED)
+    draw_mesh(sk, mesh, clip=False, bleed=RASTER_BLEED, images=images)
     return surface.makeImageSnapshot(), (x0, y0, pw / density, ph / density)
 
 
-def draw_mesh_vector(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0) -> None:
-    """Paint ``mesh`` on a vector canvas (PDF): one raster, clipped to the outline."""
-    image, (x, y, w, h) = mesh_raster(mesh)
+def draw_mesh_vector(sk: skia.Canvas, mesh: WarpedImage, opacity: float = 1.0,
+                     images: ImageCache | None = None) -> None:
+    """Paint ``mesh`` on a vector canvas (PDF): one raster, clipped to the outline;
+    ``images`` as for :func:`draw_mesh`."""
+    image, (x, y, w, h) = mesh_raster(mesh, images)
     paint = skia.Paint(AntiAlias=True)
     paint.setAlphaf(opacity)
     sk.save()
