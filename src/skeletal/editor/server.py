@@ -294,18 +294,12 @@ def create_app(editor: Editor):
 
     @app.post("/import")
     async def import_svg(request: Request, name: str):
-        size = request.headers.get("content-length")
-        if size is not None and (not size.isdigit() or int(size) > guard.MAX_UPLOAD):
+        body = await _upload(request)
+        if body is None:
             return JSONResponse({"error": f"uploads are limited to {guard.MAX_UPLOAD} bytes"},
                                 status_code=413)
-        body = bytearray()
-        async for chunk in request.stream():
-            body += chunk
-            if len(body) > guard.MAX_UPLOAD:
-                return JSONResponse({"error": f"uploads are limited to {guard.MAX_UPLOAD} "
-                                              "bytes"}, status_code=413)
         try:
-            result = editor.import_svg(name, bytes(body))
+            result = editor.import_svg(name, body)
         except (SkeletalError, OSError) as e:
             return JSONResponse({"error": error_line(e)}, status_code=422)
         await editor.broadcast()
@@ -313,30 +307,49 @@ def create_app(editor: Editor):
 
     @app.websocket("/ws")
     async def socket(ws: WebSocket):
-        await ws.accept()
-        conn = Connection(ws)
-        editor.connections.add(conn)
-        try:
-            await editor.send_all(conn)
-            while True:
-                text = await ws.receive_text()
-                channel = None
-                try:
-                    message = json.loads(text)
-                    channel = message.get("channel") if isinstance(message, dict) else None
-                    if not isinstance(message, dict):
-                        raise InputError("expected a JSON object", "message")
-                    await editor.handle(conn, message)
-                except (SkeletalError, RecursionError, ValueError) as e:
-                    line = error_line(e) if isinstance(e, SkeletalError) else str(e)
-                    await ws.send_text(json.dumps({"type": "error", "message": line,
-                                                   "channel": channel}))
-        except WebSocketDisconnect:
-            pass
-        finally:
-            editor.connections.discard(conn)
+        await _serve_socket(editor, ws)
 
     return Guarded(app, editor.token, editor.port)
+
+
+async def _upload(request: Request) -> bytes | None:
+    """The request body, or ``None`` past ``guard.MAX_UPLOAD`` bytes (declared or sent)."""
+    size = request.headers.get("content-length")
+    if size is not None and (not size.isdigit() or int(size) > guard.MAX_UPLOAD):
+        return None
+    body = bytearray()
+    async for chunk in request.stream():
+        body += chunk
+        if len(body) > guard.MAX_UPLOAD:
+            return None
+    return bytes(body)
+
+
+async def _serve_socket(editor: Editor, ws: WebSocket) -> None:
+    """One page's WebSocket: everything sent once, then its messages handled in order
+    (a bad one answered with an ``error`` on its channel) until it disconnects."""
+    await ws.accept()
+    conn = Connection(ws)
+    editor.connections.add(conn)
+    try:
+        await editor.send_all(conn)
+        while True:
+            text = await ws.receive_text()
+            channel = None
+            try:
+                message = json.loads(text)
+                channel = message.get("channel") if isinstance(message, dict) else None
+                if not isinstance(message, dict):
+                    raise InputError("expected a JSON object", "message")
+                await editor.handle(conn, message)
+            except (SkeletalError, RecursionError, ValueError) as e:
+                line = error_line(e) if isinstance(e, SkeletalError) else str(e)
+                await ws.send_text(json.dumps({"type": "error", "message": line,
+                                               "channel": channel}))
+    except WebSocketDisconnect:
+        pass
+    finally:
+        editor.connections.discard(conn)
 
 
 def run(path: str, port: int | None = None, open_browser: bool = True) -> None:
