@@ -227,7 +227,7 @@ def _animate_parser(sub) -> None:
     anim.add_argument("--to", dest="stop", type=_number, metavar="T",
                       help="render frames before this time, in seconds (default: the end)")
     anim.add_argument("--scale", type=_positive, default=1.0, help="pixels per page unit")
-    anim.add_argument("--tolerance", type=_positive, default=0.05,
+    anim.add_argument("--tolerance", type=_positive, default=TOLERANCE,
                       help="largest geometric error, in page units")
     where = anim.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_count, metavar="N",

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from skeletal.animate.timeline import document_at
 from skeletal.api import load, read_json, render_bytes
+from skeletal.defaults import TOLERANCE
 from skeletal.errors import InputError, ValidationError
 from skeletal.io.document import Document
 from skeletal.model.timeline import Timeline
@@ -42,7 +43,7 @@ class FrameJob:
     t: float
     fmt: str = ".png"
     scale: float = 1.0
-    tolerance: float = 0.05
+    tolerance: float = TOLERANCE
 
 
 def load_animation(source) -> Animation:
@@ -87,7 +88,7 @@ def render_frame(job: FrameJob) -> bytes:
 
 def frame_jobs(animation: Animation, *, fps: float | None = None, start: float | None = None,
                stop: float | None = None, fmt: str = ".png", scale: float = 1.0,
-               tolerance: float = 0.05) -> list[FrameJob]:
+               tolerance: float = TOLERANCE) -> list[FrameJob]:
     """A job for every frame at ``fps`` (default the timeline's) with ``start <= t < stop``."""
     try:
         frames = animation.timeline.frames(fps, start, stop)

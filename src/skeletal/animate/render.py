@@ -8,11 +8,12 @@ from skeletal.animate.cluster import render_frames
 from skeletal.animate.frames import frame_jobs, load_animation
 from skeletal.animate.progress import Progress
 from skeletal.animate.writers import Writer, frame_format, output_kind
+from skeletal.defaults import TOLERANCE
 
 
 def animate(document, output: str | os.PathLike, *, fps: float | None = None,
             start: float | None = None, stop: float | None = None, scale: float = 1.0,
-            tolerance: float = 0.05, workers: int | None = None,
+            tolerance: float = TOLERANCE, workers: int | None = None,
             scheduler: str | None = None, progress_stream=None) -> int:
     """Render every frame of ``document`` (a file name or dict with a ``timeline``) with
     ``start <= t < stop`` at ``fps`` (default the timeline's) to ``output``; the
