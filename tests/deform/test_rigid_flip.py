@@ -7,7 +7,7 @@ from itertools import combinations
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given, settings
+from hypothesis import assume, given, reject, settings
 from hypothesis import strategies as st
 
 from skeletal import Application, Stroke, apply
@@ -167,7 +167,7 @@ def test_rigid_distances_on_random_paths(pts, width, smooth):
                                               "smooth": smooth}, width=width)
         head = apply(app).ring(1)
     except InputError:
-        return  # a degenerate path
+        reject()  # a degenerate path
     K = width / 40
     assert np.allclose(pairwise(head), K * pairwise(HEAD), rtol=1e-6, atol=0)
     assert np.hypot(*(head[0] - np.asarray(pts[-1], float))) < 1e-9

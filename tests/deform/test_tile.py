@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
 from skeletal import Application, Stroke, apply
@@ -171,7 +171,7 @@ def test_seams_close_along_random_curves(ctrl, joint):
     try:
         tiled = apply(Application(stroke, d, width=10, mode="tile", joint=joint, tolerance=TOL))
     except InputError:
-        return  # a degenerate (zero-length) curve
+        reject()  # a degenerate (zero-length) curve
     # neighbours share their seam: the end of one copy is the start of the next, vertex
     # for vertex (no gap, no overlap)
     for r in range(tiled.ring_count - 1):
