@@ -2,7 +2,8 @@
 
 Two path strings of 600,000 coordinates each: one long absolute ``C`` run
 (generated output) and Inkscape-style relative ``c`` commands, each command
-written out. Prints, from one run, the bulk reader (``parse_path``), the
+written out. Prints, from one run, the bulk reader (``parse_path``; with its compiled
+number reader when numba is installed, and with its numpy one), the
 command-by-command reader (``parse_path_scanned``) and a baseline of Python
 reading the same numbers with ``float`` from a whitespace-split string (no
 grammar, no geometry). Times are the best of a few repeats.
@@ -15,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 from bench_bend import best
 
+from skeletal.geometry import svgpath_tokens
 from skeletal.geometry.svgpath import parse_path
 from skeletal.geometry.svgpath_scan import parse_path_scanned
 
@@ -34,12 +36,18 @@ def main():
         numbers = " ".join(d.replace(",", " ").translate(str.maketrans("MmCcz", "     ")).split())
         count = len(numbers.split())
         t_float = best(lambda numbers=numbers: [float(x) for x in numbers.split()], 3)
-        t_bulk = best(lambda d=d: parse_path(d), 3)
-        t_scan = best(lambda d=d: parse_path_scanned(d), 1)
+        rows = [("float() over split numbers (baseline)", t_float)]
+        if svgpath_tokens._compiled() is not None:
+            one = np.ones(1, np.int64)  # load the compiled reader outside the timing
+            svgpath_tokens._compiled()(np.frombuffer(b"1", np.uint8), one - 1, one)
+            rows.append(("parse_path (bulk, compiled numbers)", best(lambda d=d: parse_path(d), 5)))
+        limit, svgpath_tokens.JIT_MIN_NUMBERS = svgpath_tokens.JIT_MIN_NUMBERS, 2**62
+        rows.append(("parse_path (bulk, numpy)", best(lambda d=d: parse_path(d), 3)))
+        svgpath_tokens.JIT_MIN_NUMBERS = limit
+        rows.append(("parse_path_scanned (command by command)",
+                     best(lambda d=d: parse_path_scanned(d), 1)))
         print(f"Path data, {name}: {count:,} coordinates, {len(d) / 1e6:.1f} MB")
-        for label, t in (("float() over split numbers (baseline)", t_float),
-                         ("parse_path (bulk)", t_bulk),
-                         ("parse_path_scanned (command by command)", t_scan)):
+        for label, t in rows:
             print(f"  {label:40s} {t * 1e3:8.1f} ms  {count / t / 1e6:6.2f} M coords/s"
                   f"  {t / t_float:5.2f}x baseline")
 

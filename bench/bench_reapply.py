@@ -6,20 +6,23 @@ rigid anchored head) along the 20-Bézier, 10-corner path of
 drag-to-redraw). Prints, from one run: the first application (a fresh
 evaluation: flattening, preparation, bending, refinement), re-application
 along the moved path with one evaluation kept across steps (its prepared
-flesh reused), and, as the baseline, the bend kernel alone over the flesh's
-vertices in the straight frame (the least any re-application must do).
+flesh reused) and refinement's share of it, and, as the baseline, the bend
+kernel alone over the flesh's vertices in the straight frame (the least any
+re-application must do).
 
 Run as ``python bench/bench_reapply.py``.
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import replace
 
 import numpy as np
 from bench_bend import best, path_20_beziers_10_corners
 
 from skeletal.api import apply, evaluation
+from skeletal.deform import apply as apply_module
 from skeletal.deform.apply import prepared_flesh
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.mapping import bend_path
@@ -80,6 +83,30 @@ def main(steps: int = 40):
     first = rows["first application (fresh evaluation)"]
     again = rows["re-application, path moved (kept evaluation)"]
     print(f"  re-application costs {again / first:.2f} of the first application")
+    print(f"  refinement's share of a re-application: {refinement_share(apps, kept):.0%}")
+
+
+def refinement_share(apps, kept) -> float:
+    """Time inside ``refine`` over the whole time of re-applying ``apps`` once each."""
+    spent = [0.0]
+    refine = apply_module.refine
+
+    def timed(*args, **kw):
+        t = time.perf_counter()
+        try:
+            return refine(*args, **kw)
+        finally:
+            spent[0] += time.perf_counter() - t
+
+    apply_module.refine = timed
+    try:
+        t = time.perf_counter()
+        for a in apps:
+            apply(a, kept)
+        total = time.perf_counter() - t
+    finally:
+        apply_module.refine = refine
+    return spent[0] / total
 
 
 if __name__ == "__main__":

@@ -9,10 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from skeletal.errors import PathDataError
+from skeletal.geometry import svgpath_tokens
 from skeletal.geometry.svgpath import parse_path
 from skeletal.geometry.svgpath_scan import parse_path_scanned
 from skeletal.geometry.svgpath_tokens import tokenise
@@ -20,6 +21,18 @@ from skeletal.geometry.svgpath_tokens import tokenise
 from .test_svgpath import MALFORMED, REAL_WORLD
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(autouse=True, params=["numpy", "compiled"])
+def number_reader(request, monkeypatch):
+    """Every test runs with the numpy number reader and the compiled one (if installed)."""
+    if request.param == "compiled":
+        pytest.importorskip("numba")
+        monkeypatch.setattr(svgpath_tokens, "JIT_MIN_NUMBERS", 1)
+        assert svgpath_tokens._compiled() is not None
+    else:
+        monkeypatch.setattr(svgpath_tokens, "JIT_MIN_NUMBERS", 2**62)
+    return request.param
 
 
 def _json_paths(value, out):
@@ -134,13 +147,15 @@ def _path_data(draw):
     return "".join(parts)
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=400, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(_path_data())
 def test_generated_paths_agree(d):
     _assert_same(d)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(_numbers(), min_size=1, max_size=30))
 def test_numbers_are_the_doubles_float_reads(texts):
     texts = texts + texts[:1] * (len(texts) % 2)  # pairs for the moveto

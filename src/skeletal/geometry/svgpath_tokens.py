@@ -11,10 +11,16 @@ digits give an integer mantissa ``m`` and a decimal exponent ``k``; when
 so one IEEE multiplication or division gives the correctly rounded value,
 the same double as ``float(text)`` (Clinger's fast path). Other numbers
 (more than 18 digits, larger exponents) go through ``float`` one by one.
+From ``JIT_MIN_NUMBERS`` numbers on, the tokens are checked and converted by
+the compiled loop of :mod:`skeletal.geometry.svgpath_jit` when numba is
+installed (the same doubles and the same verdicts; ``SKELETAL_NO_JIT=1`` turns
+it off).
 """
 
 from __future__ import annotations
 
+import functools
+import os
 import re
 from dataclasses import dataclass
 
@@ -40,6 +46,8 @@ _NUMERIC = (_CLASS >= _DIGIT) & (_CLASS <= _EXP)
 _POW10F = 10.0 ** np.arange(23)
 _MAX_DIGITS = 18
 _EXACT = 2 ** 53
+#: Number tokens from which the compiled reader (if numba is installed) is used.
+JIT_MIN_NUMBERS = 20_000
 #: Longest number token read column by column (longer ones go through ``float``).
 _WIDTH = 24
 
@@ -127,6 +135,13 @@ def _values(d: str, b: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.n
     letter, at most one dot, not in the exponent, at most one exponent with
     digits after it, at least one mantissa digit).
     """
+    compiled = _compiled() if len(starts) >= JIT_MIN_NUMBERS else None
+    if compiled is not None:
+        read = compiled(b, starts, ends)
+        if read is None:
+            return None
+        out, slow = read
+        return out if _read_slow(d, starts, ends, np.flatnonzero(slow), out) else None
     length = ends - starts
     width = int(min(length.max(), _WIDTH))
     padded = np.append(b, np.zeros(width, np.uint8))
@@ -164,12 +179,29 @@ def _values(d: str, b: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.n
     scale = _POW10F[np.abs(kf)]
     out[fast] = np.where(kf > 0, m / scale, m * scale)
     out[fast & (b[starts] == ord("-"))] *= -1.0
-    for i in np.flatnonzero(~fast):
+    return out if _read_slow(d, starts, ends, np.flatnonzero(~fast), out) else None
+
+
+def _read_slow(d: str, starts: np.ndarray, ends: np.ndarray, which: np.ndarray,
+               out: np.ndarray) -> bool:
+    """Tokens ``which`` read by ``float`` into ``out``; False if one is malformed."""
+    for i in which:
         text = d[starts[i]:ends[i]]
         if _NUMBER_TEXT.fullmatch(text) is None:
-            return None
+            return False
         out[i] = float(text)
-    return out
+    return True
+
+
+@functools.cache
+def _compiled():
+    if os.environ.get("SKELETAL_NO_JIT"):
+        return None
+    try:
+        from skeletal.geometry.svgpath_jit import read_numbers
+    except ImportError:
+        return None
+    return read_numbers
 
 
 def _horner(mat: np.ndarray, mask: np.ndarray) -> np.ndarray:
