@@ -41,7 +41,7 @@ class Prepared:
 
 def prepare(stroke: Stroke, picture: Picture) -> Prepared:
     """``picture`` (``stroke``'s flattened flesh, definition coordinates) prepared."""
-    px, py, rigid, opx, opy = local_points(stroke, picture.coords, picture.anchors)
+    px, py, rigid, opx, opy = local_points(stroke, picture.coords, np.asarray(picture.anchors))
     ring_refine = np.zeros(picture.ring_count, bool)
     if picture.ring_count:
         kinds = np.array([s.kind for s in picture.shapes])
@@ -52,7 +52,10 @@ def prepare(stroke: Stroke, picture: Picture) -> Prepared:
     return Prepared(picture, *arrays)
 
 
-def local_points(stroke: Stroke, coords: np.ndarray, ids: np.ndarray):
+Arrays5 = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def local_points(stroke: Stroke, coords: np.ndarray, ids: np.ndarray) -> Arrays5:
     """``(px, py, rigid, origin_px, origin_py)`` of definition points ``coords`` with
     anchors ``ids`` (the fields of :class:`Prepared`, for any points)."""
     px, py = stroke.local(coords)
@@ -68,9 +71,10 @@ def local_points(stroke: Stroke, coords: np.ndarray, ids: np.ndarray):
 def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
     """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
     vring = flesh.vertex_ring()
-    ids = np.where(rigid, flesh.anchors, -1).astype(np.int64)
+    ids = np.where(rigid, np.asarray(flesh.anchors), -1).astype(np.int64)
     lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
     hi = np.full(flesh.ring_count, -1)
     np.minimum.at(lo, vring, ids)
     np.maximum.at(hi, vring, ids)
-    return (lo == hi) & (hi >= 0)
+    one: np.ndarray = (lo == hi) & (hi >= 0)
+    return one

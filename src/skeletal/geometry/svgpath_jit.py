@@ -74,7 +74,8 @@ def _read(b, starts, ends, pow10, out, slow):  # pragma: no cover - compiled
     return True
 
 
-def read_numbers(b: np.ndarray, starts: np.ndarray, ends: np.ndarray):
+def read_numbers(b: np.ndarray, starts: np.ndarray,
+                 ends: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """``(values, slow)`` of the number tokens ``b[starts[i]:ends[i]]``: fast-path doubles
     and which tokens still need ``float``; ``None`` if a token is malformed."""
     out = np.zeros(len(starts))
