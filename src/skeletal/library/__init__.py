@@ -12,6 +12,7 @@ stroke's full width).
 from __future__ import annotations
 
 from functools import cache, lru_cache
+from pathlib import Path
 
 from skeletal.errors import InputError
 from skeletal.io.items import LIBRARY_PREFIX
@@ -24,7 +25,13 @@ PREFIX = LIBRARY_PREFIX
 
 
 def _folder():
-    from importlib import resources  # only when a library stroke is read (30 ms)
+    """The strokes' folder: this package's directory when installed as files (as pip
+    installs it), else through ``importlib.resources`` (which imports zipfile, tempfile
+    and more: a tenth of a small document's start-up)."""
+    here = Path(__file__).parent
+    if here.is_dir():
+        return here
+    from importlib import resources
 
     return resources.files(__name__)
 
