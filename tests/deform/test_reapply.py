@@ -109,6 +109,9 @@ def test_cache_is_bounded_and_drops_the_least_recently_used():
         cache.get("s", "a", lambda: "A")  # "a" stays in use
     assert set(cache.store("s")) == {"a", "c"}
     assert (cache.hits, cache.misses) == (3, 3)
+    own = cache.store("s")  # a store filled by its caller is trimmed when asked for again
+    own.update({"d": 1, "e": 2})
+    assert list(cache.store("s")) == ["d", "e"]
     ev = Evaluation()
     for k in range(STORE_LIMITS["prepared"] + 5):
         apply(Application(_stroke(), Subpath.polyline([[0, 0], [100, 3.0 * k]]), width=16.0), ev)

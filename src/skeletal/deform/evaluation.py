@@ -28,7 +28,7 @@ T = TypeVar("T")
 #: dropped first): enough for every definition of a large document or font at a few
 #: tolerances, bounded for an editor that keeps one evaluation alive across edits.
 STORE_LIMITS: dict[str, int] = {"prepared": 512, "flesh": 512, "condensation": 512,
-                                "expand": 64, "ifs_points": 64}
+                                "expand": 64, "ifs_points": 64, "acyclic": 4096}
 
 
 class Cache:
@@ -64,8 +64,13 @@ class Cache:
         return value
 
     def store(self, name: str) -> dict[Hashable, Any]:
-        """The dict behind ``name`` (created empty), for callers that manage their own keys."""
-        return self._stores.setdefault(name, {})
+        """The dict behind ``name`` (created empty), for callers that manage their own keys;
+        trimmed to the store's limit (oldest entries first) each time it is asked for."""
+        entries = self._stores.setdefault(name, {})
+        limit = self._limits.get(name)
+        while limit is not None and len(entries) > max(limit, 1):
+            del entries[next(iter(entries))]
+        return entries
 
     def clear(self, store: str | None = None) -> None:
         """Forget one store, or everything."""
