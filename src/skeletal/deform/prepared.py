@@ -52,8 +52,10 @@ def prepare(stroke: Stroke, picture: Picture) -> Prepared:
     return Prepared(picture, *arrays)
 
 
-def local_points(stroke: Stroke, coords: np.ndarray,
-                 ids: np.ndarray) -> tuple[np.ndarray, ...]:
+Arrays5 = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def local_points(stroke: Stroke, coords: np.ndarray, ids: np.ndarray) -> Arrays5:
     """``(px, py, rigid, origin_px, origin_py)`` of definition points ``coords`` with
     anchors ``ids`` (the fields of :class:`Prepared`, for any points)."""
     px, py = stroke.local(coords)
