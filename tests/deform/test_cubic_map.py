@@ -44,7 +44,7 @@ def worst_errors(runs, mapped, D) -> tuple[float, float]:
     """Largest distance at matching parameters, and the largest Hausdorff distance
     between a drawn piece and its densely sampled image."""
     sizes = np.diff(runs.offsets)
-    for r in range(runs.count):
+    for r in range(runs.runs):
         mine = np.flatnonzero(mapped.run == r)
         assert len(mine), "every run gives pieces"
         assert mapped.u0[mine[0]] == 0.0 and mapped.u1[mine[-1]] == sizes[r]
@@ -55,7 +55,7 @@ def worst_errors(runs, mapped, D) -> tuple[float, float]:
     u = mapped.u0[:, None] + s * (mapped.u1 - mapped.u0)[:, None]
     run = np.repeat(mapped.run, DENSE)
     pts = np.empty((len(run), 2))
-    for r in range(runs.count):
+    for r in range(runs.runs):
         at = run == r
         pts[at] = flesh_point(runs, r, u.ravel()[at])
     exact = D(pts).reshape(len(mapped.run), DENSE, 2)
@@ -186,7 +186,7 @@ def test_chains_break_at_sharp_turns(turn):
     pts = np.array([[0, 0], [10, 0], [20, 0], [20 + 10 * np.cos(a), 10 * np.sin(a)]])
     runs, ring = segment_runs(line_ctrl(pts), np.ones(3, bool), np.array([0, 3]),
                               np.array([False]))
-    assert runs.count == (1 if turn < CORNER_TURN else 2)
+    assert runs.runs == (1 if turn < CORNER_TURN else 2)
     assert (ring == 0).all()
 
 
@@ -196,7 +196,7 @@ def test_a_closed_smooth_polygon_is_one_loop():
     ring[-1] = ring[0]
     runs, _ = segment_runs(line_ctrl(ring), np.ones(40, bool), np.array([0, 40]),
                            np.array([True]))
-    assert runs.count == 1 and runs.loop[0]
+    assert runs.runs == 1 and runs.loop[0]
     bp = prepare(np.array([[-50.0, 0], [50, 0], [60, 80]]), None, "mitre", 4.0)
     D = straight_frame_map(bp)
     mapped = map_runs(runs, D, 0.01, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])

@@ -9,6 +9,7 @@ and its ``recursion`` renderer draws strokes that apply themselves.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -59,6 +60,10 @@ def pieces(app: Application, bp: BendPath) -> list[Piece]:
     return [Piece(app.stroke, 0.0, bp.length)]
 
 
+#: Straight-frame ``X``, ``Y`` and width-profile weight ``g`` of some points, each ``(n,)``.
+_Rows = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
 class _Straight:
     """The straight frame of every piece of an application, and its page mapping.
 
@@ -77,10 +82,10 @@ class _Straight:
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
-        self._memo: dict = {}
+        self._memo: dict[tuple[int, float, int, int], tuple[np.ndarray, np.ndarray, _Rows]] = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
-    def sheared(self, rows: np.ndarray):
+    def sheared(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return width_shear(self.app, self.whole, self.theta, rows[:, 0], rows[:, 1], rows[:, 2])
 
     def page(self, rows: np.ndarray) -> np.ndarray:
@@ -155,7 +160,7 @@ class _Straight:
             prep = prepared_flesh(piece.stroke, tol[id(piece.stroke)], self.evaluation)
             pic = prep.picture
             charge(len(pic.coords), "points", None, "bending the flesh")
-            rows.append(self.prepared_rows(k, prep, pic.anchors))
+            rows.append(self.prepared_rows(k, prep, pic.vertex_anchors))
             pics.append(pic)
             rigid.append(prep.rigid)
             refine_.append(prep.ring_refine)
@@ -185,7 +190,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
         return flesh
     tolerance = (1 - PATH_SHARE) * app.tolerance
 
-    def split_x(r):
+    def split_x(r: np.ndarray) -> np.ndarray:
         return frame.sheared(r)[0]
 
     curved = _curve_rings(app, flesh, rigid, ring_refine)
@@ -214,7 +219,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
 
 
 def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,
-                 ring_refine: np.ndarray) -> np.ndarray:
+                 ring_refine: np.ndarray) -> Any:
     """Rings mapped directly to cubics (:mod:`skeletal.deform.cubic_map`): path rings
     that have curves, are refined, follow one anchor and have no rigid vertex, when
     ``app.curves`` asks for it. The naive method and fixed subdivisions keep refined
@@ -228,13 +233,13 @@ def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,
     np.logical_or.at(stiff, vring, rigid)
     lo = np.full(R, np.iinfo(np.int32).max)
     hi = np.full(R, np.iinfo(np.int32).min)
-    np.minimum.at(lo, vring, flesh.anchors)
-    np.maximum.at(hi, vring, flesh.anchors)
+    np.minimum.at(lo, vring, flesh.vertex_anchors)
+    np.maximum.at(hi, vring, flesh.vertex_anchors)
     return flesh.curves.has & ring_refine & ~stiff & (lo == hi)
 
 
 def _with_curves(frame: _Straight, flesh: Picture, owner: list[int], curved: np.ndarray,
-                 coords: np.ndarray, offsets: np.ndarray, tolerance: float):
+                 coords: np.ndarray, offsets: np.ndarray, tolerance: float) -> Any:
     """The ``curved`` rings mapped to page cubics within ``CURVE_SHARE·tolerance`` and
     flattened within the rest of ``tolerance``, merged in ring order with the refined
     ``coords``/``offsets`` of the other rings. Returns all rings' points and offsets
@@ -242,15 +247,16 @@ def _with_curves(frame: _Straight, flesh: Picture, owner: list[int], curved: np.
     if not curved.any():
         return coords, offsets, None
     chosen = np.flatnonzero(curved)
+    assert flesh.curves is not None  # curved rings have curves
     src = flesh.curves.select(chosen)
     closed = flesh.ring_closed[chosen]
     runs, run_ring = segment_runs(src.ctrl, src.line, src.offsets, closed)
     ring_piece = np.asarray(owner, np.int64)[flesh.ring_shape()[chosen]]
-    ring_anchor = flesh.anchors[flesh.ring_offsets[:-1][chosen]]
+    ring_anchor = flesh.vertex_anchors[flesh.ring_offsets[:-1][chosen]]
     run_piece, run_anchor = ring_piece[run_ring], ring_anchor[run_ring]
     bp = frame.bp
 
-    def point_map(q: np.ndarray, run: np.ndarray):
+    def point_map(q: np.ndarray, run: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         k, ids = run_piece[run], run_anchor[run]
         rows = np.empty((len(q), 3))
         for kk in (np.unique(k) if len(k) and k.min() != k.max() else k[:1]):
@@ -315,7 +321,7 @@ def flesh_picture(stroke: Stroke, tolerance: float,
     applies itself is drawn by ``evaluation.recursion``; strokes applying
     each other in a cycle raise ``InputError`` naming the cycle.
     """
-    if isinstance(stroke, _GivenFlesh):
+    if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return stroke.picture
     evaluation = evaluation_or_new(evaluation)
     key = (stroke, float(tolerance))
@@ -342,7 +348,7 @@ def prepared_flesh(stroke: Stroke, tolerance: float,
     ``(stroke, tolerance)``: re-applying a definition along any path at the same
     definition-unit tolerance reuses it."""
     evaluation = evaluation_or_new(evaluation)
-    if isinstance(stroke, _GivenFlesh):
+    if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return prepare(stroke, stroke.picture)
     return evaluation.cache.get("prepared", (stroke, float(tolerance)),
                                 lambda: prepare(stroke, flesh_picture(stroke, tolerance,

@@ -35,7 +35,7 @@ Units: definition units in, page units out; ``tolerance`` is a page distance.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -77,7 +77,8 @@ class Runs(NamedTuple):
     loop: np.ndarray
 
     @property
-    def count(self) -> int:
+    def runs(self) -> int:
+        """How many runs there are."""
         return len(self.offsets) - 1
 
 
@@ -110,13 +111,13 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     path's interior vertices): failing pieces are split there first. Pieces crossing
     one of the sorted ``corners`` (where a joint zone may reach out between samples,
     e.g. to a mitre's tip) are always split there."""
-    if runs.count == 0:
+    if runs.runs == 0:
         z = np.zeros(0)
         return Mapped(np.zeros(0, np.int64), z, z, np.zeros((0, 4, 2)), np.zeros(0, bool))
     sizes = np.diff(runs.offsets)
     vq, vx, vt, voff = _vertex_values(runs, sizes, point_map)
     cur = _first_pieces(runs, sizes, vq, vx, voff)
-    done: list[tuple] = []
+    done: list[tuple[np.ndarray, ...]] = []
     partitions = np.asarray(partitions, dtype=np.float64)
     corners = np.zeros(0) if corners is None else np.asarray(corners, dtype=np.float64)
     while len(cur.run):
@@ -140,7 +141,7 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     return Mapped(run[order], u0[order], u1[order], ctrl[order], line[order])
 
 
-def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> np.ndarray:
+def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> Any:
     """Definition points of runs ``run`` at parameters ``u`` ``(n, 2)``; exact at vertices."""
     k = np.clip(np.floor(u), 0, sizes[run] - 1).astype(np.int64)
     t = (u - k)[:, None]
@@ -153,14 +154,14 @@ def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> n
     return out
 
 
-def _vertex_values(runs: Runs, sizes, point_map: PointMap):
+def _vertex_values(runs: Runs, sizes: np.ndarray, point_map: PointMap) -> Any:
     """``D``, ``X`` and the tangent ``dD/du`` at every vertex (``m + 1`` per run), and
     each run's first vertex row. The tangent is the mean of the one-sided derivatives
     along the segments on either side (one side at the ends of an open chain; a loop
     wraps around), each from second-order differences inside its segment."""
     voff = np.concatenate([[0], np.cumsum(sizes + 1)])
     V = int(voff[-1])
-    vrun = np.repeat(np.arange(runs.count), sizes + 1)
+    vrun = np.repeat(np.arange(runs.runs), sizes + 1)
     k = (np.arange(V) - voff[vrun]).astype(np.float64)
     m = sizes[vrun]
     right, left = np.flatnonzero(k < m), np.flatnonzero(k > 0)
@@ -181,10 +182,10 @@ def _vertex_values(runs: Runs, sizes, point_map: PointMap):
     return vq, vx, np.nan_to_num(vt), voff
 
 
-def _first_pieces(runs: Runs, sizes, vq, vx, voff) -> _Pieces:
+def _first_pieces(runs: Runs, sizes: Any, vq: Any, vx: Any, voff: Any) -> _Pieces:
     """Every run cut into pieces of at most ``CHUNK`` segments, at vertices."""
     chunks = np.where(runs.line[runs.offsets[:-1]], -(-sizes // CHUNK), 1)
-    run = np.repeat(np.arange(runs.count), chunks)
+    run = np.repeat(np.arange(runs.runs), chunks)
     j = np.arange(len(run)) - np.repeat(np.cumsum(chunks) - chunks, chunks)
     n = chunks[run]
     k0 = np.round(j * sizes[run] / n).astype(np.int64)
@@ -197,13 +198,13 @@ def _take(p: _Pieces, m: np.ndarray) -> _Pieces:
     return _Pieces(*(a[m] for a in p))
 
 
-def _multi(runs: Runs, p: _Pieces) -> np.ndarray:
+def _multi(runs: Runs, p: _Pieces) -> Any:
     """Pieces spanning more than one straight segment (vertex-aligned)."""
     return runs.line[runs.offsets[p.run]] & (p.u1 - p.u0 > 1.0)
 
 
-def _check(runs: Runs, sizes, p: _Pieces, vq, vx, vt, voff, point_map: PointMap, tol: float,
-           partitions: np.ndarray, corners: np.ndarray):
+def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: Any,
+           point_map: PointMap, tol: float, partitions: np.ndarray, corners: np.ndarray) -> Any:
     """Hermite cubics of pieces ``p`` and their check: control polygons, whether the
     cubic (or its chord: ``line``) is within ``tol``,
     and a parameter where the piece crosses a corner (NaN if none)."""
@@ -271,7 +272,7 @@ def _check(runs: Runs, sizes, p: _Pieces, vq, vx, vt, voff, point_map: PointMap,
     return ctrl, ok & ~must, line & ~must, np.where(must, at_corner, cross)
 
 
-def _kinks(p: _Pieces, owner, qs, starts, cnt, tol: float) -> np.ndarray:
+def _kinks(p: _Pieces, owner: Any, qs: Any, starts: Any, cnt: Any, tol: float) -> Any:
     """Pieces whose sampled image turns by more than :data:`KINK` across a chord longer
     than ``tol/2`` (from the chord before it to the one after it): the map may have a
     kink inside that chord (the clamp envelope, a joint zone's edge) whose tip the
@@ -299,7 +300,7 @@ def _kinks(p: _Pieces, owner, qs, starts, cnt, tol: float) -> np.ndarray:
     return np.logical_or.reduceat(flag, first)
 
 
-def _corner_crossing(p: _Pieces, owner, us, xs, corners, n: int) -> np.ndarray:
+def _corner_crossing(p: _Pieces, owner: Any, us: Any, xs: Any, corners: Any, n: int) -> Any:
     """For each piece, the parameter where ``X`` crosses a partition (a path vertex),
     linearly interpolated between the samples around it: of all crossings the one
     nearest the piece's middle. NaN where there is none."""
@@ -331,7 +332,7 @@ def _corner_crossing(p: _Pieces, owner, us, xs, corners, n: int) -> np.ndarray:
     return out
 
 
-def _split(runs: Runs, sizes, p: _Pieces, cross_u, point_map: PointMap) -> _Pieces:
+def _split(runs: Runs, sizes: Any, p: _Pieces, cross_u: Any, point_map: PointMap) -> _Pieces:
     """Failing pieces in two: multi-segment ones at their middle vertex, others at a
     partition crossing when there is one inside them, else in halves."""
     multi = _multi(runs, p)

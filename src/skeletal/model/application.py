@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +80,7 @@ class Application:
     subdivision: int | None = None
     curves: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not isinstance(self.stroke, Stroke):
             raise InputError(f"expected a Stroke, got {type(self.stroke).__name__}", "stroke")
         object.__setattr__(self, "path", to_subpath(self.path))
@@ -152,7 +153,7 @@ def _check_brush(app: Application) -> None:
             raise InputError(f"tint must be a CSS colour, got {app.tint!r}", "tint") from None
 
 
-def _check_reference_points(refs) -> None:
+def _check_reference_points(refs: Sequence[Sequence[float]]) -> None:
     prev_r = prev_R = 0.0
     for i, rp in enumerate(refs):
         where = f"reference_points/{i}"
