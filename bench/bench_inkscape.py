@@ -8,8 +8,10 @@ an empty document's start-up, per job); skeletal loads each job as a document
 dict, draws it and writes SVG with fitted cubics (tolerance 0.05: the output
 is within 0.05 page units of the exact deformation), one thread. Prints both
 per-job times (Inkscape is the baseline of the same run) and the output node
-counts (segments per job). Skips with a message where Inkscape or the tool
-is absent.
+counts (segments per job), for both output paths: cubics fitted to the bent
+polylines, and flesh mapped directly to cubics (``Application.curves``,
+:mod:`skeletal.deform.cubic_map`). Skips with a message where Inkscape or the
+tool is absent.
 
 Run as ``python bench/bench_inkscape.py [--jobs N]``.
 """
@@ -23,10 +25,12 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import skeletal
 from skeletal.api import render_bytes
+from skeletal.deform.apply import apply
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL_PLACES = [ROOT.parent / "shared" / "tools", ROOT.parent.parent / "shared" / "tools"]
@@ -61,6 +65,12 @@ def segments(svg: str) -> int:
     return count
 
 
+def direct_picture(doc: dict):
+    """The document's applications drawn with their flesh mapped directly to cubics."""
+    loaded = skeletal.load(doc)
+    return skeletal.Picture.concat([apply(replace(item, curves=True)) for item in loaded.items])
+
+
 def main(jobs_wanted: int = 20):
     path = tool()
     if path is None or shutil.which("inkscape") is None:
@@ -93,6 +103,14 @@ def main(jobs_wanted: int = 20):
         times.append(time.perf_counter() - t)
         nodes.append(segments(svg.decode()))
     ours = sorted(times)[len(times) // 2]
+    render_bytes(direct_picture(docs[0]), ".svg")
+    dtimes, dnodes = [], []
+    for doc in docs:
+        t = time.perf_counter()
+        svg = render_bytes(direct_picture(doc), ".svg")
+        dtimes.append(time.perf_counter() - t)
+        dnodes.append(segments(svg.decode()))
+    direct = sorted(dtimes)[len(dtimes) // 2]
     vertices = sum(len(re.findall(r"[LM]", d)) for d in jobs[0]["flesh"])
     print(f"Pattern Along Path, {len(jobs)} jobs ({vertices:,}-vertex wavy flesh, "
           f"200-segment skeleton), {report['inkscape']}:")
@@ -100,6 +118,16 @@ def main(jobs_wanted: int = 20):
           f"{sum(ink_nodes) / len(ink_nodes):8.0f} segments/job")
     print(f"  skeletal load + picture + SVG, per job  {ours * 1e3:9.1f} ms  "
           f"{sum(nodes) / len(nodes):8.0f} segments/job  {ink_per_job / ours:6.1f}x faster")
+    print(f"  skeletal, flesh mapped to cubics, per job {direct * 1e3:9.1f} ms  "
+          f"{sum(dnodes) / len(dnodes):8.0f} segments/job  {ink_per_job / direct:6.1f}x faster")
+    print("| | per job | segments per job | x Inkscape |")
+    print("|---|---|---|---|")
+    print(f"| Inkscape (baseline) | {ink_per_job * 1e3:.0f} ms | "
+          f"{sum(ink_nodes) / len(ink_nodes):.0f} | 1 |")
+    print(f"| skeletal, fitted cubics | {ours * 1e3:.0f} ms | {sum(nodes) / len(nodes):.0f} | "
+          f"{ink_per_job / ours:.1f} |")
+    print(f"| skeletal, cubics mapped directly | {direct * 1e3:.0f} ms | "
+          f"{sum(dnodes) / len(dnodes):.0f} | {ink_per_job / direct:.1f} |")
 
 
 if __name__ == "__main__":

@@ -16,12 +16,15 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import replace
 
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
+from bench_inkscape import segments
 
 import skeletal
 from skeletal.api import render_bytes
+from skeletal.deform.apply import apply
 
 
 def document() -> dict:
@@ -37,6 +40,12 @@ def document() -> dict:
                                   "flesh": flesh}},
             "items": [{"type": "application", "stroke": "bands",
                        "path": path_20_beziers_10_corners(), "width": 24, "joint": "round"}]}
+
+
+def direct_picture(doc: dict):
+    """The document's applications drawn with their flesh mapped directly to cubics."""
+    loaded = skeletal.load(doc)
+    return skeletal.Picture.concat([apply(replace(item, curves=True)) for item in loaded.items])
 
 
 def main(threads: int = 1):
@@ -61,11 +70,24 @@ def main(threads: int = 1):
     }
     rows["load + picture + SVG (end to end)"] = best(
         lambda: render_bytes(skeletal.load(doc).picture(), ".svg"))
+    direct = direct_picture(doc)
+    rows["picture, flesh mapped to cubics (load + apply)"] = best(lambda: direct_picture(doc))
+    rows["SVG of the mapped cubics"] = best(lambda: render_bytes(direct, ".svg"))
+    rows["load + picture + SVG, cubics mapped directly"] = best(
+        lambda: render_bytes(direct_picture(doc), ".svg"))
     base = rows["json round trip of the document (baseline)"]
     print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners, "
           f"{len(pic.coords):,} output vertices, {threads} thread(s):")
     for name, t in rows.items():
         print(f"  {name:44s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
+    fit_nodes = segments(render_bytes(pic, ".svg").decode())
+    direct_nodes = segments(render_bytes(direct, ".svg").decode())
+    print(f"  segments: fitted {fit_nodes:,}, mapped directly {direct_nodes:,} "
+          "(both within the tolerance 0.05 by construction)")
+    print("| step | time | x baseline |")
+    print("|---|---|---|")
+    for name, t in rows.items():
+        print(f"| {name} | {t * 1e3:.2f} ms | {t / base:.1f} |")
     svg = render_bytes(pic, ".svg").decode()
     print(f"  SVG: {len(svg) / 1e3:.0f} kB, {svg.count('C') + svg.count('L'):,} command runs, "
           f"{len(np.unique(pic.ring_offsets))} ring offsets")
