@@ -272,7 +272,7 @@ def _font_parser(sub) -> None:
                       help="output: NAME.ufo (folder), NAME.otf or NAME.ttf")
     font.add_argument("--variable", action="store_true",
                       help="a variable TTF from the design's masters (with .ufo: one UFO "
-                           "per master)")
+                           "per master and a .designspace)")
     font.add_argument("--tolerance", type=_positive, default=None,
                       help="largest outline error before rounding, in font units "
                            "(default 0.25)")

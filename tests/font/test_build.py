@@ -104,3 +104,31 @@ def test_instance_between_masters_is_between(built):
     for w in (400, 550, 700):
         area[w] = mask([font_glyph_path(font, "l", {"wght": w})]).sum()
     assert area[400] < area[550] < area[700]
+
+
+def test_variable_ufo_build_writes_a_designspace_that_fontmake_can_build(design, built,
+                                                                         tmp_path):
+    import ufo2ft
+    from fontTools.designspaceLib import DesignSpaceDocument
+
+    path = build(design, tmp_path / "test.ufo", variable=True)
+    assert path == tmp_path / "test.designspace"
+    doc = DesignSpaceDocument.fromfile(str(path))
+    assert [(a.tag, a.name, a.minimum, a.default, a.maximum) for a in doc.axes] == [
+        ("wght", "Weight", 400, 400, 700)]
+    assert [s.filename for s in doc.sources] == ["test-Regular.ufo", "test-Bold.ufo"]
+    assert [s.location for s in doc.sources] == [{"Weight": 400}, {"Weight": 700}]
+    assert [(i.styleName, i.location) for i in doc.instances] == [
+        ("Regular", {"Weight": 400}), ("Bold", {"Weight": 700})]
+    doc.loadSourceFonts(ufoLib2.Font.open)
+    theirs = ufo2ft.compileVariableTTF(doc)
+    ours = TTFont(str(built["var"]))
+    assert theirs.getGlyphOrder() == ours.getGlyphOrder()
+    for name in ("l", "o", "x"):
+        a = theirs["glyf"][name].getCoordinates(theirs["glyf"])[0]
+        b = ours["glyf"][name].getCoordinates(ours["glyf"])[0]
+        assert np.array_equal(np.array(a), np.array(b)), name
+        assert theirs["gvar"].variations[name] == ours["gvar"].variations[name]
+    names = [ours["name"].getDebugName(i.subfamilyNameID) for i in ours["fvar"].instances]
+    assert names == ["Regular", "Bold"]
+    assert [i.coordinates for i in ours["fvar"].instances] == [{"wght": 400}, {"wght": 700}]

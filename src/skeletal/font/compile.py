@@ -20,6 +20,7 @@ from fontTools.ttLib import TTFont
 
 from skeletal.errors import InputError
 from skeletal.font.design import FontDesign
+from skeletal.font.designspace import design_space, master_filename
 from skeletal.font.glyphs import TOLERANCE, interpolatable_glyph, static_glyphs
 from skeletal.font.ufo import build_ufo
 from skeletal.io.atomic import write_atomic
@@ -59,23 +60,12 @@ def compile_static(ufo, fmt: str) -> TTFont:
 
 
 def compile_variable(design: FontDesign, ufos: list) -> TTFont:
-    """A variable TTF from the masters' UFOs (``ufos`` in the order of ``design.masters``)."""
+    """A variable TTF from the masters' UFOs (``ufos`` in the order of ``design.masters``),
+    with a named instance at every master."""
     import ufo2ft
-    from fontTools.designspaceLib import AxisDescriptor, DesignSpaceDocument, SourceDescriptor
 
-    doc = DesignSpaceDocument()
-    for a in design.axes:
-        axis = AxisDescriptor()
-        axis.tag, axis.name = a.tag, a.name
-        axis.minimum, axis.default, axis.maximum = a.minimum, a.default, a.maximum
-        doc.addAxis(axis)
-    for m, ufo in zip(design.masters, ufos, strict=True):
-        src = SourceDescriptor()
-        src.font, src.name, src.styleName = ufo, m.name, m.style_name
-        src.familyName = design.info["familyName"]
-        src.location = {a.name: m.location[a.tag] for a in design.axes}
-        doc.addSource(src)
-    font = ufo2ft.compileVariableTTF(doc, cubicConversionError=CU2QU_ERROR)
+    font = ufo2ft.compileVariableTTF(design_space(design, ufos),
+                                     cubicConversionError=CU2QU_ERROR)
     set_overlap_flags(font)
     return font
 
@@ -102,7 +92,8 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
     """Write the design as ``output`` (``.ufo`` folder, ``.otf`` or ``.ttf``).
 
     ``variable`` builds a variable TTF (or, for ``.ufo``, one UFO per master next to
-    ``output``, named ``STEM-MASTER.ufo``). Files are
+    ``output``, named ``STEM-MASTER.ufo``, and ``STEM.designspace`` that fontmake
+    builds; the returned path is then the .designspace). Files are
     written atomically; a failed build leaves none. Static glyphs are built in
     ``workers`` processes.
     """
@@ -116,12 +107,9 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
     if variable and len(design.masters) < 2:
         raise InputError("expected at least two masters for a variable font", "--variable")
     if fmt == ".ufo":
-        ufos = master_ufos(design, tolerance=tolerance) if variable else [
-            static_ufo(design, tolerance=tolerance, workers=workers)]
-        names = [out] if not variable else [out.with_name(f"{out.stem}-{m.name}.ufo")
-                                            for m in design.masters]
-        for ufo, name in zip(ufos, names, strict=True):
-            write_ufo(ufo, name)
+        if variable:
+            return write_masters(design, master_ufos(design, tolerance=tolerance), out)
+        write_ufo(static_ufo(design, tolerance=tolerance, workers=workers), out)
         return out
     if variable:
         font = compile_variable(design, master_ufos(design, tolerance=tolerance))
@@ -129,6 +117,18 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
         font = compile_static(static_ufo(design, tolerance=tolerance, workers=workers), fmt)
     write_atomic(out, font_bytes(font))
     return out
+
+
+def write_masters(design: FontDesign, ufos: list, out: Path) -> Path:
+    """The master UFOs beside ``out`` (``STEM-MASTER.ufo``) and ``STEM.designspace``
+    naming them by relative path; the design space is written last."""
+    names = [master_filename(out.stem, m.name) for m in design.masters]
+    for ufo, name in zip(ufos, names, strict=True):
+        write_ufo(ufo, out.with_name(name))
+    path = out.with_suffix(".designspace")
+    doc = design_space(design, filenames=names)
+    write_atomic(path, doc.tostring(encoding="utf-8"))
+    return path
 
 
 def write_ufo(ufo, path: Path) -> None:
