@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import pathops
 
+from skeletal.font.grid import snap_polygon, snap_ring
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.picture import Picture, ShapeInfo
@@ -145,9 +146,9 @@ def static_contours(picture: Picture, tolerance: float) -> list[Contour]:
 
 
 def _rounded(sp: Subpath) -> Contour | None:
-    start = np.rint(sp.start)
-    ctrl = np.rint(sp.ctrl)
     kinds = np.asarray(sp.kinds).copy()
+    snapped = snap_ring(sp.cubics(), kinds == LINE)
+    start, ctrl = snapped[0, 0], snapped[:, 1:]
     ends = ctrl[:, 2]
     prev = np.vstack([start, ends[:-1]])
     keep = ~((kinds == LINE) & np.all(ends == prev, axis=1))  # lines that rounded away
@@ -207,7 +208,7 @@ def planned_contours(rings: list[np.ndarray], plan: RingPlan) -> list[Contour]:
     (point counts are kept, so masters stay compatible)."""
     out = []
     for r, rev, k in zip(rings, plan.reverse, plan.start, strict=True):
-        q = np.rint(r[::-1] if rev else r)
+        q = snap_polygon(r[::-1] if rev else r)
         q = np.roll(q, -k, axis=0)
         nxt = np.vstack([q[1:], q[:1]])
         ctrl = np.stack([q + (nxt - q) / 3.0, q + 2.0 * (nxt - q) / 3.0, nxt], axis=1)
