@@ -14,8 +14,9 @@ import os
 import time
 from pathlib import Path
 
-from skeletal.animate.cluster import dask_client, render_on, render_serial
+from skeletal.animate.cluster import render_on, render_serial
 from skeletal.animate.frames import frame_jobs, load_animation
+from skeletal.cluster import dask_client
 
 DOC = Path(__file__).resolve().parents[1] / "examples/gallery/animations/fig20_owl_model.json"
 FPS = 6  # 24 frames over the 4 s timeline

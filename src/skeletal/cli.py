@@ -275,9 +275,12 @@ def _font_parser(sub) -> None:
                            "per master and a .designspace)")
     font.add_argument("--tolerance", type=_positive, default=None,
                       help="largest outline error before rounding, in font units "
-                           "(default 0.25)")
-    font.add_argument("--workers", type=_count, default=1,
-                      help="processes that build glyphs of a static font (default 1)")
+                           "(default 0.1)")
+    where = font.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_count, metavar="N",
+                       help="build glyphs on a local Dask cluster of N processes")
+    where.add_argument("--scheduler", metavar="ADDRESS",
+                       help="build glyphs on an existing Dask cluster (e.g. tcp://host:8786)")
     font.set_defaults(run=_font)
 
 
@@ -292,15 +295,15 @@ def _font(args) -> None:
             raise _UsageError("--hanzi builds a static font of its own; give no design "
                               "and no --variable")
         print(build_cjk(args.hanzi, args.output, chars=args.chars, workers=args.workers,
-                        design_out=args.design_out))
+                        scheduler=args.scheduler, design_out=args.design_out))
         return
     if args.design is None:
         raise _UsageError("the following arguments are required: design (or --hanzi DIR)")
-    parallel = args.workers > 1 and not args.variable  # workers then check the glyphs
+    parallel = args.workers is not None or args.scheduler is not None  # workers check glyphs
     design = load_design(args.design, check_glyphs=not parallel)
     tolerance = TOLERANCE if args.tolerance is None else args.tolerance
     build(design, args.output, variable=args.variable, tolerance=tolerance,
-          workers=args.workers)
+          workers=args.workers, scheduler=args.scheduler)
 
 
 def _output_options(parser: argparse.ArgumentParser) -> None:

@@ -69,22 +69,40 @@ def shaped(path, text: str, location: dict | None = None) -> list[tuple[str, int
             for i, p in zip(buf.glyph_infos, buf.glyph_positions, strict=True)]
 
 
+#: Straight pieces per curve segment when a font's glyph is drawn for comparison: the
+#: curves are flattened here (chord error below 0.01 unit for these glyphs), since
+#: skia's own non-antialiased flattening of cubics strays by a good part of a pixel.
+CURVE_PIECES = 128
+
+
 class _Pen(BasePen):
+    """Font y up → design y down; curves as polylines of ``CURVE_PIECES`` pieces."""
+
     def __init__(self, glyphset):
         super().__init__(glyphset)
         self.path = skia.Path()
 
     def _moveTo(self, p):
-        self.path.moveTo(p[0], -p[1])  # font y up → design y down
+        self.path.moveTo(p[0], -p[1])
 
     def _lineTo(self, p):
         self.path.lineTo(p[0], -p[1])
 
     def _curveToOne(self, a, b, c):
-        self.path.cubicTo(a[0], -a[1], b[0], -b[1], c[0], -c[1])
+        t = np.arange(1, CURVE_PIECES + 1)[:, None] / CURVE_PIECES
+        p0, a, b, c = (np.array(q, dtype=float) for q in (self._getCurrentPoint(), a, b, c))
+        s = 1 - t
+        self._polyline(s ** 3 * p0 + 3 * s * s * t * a + 3 * s * t * t * b + t ** 3 * c)
 
     def _qCurveToOne(self, a, b):
-        self.path.quadTo(a[0], -a[1], b[0], -b[1])
+        t = np.arange(1, CURVE_PIECES + 1)[:, None] / CURVE_PIECES
+        p0, a, b = (np.array(q, dtype=float) for q in (self._getCurrentPoint(), a, b))
+        s = 1 - t
+        self._polyline(s * s * p0 + 2 * s * t * a + t * t * b)
+
+    def _polyline(self, pts):
+        for x, y in pts:
+            self.path.lineTo(float(x), -float(y))
 
     def _closePath(self):
         self.path.close()

@@ -121,7 +121,8 @@ def test_variable_ufo_build_writes_a_designspace_that_fontmake_can_build(design,
     assert [(i.styleName, i.location) for i in doc.instances] == [
         ("Regular", {"Weight": 400}), ("Bold", {"Weight": 700})]
     doc.loadSourceFonts(ufoLib2.Font.open)
-    theirs = ufo2ft.compileVariableTTF(doc)
+    assert "gvar" in ufo2ft.compileVariableTTF(doc)  # as fontmake builds it
+    theirs = ufo2ft.compileVariableTTF(doc, optimizeGvar=False)  # as we build it
     ours = TTFont(str(built["var"]))
     assert theirs.getGlyphOrder() == ours.getGlyphOrder()
     for name in ("l", "o", "x"):

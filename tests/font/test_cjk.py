@@ -1,6 +1,7 @@
 """The CJK font: every median of hanzi-writer-data applied with one set of brushes."""
 
 import json
+import time
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ from fontTools.ttLib import TTFont
 from skeletal.cli import main as cli
 from skeletal.font import build, parse_design
 from skeletal.font.cjk import LICENCE_FILE, choose_brush, cjk_design, median_item, read_characters
-from skeletal.font.glyphs import glyph_picture, static_glyphs
+from skeletal.font.glyphs import glyph_picture
 
 from .helpers import font_glyph_path, iou, mask, picture_paths, sanitize, shaped
 
@@ -25,8 +26,11 @@ def design():
 
 @pytest.fixture(scope="module")
 def otf(tmp_path_factory):
+    """The font built on a local Dask cluster of two workers (fixed timestamps)."""
     out = tmp_path_factory.mktemp("cjk") / "hanzi.otf"
-    assert cli(["font", "--hanzi", str(DATA), "-o", str(out), "--workers", "2"]) == 0
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("SOURCE_DATE_EPOCH", "1700000000")
+        assert cli(["font", "--hanzi", str(DATA), "-o", str(out), "--workers", "2"]) == 0
     return out
 
 
@@ -42,12 +46,12 @@ def test_font_is_valid_shapes_and_carries_the_licence(otf, tmp_path):
     assert font["OS/2"].sTypoAscender == 900 and font["OS/2"].sTypoDescender == -124
 
 
-@pytest.mark.parametrize("char", "永我国")
-def test_glyphs_match_the_engine(design, otf, char):
+def test_glyphs_match_the_engine(design, otf):
     font = TTFont(str(otf))
-    name = f"uni{ord(char):04X}"
-    engine = mask(picture_paths(glyph_picture(design, design.glyph(name))))
-    assert iou(engine, mask([font_glyph_path(font, name)])) >= 0.99
+    for char in TEXT:
+        name = f"uni{ord(char):04X}"
+        engine = mask(picture_paths(glyph_picture(design, design.glyph(name))))
+        assert iou(engine, mask([font_glyph_path(font, name)])) >= 0.99, char
 
 
 def test_one_application_per_median_in_the_data_box(design):
@@ -58,15 +62,21 @@ def test_one_application_per_median_in_the_data_box(design):
     assert -900 <= y0 < y1 <= 124 and 0 <= x0 < x1 <= 1024  # y flipped: design is y down
 
 
-def test_parallel_build_equals_serial(design):
-    names = ["uni6C38", "uni6211"]
-    small = parse_design(cjk_design(read_characters(DATA, "永我")), check_glyphs=False)
-    serial = static_glyphs(small, workers=1)
-    parallel = static_glyphs(design, workers=2)
-    for n in names:
-        assert len(serial[n]) == len(parallel[n])
-        for a, b in zip(serial[n], parallel[n], strict=True):
-            assert np.array_equal(a.ctrl, b.ctrl) and np.array_equal(a.start, b.start)
+def test_two_dask_workers_build_the_serial_font_byte_for_byte(otf, tmp_path, monkeypatch):
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")
+    serial = tmp_path / "serial.otf"
+    assert cli(["font", "--hanzi", str(DATA), "-o", str(serial)]) == 0
+    assert serial.read_bytes() == otf.read_bytes()
+
+
+def test_unreachable_scheduler_exits_2_with_a_message(tmp_path, capsys):
+    began = time.monotonic()
+    status = cli(["font", "--hanzi", str(DATA), "--chars", "永", "-o", str(tmp_path / "x.otf"),
+                  "--scheduler", "tcp://127.0.0.1:9"])
+    assert status == 2 and time.monotonic() - began < 30
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--scheduler" in err[0] and "cannot reach" in err[0]
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_brush_choice_by_length_and_direction():

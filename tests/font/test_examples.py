@@ -13,11 +13,6 @@ from .helpers import font_glyph_path, iou, mask, picture_paths, sanitize, shaped
 
 FONTS = Path(__file__).parent.parent.parent / "examples" / "fonts"
 LETTERS = "kilnohm"
-#: Least IoU of a glyph drawn from a font against the engine. The light o of Fig. 21
-#: has hairlines about 5 units thick at 1000 units per em, where putting its points
-#: on the integer grid alone moves its edges by about 0.2 units on average: 1.5 % of
-#: its area. Every other glyph (and o in the Bold master) meets 0.99.
-LEAST_IOU = {"o": 0.975}
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +23,8 @@ def roman():
 @pytest.fixture(scope="module")
 def roman_fonts(roman, tmp_path_factory):
     out = tmp_path_factory.mktemp("roman")
-    return build(roman, out / "roman.otf"), build(roman, out / "roman.ttf", variable=True)
+    return (build(roman, out / "roman.otf"), build(roman, out / "roman-var.ttf", variable=True),
+            build(roman, out / "roman.ttf"))
 
 
 def test_roman_fonts_are_valid_and_shape(roman_fonts, tmp_path):
@@ -43,13 +39,12 @@ def test_roman_fonts_are_valid_and_shape(roman_fonts, tmp_path):
 
 @pytest.mark.parametrize("letter", LETTERS)
 def test_roman_glyphs_match_the_engine_in_both_masters(roman, roman_fonts, letter):
-    otf, var = (TTFont(str(p)) for p in roman_fonts)
+    otf, var, ttf = (TTFont(str(p)) for p in roman_fonts)
     regular, bold = roman.masters
     glyph = roman.glyph(letter)
     engine = mask(picture_paths(glyph_picture(roman, glyph)))
-    least = LEAST_IOU.get(letter, 0.99)
-    assert iou(engine, mask([font_glyph_path(otf, letter)])) >= least
-    assert iou(engine, mask([font_glyph_path(var, letter)])) >= least
+    for font in (otf, var, ttf):
+        assert iou(engine, mask([font_glyph_path(font, letter)])) >= 0.99
     heavy = mask(picture_paths(glyph_picture(roman, glyph, bold)))
     assert iou(heavy, mask([font_glyph_path(var, letter, dict(bold.location))])) >= 0.99
     assert heavy.sum() > 1.2 * engine.sum()
@@ -72,6 +67,11 @@ def test_composite_places_one_design_in_several_glyphs(tmp_path):
     path = build(design, tmp_path / "c.otf")
     sanitize(path, tmp_path)
     assert [g for g, _ in shaped(path, "禾日香")] == ["uni79BE", "uni65E5", "uni9999"]
+    fonts = TTFont(str(path)), TTFont(str(build(design, tmp_path / "c.ttf")))
+    for glyph in design.glyphs:
+        engine = mask(picture_paths(glyph_picture(design, glyph)))
+        for font in fonts:
+            assert iou(engine, mask([font_glyph_path(font, glyph.name)])) >= 0.99, glyph.name
     he = design.document(design.glyph("uni79BE"))
     xiang = design.document(design.glyph("uni9999"))
     assert len(xiang.items) == len(he.items) + 4  # 禾's five strokes and 日's four

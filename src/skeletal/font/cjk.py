@@ -132,10 +132,13 @@ def cjk_design(characters: dict[str, list], family: str = "Skeletal Hanzi") -> d
 
 
 def build_cjk(data: str | os.PathLike, output: str | os.PathLike, *, chars: str | None = None,
-              workers: int = 1, design_out: str | os.PathLike | None = None) -> str:
+              workers: int | None = None, scheduler: str | None = None,
+              design_out: str | os.PathLike | None = None) -> str:
     """Build the font of every character in ``data`` (a hanzi-writer-data folder) as
     ``output``, with the data's licence copied beside it; ``design_out`` also keeps
-    the generated font design. Returns a one-line summary with the times taken."""
+    the generated font design. Glyphs are built as :func:`skeletal.font.build`
+    builds them (``workers``, ``scheduler``). Returns a one-line summary with the
+    times taken."""
     from skeletal.font import build, parse_design
     from skeletal.io.atomic import write_atomic
 
@@ -146,11 +149,13 @@ def build_cjk(data: str | os.PathLike, output: str | os.PathLike, *, chars: str 
         write_atomic(design_out, json.dumps(design_json, ensure_ascii=False).encode("utf-8"))
     design = parse_design(design_json, check_glyphs=False)  # the workers check the glyphs
     t1 = time.perf_counter()
-    out = build(design, output, workers=workers)
+    out = build(design, output, workers=workers, scheduler=scheduler)
     t2 = time.perf_counter()
     write_licence(data, Path(out).parent)
+    where = (f"on {scheduler}" if scheduler else f"with {workers} Dask worker(s)" if workers
+             else "in one process")
     return (f"{out}: {len(characters)} characters; design {t1 - t0:.1f} s, glyphs and "
-            f"compilation {t2 - t1:.1f} s with {workers} worker(s)")
+            f"compilation {t2 - t1:.1f} s {where}")
 
 
 def write_licence(data_dir: str | os.PathLike, folder: Path) -> Path:

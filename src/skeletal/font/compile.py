@@ -1,10 +1,10 @@
 """Font files from a design: UFO (ufoLib2), OTF/TTF (ufo2ft) and variable TTF
 (a designspace compiled by ufo2ft with fontTools.varLib).
 
-Static fonts: overlaps removed, cubic CFF outlines for OTF; ufo2ft converts them
-to quadratic TrueType outlines for TTF (cu2qu, within ``CU2QU_ERROR`` em,
-directions reversed to the TrueType convention). Variable fonts keep the
-overlapping line contours of every master and flag them with the TrueType
+Static fonts: overlaps removed, cubic CFF outlines for OTF; quadratic TrueType
+outlines for TTF, converted (cu2qu) before they are put on the integer grid
+(:mod:`skeletal.font.outline`); ufo2ft reverses them to the TrueType direction.
+Variable fonts keep the overlapping line contours of every master and flag them with the TrueType
 overlap bit, so that rasterisers fill them by the nonzero rule.
 """
 
@@ -21,7 +21,7 @@ from fontTools.ttLib import TTFont
 from skeletal.errors import InputError
 from skeletal.font.design import FontDesign
 from skeletal.font.designspace import design_space, master_filename
-from skeletal.font.glyphs import TOLERANCE, interpolatable_glyph, static_glyphs
+from skeletal.font.glyphs import TOLERANCE, GlyphJob, map_glyphs, static_glyphs
 from skeletal.font.ufo import build_ufo
 from skeletal.io.atomic import write_atomic
 
@@ -34,18 +34,22 @@ _OVERLAP_COMPOUND = 0x0400
 
 
 def static_ufo(design: FontDesign, master=None, *, tolerance: float = TOLERANCE,
-               workers: int = 1):
-    """The UFO of one master (default: the default master) with overlap-free outlines,
-    its glyphs built in ``workers`` processes."""
+               quadratic: bool = False, workers: int | None = None,
+               scheduler: str | None = None):
+    """The UFO of one master (default: the default master) with overlap-free outlines
+    (TrueType quadratic splines if ``quadratic``), its glyphs built serially or on
+    Dask (:func:`~skeletal.font.glyphs.map_glyphs`)."""
     master = master or design.default
-    contours = static_glyphs(design, master, tolerance=tolerance, workers=workers)
+    contours = static_glyphs(design, master, tolerance=tolerance, quadratic=quadratic,
+                             workers=workers, scheduler=scheduler)
     return build_ufo(design, lambda g: contours[g.name], master)
 
 
-def master_ufos(design: FontDesign, *, tolerance: float = TOLERANCE) -> list:
+def master_ufos(design: FontDesign, *, tolerance: float = TOLERANCE,
+                workers: int | None = None, scheduler: str | None = None) -> list:
     """One UFO per master with interpolation-compatible (overlapping) outlines."""
-    per_glyph = {g.name: interpolatable_glyph(design, g, tolerance=tolerance)
-                 for g in design.glyphs}
+    per_glyph = map_glyphs(design, GlyphJob(None, tolerance), workers=workers,
+                           scheduler=scheduler)
     return [build_ufo(design, lambda g, m=m: per_glyph[g.name][m.name], m)
             for m in design.masters]
 
@@ -61,10 +65,12 @@ def compile_static(ufo, fmt: str) -> TTFont:
 
 def compile_variable(design: FontDesign, ufos: list) -> TTFont:
     """A variable TTF from the masters' UFOs (``ufos`` in the order of ``design.masters``),
-    with a named instance at every master."""
+    with a named instance at every master. Every point keeps its deltas (no IUP
+    optimisation of ``gvar``, which would let instances at the masters stray by up
+    to half a unit), so those instances equal the masters exactly."""
     import ufo2ft
 
-    font = ufo2ft.compileVariableTTF(design_space(design, ufos),
+    font = ufo2ft.compileVariableTTF(design_space(design, ufos), optimizeGvar=False,
                                      cubicConversionError=CU2QU_ERROR)
     set_overlap_flags(font)
     return font
@@ -88,14 +94,16 @@ def font_bytes(font: TTFont) -> bytes:
 
 
 def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = False,
-          tolerance: float = TOLERANCE, workers: int = 1) -> Path:
+          tolerance: float = TOLERANCE, workers: int | None = None,
+          scheduler: str | None = None) -> Path:
     """Write the design as ``output`` (``.ufo`` folder, ``.otf`` or ``.ttf``).
 
     ``variable`` builds a variable TTF (or, for ``.ufo``, one UFO per master next to
     ``output``, named ``STEM-MASTER.ufo``, and ``STEM.designspace`` that fontmake
     builds; the returned path is then the .designspace). Files are
-    written atomically; a failed build leaves none. Static glyphs are built in
-    ``workers`` processes.
+    written atomically; a failed build leaves none. Glyphs are built on a local
+    Dask cluster of ``workers`` processes or on the cluster of ``scheduler`` when
+    given (the same font as serially), else in this process.
     """
     out = Path(output)
     fmt = out.suffix.lower()
@@ -106,15 +114,17 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
         raise InputError("variable fonts are written as .ttf (or .ufo masters)", "--variable")
     if variable and len(design.masters) < 2:
         raise InputError("expected at least two masters for a variable font", "--variable")
+    where = {"workers": workers, "scheduler": scheduler}
     if fmt == ".ufo":
         if variable:
-            return write_masters(design, master_ufos(design, tolerance=tolerance), out)
-        write_ufo(static_ufo(design, tolerance=tolerance, workers=workers), out)
+            return write_masters(design, master_ufos(design, tolerance=tolerance, **where), out)
+        write_ufo(static_ufo(design, tolerance=tolerance, **where), out)
         return out
     if variable:
-        font = compile_variable(design, master_ufos(design, tolerance=tolerance))
+        font = compile_variable(design, master_ufos(design, tolerance=tolerance, **where))
     else:
-        font = compile_static(static_ufo(design, tolerance=tolerance, workers=workers), fmt)
+        ufo = static_ufo(design, tolerance=tolerance, quadratic=fmt == ".ttf", **where)
+        font = compile_static(ufo, fmt)
     write_atomic(out, font_bytes(font))
     return out
 

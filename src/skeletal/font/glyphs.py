@@ -8,15 +8,14 @@ the same point structure.
 
 from __future__ import annotations
 
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from skeletal.api import picture
+from skeletal.cluster import dask_client, ordered_map
 from skeletal.errors import InputError, ValidationError
-from skeletal.font.design import FontDesign, GlyphSpec, Master, parse_design
+from skeletal.font.design import FontDesign, GlyphSpec, Master
 from skeletal.font.outline import (
     Contour,
     plan_rings,
@@ -29,7 +28,7 @@ from skeletal.model.application import MAX_SUBDIVISION, Application
 from skeletal.model.picture import Picture
 
 #: Default largest outline error, in font units (before rounding to the integer grid).
-TOLERANCE = 0.25
+TOLERANCE = 0.1
 
 
 def glyph_picture(design: FontDesign, glyph: GlyphSpec, master: Master | None = None, *,
@@ -66,62 +65,79 @@ PROFILE_PIECES = 48
 
 
 def static_glyph(design: FontDesign, glyph: GlyphSpec, master: Master | None = None, *,
-                 tolerance: float = TOLERANCE) -> list[Contour]:
-    """Overlap-free, fitted, integer contours of the glyph in ``master``."""
+                 tolerance: float = TOLERANCE, quadratic: bool = False) -> list[Contour]:
+    """Overlap-free, fitted, integer contours of the glyph in ``master`` (TrueType
+    quadratic splines if ``quadratic``)."""
     return static_contours(glyph_picture(design, glyph, master, tolerance=tolerance),
-                           tolerance)
+                           tolerance, quadratic=quadratic)
+
+
+@dataclass(frozen=True)
+class GlyphJob:
+    """What to make of every glyph: the static contours of master ``master`` (TrueType
+    quadratic splines if ``quadratic``), or, when ``master`` is ``None``, the
+    interpolatable contours of every master (:func:`interpolatable_glyph`)."""
+
+    master: str | None
+    tolerance: float = TOLERANCE
+    quadratic: bool = False
+
+    def run(self, design: FontDesign, glyph: GlyphSpec):
+        if self.master is None:
+            return interpolatable_glyph(design, glyph, tolerance=self.tolerance)
+        master = next(m for m in design.masters if m.name == self.master)
+        return static_glyph(design, glyph, master, tolerance=self.tolerance,
+                            quadratic=self.quadratic)
 
 
 def static_glyphs(design: FontDesign, master: Master | None = None, *,
-                  tolerance: float = TOLERANCE, workers: int = 1) -> dict[str, list[Contour]]:
-    """:func:`static_glyph` of every glyph by name, in ``workers`` processes.
+                  tolerance: float = TOLERANCE, quadratic: bool = False,
+                  workers: int | None = None,
+                  scheduler: str | None = None) -> dict[str, list[Contour]]:
+    """:func:`static_glyph` of every glyph by name (see :func:`map_glyphs`)."""
+    job = GlyphJob((master or design.default).name, tolerance, quadratic)
+    return map_glyphs(design, job, workers=workers, scheduler=scheduler)
 
-    Workers are started fresh (``spawn``: no locks or threads inherited) and each
-    checks the design's JSON once; problems of glyph items found anywhere are
-    raised together as one ``ValidationError``.
+
+def map_glyphs(design: FontDesign, job: GlyphJob, *, workers: int | None = None,
+               scheduler: str | None = None) -> dict:
+    """``job.run`` of every glyph by name: in this process, or in batches of glyphs on a
+    Dask cluster (:mod:`skeletal.cluster`: ``workers`` local processes, or the
+    cluster of ``scheduler``) with the same result.
+
+    The design goes to every worker once, with its glyph items unchecked (see
+    ``check_glyphs``): each worker checks the glyphs it draws. Problems of glyph
+    items found anywhere are raised together as one ``ValidationError``.
     """
     names = [g.name for g in design.glyphs]
-    master_name = (master or design.default).name
-    if workers <= 1 or len(names) < 4 * workers:
-        parts = [_chunk(design, master_name, tolerance, names)]
+    if workers is None and scheduler is None:
+        parts = [_batch((design, job), names)]
     else:
-        size = max(1, min(_CHUNK, len(names) // (4 * workers)))
-        chunks = [names[i:i + size] for i in range(0, len(names), size)]
-        context = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(workers, mp_context=context, initializer=_start,
-                                 initargs=(design.raw, design.base_dir, design.source)) as pool:
-            parts = list(pool.map(_worker_chunk, chunks, [master_name] * len(chunks),
-                                  [tolerance] * len(chunks)))
+        size = max(1, min(_BATCH, -(-len(names) // _BATCHES)))
+        batches = [names[i:i + size] for i in range(0, len(names), size)]
+        fresh = replace(design, _documents={}, _scopes={})  # caches stay behind
+        with dask_client(workers, scheduler) as client:
+            parts = list(ordered_map(client, _batch, batches, (fresh, job)))
     problems = [p for part in parts for _, c in part if isinstance(c, tuple) for p in c]
     if problems:
         raise ValidationError(list(dict.fromkeys(problems)), design.source)
     return {n: c for part in parts for n, c in part}
 
 
-#: Glyphs per task of a parallel build; the design a worker process checked.
-_CHUNK = 64
-_WORKER_DESIGN: FontDesign | None = None
+#: Glyphs per batch on a cluster: at most ``_BATCH``, and ``_BATCHES`` batches or more.
+_BATCH = 64
+_BATCHES = 16
 
 
-def _start(raw: dict, base_dir, source) -> None:
-    global _WORKER_DESIGN
-    _WORKER_DESIGN = parse_design(raw, base_dir=base_dir, source=source, check_glyphs=False)
-
-
-def _worker_chunk(names: list[str], master_name: str, tolerance: float):
-    return _chunk(_WORKER_DESIGN, master_name, tolerance, names)
-
-
-def _chunk(design: FontDesign, master_name: str, tolerance: float,
-           names: list[str]) -> list[tuple[str, list[Contour] | tuple]]:
-    """Contours of the named glyphs, or the problems of their items (a tuple of
+def _batch(shared: tuple[FontDesign, GlyphJob], names: list[str]) -> list[tuple[str, object]]:
+    """``job.run`` of the named glyphs, or the problems of their items (a tuple of
     ``(pointer, message)``: plain data, so that it crosses process boundaries)."""
+    design, job = shared
     by_name = {g.name: g for g in design.glyphs}
-    master = next(m for m in design.masters if m.name == master_name)
-    out = []
+    out: list[tuple[str, object]] = []
     for n in names:
         try:
-            out.append((n, static_glyph(design, by_name[n], master, tolerance=tolerance)))
+            out.append((n, job.run(design, by_name[n])))
         except ValidationError as e:
             out.append((n, tuple(e.problems)))
     return out

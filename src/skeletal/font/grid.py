@@ -10,10 +10,12 @@ is made for the shape instead:
   directions (a point sliding along a smooth curve or a straight edge
   leaves the shape as it is); at a corner both directions count, so it
   rounds to its nearest grid point;
-- a cubic's two off-curve points, its ends placed, take the floor/ceiling
-  combination that minimises the squared normal deviation of the curve
-  from the original, summed at ``_SAMPLES`` parameters (after a continuous
-  least-squares correction for the moved ends).
+- a curve's off-curve points (a cubic's two, or a TrueType quadratic
+  spline's), its ends placed, take the floor/ceiling combination that
+  minimises the squared normal deviation of the curve from the original,
+  summed at ``_SAMPLES`` parameters of each piece (after a continuous
+  least-squares correction for the moved ends); near-flat splines keep their
+  nearest integers (``_FLAT``).
 
 Every coordinate stays within one unit of the original (an on-curve point
 within ``√2``); a small penalty on the whole displacement (``_SLIDE``) keeps
@@ -26,6 +28,10 @@ import numpy as np
 
 #: Weight of the whole squared displacement beside the squared normal one.
 _SLIDE = 0.05
+#: A quadratic spline of three or more off-curve points whose normals all lie within
+#: ``arccos(_FLAT)`` (3.6°) of an axis keeps its nearest integers: a least-squares
+#: mix of floors and ceilings would make a near-flat edge wobble across the grid.
+_FLAT = 0.998
 #: Curve parameters at which the normal deviation of a cubic is measured.
 _SAMPLES = np.linspace(0.0, 1.0, 17)
 #: The four floor/ceiling choices of a point (and the 16 of two points).
@@ -70,28 +76,94 @@ def snap_nodes(p: np.ndarray, t_out: np.ndarray, t_in: np.ndarray) -> np.ndarray
     return cand[np.arange(len(p)), best]
 
 
+def snap_quadratic(curves: list[np.ndarray], a: np.ndarray, b: np.ndarray) -> list[np.ndarray]:
+    """Integer off-curve points of quadratic splines (TrueType: the on-curve points
+    between off-curve ones are implied midpoints) whose ends moved to ``a``, ``b``
+    ``(k, 2)``; ``curves[i]`` is spline ``i`` as ``[start, off_1, …, off_m, end]``."""
+    out: list[np.ndarray] = [np.empty((0, 2))] * len(curves)
+    sizes = np.array([len(c) - 2 for c in curves])
+    for m in np.unique(sizes):
+        group = np.flatnonzero(sizes == m)
+        pts = np.array([curves[i] for i in group], dtype=np.float64)
+        snapped = _snap_offcurves(_spline_weights(int(m)), pts, a[group], b[group])
+        for i, q in zip(group, snapped, strict=True):
+            out[i] = q
+    return out
+
+
 def _snap_controls(cubics: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Integer off-curve points ``(k, 2, 2)`` for cubics whose ends moved to ``a``, ``b``."""
     t = _SAMPLES
     w = np.stack([(1 - t) ** 3, 3 * t * (1 - t) ** 2, 3 * t ** 2 * (1 - t), t ** 3], axis=1)
     dw = np.stack([-3 * (1 - t) ** 2, 3 * (1 - t) * (1 - 3 * t), 3 * t * (2 - 3 * t),
                    3 * t ** 2], axis=1)
-    tangent = np.einsum("si,kij->ksj", dw, cubics)
-    chord = (cubics[:, 3] - cubics[:, 0])[:, None, :]
+    return _snap_offcurves((w, dw), cubics, a, b)
+
+
+def _spline_weights(m: int) -> tuple[np.ndarray, np.ndarray]:
+    """Weights ``(S, m + 2)`` of a quadratic spline's points ``[start, off_1…off_m, end]``
+    in its samples and in their derivatives (per piece parameter)."""
+    t = _SAMPLES[:-1] if m > 1 else _SAMPLES
+    s = 1 - t
+    rows, drows = [], []
+    for j in range(1, m + 1):  # piece j: from its start over off_j to its end
+        w, dw = np.zeros((len(t), m + 2)), np.zeros((len(t), m + 2))
+        w[:, j], dw[:, j] = 2 * t * s, 2 - 4 * t
+        # the start is the spline's start or the midpoint of off_(j-1) and off_j
+        for col in ((0,) if j == 1 else (j - 1, j)):
+            share = 1.0 if j == 1 else 0.5
+            w[:, col] += share * s * s
+            dw[:, col] += share * -2 * s
+        # the end is the spline's end or the midpoint of off_j and off_(j+1)
+        for col in ((m + 1,) if j == m else (j, j + 1)):
+            share = 1.0 if j == m else 0.5
+            w[:, col] += share * t * t
+            dw[:, col] += share * 2 * t
+        rows.append(w)
+        drows.append(dw)
+    return np.vstack(rows), np.vstack(drows)
+
+
+def _snap_offcurves(weights: tuple[np.ndarray, np.ndarray], pts: np.ndarray, a: np.ndarray,
+                    b: np.ndarray) -> np.ndarray:
+    """Integer off-curve points ``(g, m, 2)`` of ``g`` curves ``pts`` ``(g, m + 2, 2)`` —
+    each a fixed linear combination (``weights``: samples and derivatives) of its ends
+    and ``m`` off-curve points — whose ends moved to ``a``, ``b``: a least-squares
+    correction of the normal deviation, then the best floor/ceiling choice (every
+    combination for ``m ≤ 2``, else each point in turn, twice over)."""
+    w, dw = weights
+    g, m = len(pts), pts.shape[1] - 2
+    tangent = np.einsum("si,gij->gsj", dw, pts)
+    chord = (pts[:, -1] - pts[:, 0])[:, None, :]
     tangent = np.where(np.linalg.norm(tangent, axis=2, keepdims=True) > 1e-9, tangent, chord)
-    n = _unit(np.stack([-tangent[..., 1], tangent[..., 0]], axis=2))  # (k, s, 2)
-    # normal deviation = rows · δ + fixed, δ = the controls' moves (x1, y1, x2, y2)
-    rows = np.concatenate([w[None, :, 1:2] * n, w[None, :, 2:3] * n], axis=2)  # (k, s, 4)
-    fixed = np.einsum("ksj,ksj->ks", n, w[None, :, :1] * (a - cubics[:, 0])[:, None, :]
-                      + w[None, :, 3:] * (b - cubics[:, 3])[:, None, :])
-    gram = np.einsum("ksi,ksj->kij", rows, rows) + _SLIDE * np.eye(4)
-    rhs = -np.einsum("ksi,ks->ki", rows, fixed)
-    ideal = cubics[:, 1:3].reshape(-1, 4) + np.linalg.solve(gram, rhs[..., None])[..., 0]
-    cand = _cell(ideal.reshape(-1, 1, 2, 2), _PAIRS[None])  # (k, 16, 2, 2)
-    delta = (cand - cubics[:, None, 1:3]).reshape(len(cubics), 16, 4)
-    dev = np.einsum("ksi,kci->kcs", rows, delta) + fixed[:, None, :]
-    cost = np.einsum("kcs,kcs->kc", dev, dev) + _SLIDE * np.einsum("kci,kci->kc", delta, delta)
-    return cand[np.arange(len(cubics)), np.argmin(cost, axis=1)]
+    n = _unit(np.stack([-tangent[..., 1], tangent[..., 0]], axis=2))  # (g, S, 2)
+    # normal deviation = rows · δ + fixed, δ = the off-curve points' moves (x1, y1, …)
+    rows = (w[None, :, 1:-1, None] * n[:, :, None, :]).reshape(g, len(w), 2 * m)
+    fixed = np.einsum("gsj,gsj->gs", n, w[None, :, :1] * (a - pts[:, 0])[:, None, :]
+                      + w[None, :, -1:] * (b - pts[:, -1])[:, None, :])
+    gram = np.einsum("gsi,gsj->gij", rows, rows) + _SLIDE * np.eye(2 * m)
+    rhs = -np.einsum("gsi,gs->gi", rows, fixed)
+    ideal = pts[:, 1:-1] + np.linalg.solve(gram, rhs[..., None])[..., 0].reshape(g, m, 2)
+
+    def cost(cand):  # (g, c, m, 2) → (g, c)
+        delta = (cand - pts[:, None, 1:-1]).reshape(g, cand.shape[1], 2 * m)
+        dev = np.einsum("gsi,gci->gcs", rows, delta) + fixed[:, None, :]
+        return np.einsum("gcs,gcs->gc", dev, dev) + _SLIDE * np.einsum("gci,gci->gc", delta,
+                                                                        delta)
+
+    flat = np.all(np.abs(n).max(axis=2) > _FLAT, axis=1) & (m > 2)
+    if m <= 2:
+        corners = _PAIRS if m == 2 else _CORNERS[:, None, :]
+        cand = _cell(ideal[:, None], corners[None])
+        best = cand[np.arange(g), np.argmin(cost(cand), axis=1)]
+    else:
+        best = np.rint(ideal)
+        for _ in range(2):
+            for i in range(m):
+                cand = np.repeat(best[:, None], 4, axis=1)
+                cand[:, :, i] = _cell(ideal[:, None, i], _CORNERS[None])
+                best = cand[np.arange(g), np.argmin(cost(cand), axis=1)]
+    return np.where(flat[:, None, None], np.rint(pts[:, 1:-1]), best)
 
 
 def _cell(x: np.ndarray, corner: np.ndarray) -> np.ndarray:

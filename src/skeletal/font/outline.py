@@ -18,25 +18,33 @@ from dataclasses import dataclass
 
 import numpy as np
 import pathops
+from fontTools.cu2qu import curve_to_quadratic
 
-from skeletal.font.grid import snap_polygon, snap_ring
+from skeletal.font.grid import snap_polygon, snap_quadratic, snap_ring
 from skeletal.geometry.fit import fit_picture_rings
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.model.picture import Picture, ShapeInfo
 
 #: Segments of a dot's circle (``points`` shapes) per radius unit, at least 8.
 _DOT_SEGMENTS = 8
+FIT_SHARE = 0.5
 _FLIP = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
 @dataclass(frozen=True, eq=False)
 class Contour:
     """A closed contour: ``start`` ``(2,)``, then segments ``kinds`` (``LINE``/``CUBIC``)
-    with control points ``ctrl`` ``(n, 3, 2)``; integer values, font units, y up."""
+    with control points ``ctrl`` ``(n, 3, 2)``; integer values, font units, y up.
+
+    ``quadratic``, when given, holds for every segment its TrueType off-curve
+    points ``(m, 2)`` (empty for lines): curves are then drawn as those
+    quadratic splines, and ``ctrl`` gives only their ends.
+    """
 
     start: np.ndarray
     kinds: np.ndarray
     ctrl: np.ndarray
+    quadratic: tuple[np.ndarray, ...] | None = None
 
     def draw(self, pen) -> None:
         """Draw with a fontTools segment pen (the closing line is implied)."""
@@ -47,9 +55,16 @@ class Contour:
             if self.kinds[k] == LINE:
                 if k < n - 1 or not np.array_equal(end, self.start):
                     pen.lineTo(_pt(end))
+            elif self.quadratic is not None:
+                pen.qCurveTo(*map(_pt, self.quadratic[k]), _pt(end))
             else:
                 pen.curveTo(_pt(c1), _pt(c2), _pt(end))
         pen.closePath()
+
+    def reordered(self, start: np.ndarray, order: np.ndarray) -> Contour:
+        """The same contour started at ``start`` with its segments in ``order``."""
+        quadratic = None if self.quadratic is None else tuple(self.quadratic[k] for k in order)
+        return Contour(start, self.kinds[order], self.ctrl[order], quadratic)
 
 
 def _pt(p) -> tuple[int, int]:
@@ -127,28 +142,43 @@ def _add_rings(path: pathops.Path, rings: list[np.ndarray]) -> None:
         pen.closePath()
 
 
-def static_contours(picture: Picture, tolerance: float) -> list[Contour]:
-    """The picture's inked area as fitted, rounded contours (overlaps removed).
+def static_contours(picture: Picture, tolerance: float, *,
+                    quadratic: bool = False) -> list[Contour]:
+    """The picture's inked area as fitted contours on the integer grid (overlaps removed).
 
-    Within ``tolerance`` font units of the union before rounding to integers
-    (which adds at most half a unit per coordinate).
+    Within ``tolerance`` font units of the union before they are put on the grid
+    (:mod:`skeletal.font.grid`, which moves each coordinate by less than a
+    unit); ``quadratic`` turns the cubics into TrueType quadratic splines
+    (cu2qu) within another ``tolerance / 2`` first.
     """
     rings = union_rings(filled_rings(picture, tolerance))
     if not rings:
         return []
     pic = Picture.build([(ShapeInfo(), [(r, True) for r in rings])])
     out = []
-    for sp in fit_picture_rings(pic, tolerance):
-        contour = _rounded(sp)
+    for sp in fit_picture_rings(pic, FIT_SHARE * tolerance):
+        contour = _on_grid(sp, 0.5 * tolerance if quadratic else None)
         if contour is not None:
             out.append(_lowest_start(contour))
     return out
 
 
-def _rounded(sp: Subpath) -> Contour | None:
+def _on_grid(sp: Subpath, quadratic: float | None) -> Contour | None:
+    """``sp`` on the integer grid (as quadratic splines within ``quadratic`` font units
+    when given); ``None`` when nothing of it is left."""
     kinds = np.asarray(sp.kinds).copy()
-    snapped = snap_ring(sp.cubics(), kinds == LINE)
+    cubics = sp.cubics()
+    snapped = snap_ring(cubics, kinds == LINE)
     start, ctrl = snapped[0, 0], snapped[:, 1:]
+    quads = None
+    if quadratic is not None:
+        curved = np.flatnonzero(kinds != LINE)
+        splines = [np.array(curve_to_quadratic([tuple(p) for p in cubics[k]], quadratic))
+                   for k in curved]
+        offs = snap_quadratic(splines, snapped[curved, 0], snapped[curved, 3])
+        quads = [np.empty((0, 2))] * len(kinds)
+        for k, q in zip(curved, offs, strict=True):
+            quads[k] = q
     ends = ctrl[:, 2]
     prev = np.vstack([start, ends[:-1]])
     keep = ~((kinds == LINE) & np.all(ends == prev, axis=1))  # lines that rounded away
@@ -158,7 +188,8 @@ def _rounded(sp: Subpath) -> Contour | None:
     nodes = np.vstack([start, ctrl[:, 2]])
     if abs(_shoelace(nodes)) < 0.5 and np.all(kinds == LINE):
         return None
-    return Contour(start, kinds, ctrl)
+    kept = None if quads is None else tuple(q for q, k in zip(quads, keep, strict=True) if k)
+    return Contour(start, kinds, ctrl, kept)
 
 
 def _shoelace(p: np.ndarray) -> float:
@@ -172,7 +203,7 @@ def _lowest_start(c: Contour) -> Contour:
     k = int(np.lexsort((nodes[:, 0], nodes[:, 1]))[0])
     first = (k + 1) % len(c.kinds)
     order = np.r_[first:len(c.kinds), 0:first]
-    return Contour(nodes[k].copy(), c.kinds[order], c.ctrl[order])
+    return c.reordered(nodes[k].copy(), order)
 
 
 # -- interpolatable glyphs -----------------------------------------------------------------
