@@ -143,7 +143,8 @@ def number(value, pointer: str, expected: str = "a number",
     """A finite number within ``±MAX_MAGNITUDE`` (DESIGN §9) for which ``ok`` holds;
     ``expected`` names what is wanted."""
     huge = isinstance(value, NonFinite) and value.text.lstrip("-")[:1].isdigit()
-    if not huge and (not is_number(value) or not math.isfinite(value)):
+    if not huge and (not is_number(value) or isinstance(value, float)
+                     and not math.isfinite(value)):  # ints are finite, of any size
         raise Problem(pointer, f"expected {expected}, got {describe(value)}")
     if huge or not bounded(value):
         raise Problem(pointer, f"expected {expected} of magnitude at most {MAX_MAGNITUDE:.0e}, "
@@ -275,6 +276,9 @@ def points(problems: Problems, value, pointer: str, minimum: int = 1):
     """An ``(n, 2)`` array of at least ``minimum`` finite points, or :data:`INVALID`."""
     if not array(problems, value, pointer, "a list of [x, y] points"):
         return INVALID
+    plain = plain_points(value)
+    if plain is not None and len(plain) >= minimum:
+        return plain
     before = len(problems)
     pts = [problems.check(point, p, child(pointer, i)) for i, p in enumerate(value)]
     if len(pts) < minimum:
@@ -283,6 +287,24 @@ def points(problems: Problems, value, pointer: str, minimum: int = 1):
     if len(problems) > before:
         return INVALID
     return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+
+def plain_points(value: list) -> np.ndarray | None:
+    """``value`` as an ``(n, 2)`` array when every item is ``[x, y]`` of plain numbers
+    (``int``/``float``, not ``bool``) within ``±MAX_MAGNITUDE`` — what :func:`point`
+    accepts, checked in one pass over the numbers; else ``None`` (the item-by-item
+    check then names what is wrong)."""
+    if not all(type(p) is list and len(p) == 2 and type(p[0]) in _PLAIN
+               and type(p[1]) in _PLAIN for p in value):
+        return None
+    try:
+        pts = np.array(value, dtype=np.float64).reshape(-1, 2)
+    except OverflowError:  # an integer beyond any float
+        return None
+    return pts if bool(np.all(np.abs(pts) <= MAX_MAGNITUDE)) else None  # NaN fails too
+
+
+_PLAIN = (int, float)
 
 
 def pairs(problems: Problems, value, pointer: str, what: str, check_u: Callable | None = None,
