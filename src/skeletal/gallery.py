@@ -110,7 +110,8 @@ def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = No
     for figure in figures:
         for fmt, data in figure.files.items():
             written.append(_write(out / (figure.name + fmt), data))
-    written += _fonts(out, gallery_dir() if source is None else Path(source))
+    fonts = _fonts(out, gallery_dir() if source is None else Path(source))
+    written += fonts
     animations = []
     for path in animation_documents(source):
         animate(path, out / (path.stem + ".gif"), scale=scale, tolerance=tolerance)
@@ -119,7 +120,9 @@ def render_gallery(out: str | os.PathLike, source: str | os.PathLike | None = No
         animations.append(Figure(path.stem, document.title or path.stem, document.caption or "",
                                  dict(document.canvas), path.read_text(encoding="utf-8-sig"),
                                  {".gif": b""}))
-    written.append(_write(out / INDEX, index_html(figures, animations).encode("utf-8")))
+    specimens = [p.name for p in fonts if p.suffix == ".png"]
+    written.append(_write(out / INDEX, index_html(figures, animations, specimens)
+                          .encode("utf-8")))
     return written
 
 
@@ -208,9 +211,11 @@ pre { background: #f3f2ee; padding: .8em; overflow: auto; max-height: 28em;
 """
 
 
-def index_html(figures: list[Figure], animations: list[Figure] = ()) -> str:
+def index_html(figures: list[Figure], animations: list[Figure] = (),
+               fonts: list[str] = ()) -> str:
     """The gallery page: every figure's PNG with its title, caption, files and document,
-    then every animation's GIF likewise."""
+    then every animation's GIF likewise, then the font specimens ``fonts`` (PNG file
+    names below ``fonts/``) with a link to ``fonts/fonts.html``."""
     e = html.escape
     toc = "\n".join(f'<li><a href="#{e(f.name)}">{e(f.title)}</a></li>' for f in figures)
     parts = [
@@ -251,6 +256,14 @@ def index_html(figures: list[Figure], animations: list[Figure] = ()) -> str:
             f"<details><summary>The document: {e(f.name)}.json</summary>\n"
             f"<pre><code>{e(f.source_text)}</code></pre>\n</details>\n</figure>\n"
         )
+    if fonts:
+        parts.append("<h1 id=\"fonts\">Fonts</h1>\n<p>Figs. 21–23 as real fonts, built by "
+                     "<code>skeletal font</code> from the designs in <code>examples/fonts/"
+                     "</code>, and a CJK font: <a href=\"fonts/fonts.html\">the specimen "
+                     "page</a> uses them through <code>@font-face</code>.</p>\n")
+        parts += [f'<figure><a href="fonts/fonts.html"><img src="fonts/{e(name)}" '
+                  f'alt="{e(name)}"></a>\n<div class="files">{e(name)}</div></figure>\n'
+                  for name in fonts]
     parts.append("</body>\n</html>\n")
     return "".join(parts)
 

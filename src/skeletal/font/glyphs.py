@@ -109,15 +109,22 @@ def map_glyphs(design: FontDesign, job: GlyphJob, *, workers: int | None = None,
     ``check_glyphs``): each worker checks the glyphs it draws. Problems of glyph
     items found anywhere are raised together as one ``ValidationError``.
     """
-    names = [g.name for g in design.glyphs]
     if workers is None and scheduler is None:
-        parts = [_batch((design, job), names)]
-    else:
-        size = max(1, min(_BATCH, -(-len(names) // _BATCHES)))
-        batches = [names[i:i + size] for i in range(0, len(names), size)]
-        fresh = replace(design, _documents={}, _scopes={})  # caches stay behind
-        with dask_client(workers, scheduler) as client:
-            parts = list(ordered_map(client, _batch, batches, (fresh, job)))
+        return _collected(design, [_batch((design, job), [g.name for g in design.glyphs])])
+    with dask_client(workers, scheduler) as client:
+        return glyphs_on(client, design, job)
+
+
+def glyphs_on(client, design: FontDesign, job: GlyphJob) -> dict:
+    """:func:`map_glyphs` on the workers of a ``distributed.Client``."""
+    names = [g.name for g in design.glyphs]
+    size = max(1, min(_BATCH, -(-len(names) // _BATCHES)))
+    batches = [names[i:i + size] for i in range(0, len(names), size)]
+    fresh = replace(design, _documents={}, _scopes={})  # caches stay behind
+    return _collected(design, list(ordered_map(client, _batch, batches, (fresh, job))))
+
+
+def _collected(design: FontDesign, parts: list) -> dict:
     problems = [p for part in parts for _, c in part if isinstance(c, tuple) for p in c]
     if problems:
         raise ValidationError(list(dict.fromkeys(problems)), design.source)

@@ -32,6 +32,7 @@ _SLIDE = 0.05
 #: ``arccos(_FLAT)`` (3.6°) of an axis keeps its nearest integers: a least-squares
 #: mix of floors and ceilings would make a near-flat edge wobble across the grid.
 _FLAT = 0.998
+_FLAT_FROM = 3  # off-curve points
 #: Curve parameters at which the normal deviation of a cubic is measured.
 _SAMPLES = np.linspace(0.0, 1.0, 17)
 #: The four floor/ceiling choices of a point (and the 16 of two points).
@@ -151,7 +152,7 @@ def _snap_offcurves(weights: tuple[np.ndarray, np.ndarray], pts: np.ndarray, a: 
         return np.einsum("gcs,gcs->gc", dev, dev) + _SLIDE * np.einsum("gci,gci->gc", delta,
                                                                         delta)
 
-    flat = np.all(np.abs(n).max(axis=2) > _FLAT, axis=1) & (m > 2)
+    flat = np.all(np.abs(n).max(axis=2) > _FLAT, axis=1) & (m >= _FLAT_FROM)
     if m <= 2:
         corners = _PAIRS if m == 2 else _CORNERS[:, None, :]
         cand = _cell(ideal[:, None], corners[None])

@@ -27,6 +27,7 @@ from skeletal.model.picture import Picture, ShapeInfo
 
 #: Segments of a dot's circle (``points`` shapes) per radius unit, at least 8.
 _DOT_SEGMENTS = 8
+#: Share of ``tolerance`` given to the curve fit (the rest is the rendering's).
 FIT_SHARE = 0.5
 _FLIP = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
@@ -157,7 +158,7 @@ def static_contours(picture: Picture, tolerance: float, *,
     pic = Picture.build([(ShapeInfo(), [(r, True) for r in rings])])
     out = []
     for sp in fit_picture_rings(pic, FIT_SHARE * tolerance):
-        contour = _on_grid(sp, 0.5 * tolerance if quadratic else None)
+        contour = _on_grid(sp, (1 - FIT_SHARE) * tolerance if quadratic else None)
         if contour is not None:
             out.append(_lowest_start(contour))
     return out
