@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import html
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -211,8 +212,8 @@ pre { background: #f3f2ee; padding: .8em; overflow: auto; max-height: 28em;
 """
 
 
-def index_html(figures: list[Figure], animations: list[Figure] = (),
-               fonts: list[str] = ()) -> str:
+def index_html(figures: Sequence[Figure], animations: Sequence[Figure] = (),
+               fonts: Sequence[str] = ()) -> str:
     """The gallery page: every figure's PNG with its title, caption, files and document,
     then every animation's GIF likewise, then the font specimens ``fonts`` (PNG file
     names below ``fonts/``) with a link to ``fonts/fonts.html``."""

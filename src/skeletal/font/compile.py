@@ -14,14 +14,16 @@ import io
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from fontTools.ttLib import TTFont
 
 from skeletal.errors import InputError
-from skeletal.font.design import FontDesign
+from skeletal.font.design import FontDesign, GlyphSpec, Master
 from skeletal.font.designspace import design_space, master_filename
 from skeletal.font.glyphs import TOLERANCE, GlyphJob, map_glyphs, static_glyphs
+from skeletal.font.outline import Contour
 from skeletal.font.ufo import build_ufo
 from skeletal.io.atomic import write_atomic
 
@@ -50,8 +52,11 @@ def master_ufos(design: FontDesign, *, tolerance: float = TOLERANCE,
     """One UFO per master with interpolation-compatible (overlapping) outlines."""
     per_glyph = map_glyphs(design, GlyphJob(None, tolerance), workers=workers,
                            scheduler=scheduler)
-    return [build_ufo(design, lambda g, m=m: per_glyph[g.name][m.name], m)
-            for m in design.masters]
+
+    def outlines_of(m: Master) -> Callable[[GlyphSpec], list[Contour]]:
+        return lambda g: per_glyph[g.name][m.name]
+
+    return [build_ufo(design, outlines_of(m), m) for m in design.masters]
 
 
 def compile_static(ufo, fmt: str) -> TTFont:
@@ -114,16 +119,19 @@ def build(design: FontDesign, output: str | os.PathLike, *, variable: bool = Fal
         raise InputError("variable fonts are written as .ttf (or .ufo masters)", "--variable")
     if variable and len(design.masters) < 2:
         raise InputError("expected at least two masters for a variable font", "--variable")
-    where = {"workers": workers, "scheduler": scheduler}
     if fmt == ".ufo":
         if variable:
-            return write_masters(design, master_ufos(design, tolerance=tolerance, **where), out)
-        write_ufo(static_ufo(design, tolerance=tolerance, **where), out)
+            return write_masters(design, master_ufos(design, tolerance=tolerance,
+                                                     workers=workers, scheduler=scheduler), out)
+        write_ufo(static_ufo(design, tolerance=tolerance, workers=workers,
+                             scheduler=scheduler), out)
         return out
     if variable:
-        font = compile_variable(design, master_ufos(design, tolerance=tolerance, **where))
+        font = compile_variable(design, master_ufos(design, tolerance=tolerance,
+                                                    workers=workers, scheduler=scheduler))
     else:
-        ufo = static_ufo(design, tolerance=tolerance, quadratic=fmt == ".ttf", **where)
+        ufo = static_ufo(design, tolerance=tolerance, quadratic=fmt == ".ttf",
+                         workers=workers, scheduler=scheduler)
         font = compile_static(ufo, fmt)
     write_atomic(out, font_bytes(font))
     return out

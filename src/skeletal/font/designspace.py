@@ -21,19 +21,19 @@ from skeletal.font.design import FontDesign
 
 
 def design_space(design: FontDesign, ufos: list | None = None,
-                 filenames: list[str] | None = None) -> DesignSpaceDocument:
+                 filenames: list[str] | list[str | None] | None = None) -> DesignSpaceDocument:
     """The design space of ``design.masters``: sources carrying the master ``ufos``
     (in memory) and/or ``filenames`` (relative to the .designspace file), in the
     order of the masters."""
     count = len(design.masters)
     ufos = ufos if ufos is not None else [None] * count
-    filenames = filenames if filenames is not None else [None] * count
+    names: list[str | None] = list(filenames) if filenames is not None else [None] * count
     family = design.info["familyName"]
     doc = DesignSpaceDocument()
     for a in design.axes:
         doc.addAxis(AxisDescriptor(tag=a.tag, name=a.name, minimum=a.minimum,
                                    default=a.default, maximum=a.maximum))
-    for m, ufo, filename in zip(design.masters, ufos, filenames, strict=True):
+    for m, ufo, filename in zip(design.masters, ufos, names, strict=True):
         location = {a.name: m.location[a.tag] for a in design.axes}
         doc.addSource(SourceDescriptor(font=ufo, filename=filename, name=m.name,
                                        familyName=family, styleName=m.style_name,

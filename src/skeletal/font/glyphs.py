@@ -128,7 +128,7 @@ def _collected(design: FontDesign, parts: list) -> dict:
     problems = [p for part in parts for _, c in part if isinstance(c, tuple) for p in c]
     if problems:
         raise ValidationError(list(dict.fromkeys(problems)), design.source)
-    return {n: c for part in parts for n, c in part}
+    return {n: c for part in parts for n, c in part if not isinstance(c, tuple)}  # none are
 
 
 #: Glyphs per batch on a cluster: at most ``_BATCH``, and ``_BATCHES`` batches or more.

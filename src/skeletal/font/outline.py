@@ -81,7 +81,7 @@ def filled_rings(picture: Picture, tolerance: float) -> list[tuple[str, list[np.
     for s, info in enumerate(flipped.shapes):
         if not _inked(info):
             continue
-        rings = []
+        rings: list[np.ndarray] = []
         for pts, closed in flipped.rings_of(s):
             if info.kind == "points":
                 rings.extend(_dot(c, info.radius, tolerance) for c in pts)
@@ -158,7 +158,8 @@ def static_contours(picture: Picture, tolerance: float, *,
     pic = Picture.build([(ShapeInfo(), [(r, True) for r in rings])])
     out = []
     for sp in fit_picture_rings(pic, FIT_SHARE * tolerance):
-        contour = _on_grid(sp, (1 - FIT_SHARE) * tolerance if quadratic else None)
+        contour = None if sp is None else _on_grid(  # every ring here is a path's
+            sp, (1 - FIT_SHARE) * tolerance if quadratic else None)
         if contour is not None:
             out.append(_lowest_start(contour))
     return out
