@@ -1,7 +1,8 @@
 """CJK font benchmark: where the time of a glyph goes, and glyphs on two Dask workers.
 
 Uses ``build/cjk/node_modules/hanzi-writer-data`` (``make cjk-font`` fetches it)
-or else the 20 characters of ``tests/data/hanzi``; ``--count N`` characters
+or else the 20 characters of ``tests/data/hanzi`` (``--data DIR`` for another
+copy); ``--count N`` characters
 spread over the data (default 400). Prints, from one run, CPU per glyph for:
 checking the glyph items (the document parser), the engine's rendering alone
 (the baseline), and the whole outline (rendering, overlap union, fit, grid);
@@ -34,8 +35,9 @@ SMALL = ROOT / "tests" / "data" / "hanzi"
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--count", type=int, default=400)
+    parser.add_argument("--data", type=Path, help="a hanzi-writer-data folder")
     args = parser.parse_args()
-    data = FULL if FULL.is_dir() else SMALL
+    data = args.data or (FULL if FULL.is_dir() else SMALL)
     names = sorted(p.stem for p in data.glob("*.json") if len(p.stem) == 1)
     step = max(1, len(names) // args.count)
     raw = cjk_design(read_characters(data, "".join(names[::step][:args.count])))
