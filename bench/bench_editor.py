@@ -5,12 +5,17 @@ bands, as in bench_bend.py) along a path of 20 cubic Béziers and 10 corners.
 ``skeletal edit`` serves it; headless chromium (Playwright, CDP input) drags the
 path's middle node in small steps. Each step is one round trip: the pointer
 event on the page → WebSocket → the engine re-bends the item → the page
-replaces the item's paths → the next animation frame. Its latency is measured
-in the page from the pointer event's timestamp to that frame's callback.
+replaces the item's path data at the next animation frame → that frame's style,
+layout and paint. Its latency is measured in the page from the pointer event's
+timestamp to the first task after that frame (rasterisation, on other threads,
+is not included), and split into its stages.
 
 The baseline is the same round trip with an empty update (the page asks for
 the picture of a three-point polygon on each pointer event), so the difference
-is the cost of bending and drawing the big stroke. Prints median and p95.
+is the cost of bending and drawing the big stroke. Both are measured twice: with
+frames at a 60 Hz display's rate, and unthrottled (frames as soon as there is
+something to draw), which leaves the work alone. Prints median and p95, and
+table rows for docs/performance.md.
 """
 
 from __future__ import annotations
@@ -29,22 +34,42 @@ from playwright.sync_api import sync_playwright
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
         "--disable-component-update", "--disable-sync", "--no-first-run"]
+#: Frames as soon as the page has drawn, not at the display's 60 Hz: what remains is
+#: the work itself (the display adds up to a frame to it, a frame and a half with
+#: the input's own alignment to frames).
+UNTHROTTLED = ["--disable-frame-rate-limit", "--disable-gpu-vsync"]
 STEPS = 60
 
 HOOK = """mode => {
   const ed = window.editor;
   window.samples = [];
-  let t0 = null;
+  window.parts = [];
+  let t0 = null, t1 = null, t2 = null, t3 = null;
   ed.svg.addEventListener('pointermove', (e) => {
     if (!(e.buttons & 1)) return;
     t0 = e.timeStamp;
+    t1 = performance.now();
     if (mode === 'baseline') ed.preview(null, {type: 'polygon', points: [[0, 0], [1, 0], [1, 1]]});
   }, true);
+  const receive = ed.socket.receive.bind(ed.socket);
+  ed.socket.receive = (data) => { t2 = performance.now(); receive(data); };
+  const draw = ed.drawPreview.bind(ed);
+  ed.drawPreview = () => { t3 = performance.now(); draw(); };
   window.engine = [];
+  // the page draws a preview at an animation frame and then emits 'preview'; a
+  // message posted then is handled once that frame's style, layout and paint are done
+  const after = new MessageChannel();
+  let drawn = null, handled = null, received = null, start = null, frame = null;
+  after.port1.onmessage = () => {
+    const painted = performance.now();
+    window.samples.push(painted - start);
+    window.parts.push([handled - start, received - handled, frame - received, drawn - frame,
+                       painted - drawn]);
+  };
   ed.on('preview', (header) => {
-    const start = t0;
+    start = t0; handled = t1; received = t2; frame = t3; drawn = performance.now();
     window.engine.push(header.engine_ms);
-    requestAnimationFrame(() => window.samples.push(performance.now() - start));
+    after.port2.postMessage(0);
   });
 }"""
 
@@ -89,13 +114,13 @@ def node_point_index(page, node: int) -> int:
     }""", node)
 
 
-def run(mode: str, doc: Path) -> list[float]:
+def run(mode: str, doc: Path, args: list[str]) -> dict[str, list]:
     proc = subprocess.Popen([sys.executable, "-m", "skeletal", "edit", str(doc), "--no-browser"],
                             stdout=subprocess.PIPE, text=True)
     url = proc.stdout.readline().strip()
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS + args, headless=True)
             page = browser.new_page(viewport={"width": 1500, "height": 900})
             page.goto(url)
             page.wait_for_function("() => document.querySelectorAll('#items path').length >= 3")
@@ -124,19 +149,39 @@ def run(mode: str, doc: Path) -> list[float]:
                 mouse("mouseMoved", x + 30 * np.sin(angle), y + 20 * np.cos(angle))
                 page.wait_for_function("n => window.samples.length > n", arg=i)
             mouse("mouseReleased", x, y, buttons=0)
-            samples = page.evaluate("() => window.samples")[5:]  # the first ones warm up
-            engine = page.evaluate("() => window.engine")[5:]
+            # the first ones warm up
+            out = {k: page.evaluate(f"() => window.{k}")[5:] for k in ("samples", "engine",
+                                                                        "parts")}
             browser.close()
     finally:
         proc.terminate()
         proc.wait(10)
-    return samples, engine
+    return out
 
 
 def summary(samples: list[float]) -> str:
     a = np.array(samples)
     return (f"median {statistics.median(a):6.1f} ms   p95 {np.percentile(a, 95):6.1f} ms   "
             f"max {a.max():6.1f} ms   ({len(a)} round trips)")
+
+
+PARTS = ("event → handler", "handler → answer", "answer → frame", "frame → drawn",
+         "drawn → painted")
+
+
+def report(title: str, base: dict, drag: dict) -> None:
+    print(title)
+    print(f"  baseline (empty update)  {summary(base['samples'])}")
+    print(f"  node drag, re-bent       {summary(drag['samples'])}")
+    print(f"  of which the engine      {summary(drag['engine'])}  (baseline: "
+          f"{statistics.median(base['engine']):.2f} ms)")
+    b, g = np.median(base["parts"], axis=0), np.median(drag["parts"], axis=0)
+    for name, x, y in zip(PARTS, b, g, strict=True):
+        print(f"    {name:18s} median {y:6.1f} ms   (baseline {x:6.1f} ms)")
+    mb, md = statistics.median(base["samples"]), statistics.median(drag["samples"])
+    pb, pd = np.percentile(base["samples"], 95), np.percentile(drag["samples"], 95)
+    print(f"  | {title.split(':')[0]} | {md:.0f} ms | {pd:.0f} ms | {mb:.0f} ms | {pb:.0f} ms "
+          f"| {md / mb:.1f}× |")
 
 
 def main() -> None:
@@ -148,18 +193,17 @@ def main() -> None:
             "strokes": {"bands": bands_definition()},
             "items": [{"type": "application", "stroke": "bands", "path": d, "width": 24,
                        "joint": "round"}]}
+    print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
+    print("Editor: drag a path node of a 3,000-vertex curved flesh along 20 Béziers + 10 "
+          "corners; pointer event → picture painted in the page:")
     with tempfile.TemporaryDirectory() as folder:
         doc = Path(folder) / "bench.json"
         doc.write_text(json.dumps(data))
         os.environ.setdefault("PYTHONUNBUFFERED", "1")
-        base, base_engine = run("baseline", doc)
-        drag, drag_engine = run("drag", doc)
-    print("Editor: drag a path node of a 3,000-vertex curved flesh along 20 Béziers + 10 "
-          "corners; pointer event → picture on screen (next animation frame):")
-    print(f"  baseline (empty update)  {summary(base)}")
-    print(f"  node drag, re-bent       {summary(drag)}")
-    print(f"  of which the engine      {summary(drag_engine)}  (baseline: "
-          f"{statistics.median(base_engine):.2f} ms)")
+        for title, args in (("60 Hz display: frames at the display's rate", []),
+                            ("unthrottled frames: the work alone", UNTHROTTLED)):
+            report(title, run("baseline", doc, args), run("drag", doc, args))
+    print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
 
 
 if __name__ == "__main__":

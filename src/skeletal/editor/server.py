@@ -368,8 +368,10 @@ def run(path: str, port: int | None = None, open_browser: bool = True) -> None:
     print(url, flush=True)
     for line in editor.session.errors:
         print(f"skeletal: error: {line} (opened read-only)", file=sys.stderr, flush=True)
+    # no per-message deflate: pictures are float32 arrays, and compressing them
+    # costs more time than a loopback connection saves
     config = uvicorn.Config(create_app(editor), log_level="warning", ws_max_size=guard.MAX_MESSAGE,
-                            lifespan="off")
+                            ws_per_message_deflate=False, lifespan="off")
     server = uvicorn.Server(config)
     sock.listen(128)
     if open_browser:

@@ -73,8 +73,20 @@ class Editor {
     this.refresh();
   }
 
+  // Previews are drawn at the next animation frame, the latest one only: answers
+  // that arrive within one frame cost one redraw.
   onPreview(header, coords) {
     if (header.seq < (this.previewFloor || 0)) return;
+    const due = this.pendingPreview;
+    this.pendingPreview = { header, coords };
+    if (!due) requestAnimationFrame(() => this.drawPreview());
+  }
+
+  drawPreview() {
+    const pending = this.pendingPreview;
+    this.pendingPreview = null;
+    if (!pending || pending.header.seq < (this.previewFloor || 0)) return;
+    const { header, coords } = pending;
     const entry = header.items[0];
     document.getElementById("status-pointer").textContent = entry.error || "";
     let g = this.previewLayer.firstChild;
@@ -119,6 +131,7 @@ class Editor {
     this.socket.cancel("preview");
     this.socket.cancel("ink");
     this.previewFloor = this.socket.seq + 1;
+    this.pendingPreview = null;
     this.previewLayer.replaceChildren();
     if (this.previewIndex !== null && this.previewIndex !== undefined) {
       const own = this.items.group(this.previewIndex);

@@ -41,16 +41,20 @@ function parseAttrs(text) {
   return out;
 }
 
-// Fill group `g` with the shapes of one packed item.
+// Fill group `g` with the shapes of one packed item. Path elements already in
+// `g` are kept and given their new data (a live preview redraws one item many
+// times a second); the rest are removed or added.
 export function fillGroup(g, entry, coords) {
-  g.replaceChildren();
   const base = entry.base;
+  const paths = [];
+  let fragments = null;
   for (const shape of entry.shapes) {
     if (shape.kind === "svg") {
       const doc = new DOMParser().parseFromString(
         `<svg xmlns="${SVG_NS}" xmlns:xlink="http://www.w3.org/1999/xlink">${shape.svg}</svg>`,
         "image/svg+xml");
-      for (const child of [...doc.documentElement.children]) g.appendChild(document.importNode(child, true));
+      fragments = fragments || [];
+      fragments.push(...[...doc.documentElement.children].map((c) => document.importNode(c, true)));
       continue;
     }
     let d = "";
@@ -58,9 +62,18 @@ export function fillGroup(g, entry, coords) {
       d += shape.kind === "points" ? dotsData(coords, base + first, count, shape.radius)
         : ringData(coords, base + first, count, closed);
     }
-    if (!d) continue;
-    const path = el("path", { d }, g);
-    for (const [k, v] of parseAttrs(shape.attrs)) path.setAttribute(k, v);
+    if (d) paths.push([d, shape.attrs]);
+  }
+  if (fragments || g.children.length !== paths.length
+      || [...g.children].some((c, i) => c.tagName !== "path" || c.skeletalAttrs !== paths[i][1])) {
+    g.replaceChildren(...(fragments || []));
+    for (const [d, attrs] of paths) {
+      const path = el("path", { d }, g);
+      for (const [k, v] of parseAttrs(attrs)) path.setAttribute(k, v);
+      path.skeletalAttrs = attrs;
+    }
+  } else {
+    paths.forEach(([d], i) => g.children[i].setAttribute("d", d));
   }
   if (entry.error) g.dataset.error = entry.error; else delete g.dataset.error;
 }
