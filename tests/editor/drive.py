@@ -56,6 +56,15 @@ class Input:
             self._event("mouseReleased", x, y, pointer="mouse", buttons=0, clicks=c,
                         modifiers=modifiers)
 
+    def press(self, x, y):
+        self._event("mousePressed", x, y, pointer="mouse")
+
+    def move(self, x, y):
+        self._event("mouseMoved", x, y, pointer="mouse")
+
+    def release(self, x, y):
+        self._event("mouseReleased", x, y, pointer="mouse", buttons=0)
+
     def drag(self, start, end, steps=8):
         pts = [(start[0] + (end[0] - start[0]) * k / steps,
                 start[1] + (end[1] - start[1]) * k / steps) for k in range(steps + 1)]

@@ -202,6 +202,65 @@ def test_node_edit_undo_redo(page, doc):
     wait_for(lambda: items(doc)[2]["path"] == after)
 
 
+def _one_item_cli_rings(doc, item, tmp_path) -> list[np.ndarray]:
+    """The CLI's rendering (geometry JSON) of a copy of ``doc`` holding only ``item``."""
+    data = {**read_doc(doc), "items": [item]}
+    one, out = tmp_path / "one.json", tmp_path / "one-geometry.json"
+    one.write_text(json.dumps(data))
+    subprocess.run([sys.executable, "-m", "skeletal", "render", str(one), "-o", str(out)],
+                   check=True)
+    return [np.array(sp["points"]) for s in json.loads(out.read_text())["shapes"]
+            for sp in s["subpaths"]]
+
+
+def test_handle_drag_rebends_live(page, doc, tmp_path):
+    """Dragging a Bézier handle of the pen stroke: the stroke is re-bent while the
+    pointer moves (a preview replaces the item), the saved path has exactly that
+    control point moved, and the page then shows what the CLI renders."""
+    page.click("[data-testid='tool:select']")
+    inp = Input(page)
+    inp.click(150, 200)  # on the pen stroke's start
+    handle = page.locator("[data-testid^='handle:']").first
+    handle.wait_for()
+    before_item = items(doc)[0]
+    before = page_rings(page, 0)
+    x, y = float(handle.get_attribute("cx")), float(handle.get_attribute("cy"))
+    rev = revision(page)
+    inp.press(x, y)
+    for k in range(1, 7):
+        inp.move(x + 25 * k / 6, y - 30 * k / 6)
+    # the answer to the last move (latest wins: earlier ones may have been dropped)
+    page.wait_for_function("() => { const p = window.editor.lastPreview;"
+                           " return p && p.index === 0 && p.seq === window.editor.socket.seq; }")
+    assert page.evaluate("() => window.editor.items.group(0).style.display") == "none"
+    live = [np.array(v).reshape(-1, 2) for v in page.eval_on_selector_all(
+        "[data-testid=preview] path", "els => els.map(e => e.getAttribute('d')"
+        ".split(/[MLZ ]+/).filter(Boolean).map(Number))")]
+    assert sum(len(r) for r in live) > 0
+    assert not all(a.shape == b.shape and np.allclose(a, b, atol=0.5)
+                   for a, b in zip(live, before, strict=False))
+    inp.release(x + 25, y - 30)
+    after_item = wait_revision(page, doc, rev)["items"][0]
+    assert {k: v for k, v in after_item.items() if k != "path"} == \
+        {k: v for k, v in before_item.items() if k != "path"}
+    old, new = parse_path(before_item["path"])[0], parse_path(after_item["path"])[0]
+    assert np.array_equal(old.kinds, new.kinds)
+    moved = np.argwhere(np.abs(new.ctrl - old.ctrl).max(axis=2) > 1e-3)
+    assert len(moved) == 1 and moved[0][1] in (0, 1)  # one handle, no node
+    seg, which = moved[0]
+    assert np.allclose(new.ctrl[seg, which] - old.ctrl[seg, which], (25, -30), atol=2e-3)
+    assert np.allclose(new.start, old.start)
+    shown, cli = page_rings(page, 0), _one_item_cli_rings(doc, after_item, tmp_path)
+    assert len(shown) == len(cli)
+    for a, b in zip(shown, cli, strict=True):
+        assert a.shape == b.shape and np.max(np.abs(a - b)) < 0.006
+    assert not all(a.shape == b.shape and np.allclose(a, b, atol=0.5)
+                   for a, b in zip(shown, before, strict=False))
+    rev = revision(page)
+    page.click("[data-testid=undo]")
+    assert wait_revision(page, doc, rev)["items"][0] == before_item
+
+
 def test_width_arrow(page, doc):
     inp = Input(page)
     page.click("[data-testid='tool:select']")

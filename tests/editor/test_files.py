@@ -10,11 +10,13 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 import skeletal
+from skeletal.geometry.svgpath import parse_path
 from tests.editor.conftest import read_doc, wait_for
-from tests.editor.drive import Input, item_count, wave
+from tests.editor.drive import Input, item_count, page_rings, wave
 
 
 def open_page(browser, server):
@@ -123,4 +125,85 @@ def test_make_stroke_with_an_anchored_shape(browser, start_server, tmp_path):
     assert definition["backbone"][0][0] == pytest.approx(20, abs=1.5)
     stroke = skeletal.load(doc).strokes["tagged rope"]
     assert len(stroke.anchors) == 1
+    page.context.close()
+
+
+ARROW = {"skeletal": 1, "canvas": {"width": 400, "height": 200}, "strokes": {},
+         "items": [{"type": "polygon", "points": [[20, 96], [260, 96], [260, 104], [20, 104]],
+                    "fill": "#346"},
+                   {"type": "polygon", "points": [[260, 85], [300, 100], [260, 115]],
+                    "fill": "#c33"},
+                   {"type": "polygon", "points": [[80, 60], [90, 60], [90, 70], [80, 70]],
+                    "fill": "#3a6"}]}
+
+
+def _guide(page, name):
+    handle = page.locator(f"[data-testid='define:guide:{name}']")
+    return float(handle.get_attribute("cx")), float(handle.get_attribute("cy"))
+
+
+def test_make_stroke_drawn_backbone_rigid_and_fraction_anchors(browser, start_server, tmp_path):
+    """The backbone and thickness drawn by dragging their handles; a rigid anchor at the
+    end and a fraction anchor; the stroke drawn along a curve renders as the CLI does,
+    its rigid head an exact similar copy of the definition's (scale width/thickness)."""
+    doc = tmp_path / "arrow.json"
+    doc.write_text(json.dumps(ARROW))
+    server = start_server(doc)
+    page = open_page(browser, server)
+    page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 3")
+    page.click("[data-testid='tool:select']")
+    page.keyboard.press("Control+a")
+    page.click("[data-testid=make-stroke]")
+    page.fill("[data-testid='define:name']", "arrow")
+    inp = Input(page)
+    assert _guide(page, "start")[1] == pytest.approx(87.5)  # the selection's middle
+    inp.drag(_guide(page, "start"), (20, 100))
+    inp.drag(_guide(page, "end"), (300, 100))
+    start = _guide(page, "start")
+    inp.drag(_guide(page, "thickness"), (start[0] + 5, start[1] - 15))
+    page.select_option("[data-testid='define:anchor:1']", "end")
+    page.check("[data-testid='define:rigid:1']")
+    page.select_option("[data-testid='define:anchor:2']", "fraction")
+    page.fill("[data-testid='define:fraction:2']", "0.25")
+    page.locator("[data-testid='define:fraction:2']").press("Tab")
+    page.click("[data-testid='define:create']")
+    wait_for(lambda: "arrow" in read_doc(doc)["strokes"])
+    definition = read_doc(doc)["strokes"]["arrow"]
+    zoom = page.evaluate("window.editor.zoom")
+    assert np.allclose(definition["backbone"], [[20, 100], [300, 100]], atol=1 / zoom)
+    assert definition["thickness"] == pytest.approx(30, abs=2 / zoom)
+    assert definition["anchors"] == {"a1": {"at": "end", "rigid": True}, "a2": {"at": 0.25}}
+    assert [f.get("anchor") for f in definition["flesh"]] == [None, "a1", "a2"]
+    stroke = skeletal.load(doc).strokes["arrow"]
+    assert [(a.rigid, a.name) for a in stroke.anchors] == [(True, "a1"), (False, "a2")]
+    # drawn with the pen along a curve
+    page.click("[data-testid='tool:pen']")
+    inp.stroke(wave(40, 150, 320, 25, n=40), pointer="mouse")
+    wait_for(lambda: len(read_doc(doc)["items"]) == 2)
+    page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 2")
+    data = read_doc(doc)
+    item = data["items"][1]
+    assert item["stroke"] == "arrow"
+    out = tmp_path / "geometry.json"
+    subprocess.run([sys.executable, "-m", "skeletal", "render", str(doc), "-o", str(out)],
+                   check=True)
+    cli = [np.array(sp["points"]) for s in json.loads(out.read_text())["shapes"]
+           for sp in s["subpaths"]]
+    shown = [r for i in range(2) for r in page_rings(page, i)]
+    assert len(shown) == len(cli) == 6
+    for a, b in zip(shown, cli, strict=True):
+        assert a.shape == b.shape and np.max(np.abs(a - b)) < 0.006
+    # the rigid head: the definition's triangle turned and scaled by width / thickness
+    head = cli[4]
+    head = head[:-1] if np.allclose(head[0], head[-1]) else head
+    scale = item["width"] / definition["thickness"]
+    tri = np.array(definition["flesh"][1]["points"], float)
+
+    def sides(p):
+        return sorted(np.linalg.norm(p - np.roll(p, 1, axis=0), axis=1))
+
+    assert len(head) == 3
+    assert np.allclose(sides(head), np.array(sides(tri)) * scale, rtol=1e-3)
+    end = parse_path(item["path"])[0].nodes()[-1]
+    assert np.min(np.linalg.norm(head - end, axis=1)) < 0.01  # its tip at the path's end
     page.context.close()

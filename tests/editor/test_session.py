@@ -11,6 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import skeletal
+from skeletal.editor.define import make_stroke
 from skeletal.editor.engine import Engine, dependencies
 from skeletal.editor.guard import inside
 from skeletal.editor.session import ChangeError, Session, document_text, reorder
@@ -159,3 +160,29 @@ def test_gradients_and_images_go_as_the_svg_writers_elements(tmp_path):
              for i, it in enumerate(doc["items"])]
     assert any("<image" in s.get("svg", "") for p in parts for s in p.shapes)
     assert all(p.error is None for p in parts)
+
+
+def _define(anchors):
+    data = {"skeletal": 1, "canvas": {"width": 200, "height": 100}, "strokes": {},
+            "items": [TRIANGLE, ROPE]}
+    return make_stroke(data, {"name": "s", "indices": [0], "backbone": [[0, 0], [40, 0]],
+                              "anchors": anchors})
+
+
+@pytest.mark.parametrize("given_, written", [
+    ("end", {"at": "end"}), (0.25, {"at": 0.25}), ({"at": "start"}, {"at": "start"}),
+    ({"at": "middle", "rigid": True}, {"at": "middle", "rigid": True}),
+    ({"at": 1, "rigid": False}, {"at": 1.0})])
+def test_make_stroke_anchor_places_and_rigid(given_, written):
+    change = _define({"0": given_})
+    definition = change["changes"][0]["definition"]
+    assert definition["anchors"] == {"a1": written}
+    assert definition["flesh"][0]["anchor"] == "a1"
+
+
+@pytest.mark.parametrize("bad", ["top", 1.5, -0.1, True, {"rigid": True}, {"at": "end", "x": 1},
+                                 {"at": "end", "rigid": "yes"}, {"at": 2}])
+def test_make_stroke_refuses_bad_anchors(bad):
+    with pytest.raises(InputError) as e:
+        _define({"0": bad})
+    assert e.value.where.startswith("anchors/0")

@@ -49,10 +49,27 @@ def _at(value, where: str):
     raise InputError(f"expected {', '.join(ANCHOR_PLACES)} or a fraction in [0, 1]", where)
 
 
+def _anchor(value, where: str) -> dict:
+    """An anchor object from a place, or from ``{"at": place, "rigid": bool}``."""
+    if not isinstance(value, dict):
+        return {"at": _at(value, where)}
+    extra = set(value) - {"at", "rigid"}
+    if extra or "at" not in value:
+        raise InputError('expected {"at": place, "rigid": true|false}', where)
+    anchor = {"at": _at(value["at"], f"{where}/at")}
+    rigid = value.get("rigid", False)
+    if not isinstance(rigid, bool):
+        raise InputError("expected true or false", f"{where}/rigid")
+    if rigid:
+        anchor["rigid"] = True
+    return anchor
+
+
 def make_stroke(data: dict, request: dict) -> dict:
     """The batch change that defines ``request["name"]`` from the page items
     ``request["indices"]`` with ``backbone`` ``[[x0, y0], [x1, y1]]``, optional
-    ``thickness`` and ``anchors`` ``{"INDEX": "start"|"end"|"middle"|fraction}``."""
+    ``thickness`` and ``anchors`` ``{"INDEX": place | {"at": place, "rigid": bool}}``
+    (a place is ``"start"``, ``"end"``, ``"middle"`` or a fraction in [0, 1])."""
     items = data["items"]
     name = check_name(request.get("name"), data.get("strokes", {}))
     indices = request.get("indices")
@@ -85,7 +102,7 @@ def make_stroke(data: dict, request: dict) -> dict:
                 raise InputError("an application in a flesh cannot be anchored; anchor shapes",
                                  f"anchors/{i}")
             ident = f"a{len(anchors) + 1}"
-            anchors[ident] = {"at": _at(place, f"anchors/{i}")}
+            anchors[ident] = _anchor(place, f"anchors/{i}")
             item["anchor"] = ident
         flesh.append(item)
     definition["flesh"] = flesh

@@ -255,31 +255,67 @@ export class DefinePanel {
     name.oninput = () => { a.name = name.value; };
     box.append(h("div", { className: "field" }, h("label", {}, "name"), name));
     const coords = a.backbone.flat().map((v) => Math.round(v * 100) / 100).join(", ");
-    const bb = h("input", { type: "text", value: coords, title: "x0, y0, x1, y1 (page units)", dataset: { testid: "define:backbone" } });
+    const bb = h("input", { type: "text", value: coords, title: "x0, y0, x1, y1 (page units); or drag the red line's ends", dataset: { testid: "define:backbone" } });
+    this.backboneInput = bb;
     bb.onchange = () => {
       const v = bb.value.split(/[ ,]+/).map(Number);
       if (v.length === 4 && v.every(Number.isFinite)) { a.backbone = [[v[0], v[1]], [v[2], v[3]]]; this.drawGuides(); }
     };
     box.append(h("div", { className: "field" }, h("label", {}, "backbone"), bb));
-    const th = h("input", { type: "number", step: "any", placeholder: "auto: full lateral extent", dataset: { testid: "define:thickness" } });
+    const th = h("input", { type: "number", step: "any", placeholder: "auto: full lateral extent", value: a.thickness ?? "",
+      title: "page units; or drag the green handle", dataset: { testid: "define:thickness" } });
+    this.thicknessInput = th;
     th.onchange = () => { a.thickness = th.value === "" ? null : Number(th.value); this.drawGuides(); };
     box.append(h("div", { className: "field" }, h("label", {}, "thickness"), th));
     a.anchors = a.anchors || {};
-    for (const i of a.indices) {
-      const item = this.editor.state.items[i];
-      const sel = h("select", { dataset: { testid: `define:anchor:${i}` }, disabled: item.type === "application" });
-      for (const o of ["none", "start", "middle", "end", "0.25", "0.75"]) sel.append(h("option", { value: o }, o === "none" ? "not anchored" : o));
-      sel.onchange = () => { if (sel.value === "none") delete a.anchors[i]; else a.anchors[i] = isNaN(Number(sel.value)) ? sel.value : Number(sel.value); };
-      box.append(h("div", { className: "field" }, h("label", { title: item.type }, `item ${i} anchor`), sel));
-    }
+    for (const i of a.indices) box.append(this.anchorField(i));
     const row = h("div", { className: "row" });
     const ok = h("button", { className: "primary", dataset: { testid: "define:create" } }, "Create stroke");
     ok.onclick = () => this.create();
     const cancel = h("button", {}, "Cancel");
     cancel.onclick = () => this.close();
     row.append(ok, cancel);
-    box.append(row, h("p", { className: "hint" }, "The items become the flesh; the red line is the backbone (drawn left to right), the green one the thickness."));
+    box.append(row, h("p", { className: "hint" }, "The items become the flesh. Drag the ends of the red line to draw the backbone (from its start to its end), the green handle to set the thickness."));
     this.drawGuides();
+  }
+
+  // Where item i is anchored: nowhere, start, middle, end or a fraction of the
+  // backbone, rigid or not (a rigid part turns with the path but never bends).
+  anchorField(i) {
+    const a = this.active;
+    const item = this.editor.state.items[i];
+    const disabled = item.type === "application";
+    const place = h("select", { dataset: { testid: `define:anchor:${i}` }, disabled,
+      title: disabled ? "applications inside a flesh cannot be anchored" : "where the shape is anchored" });
+    for (const o of ["none", "start", "middle", "end", "fraction"]) {
+      place.append(h("option", { value: o }, o === "none" ? "not anchored" : o === "fraction" ? "fraction…" : o));
+    }
+    const fraction = h("input", { type: "number", min: "0", max: "1", step: "0.05", value: "0.5", disabled: true,
+      title: "fraction of the backbone, 0 (start) to 1 (end)", dataset: { testid: `define:fraction:${i}` } });
+    const rigid = h("input", { type: "checkbox", disabled: true, dataset: { testid: `define:rigid:${i}` } });
+    const given = a.anchors[i];
+    if (given !== undefined) {  // the panel is redrawn: show what was chosen
+      const at = typeof given === "object" ? given.at : given;
+      place.value = typeof at === "number" ? "fraction" : at;
+      if (typeof at === "number") fraction.value = String(at);
+      rigid.checked = typeof given === "object" && given.rigid;
+      fraction.disabled = place.value !== "fraction";
+      rigid.disabled = false;
+    }
+    const set = () => {
+      fraction.disabled = place.value !== "fraction";
+      rigid.disabled = place.value === "none";
+      if (place.value === "none") { delete a.anchors[i]; return; }
+      const f = Math.min(1, Math.max(0, Number(fraction.value)));
+      const at = place.value === "fraction" ? (Number.isFinite(f) ? f : 0.5) : place.value;
+      a.anchors[i] = rigid.checked ? { at, rigid: true } : at;
+    };
+    place.onchange = set;
+    fraction.onchange = set;
+    rigid.onchange = set;
+    return h("div", { className: "field anchor" }, h("label", { title: item.type }, `item ${i} anchor`),
+      h("span", { className: "anchor-controls" }, place, fraction,
+        h("label", { className: "check", title: "the part turns with the path but never bends" }, rigid, " rigid")));
   }
 
   drawGuides() {
@@ -291,11 +327,59 @@ export class DefinePanel {
     const [[x0, y0], [x1, y1]] = a.backbone;
     const g = el("g", { class: "define-guide" }, o);
     el("line", { x1: x0, y1: y0, x2: x1, y2: y1, class: "backbone", "stroke-width": 2 * px }, g);
-    if (a.thickness) {
-      const len = Math.hypot(x1 - x0, y1 - y0) || 1;
-      const n = [-(y1 - y0) / len, (x1 - x0) / len];
-      el("line", { x1: x0 - n[0] * a.thickness / 2, y1: y0 - n[1] * a.thickness / 2, x2: x0 + n[0] * a.thickness / 2, y2: y0 + n[1] * a.thickness / 2, class: "thickness-line", "stroke-width": 2 * px }, g);
+    const [nx, ny] = this.normal();
+    const half = (a.thickness || this.extent()) / 2;
+    el("line", { x1: x0 - nx * half, y1: y0 - ny * half, x2: x0 + nx * half, y2: y0 + ny * half,
+      class: a.thickness ? "thickness-line" : "thickness-line auto", "stroke-width": 2 * px }, g);
+    const handle = (x, y, guide, cls) => el("circle", { cx: x, cy: y, r: 5 * px, class: `guide-handle ${cls}`,
+      "stroke-width": 1.5 * px, "data-guide": guide, "data-testid": `define:guide:${guide}` }, g);
+    handle(x0, y0, "start", "backbone-end");
+    handle(x1, y1, "end", "backbone-end");
+    handle(x0 + nx * half, y0 + ny * half, "thickness", "thickness-end");
+  }
+
+  // The backbone's unit normal (to the left of start → end on the page).
+  normal() {
+    const [[x0, y0], [x1, y1]] = this.active.backbone;
+    const len = Math.hypot(x1 - x0, y1 - y0) || 1;
+    return [-(y1 - y0) / len, (x1 - x0) / len];
+  }
+
+  // The selection's lateral extent across the backbone (the default thickness, shown dashed).
+  extent() {
+    const a = this.active;
+    const [nx, ny] = this.normal();
+    const [x0, y0] = a.backbone[0];
+    let lo = 0, hi = 0;
+    for (const i of a.indices) {
+      const b = this.editor.items.bbox(i);
+      if (!b) continue;
+      for (const [x, y] of [[b[0], b[1]], [b[2], b[1]], [b[0], b[3]], [b[2], b[3]]]) {
+        const d = (x - x0) * nx + (y - y0) * ny;
+        lo = Math.min(lo, d); hi = Math.max(hi, d);
+      }
     }
+    return Math.max(2 * Math.max(-lo, hi), this.editor.pixel);
+  }
+
+  // A guide dragged to page point p: a backbone end, or the thickness handle
+  // (twice its distance from the backbone's line).
+  moveGuide(guide, p) {
+    const a = this.active;
+    if (!a) return;
+    const round = (v) => Math.round(v * 100) / 100;
+    if (guide === "start" || guide === "end") {
+      const other = a.backbone[guide === "start" ? 1 : 0];
+      if (Math.hypot(p[0] - other[0], p[1] - other[1]) < 2 * this.editor.pixel) return;
+      a.backbone[guide === "start" ? 0 : 1] = [round(p[0]), round(p[1])];
+      this.backboneInput.value = a.backbone.flat().join(", ");
+    } else {
+      const [x0, y0] = a.backbone[0];
+      const [nx, ny] = this.normal();
+      a.thickness = Math.max(round(2 * Math.abs((p[0] - x0) * nx + (p[1] - y0) * ny)), 0.01);
+      this.thicknessInput.value = String(a.thickness);
+    }
+    this.drawGuides();
   }
 
   create() {

@@ -67,6 +67,12 @@ export class Tools {
   down(e) {
     if (e.button !== 0 || !this.state) return;
     const p = this.editor.toPage(e);
+    const guide = e.target.dataset?.guide;
+    if (guide && this.editor.define.active) {  // a handle of the stroke being defined
+      this.editor.svg.setPointerCapture(e.pointerId);
+      this.drag = { kind: "guide", guide };
+      return;
+    }
     if (this.tool === "pen") {
       if (this.state.readonly) return;
       this.editor.svg.setPointerCapture(e.pointerId);
@@ -103,6 +109,7 @@ export class Tools {
     const drag = this.drag;
     if (this.tool === "polyline" && this.polyline) { this.previewPolyline(p); return; }
     if (!drag) return;
+    if (drag.kind === "guide") { this.editor.define.moveGuide(drag.guide, p); return; }
     if (drag.kind === "pen") {
       const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
       for (const ev of events.length ? events : [e]) this.sample(ev);
@@ -116,6 +123,7 @@ export class Tools {
   up(e) {
     const drag = this.drag;
     if (!drag) return;
+    if (drag.kind === "guide") { this.drag = null; return; }
     if (drag.kind === "pen") {
       // the release reports no pressure: keep the last sample's pressure and tilt
       const p = this.editor.toPage(e), last = drag.samples[drag.samples.length - 1];
@@ -288,10 +296,16 @@ export class Tools {
 
   // -- overlay ----------------------------------------------------------------
   drawOverlay(dx = 0, dy = 0, live = null) {
+    if (this.drag && this.drag.kind === "pen") return;
+    this.editor.overlay.replaceChildren();
+    this.drawEditPoints(dx, dy, live);
+    this.editor.define?.drawGuides();
+  }
+
+  // Selection boxes; with one item selected, its nodes, handles and width arrow.
+  drawEditPoints(dx, dy, live) {
     const ed = this.editor;
     const o = ed.overlay;
-    if (this.drag && this.drag.kind === "pen") return;
-    o.replaceChildren();
     if (!this.state || this.tool !== "select") return;
     const px = ed.pixel;
     for (const i of ed.selection) {
