@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import io
 import json
-import os
 import subprocess
 import sys
 import warnings
@@ -21,8 +20,6 @@ from skeletal.geometry.svgpath import parse_path
 from skeletal.io.svg_import import parse_svg_stroke
 from tests.editor.conftest import read_doc, wait_for
 from tests.editor.drive import Input, item_count, page_rings, wave
-
-SHOTS = os.environ.get("SKELETAL_EDITOR_SCREENSHOTS")  # a folder to save doc screenshots in
 
 
 @pytest.fixture(scope="module")
@@ -111,8 +108,6 @@ def test_pen_draws_with_pressure_and_tilt(page, doc):
     assert np.max(np.abs(sp[:, 1])) > 20
     assert abs(np.interp(0.25, sp[:, 0], sp[:, 1])) < 12
     assert page.locator('[data-testid=canvas] [data-item="0"] path').count() >= 1
-    if SHOTS:
-        page.screenshot(path=str(Path(SHOTS) / "pen.png"))
 
 
 def test_palette_library_stroke_with_mouse(page, doc):
@@ -338,8 +333,6 @@ def test_define_stroke_and_apply_it(page, doc):
     wait_items(page, doc, 4)
     assert items(doc)[3]["stroke"] == "wavy pair"
     skeletal.load(doc)  # the saved document is valid for the CLI
-    if SHOTS:
-        page.screenshot(path=str(Path(SHOTS) / "defined.png"))
 
 
 def test_editing_a_definition_changes_every_application(page, doc):

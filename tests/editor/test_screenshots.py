@@ -1,16 +1,19 @@
 """A gallery illustration opened in the editor: every item drawn without error,
-the same number of shapes as the CLI draws; with ``SKELETAL_EDITOR_SCREENSHOTS=DIR``
-the documentation's screenshots are saved there."""
+the same number of shapes as the CLI draws; a stroke made and drawn; with
+``SKELETAL_EDITOR_SCREENSHOTS=DIR`` the documentation's screenshots are saved there."""
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
+from tests.editor.conftest import read_doc, wait_for
 from tests.editor.drive import Input, wave
+from tests.editor.test_files import ARROW
 
 GALLERY = Path(__file__).resolve().parents[2] / "examples" / "gallery"
 SHOTS = os.environ.get("SKELETAL_EDITOR_SCREENSHOTS")
@@ -62,4 +65,48 @@ def test_gallery_illustration_in_the_editor(browser, start_server, tmp_path):
     pen._event("mouseReleased", *samples[-1][:2], force=0, buttons=0)
     page.wait_for_function("n => window.editor.state.items.length === n + 1", arg=count)
     assert doc.read_bytes() != before
+    context.close()
+
+
+def _shot(page, name):
+    if SHOTS:
+        Path(SHOTS).mkdir(parents=True, exist_ok=True)
+        page.screenshot(path=str(Path(SHOTS) / name))
+
+
+def test_make_stroke_panel_and_the_stroke_drawn(browser, start_server, tmp_path):
+    doc = tmp_path / "arrow.json"
+    doc.write_text(json.dumps(ARROW))
+    server = start_server(doc)
+    context = browser.new_context(viewport={"width": 1440, "height": 860},
+                                  device_scale_factor=1)
+    page = context.new_page()
+    page.goto(server.url)
+    page.wait_for_function("() => [...document.images].every(i => i.complete) && "
+                           "document.querySelectorAll('#items [data-item]').length === 3")
+    page.click("[data-testid='tool:select']")
+    page.keyboard.press("Control+a")
+    page.click("[data-testid=make-stroke]")
+    page.fill("[data-testid='define:name']", "arrow")
+    page.fill("[data-testid='define:backbone']", "20, 100, 300, 100")
+    page.locator("[data-testid='define:backbone']").press("Tab")
+    page.fill("[data-testid='define:thickness']", "30")
+    page.locator("[data-testid='define:thickness']").press("Tab")
+    page.select_option("[data-testid='define:anchor:1']", "end")
+    page.check("[data-testid='define:rigid:1']")
+    page.select_option("[data-testid='define:anchor:2']", "fraction")
+    page.fill("[data-testid='define:fraction:2']", "0.25")
+    page.locator("[data-testid='define:fraction:2']").press("Tab")
+    assert page.locator("[data-testid='define:guide:thickness']").count() == 1
+    _shot(page, "define.png")
+    page.click("[data-testid='define:create']")
+    wait_for(lambda: "arrow" in read_doc(doc)["strokes"])
+    page.click("[data-testid='tool:pen']")
+    pen = Input(page)
+    for k, (y, amp) in enumerate(((40, 20), (150, -30))):
+        pen.stroke(wave(30 + 20 * k, y, 330 - 40 * k, amp, n=40), pointer="mouse")
+        wait_for(lambda k=k: len(read_doc(doc)["items"]) == k + 2)
+    page.evaluate("() => window.editor.select([])")
+    page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 3")
+    _shot(page, "defined.png")
     context.close()
