@@ -53,6 +53,10 @@ def pieces(app: Application, bp: BendPath) -> list[Piece]:
     return [Piece(app.stroke, 0.0, bp.length)]
 
 
+#: Straight-frame ``X``, ``Y`` and width-profile weight ``g`` of some points, each ``(n,)``.
+_Rows = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
 class _Straight:
     """The straight frame of every piece of an application, and its page mapping.
 
@@ -71,10 +75,10 @@ class _Straight:
         self.whole = sections(app.stroke, app, bp.length)
         self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
-        self._memo: dict = {}
+        self._memo: dict[tuple[int, float, int, int], tuple[np.ndarray, np.ndarray, _Rows]] = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
 
-    def sheared(self, rows: np.ndarray):
+    def sheared(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return width_shear(self.app, self.whole, self.theta, rows[:, 0], rows[:, 1], rows[:, 2])
 
     def page(self, rows: np.ndarray) -> np.ndarray:
@@ -147,7 +151,7 @@ class _Straight:
             prep = prepared_flesh(piece.stroke, tol[id(piece.stroke)], self.evaluation)
             pic = prep.picture
             charge(len(pic.coords), "points", None, "bending the flesh")
-            rows.append(self.prepared_rows(k, prep, pic.anchors))
+            rows.append(self.prepared_rows(k, prep, pic.vertex_anchors))
             pics.append(pic)
             rigid.append(prep.rigid)
             refine_.append(prep.ring_refine)
@@ -177,7 +181,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
         return flesh
     tolerance = (1 - PATH_SHARE) * app.tolerance
 
-    def split_x(r):
+    def split_x(r: np.ndarray) -> np.ndarray:
         return frame.sheared(r)[0]
 
     coords, offsets = refine(rows, flesh.ring_offsets, flesh.ring_closed, ring_refine,
@@ -233,7 +237,7 @@ def flesh_picture(stroke: Stroke, tolerance: float,
     applies itself is drawn by ``evaluation.recursion``; strokes applying
     each other in a cycle raise ``InputError`` naming the cycle.
     """
-    if isinstance(stroke, _GivenFlesh):
+    if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return stroke.picture
     evaluation = evaluation_or_new(evaluation)
     key = (stroke, float(tolerance))
@@ -260,7 +264,7 @@ def prepared_flesh(stroke: Stroke, tolerance: float,
     ``(stroke, tolerance)``: re-applying a definition along any path at the same
     definition-unit tolerance reuses it."""
     evaluation = evaluation_or_new(evaluation)
-    if isinstance(stroke, _GivenFlesh):
+    if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return prepare(stroke, stroke.picture)
     return evaluation.cache.get("prepared", (stroke, float(tolerance)),
                                 lambda: prepare(stroke, flesh_picture(stroke, tolerance,
