@@ -268,6 +268,31 @@ def test_width_arrow(page, doc):
     item = wait_revision(page, doc, rev)["items"][2]
     assert item["width"] == pytest.approx(48, abs=0.5)
     assert abs(item["shear"]) < 1
+    # along the path's direction by as much as across it: sheared by 45°
+    cx, cy = (float(tip.get_attribute(k)) for k in ("cx", "cy"))
+    nodes = parse_path(item["path"])[0].nodes()
+    t = (nodes[1] - nodes[0]) / np.linalg.norm(nodes[1] - nodes[0])
+    rev = revision(page)
+    inp.drag((cx, cy), (cx + 24 * t[0], cy + 24 * t[1]))
+    item = wait_revision(page, doc, rev)["items"][2]
+    assert abs(item["shear"]) == pytest.approx(45, abs=1.5)
+    assert item["width"] == pytest.approx(48 * np.sqrt(2), abs=1)
+
+
+def test_palette_gives_the_selection_its_stroke(page, doc):
+    page.click("[data-testid='tool:select']")
+    page.evaluate("() => window.editor.select([0, 1])")
+    before = items(doc)
+    rev = revision(page)
+    page.click("[data-testid='stroke:library:chain']")
+    after = wait_revision(page, doc, rev)["items"]
+    assert [it["stroke"] for it in after[:2]] == ["library:chain"] * 2
+    assert [{**it, "stroke": None} for it in after] == [{**it, "stroke": None} for it in before]
+    rev = revision(page)
+    page.click("[data-testid=undo]")
+    assert wait_revision(page, doc, rev)["items"] == before
+    page.evaluate("() => window.editor.select([])")
+    page.click("[data-testid='stroke:library:tapered-ink']")  # back to drawing's default
 
 
 def test_move_order_delete(page, doc):
