@@ -129,7 +129,7 @@ def test_make_stroke_with_an_anchored_shape(browser, start_server, tmp_path):
 
 
 ARROW = {"skeletal": 1, "canvas": {"width": 400, "height": 200}, "strokes": {},
-         "items": [{"type": "polygon", "points": [[20, 96], [296, 96], [296, 104], [20, 104]],
+         "items": [{"type": "polygon", "points": [[20, 97], [288, 97], [288, 103], [20, 103]],
                     "fill": "#346"},
                    {"type": "polygon", "points": [[260, 85], [300, 100], [260, 115]],
                     "fill": "#c33"},
