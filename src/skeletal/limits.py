@@ -10,11 +10,14 @@ divided by (thickness, width, radius, tolerance) are at least ``MIN_SIZE``
 
 **Work budget.** Each piece of work that grows with the input is estimated
 *before* it is done and charged to one budget: points (flattening,
-refinement, expansion, chaos-game iterations), triangles (image meshes) and
-pixels (PNG/PDF canvases, image rasters). Each unit is weighted by the bytes
-of memory it costs at its peak (:data:`BYTES_PER`, measured on the kernels);
-when the sum would pass the limit (default :data:`DEFAULT_LIMIT`, 1 GB) the
-work is refused with :class:`~skeletal.errors.LimitError` before it starts.
+refinement, expansion, chaos-game iterations), triangles (image meshes),
+pixels (PNG/PDF canvases, image rasters) and pairs (the vertex pairs of a
+boolean operation, whose time grows with their square; one byte each, so the
+default budget admits a union of about 30,000 vertices, some 10 s). Each
+unit is weighted by the bytes of memory it costs at its peak
+(:data:`BYTES_PER`, measured on the kernels); when the sum would pass the
+limit (default :data:`DEFAULT_LIMIT`, 1 GB) the work is refused with
+:class:`~skeletal.errors.LimitError` before it starts.
 A budget is opened for a document with :func:`work_budget` (the API does so
 for each call; the CLI's ``--limit`` raises it); without an open budget each
 single estimate is held against the default limit.
@@ -41,7 +44,7 @@ MIN_SIZE = 1e-9
 #: Default work budget, in bytes of estimated peak memory.
 DEFAULT_LIMIT = 1 << 30
 #: Estimated peak bytes per unit of work, by kind.
-BYTES_PER = {"points": 160, "triangles": 400, "pixels": 10, "iterations": 2}
+BYTES_PER = {"points": 160, "triangles": 400, "pixels": 10, "iterations": 2, "pairs": 1}
 
 
 @dataclass

@@ -3,7 +3,7 @@
 A case ends in one of: ``"ok"`` (exit 0, output written), ``"refused"``
 (exit 2, one line ``skeletal: error: …`` on stderr, no output file) or a
 failure class (``"crash"`` — a signal or another exit status —, ``"traceback"``,
-``"hang"``, ``"bad refusal"``, ``"bad output"``). Peak memory is read with
+``"hang"`` — past the CPU or wall-clock limit —, ``"bad refusal"``, ``"bad output"``). Peak memory is read with
 ``resource.getrusage(RUSAGE_CHILDREN)`` in a fresh interpreter, so that each
 measurement is the child's own.
 """
@@ -21,17 +21,24 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 
 _RUNNER = r"""
-import json, resource, subprocess, sys
-argv, timeout = json.loads(sys.argv[1])
+import json, resource, signal, subprocess, sys
+argv, cpu, wall, memory = json.loads(sys.argv[1])
+def limits():
+    resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 5))
+    resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
 try:
-    p = subprocess.run(argv, capture_output=True, timeout=timeout)
+    p = subprocess.run(argv, capture_output=True, timeout=wall, preexec_fn=limits)
     code = p.returncode
     out, err = p.stdout.decode(errors="replace"), p.stderr.decode(errors="replace")
+    if code in (-signal.SIGXCPU, -signal.SIGKILL):
+        code = None
 except subprocess.TimeoutExpired:
     code, out, err = None, "", ""
 peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
 print(json.dumps({"code": code, "out": out, "err": err, "peak": peak}))
 """
+#: Address space a child may map (bytes): past it, allocation fails inside the child.
+CHILD_MEMORY = 4 << 30
 
 
 @dataclass(frozen=True)
@@ -51,11 +58,20 @@ def env() -> dict:
     return e
 
 
-def run_cli(args: list, output: Path | None = None, timeout: float = 60.0) -> Outcome:
-    """``skeletal ARGS`` in a child process, classified; ``output`` is the file it writes."""
+def run_cli(args: list, output: Path | None = None, timeout: float = 60.0,
+            wall: float | None = None) -> Outcome:
+    """``skeletal ARGS`` in a child process, classified; ``output`` is the file it writes.
+
+    The child may use ``timeout`` seconds of CPU time (on a loaded machine, wall-clock
+    time says little) and ``wall`` seconds of real time (default four times ``timeout``;
+    a child blocked on a FIFO uses no CPU), and map at most :data:`CHILD_MEMORY`; past
+    either limit the case is a ``"hang"``.
+    """
     argv = [sys.executable, "-m", "skeletal", *map(str, args)]
-    p = subprocess.run([sys.executable, "-c", _RUNNER, json.dumps([argv, timeout])],
-                       capture_output=True, text=True, env=env(), timeout=timeout + 30)
+    wall = 4 * timeout if wall is None else wall
+    spec = json.dumps([argv, int(timeout), wall, CHILD_MEMORY])
+    p = subprocess.run([sys.executable, "-c", _RUNNER, spec],
+                       capture_output=True, text=True, env=env(), timeout=wall + 30)
     r = json.loads(p.stdout)
     return Outcome(classify(r["code"], r["err"], output), r["code"], r["err"], r["peak"])
 

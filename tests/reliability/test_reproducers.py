@@ -126,7 +126,8 @@ def _budget_refused(tmp_path, doc, *fragments, extra=()):
 def test_ten_thousand_copies_of_an_expand_item(tmp_path):
     doc = example("tree.json")
     doc["items"] = doc["items"][:1] * 10_000
-    _budget_refused(tmp_path, doc, "/items/")
+    # a quarter of the default budget: refused after a few items rather than sixteen
+    _budget_refused(tmp_path, doc, "/items/", "of 256.0 MB", extra=["--limit", "256M"])
 
 
 def test_a_tiny_backbone_applying_itself(tmp_path):
@@ -148,8 +149,6 @@ def test_a_tiny_backbone_applying_itself(tmp_path):
         assert outcome.kind in ("ok", "refused") and outcome.peak_bytes < CHEAP, str(outcome)
 
 
-@pytest.mark.xfail(reason="the merged stroke outlines of a hairline at tolerance 1e-6 are "
-                   "computed before any estimate is charged (known, open)", strict=False)
 def test_a_tiny_tolerance_on_the_ribbon_figure(tmp_path):
     doc = example("gallery/fig03_ribbon.json")
     _budget_refused(tmp_path, doc, "/items/0", "tolerance", extra=["--tolerance", "1e-6"])

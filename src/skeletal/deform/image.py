@@ -104,6 +104,7 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
     along = 0 if reach_s >= reach_t else 1
     axes = [np.array([0.0, 1.0]), np.array([0.0, 1.0])]
     axes[along] = _breaks(_crossings(corners, split_x, np.asarray(partitions), along))
+    _charge_cells((len(axes[0]) - 1) * (len(axes[1]) - 1))
     a0, a1 = np.meshgrid(axes[0][:-1], axes[1][:-1], indexing="ij")
     b0, b1 = np.meshgrid(axes[0][1:], axes[1][1:], indexing="ij")
     cells = np.column_stack([a0.ravel(), b0.ravel(), a1.ravel(), b1.ravel()])  # s0 s1 t0 t1
@@ -132,6 +133,7 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
         grown = count + int(cut_s.sum()) + int(cut_t.sum()) + int((cut_s & cut_t).sum())
         if grown > MAX_CELLS:
             break
+        _charge_cells(grown - count)
         count = grown
         keep = ~(cut_s | cut_t)
         done.append(cells[keep])
@@ -146,6 +148,12 @@ def grid_mesh(corners: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
         cells = np.concatenate(parts)
     done.append(cells)
     return _triangulate(np.concatenate(done), corners, mapping)
+
+
+def _charge_cells(cells: int) -> None:
+    """Charge ``cells`` more grid cells (up to four triangles each) before they are made."""
+    charge(4 * cells, "triangles", "tolerance", "the mesh of a bent image; use a larger "
+           "tolerance")
 
 
 def _ranges(order: np.ndarray, lo: np.ndarray, n: np.ndarray, reverse: bool):
@@ -163,7 +171,6 @@ def _triangulate(cells: np.ndarray, corners, mapping):
     T-junctions): such a cell becomes a fan around its centre; others two
     triangles.
     """
-    charge(4 * len(cells), "triangles", None, "the mesh of a bent image")
     s0, s1, t0, t1 = cells.T
     cs = np.stack([s0, s1, s1, s0], 1).ravel()
     ct = np.stack([t0, t0, t1, t1], 1).ravel()

@@ -19,6 +19,7 @@ import numpy as np
 from skeletal.defaults import Cap, Joint
 from skeletal.errors import InputError
 from skeletal.geometry.flatten import check_tolerance, drop_repeats
+from skeletal.limits import charge
 
 JOINS = Joint.accepted()
 CAPS = Cap.accepted()
@@ -60,7 +61,7 @@ def stroke_outline(points, closed: bool, width: float, join: str, cap: str, mite
     h = 0.5 * float(width)
     if h == 0 or len(p) == 0:
         return []
-    step = 2.0 * math.acos(max(1.0 - tol / h, -1.0))  # largest chord angle within tolerance
+    step = chord_angle(h, tol)
     if len(p) == 1:
         return _dot(p[0], h, cap, step)
 
@@ -174,8 +175,12 @@ def _rings(seg: _Segments, joins: _Joins, h: float, cap: Cap, step: float) -> li
     for slot, mask, _ in fixed:
         counts[:, slot] += mask
     arc_counts = []
-    for slot, mask, _, _, sweep in arcs:
-        k = np.where(mask, np.maximum(np.ceil(sweep / step), 1) - 1, 0).astype(np.int64)
+    arc_floats = [np.where(mask, np.maximum(np.ceil(sweep / step), 1) - 1, 0.0)
+                  for _, mask, _, _, sweep in arcs]
+    charge(float(counts.sum()) + float(sum(k.sum() for k in arc_floats)), "points",
+           "tolerance", f"outlining a stroke of width {2 * h:g}; use a larger tolerance")
+    for (slot, *_), k_float in zip(arcs, arc_floats, strict=True):
+        k = k_float.astype(np.int64)
         counts[:, slot] += k
         arc_counts.append(k)
 
@@ -192,6 +197,13 @@ def _rings(seg: _Segments, joins: _Joins, h: float, cap: Cap, step: float) -> li
         out[offsets[rows, slot] + j - 1] = _on_circle(centre[rows], r0[rows], angle, h)
     out.setflags(write=False)
     return np.split(out, np.cumsum(counts.sum(axis=1))[:-1])
+
+
+def chord_angle(h: float, tol: float) -> float:
+    """The largest angle (radians, at most 2π) of a chord of a circle of radius ``h`` whose
+    sagitta ``h (1 - cos(angle / 2))`` is at most ``tol``; written with ``asin`` so that it
+    stays positive when ``tol / h`` is below float64 rounding (``1 - tol / h == 1``)."""
+    return 4.0 * math.asin(math.sqrt(min(1.0, tol / (2.0 * h))))
 
 
 def _number(value, low: float, where: str, expected: str) -> float:
@@ -218,7 +230,10 @@ def _dot(q: np.ndarray, h: float, cap: str, step: float) -> list[np.ndarray]:
     if cap == "square":
         ring = q + h * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
     else:
-        k = max(4, math.ceil(2.0 * math.pi / step))
+        count = max(4.0, math.ceil(2.0 * math.pi / step))
+        charge(count, "points", "tolerance", f"a round dot of width {2 * h:g}; use a larger "
+               "tolerance")
+        k = int(count)
         a = 2.0 * math.pi * np.arange(k) / k
         ring = q + h * np.stack([np.cos(a), np.sin(a)], axis=1)
     ring.setflags(write=False)

@@ -29,9 +29,7 @@ def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
     import pathops  # imported on first use: outlines are the only boolean operation
 
     every = np.concatenate(rings)
-    # boolean operations hold several copies per point and are not linear in time
-    charge(8 * len(every), "points", "tolerance", "merging stroke outlines; use a larger "
-                                                  "tolerance")
+    charge_union(len(every))
     centre = 0.5 * (every.min(axis=0) + every.max(axis=0))
     local = [r - centre for r in rings]
     path = pathops.Path()
@@ -53,6 +51,21 @@ def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
     points = _exact_inputs(points, np.concatenate(local), every, centre)
     move = np.flatnonzero(verbs[verbs != 5] == 0)  # one point per move/line verb
     return [ring for ring in np.split(points, move[1:]) if len(ring) >= 3]
+
+
+def charge_union(points: int) -> None:
+    """Charge the union of rings with ``points`` vertices in all to the work budget.
+
+    Skia's path ops hold about four points' worth of memory per vertex, and
+    their time grows with the square of the vertex count (edges are compared
+    pairwise where their bounds overlap, and the per-segment rings of a
+    stroke outline all overlap their neighbours): measured 0.2 s for 4,000
+    vertices, 9 s for 19,500 and 47 s for 47,500. The square is charged as
+    ``pairs``.
+    """
+    what = f"merging stroke outlines of {points:,} points; use a larger tolerance"
+    charge(4 * points, "points", "tolerance", what)
+    charge(float(points) ** 2, "pairs", "tolerance", what)
 
 
 def _exact_inputs(points: np.ndarray, inputs: np.ndarray, originals: np.ndarray,
