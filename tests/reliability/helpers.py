@@ -3,9 +3,9 @@
 A case ends in one of: ``"ok"`` (exit 0, output written), ``"refused"``
 (exit 2, one line ``skeletal: error: …`` on stderr, no output file) or a
 failure class (``"crash"`` — a signal or another exit status —, ``"traceback"``,
-``"hang"`` — past the CPU or wall-clock limit —, ``"bad refusal"``, ``"bad output"``). Peak memory is read with
-``resource.getrusage(RUSAGE_CHILDREN)`` in a fresh interpreter, so that each
-measurement is the child's own.
+``"hang"`` — past the CPU or wall-clock limit —, ``"bad refusal"``, ``"bad
+output"``). Peak memory is read with ``resource.getrusage(RUSAGE_CHILDREN)``
+in a fresh interpreter, so that each measurement is the child's own.
 """
 
 from __future__ import annotations
