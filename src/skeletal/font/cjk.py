@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from skeletal.errors import InputError
+from skeletal.io.files import read_input
 
 UNITS_PER_EM = 1024
 ASCENDER = 900
@@ -102,10 +103,11 @@ def read_characters(folder: str | os.PathLike, chars: str | None = None) -> dict
         char = path.stem
         if len(char) != 1 or path.name == "package.json":
             continue
+        raw = read_input(path, "JSON")
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
+            data = json.loads(raw.decode("utf-8"))
             medians = data["medians"]
-        except (OSError, ValueError, KeyError, TypeError) as e:
+        except (ValueError, KeyError, TypeError) as e:
             raise InputError(f"expected character data with \"medians\" ({e})", str(path)) from None
         out[char] = medians
     if not out:

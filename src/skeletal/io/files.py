@@ -1,6 +1,6 @@
 """Reading input files safely: regular files of bounded size only (DESIGN §9).
 
-A document, an SVG stroke definition or an image is read with
+A document, an SVG stroke definition, an image or a font is read with
 :func:`read_input`, which opens the file without blocking (a FIFO never
 hangs the reader), refuses anything that is not a regular file (FIFOs,
 devices such as ``/dev/zero``, sockets, directories) and refuses files larger
@@ -18,7 +18,7 @@ from skeletal.errors import InputFileError
 
 MB = 1 << 20
 #: Largest input file of each kind, in bytes.
-MAX_FILE_BYTES = {"JSON": 64 * MB, "SVG": 64 * MB, "image": 64 * MB}
+MAX_FILE_BYTES = {"JSON": 64 * MB, "SVG": 64 * MB, "image": 64 * MB, "font": 128 * MB}
 
 _KINDS = {
     stat.S_IFDIR: "a directory", stat.S_IFIFO: "a FIFO (named pipe)",
@@ -28,8 +28,8 @@ _KINDS = {
 
 
 def read_input(path: str | os.PathLike, kind: str) -> bytes:
-    """The bytes of the regular file ``path``; ``kind`` (``"JSON"``, ``"SVG"`` or
-    ``"image"``) names the file in messages and picks its size limit.
+    """The bytes of the regular file ``path``; ``kind`` (``"JSON"``, ``"SVG"``,
+    ``"image"`` or ``"font"``) names the file in messages and picks its size limit.
 
     Raises :class:`~skeletal.errors.InputFileError` whose place is the file name
     for a missing or unreadable file, a non-regular file or one too large.

@@ -28,6 +28,7 @@ from fontTools.pens.basePen import BasePen
 from fontTools.ttLib import TTFont
 
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
+from skeletal.io.files import read_input
 
 BUNDLED_FAMILY = "DejaVu Sans"
 GENERIC = {"serif", "sans-serif", "monospace", "cursive", "fantasy", "system-ui"}
@@ -139,7 +140,7 @@ class _SubpathPen(BasePen):
 
 @lru_cache(maxsize=16)
 def _font(path: str):
-    data = Path(path).read_bytes()
+    data = read_input(path, "font")
     return TTFont(io.BytesIO(data), lazy=True), hb.Font(hb.Face(data)), data
 
 
