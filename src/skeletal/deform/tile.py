@@ -26,11 +26,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from skeletal.deform.bend import BendPath, prepare
+from skeletal.limits import charge
 from skeletal.model.application import Application
 from skeletal.model.stroke import Stroke
 
 #: Runs shorter than this (page units) hold no copy.
 _EMPTY = 1e-9
+#: Work charged per copy (points): its piece, sections and frame, besides its flesh.
+POINTS_PER_COPY = 64
 
 
 @dataclass(frozen=True)
@@ -53,15 +56,23 @@ def fill(start: float, end: float, c: float, spacing: float | None) -> list[tupl
     if run <= _EMPTY:
         return []
     if spacing is None:
-        n = max(1, round(run / c))
+        n = _charged(max(1.0, round(run / c)))
         step = run / n
         return [(start + i * step, step) for i in range(n)]
     gap = spacing * c
-    n = max(1, math.floor((run + gap) / (c + gap) * (1 + 1e-12)))
+    n = _charged(max(1.0, math.floor((run + gap) / (c + gap) * (1 + 1e-12))))
     if n == 1:
         return [(start + 0.5 * (run - c), c)]
     gap = (run - n * c) / (n - 1)
     return [(start + i * (c + gap), c) for i in range(n)]
+
+
+def _charged(copies: float) -> int:
+    """``copies`` as an int, charged to the work budget first (each copy is a piece, its
+    sections and its share of the bending: :data:`POINTS_PER_COPY` points)."""
+    charge(copies * POINTS_PER_COPY, "points", "width",
+           f"{copies:,.0f} copies in tile mode; use a larger width or a shorter path")
+    return int(copies)
 
 
 def layout(app: Application, length: float, corners: np.ndarray) -> list[Piece]:
