@@ -135,3 +135,35 @@ def mutate_svg(text: str, rng: random.Random, count: int = 3) -> str:
 
 def load_example(path: Path) -> dict:
     return json.loads(path.read_text(encoding="utf-8"))
+
+
+def example_pngs() -> list[Path]:
+    """The shipped example images."""
+    return sorted(EXAMPLES.rglob("*.png"))
+
+
+def mutate_png(data: bytes, rng: random.Random, count: int = 2) -> bytes:
+    """PNG bytes with header sizes made hostile, bytes flipped, chunks cut or repeated.
+
+    The header's CRC is recomputed after a size change, so that a decoder trusts it
+    (a decompression bomb: a tiny file declaring a huge image)."""
+    import struct
+    import zlib
+
+    out = bytearray(data)
+    for _ in range(count):
+        r = rng.random()
+        if r < 0.35 and len(out) >= 33:
+            w, h = (rng.choice((0, 1, 2**16, 2**31 - 1, 2**32 - 1, 10**5)) for _ in range(2))
+            out[16:24] = struct.pack(">II", w, h)
+            out[29:33] = struct.pack(">I", zlib.crc32(bytes(out[12:29])) & 0xFFFFFFFF)
+        elif r < 0.6 and out:
+            for _ in range(rng.randint(1, 16)):
+                i = rng.randrange(len(out))
+                out[i] = rng.randrange(256)
+        elif r < 0.8:
+            out = out[: rng.randint(0, len(out))]
+        else:
+            at = rng.randint(8, max(8, len(out)))
+            out = out[:at] + out[8:at] + out[at:]
+    return bytes(out)

@@ -74,3 +74,26 @@ def test_the_guard_tells_refusals_from_crashes(seed):
     assert run_case(render_document(bad), ".svg")[0] == "refused"
     assert run_case(lambda: 1 / 0, ".svg")[0] == "crash"
     assert run_case(lambda: b"<svg width='inf'/>", ".svg")[0] == "bad output"
+
+
+def test_the_isolated_runner_records_crashes_hangs_and_blowups():
+    """What the in-process guard cannot stop: a signal, a hang in a loop SIGALRM cannot
+    break in time, an allocation past the worker's address space; each recorded, and
+    the next case runs in a fresh worker."""
+    from tests.fuzz.isolated import Runner
+
+    doc = load_example(EXAMPLES / "joints.json")
+    with Runner(cpu=2.0, wall=60.0) as runner:
+        assert runner.run("test-crash", (), ".svg") == ("crash", "the worker died: killed by "
+                                                                 "SIGABRT")
+        assert runner.run("test-hang", (), ".svg")[0] == "hang"
+        assert runner.run("test-memory", (), ".svg")[0] == "crash"
+        assert runner.run("document", (doc, ".svg", None), ".svg") == ("valid", "")
+
+
+def test_a_short_isolated_campaign(capsys):
+    """A few cases of every kind through the campaign itself (fixed seed)."""
+    from tests.fuzz.campaign import main
+
+    assert main(["12", "1", "schema,mutated,svg,png"]) == 0, capsys.readouterr().out
+    assert "12 cases (seed 1)" in capsys.readouterr().out
