@@ -20,7 +20,7 @@ from skeletal import library
 from skeletal.defaults import SCALE, TOLERANCE
 from skeletal.deform import apply as _deform
 from skeletal.deform.evaluation import Evaluation
-from skeletal.errors import InputError
+from skeletal.errors import InputError, ValidationError
 from skeletal.io import document as _document
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite, parse_int
@@ -55,8 +55,15 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     strokes included; ``evaluation`` (default: a fresh one) holds the memo."""
     if not isinstance(app, Application):
         raise InputError(f"expected an Application, got {type(app).__name__}", "apply")
-    with work_budget(), np.errstate(all="ignore"):
-        return _deform.apply(app, _evaluation(evaluation))
+    try:
+        with work_budget(), np.errstate(all="ignore"):
+            return _deform.apply(app, _evaluation(evaluation))
+    except InputError as e:
+        if e.where or isinstance(e, ValidationError):
+            raise
+        # a refusal without a place: the place is the application of this stroke
+        place = f"apply({app.stroke.name or 'stroke'})"
+        raise type(e)(e.message, place) from None
 
 
 def picture(document: _document.Document, tolerance: float = TOLERANCE, *,

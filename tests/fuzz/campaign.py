@@ -5,9 +5,10 @@ Runs ``N`` cases in an isolated worker process (:mod:`tests.fuzz.isolated`:
 a crash of compiled code, a hang in C or a memory blow-up is recorded as a
 failure and the next case gets a fresh worker): documents built from the
 schema, mutated examples, mutated SVG definitions (icons, Inkscape drawings,
-the stroke library) and mutated PNG images, in turn; then ``N // 20``
+the stroke library), SVG definitions built from the schema and mutated PNG
+images, in turn; then ``N // 20``
 command-line cases (mutated examples rendered by ``skeletal render`` in child
-processes). ``KINDS`` (comma-separated, default all of ``schema,mutated,svg,png``)
+processes). ``KINDS`` (comma-separated, default all of ``schema,mutated,svg,svgdef,png``)
 restricts the in-process kinds, keeping each case's random draws, so that a
 failure seen in a full run is found again with the same seed. Prints every
 failure as it is found, then the count of every outcome class.
@@ -24,6 +25,7 @@ import warnings
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
+from hypothesis import seed as seed_
 from hypothesis.errors import NonInteractiveExampleWarning
 
 from tests.fuzz.guard import FAILURES
@@ -37,26 +39,27 @@ from tests.fuzz.mutate import (
     mutate_png,
     mutate_svg,
 )
-from tests.fuzz.strategies import documents
+from tests.fuzz.strategies import documents, svg_definitions
 from tests.reliability.helpers import run_cli
 
 FORMATS = (".svg", ".svg", ".json", ".png")
-KINDS = ("schema", "mutated", "svg", "png")
+KINDS = ("schema", "mutated", "svg", "svgdef", "png")
 
 
-def _schema_cases(n: int, seed: int) -> list:
+def _drawn(strategy, n: int, seed: int) -> list:
+    """``n`` examples of a hypothesis ``strategy`` (the same ones for the same ``seed``)."""
     found: list = []
 
-    @settings(max_examples=n, database=None, deadline=None, derandomize=True,
+    @seed_(seed)
+    @settings(max_examples=n, database=None, deadline=None, derandomize=False,
               suppress_health_check=list(HealthCheck))
-    @given(doc=documents())
-    def collect(doc):
-        found.append(doc)
+    @given(value=strategy)
+    def collect(value):
+        found.append(value)
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", NonInteractiveExampleWarning)
         collect()
-    random.Random(seed).shuffle(found)
     return found
 
 
@@ -64,7 +67,8 @@ def cases(n: int, seed: int):
     """``(index, kind, name, args, fmt)`` of the ``n`` in-process cases of ``seed``."""
     rng = random.Random(seed)
     docs, svgs, pngs = example_documents(), example_svgs(), example_pngs()
-    schema = iter(_schema_cases(n // len(KINDS) + 1, seed))
+    schema = iter(_drawn(documents(), n // len(KINDS) + 1, seed))
+    built = iter(_drawn(svg_definitions(), n // len(KINDS) + 1, seed))
     for i in range(n):
         kind = KINDS[i % len(KINDS)]
         fmt = rng.choice(FORMATS)
@@ -76,6 +80,10 @@ def cases(n: int, seed: int):
             source = rng.choice(docs)
             doc = mutate_document(load_example(source), rng, rng.randint(1, 4))
             yield i, kind, "document", (doc, fmt, str(source.parent)), fmt
+        elif kind == "svgdef":
+            text = next(built, None)
+            if text is not None:
+                yield i, kind, "svg", (text,), ".svg"
         elif kind == "svg":
             source = rng.choice(svgs)
             text = mutate_svg(source.read_text(encoding="utf-8"), rng, rng.randint(1, 4))

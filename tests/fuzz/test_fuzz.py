@@ -95,5 +95,5 @@ def test_a_short_isolated_campaign(capsys):
     """A few cases of every kind through the campaign itself (fixed seed)."""
     from tests.fuzz.campaign import main
 
-    assert main(["12", "1", "schema,mutated,svg,png"]) == 0, capsys.readouterr().out
-    assert "12 cases (seed 1)" in capsys.readouterr().out
+    assert main(["15", "1", "schema,mutated,svg,svgdef,png"]) == 0, capsys.readouterr().out
+    assert "15 cases (seed 1)" in capsys.readouterr().out

@@ -1,0 +1,21 @@
+"""Inputs the long fuzz campaign (``python -m tests.fuzz.campaign``) found failing, each kept
+as a regression test: every one must end in a clean refusal that names its place."""
+
+from __future__ import annotations
+
+from tests.fuzz.guard import render_svg_stroke, run_case
+
+#: An SVG definition whose flesh collapses under ``scale(0)`` and whose bent result
+#: has non-finite coordinates: refused, but without a place, through ``apply``.
+COLLAPSED = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 0.1 0.1">'
+             '<line id="backbone" x1="7" y1="-1e-300" x2="71.6188" y2="1"/>'
+             '<rect x="-1e+09" y="1.84467e+19" width="0.131404" height="1e+300" rx="1.1" '
+             'transform="scale(0)"/><g data-anchor="1e308,0"><rect width="196.498" '
+             'height="1e+09"/></g></svg>')
+
+
+def test_a_refusal_in_apply_names_the_stroke(tmp_path):
+    outcome, detail = run_case(render_svg_stroke(COLLAPSED, tmp_path), ".svg")
+    assert outcome == "refused", detail
+    assert detail.startswith("apply(stroke): "), detail
+
