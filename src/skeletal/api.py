@@ -28,7 +28,14 @@ from skeletal.io.document import load_svg_definition, located, parse_definition,
 from skeletal.io.files import read_input
 from skeletal.io.geometry_json import geometry_json_bytes
 from skeletal.library.sheet import sheet as library_sheet
-from skeletal.limits import DEFAULT_LIMIT, check_magnitude, format_bytes, parse_limit, work_budget
+from skeletal.limits import (
+    DEFAULT_LIMIT,
+    charge,
+    check_magnitude,
+    format_bytes,
+    parse_limit,
+    work_budget,
+)
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
@@ -280,6 +287,9 @@ def _on_canvas(error: InputError, source: str | None) -> InputError:
 
 def _encode(drawn: Picture, fmt: str, canvas: dict | None, fit: bool, tolerance: float,
             scale: float) -> bytes:
+    if fmt in (".svg", ".json"):  # the text and its number arrays: ~32 bytes a vertex, measured
+        charge(0.5 * len(drawn.coords), "points", "output",
+               f"writing {len(drawn.coords):,} points as {fmt[1:].upper()}")
     if fmt == ".svg":
         return picture_to_svg(drawn, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":

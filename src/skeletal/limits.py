@@ -44,7 +44,7 @@ MIN_SIZE = 1e-9
 #: Default work budget, in bytes of estimated peak memory.
 DEFAULT_LIMIT = 1 << 30
 #: Estimated peak bytes per unit of work, by kind.
-BYTES_PER = {"points": 160, "triangles": 400, "pixels": 10, "iterations": 2, "pairs": 1}
+BYTES_PER = {"points": 64, "triangles": 160, "pixels": 10, "iterations": 2, "pairs": 1}
 
 
 @dataclass
