@@ -19,3 +19,18 @@ def test_a_refusal_in_apply_names_the_stroke(tmp_path):
     assert outcome == "refused", detail
     assert detail.startswith("apply(stroke): "), detail
 
+
+
+def test_round_caps_far_wider_than_the_tolerance():
+    """``IndexError: index -9223372036854775806`` (and ``…802`` with a join): where
+    ``tolerance / half width`` fell below float64 rounding, the chord angle of the round
+    parts became 0, their point counts infinite, cast to int64 as its minimum, and two
+    such counts wrapped to a small array indexed by huge negative offsets."""
+    import pytest
+
+    from skeletal.errors import LimitError
+    from skeletal.geometry.outline import stroke_outline
+
+    for points in ([[0, 0], [1, 0]], [[0, 0], [1, 0], [1, 1]]):
+        with pytest.raises(LimitError, match="outlining a stroke of width 1e\\+09"):
+            stroke_outline(points, False, 1e9, "round", "round", 4.0, 1e-9)

@@ -183,6 +183,14 @@ def parse_svg_stroke(data: bytes, where: str, *, backbone=None, thickness: float
         log.emit()
 
 
+def _element_place(where: str | None, labels: list) -> str | None:
+    """``flesh/I/…`` of a stroke's error as ``element LABEL/…``, naming the SVG element."""
+    m = re.match(r"flesh/(\d+)(.*)$", where or "")
+    if m is None or int(m.group(1)) >= len(labels):
+        return where
+    return f"element {labels[int(m.group(1))]}{m.group(2)}"
+
+
 # -- XML pass ------------------------------------------------------------------------
 
 
@@ -218,6 +226,7 @@ class _Reader:
     inverse_viewport: np.ndarray
     log: WarningLog
     shapes: list = field(default_factory=list)
+    labels: list = field(default_factory=list)  # of each shape's element, for messages
     roles: dict = field(default_factory=lambda: {r: [] for r in ROLES})
     anchor_specs: list = field(default_factory=list)
     tags: dict = field(default_factory=dict)
@@ -374,6 +383,7 @@ class _Reader:
             return
         anchor = None if ctx.anchor is None else self.anchor_specs[ctx.anchor].name
         self.shapes.append(PathShape(subpaths, style, NEAREST if ctx.nearest else anchor))
+        self.labels.append(label)
 
     def geometry(self, node: se.Shape, attrs: dict, label: str, ctx: _Context | None = None):
         """Subpaths in definition coordinates, a function giving the bounding box in the
@@ -534,7 +544,8 @@ class _Reader:
         try:
             return Stroke.create(bb, self.shapes, thickness, anchors, name=name, mode=mode)
         except InputError as e:
-            message = f"{e.where}: {e.message}" if e.where else e.message
+            where = _element_place(e.where, self.labels)
+            message = f"{where}: {e.message}" if where else e.message
             raise InputError(message, self.where) from None
 
     def default_backbone(self) -> np.ndarray:
