@@ -34,3 +34,15 @@ def test_round_caps_far_wider_than_the_tolerance():
     for points in ([[0, 0], [1, 0]], [[0, 0], [1, 0], [1, 1]]):
         with pytest.raises(LimitError, match="outlining a stroke of width 1e\\+09"):
             stroke_outline(points, False, 1e9, "round", "round", 4.0, 1e-9)
+
+
+def test_an_infinite_opacity_in_svg(tmp_path):
+    """``OverflowError: cannot convert float infinity to integer`` inside svgelements
+    (``fill-opacity`` of ``1e309`` reads as infinity)."""
+    text = ('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 20">'
+            '<path id="backbone" d="M 0 10 L 100 10"/>'
+            '<rect width="50" height="5" style="fill:#c0392b;fill-opacity:1e309"/></svg>')
+    outcome, detail = run_case(render_svg_stroke(text, tmp_path), ".svg")
+    assert outcome in ("refused", "valid"), detail
+    if outcome == "refused":
+        assert "stroke.svg: " in detail, detail

@@ -599,7 +599,7 @@ def _user_box(node) -> tuple[float, float, float, float] | None:
                 x0, y0, x1, y1 = found
                 corners = np.array([[x0, y0, 1], [x1, y0, 1], [x1, y1, 1], [x0, y1, 1]]) @ inv.T
                 found = (*corners[:, :2].min(axis=0), *corners[:, :2].max(axis=0))
-    except (ValueError, TypeError, ZeroDivisionError, np.linalg.LinAlgError):
+    except (ValueError, TypeError, ArithmeticError, np.linalg.LinAlgError):
         return None
     if found is None:
         return None

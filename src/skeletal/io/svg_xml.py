@@ -142,7 +142,7 @@ def svgelements_tree(root: ET.Element, data: bytes, where: str, moved: bool = Fa
         data = ET.tostring(root)
     try:
         doc = se.SVG.parse(io.BytesIO(data), reify=False, parse_display_none=True)
-    except (ValueError, KeyError, IndexError, TypeError, ZeroDivisionError, AttributeError,
+    except (ValueError, KeyError, IndexError, TypeError, ArithmeticError, AttributeError,
             ET.ParseError) as e:
         raise InputError(f"cannot read the SVG (svgelements failed: {type(e).__name__}: {e}); "
                          "check its transforms and attributes", where) from None
