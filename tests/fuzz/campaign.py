@@ -11,7 +11,9 @@ command-line cases (mutated examples rendered by ``skeletal render`` in child
 processes). ``KINDS`` (comma-separated, default all of ``schema,mutated,svg,svgdef,png``)
 restricts the in-process kinds, keeping each case's random draws, so that a
 failure seen in a full run is found again with the same seed. Prints every
-failure as it is found, then the count of every outcome class.
+failure as it is found (its input kept in a temporary folder), then the count
+of every outcome class; ``python -m tests.fuzz.campaign replay FOLDER`` runs
+the kept inputs again.
 """
 
 from __future__ import annotations
@@ -114,7 +116,28 @@ def _cli_cases(n: int, seed: int, counts, failures, tmp: Path) -> None:
             print("FAILURE", line[:600], flush=True)
 
 
+def replay(folder: Path) -> int:
+    """Run the failing inputs a campaign kept in ``folder`` again; 1 if any still fails."""
+    failed = 0
+    with Runner() as runner:
+        for path in sorted(folder.iterdir()):
+            if path.suffix == ".json":
+                case = json.loads(path.read_text())
+                name, args, fmt = "document", (case["document"], case["format"],
+                                               case["base_dir"]), case["format"]
+            elif path.suffix == ".svg":
+                name, args, fmt = "svg", (path.read_text(encoding="utf-8"),), ".svg"
+            else:
+                name, args, fmt = "png", (path.read_bytes(), ".png"), ".png"
+            outcome, detail = runner.run(name, args, fmt)
+            failed += outcome in FAILURES
+            print(f"{path.name}: {outcome}: {detail[:300]}", flush=True)
+    return 1 if failed else 0
+
+
 def main(argv: list[str]) -> int:
+    if argv[:1] == ["replay"]:
+        return replay(Path(argv[1]))
     n = int(argv[0]) if argv else 1000
     seed = int(argv[1]) if len(argv) > 1 else 0
     kinds = set(argv[2].split(",")) if len(argv) > 2 else set(KINDS)
