@@ -163,3 +163,16 @@ def test_frames_of_an_animation_past_their_cap(tmp_path):
     doc["timeline"]["duration"] = 1e6
     with pytest.raises(InputError, match="frames"):
         skeletal.load(doc, name="doc.json")
+
+
+def test_a_huge_blur_costs_no_more_than_its_canvas(tmp_path):
+    """Skia's blur works on the layer's pixels, clipped to the canvas (which is charged):
+    a deviation of 1e8 units draws at once."""
+    svg = tmp_path / "blur.svg"
+    svg.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 20"><defs>'
+                   '<filter id="f"><feGaussianBlur stdDeviation="1e8"/></filter></defs>'
+                   '<path id="backbone" d="M 0 10 L 100 10"/>'
+                   '<rect width="100" height="10" y="5" fill="#000" filter="url(#f)"/></svg>')
+    app = skeletal.Application(skeletal.load_stroke(svg), "M 0 50 L 200 50", width=20)
+    png = skeletal.render_bytes(skeletal.apply(app), ".png")
+    assert png.startswith(b"\x89PNG")
