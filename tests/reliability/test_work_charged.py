@@ -176,3 +176,13 @@ def test_a_huge_blur_costs_no_more_than_its_canvas(tmp_path):
     app = skeletal.Application(skeletal.load_stroke(svg), "M 0 50 L 200 50", width=20)
     png = skeletal.render_bytes(skeletal.apply(app), ".png")
     assert png.startswith(b"\x89PNG")
+
+
+def test_maps_of_a_chaos_game():
+    """Hundreds of self-applications (a fuzzed list item repeated): charged per map before
+    any map is prepared."""
+    doc = example("circle_ifs.json")
+    flesh = doc["strokes"]["circle"]["flesh"]
+    first = next(s for s in flesh if s["type"] == "application")
+    flesh.extend([first] * 600)
+    _refused(doc, "/items/0", "self-applications as chaos-game maps")

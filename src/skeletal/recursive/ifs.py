@@ -44,6 +44,7 @@ from skeletal.errors import GeometryError, InputError, RecursionLimitError
 from skeletal.limits import charge
 from skeletal.model.application import Application
 from skeletal.model.picture import Picture, ShapeInfo
+from skeletal.model.shapes import ApplicationShape
 from skeletal.model.stroke import Stroke
 from skeletal.model.style import Style
 
@@ -58,6 +59,9 @@ RADIUS_FRACTION = 0.0015
 CHAINS = 65_536
 #: Parametric distance from the origin past which a point has escaped.
 ESCAPE = 1e6
+#: Work charged per map (points): preparing its bent path and running it every step of
+#: the game cost some 10–20 ms each, so 500 maps are refused by the default budget.
+POINTS_PER_MAP = 32_768
 #: Curved self-applications are flattened to this fraction of the backbone length.
 MAP_TOLERANCE = 1e-4
 #: Samples per side of the unit square when measuring a non-affine map's coverage.
@@ -108,7 +112,11 @@ def parametric_map(app: Application) -> ParametricMap:
 
 
 def parametric_maps(stroke: Stroke) -> list[ParametricMap]:
-    """The stroke's self-applications as parametric maps, in flesh order."""
+    """The stroke's self-applications as parametric maps, in flesh order; each charged
+    :data:`POINTS_PER_MAP` points before any is prepared."""
+    count = sum(isinstance(s, ApplicationShape) for s in stroke.shapes)
+    charge(count * POINTS_PER_MAP, "points", "flesh",
+           f"{count:,} self-applications as chaos-game maps")
     tol = MAP_TOLERANCE * stroke.backbone_length
     return [parametric_map(a) for a in self_applications(stroke, tol)]
 
