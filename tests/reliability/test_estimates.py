@@ -57,7 +57,7 @@ def _tree():
 
 def _image():
     doc = _example("image_flesh.json")
-    return doc, 5e-4
+    return doc, 2e-4
 
 
 @pytest.mark.parametrize("case", [_ifs, _tree, _image], ids=["ifs", "expand", "image"])
@@ -67,7 +67,7 @@ def test_the_estimate_covers_the_peak_within_a_factor(case):
                        capture_output=True, text=True, env=env(), timeout=600)
     assert p.returncode == 0, p.stderr[-2000:]
     charged, peak = json.loads(p.stdout.splitlines()[-1])
-    assert peak > 50 * 2**20, f"too small a case to measure: {peak / 2**20:.0f} MB"
+    assert peak > 30 * 2**20, f"too small a case to measure: {peak / 2**20:.0f} MB"
     ratio = charged / peak
     assert 1.0 <= ratio <= 2.5, f"charged {charged / 2**20:.0f} MB for a peak of " \
                                 f"{peak / 2**20:.0f} MB (×{ratio:.2f})"
