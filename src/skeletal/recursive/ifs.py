@@ -272,7 +272,9 @@ def ifs_points(stroke: Stroke, evaluation: Evaluation | None = None) -> np.ndarr
 def _ifs_points(stroke: Stroke) -> np.ndarray:
     cfg = settings(stroke)
     maps = parametric_maps(stroke)
-    charge(cfg["points"], "points", "recursion/points", f"{cfg['points']:,} chaos-game points")
+    # the points, and their mapping and bending by every item that draws them, up front
+    charge(3 * cfg["points"], "points", "recursion/points",
+           f"{cfg['points']:,} chaos-game points")
     charge(cfg["points"] + cfg["burn_in"] * min(cfg["points"], CHAINS), "iterations",
            "recursion/points", f"{cfg['points']:,} chaos-game points")
     par = chaos_game(maps, weights(maps), cfg["points"], seed=cfg["seed"],
