@@ -15,6 +15,7 @@ from pathlib import Path
 
 from skeletal.animate.timeline import document_at
 from skeletal.api import load, read_json, render_bytes
+from skeletal.defaults import TOLERANCE
 from skeletal.errors import InputError, ValidationError
 from skeletal.io.document import Document
 from skeletal.model.timeline import Timeline
@@ -37,12 +38,12 @@ class FrameJob:
     """One frame to render: frame number ``k`` at ``t`` seconds, output ``fmt``
     (``.png`` or ``.svg``), PNG ``scale`` and ``tolerance`` (page units)."""
 
-    animation: Animation
+    animation: Animation | None  # None only while the job travels to a worker without it
     k: int
     t: float
     fmt: str = ".png"
     scale: float = 1.0
-    tolerance: float = 0.05
+    tolerance: float = TOLERANCE
 
 
 def load_animation(source) -> Animation:
@@ -80,13 +81,14 @@ def document_at_time(animation: Animation, t: float) -> Document:
 
 def render_frame(job: FrameJob) -> bytes:
     """The bytes of one frame (``job.fmt``), as :func:`skeletal.api.render_bytes` makes them."""
+    assert job.animation is not None  # workers put the animation back (see cluster)
     document = document_at_time(job.animation, job.t)
     return render_bytes(document, job.fmt, tolerance=job.tolerance, scale=job.scale)
 
 
 def frame_jobs(animation: Animation, *, fps: float | None = None, start: float | None = None,
                stop: float | None = None, fmt: str = ".png", scale: float = 1.0,
-               tolerance: float = 0.05) -> list[FrameJob]:
+               tolerance: float = TOLERANCE) -> list[FrameJob]:
     """A job for every frame at ``fps`` (default the timeline's) with ``start <= t < stop``."""
     try:
         frames = animation.timeline.frames(fps, start, stop)

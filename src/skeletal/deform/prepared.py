@@ -41,7 +41,7 @@ class Prepared:
 
 def prepare(stroke: Stroke, picture: Picture) -> Prepared:
     """``picture`` (``stroke``'s flattened flesh, definition coordinates) prepared."""
-    px, py, rigid, opx, opy = local_points(stroke, picture.coords, np.asarray(picture.anchors))
+    px, py, rigid, opx, opy = local_points(stroke, picture.coords, picture.vertex_anchors)
     ring_refine = np.zeros(picture.ring_count, bool)
     if picture.ring_count:
         kinds = np.array([s.kind for s in picture.shapes])
@@ -71,7 +71,7 @@ def local_points(stroke: Stroke, coords: np.ndarray, ids: np.ndarray) -> Arrays5
 def _one_rigid_part(flesh: Picture, rigid: np.ndarray) -> np.ndarray:
     """Rings whose vertices all follow one rigid anchor (mapped exactly, never refined)."""
     vring = flesh.vertex_ring()
-    ids = np.where(rigid, np.asarray(flesh.anchors), -1).astype(np.int64)
+    ids = np.where(rigid, flesh.vertex_anchors, -1).astype(np.int64)
     lo = np.full(flesh.ring_count, np.iinfo(np.int64).max)
     hi = np.full(flesh.ring_count, -1)
     np.minimum.at(lo, vring, ids)

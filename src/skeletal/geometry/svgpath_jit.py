@@ -15,7 +15,8 @@ _EXACT = 2 ** 53
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _read(b, starts, ends, pow10, out, slow):  # pragma: no cover - compiled
+def _read(b: np.ndarray, starts: np.ndarray, ends: np.ndarray, pow10: np.ndarray,
+          out: np.ndarray, slow: np.ndarray) -> bool:  # pragma: no cover - compiled
     """Fill ``out`` (fast-path values) and ``slow`` (tokens left to ``float``); False if a
     token is not one number of the grammar."""
     for i in range(starts.shape[0]):

@@ -22,6 +22,7 @@ from __future__ import annotations
 import functools
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -194,7 +195,8 @@ def _read_slow(d: str, starts: np.ndarray, ends: np.ndarray, which: np.ndarray,
 
 
 @functools.cache
-def _compiled():
+def _compiled() -> Callable[[np.ndarray, np.ndarray, np.ndarray],
+                            tuple[np.ndarray, np.ndarray] | None] | None:
     if os.environ.get("SKELETAL_NO_JIT"):
         return None
     try:
@@ -215,7 +217,8 @@ def _horner(mat: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-def _flags_ok(b, letters, counts, first, starts, ends) -> bool:
+def _flags_ok(b: np.ndarray, letters: np.ndarray, counts: np.ndarray, first: np.ndarray,
+              starts: np.ndarray, ends: np.ndarray) -> bool:
     """Arc flags must be single ``0``/``1`` tokens (``a1 1 0 01 5 5`` goes to the scanner)."""
     arcs = np.flatnonzero((letters == ord("A")) | (letters == ord("a")))
     if not len(arcs):
