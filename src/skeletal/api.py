@@ -20,7 +20,7 @@ from skeletal import library
 from skeletal.defaults import SCALE, TOLERANCE
 from skeletal.deform import apply as _deform
 from skeletal.deform.evaluation import Evaluation
-from skeletal.errors import InputError
+from skeletal.errors import InputError, ValidationError
 from skeletal.io import document as _document
 from skeletal.io.atomic import write_atomic
 from skeletal.io.checks import NonFinite, parse_int
@@ -28,7 +28,14 @@ from skeletal.io.document import load_svg_definition, located, parse_definition,
 from skeletal.io.files import read_input
 from skeletal.io.geometry_json import geometry_json_bytes
 from skeletal.library.sheet import sheet as library_sheet
-from skeletal.limits import DEFAULT_LIMIT, check_magnitude, format_bytes, parse_limit, work_budget
+from skeletal.limits import (
+    DEFAULT_LIMIT,
+    charge,
+    check_magnitude,
+    format_bytes,
+    parse_limit,
+    work_budget,
+)
 from skeletal.model.application import Application
 from skeletal.model.drawing import shapes_picture
 from skeletal.model.picture import Picture
@@ -55,8 +62,15 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     strokes included; ``evaluation`` (default: a fresh one) holds the memo."""
     if not isinstance(app, Application):
         raise InputError(f"expected an Application, got {type(app).__name__}", "apply")
-    with work_budget(), np.errstate(all="ignore"):
-        return _deform.apply(app, _evaluation(evaluation))
+    try:
+        with work_budget(), np.errstate(all="ignore"):
+            return _deform.apply(app, _evaluation(evaluation))
+    except InputError as e:
+        if e.where or isinstance(e, ValidationError):
+            raise
+        # a refusal without a place: the place is the application of this stroke
+        place = f"apply({app.stroke.name or 'stroke'})"
+        raise type(e)(e.message, place) from None
 
 
 def picture(document: _document.Document, tolerance: float = TOLERANCE, *,
@@ -273,6 +287,9 @@ def _on_canvas(error: InputError, source: str | None) -> InputError:
 
 def _encode(drawn: Picture, fmt: str, canvas: dict | None, fit: bool, tolerance: float,
             scale: float) -> bytes:
+    if fmt in (".svg", ".json"):  # the text and its number arrays: ~32 bytes a vertex, measured
+        charge(0.5 * len(drawn.coords), "points", "output",
+               f"writing {len(drawn.coords):,} points as {fmt[1:].upper()}")
     if fmt == ".svg":
         return picture_to_svg(drawn, canvas, fit=fit, tolerance=tolerance).encode("utf-8")
     if fmt == ".json":
