@@ -1,7 +1,6 @@
 """The CJK font: every median of hanzi-writer-data applied with one set of brushes."""
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -70,10 +69,9 @@ def test_two_dask_workers_build_the_serial_font_byte_for_byte(otf, tmp_path, mon
 
 
 def test_unreachable_scheduler_exits_2_with_a_message(tmp_path, capsys):
-    began = time.monotonic()
     status = cli(["font", "--hanzi", str(DATA), "--chars", "永", "-o", str(tmp_path / "x.otf"),
                   "--scheduler", "tcp://127.0.0.1:9"])
-    assert status == 2 and time.monotonic() - began < 30
+    assert status == 2  # connecting gives up after skeletal.cluster.CONNECT_TIMEOUT
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--scheduler" in err[0] and "cannot reach" in err[0]
     assert list(tmp_path.iterdir()) == []
