@@ -29,6 +29,20 @@ def open_page(browser, server):
     return page
 
 
+def make_stroke_panel(browser, start_server, doc, data, name):
+    """A page on ``data`` saved as ``doc`` with every item selected and the make-stroke
+    panel open, the new stroke named ``name``."""
+    doc.write_text(json.dumps(data))
+    page = open_page(browser, start_server(doc))
+    page.wait_for_function("n => document.querySelectorAll('#items [data-item]').length === n",
+                           arg=len(data["items"]))
+    page.click("[data-testid='tool:select']")
+    page.keyboard.press("Control+a")
+    page.click("[data-testid=make-stroke]")
+    page.fill("[data-testid='define:name']", name)
+    return page
+
+
 def test_saved_with_every_change_and_whole_after_kill_9(browser, start_server, tmp_path):
     doc = tmp_path / "kill.json"
     server = start_server(doc)
@@ -103,14 +117,7 @@ SHAPES = {"skeletal": 1, "canvas": {"width": 400, "height": 200}, "strokes": {},
 
 def test_make_stroke_with_an_anchored_shape(browser, start_server, tmp_path):
     doc = tmp_path / "anchors.json"
-    doc.write_text(json.dumps(SHAPES))
-    server = start_server(doc)
-    page = open_page(browser, server)
-    page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 2")
-    page.click("[data-testid='tool:select']")
-    page.keyboard.press("Control+a")
-    page.click("[data-testid=make-stroke]")
-    page.fill("[data-testid='define:name']", "tagged rope")
+    page = make_stroke_panel(browser, start_server, doc, SHAPES, "tagged rope")
     page.select_option("[data-testid='define:anchor:0']", "start")
     page.fill("[data-testid='define:thickness']", "30")
     page.locator("[data-testid='define:thickness']").press("Tab")
@@ -146,14 +153,7 @@ def test_make_stroke_drawn_backbone_rigid_and_fraction_anchors(browser, start_se
     end and a fraction anchor; the stroke drawn along a curve renders as the CLI does,
     its rigid head an exact similar copy of the definition's (scale width/thickness)."""
     doc = tmp_path / "arrow.json"
-    doc.write_text(json.dumps(ARROW))
-    server = start_server(doc)
-    page = open_page(browser, server)
-    page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 3")
-    page.click("[data-testid='tool:select']")
-    page.keyboard.press("Control+a")
-    page.click("[data-testid=make-stroke]")
-    page.fill("[data-testid='define:name']", "arrow")
+    page = make_stroke_panel(browser, start_server, doc, ARROW, "arrow")
     inp = Input(page)
     assert _guide(page, "start")[1] == pytest.approx(87.5)  # the selection's middle
     inp.drag(_guide(page, "start"), (20, 100))

@@ -19,17 +19,22 @@ GALLERY = Path(__file__).resolve().parents[2] / "examples" / "gallery"
 SHOTS = os.environ.get("SKELETAL_EDITOR_SCREENSHOTS")
 
 
+def screenshot_page(browser, server, items):
+    """A page of ``server`` at the documentation's size (1440 × 860 CSS pixels, scale 1),
+    once its thumbnails are drawn and its item count satisfies ``items`` (e.g. "> 0")."""
+    page = browser.new_context(viewport={"width": 1440, "height": 860},
+                               device_scale_factor=1).new_page()
+    page.goto(server.url)
+    page.wait_for_function("() => [...document.images].every(i => i.complete) && "
+                           f"document.querySelectorAll('#items [data-item]').length {items}")
+    return page
+
+
 def test_gallery_illustration_in_the_editor(browser, start_server, tmp_path):
     doc = tmp_path / "illustration.json"
     shutil.copy(GALLERY / "fig18_illustration.json", doc)
     before = doc.read_bytes()
-    server = start_server(doc)
-    context = browser.new_context(viewport={"width": 1440, "height": 860},
-                                  device_scale_factor=1)
-    page = context.new_page()
-    page.goto(server.url)
-    page.wait_for_function("() => [...document.images].every(i => i.complete) && "
-                           "document.querySelectorAll('#items [data-item]').length > 0")
+    page = screenshot_page(browser, start_server(doc), "> 0")
     errors = page.eval_on_selector_all("#items [data-error]",
                                        "els => els.map(e => e.dataset.error)")
     assert errors == []
@@ -65,7 +70,7 @@ def test_gallery_illustration_in_the_editor(browser, start_server, tmp_path):
     pen._event("mouseReleased", *samples[-1][:2], force=0, buttons=0)
     page.wait_for_function("n => window.editor.state.items.length === n + 1", arg=count)
     assert doc.read_bytes() != before
-    context.close()
+    page.context.close()
 
 
 def _shot(page, name):
@@ -77,13 +82,7 @@ def _shot(page, name):
 def test_make_stroke_panel_and_the_stroke_drawn(browser, start_server, tmp_path):
     doc = tmp_path / "arrow.json"
     doc.write_text(json.dumps(ARROW))
-    server = start_server(doc)
-    context = browser.new_context(viewport={"width": 1440, "height": 860},
-                                  device_scale_factor=1)
-    page = context.new_page()
-    page.goto(server.url)
-    page.wait_for_function("() => [...document.images].every(i => i.complete) && "
-                           "document.querySelectorAll('#items [data-item]').length === 3")
+    page = screenshot_page(browser, start_server(doc), "=== 3")
     page.click("[data-testid='tool:select']")
     page.keyboard.press("Control+a")
     page.click("[data-testid=make-stroke]")
@@ -109,4 +108,4 @@ def test_make_stroke_panel_and_the_stroke_drawn(browser, start_server, tmp_path)
     page.evaluate("() => window.editor.select([])")
     page.wait_for_function("() => document.querySelectorAll('#items [data-item]').length === 3")
     _shot(page, "defined.png")
-    context.close()
+    page.context.close()
