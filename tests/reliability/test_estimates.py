@@ -2,8 +2,9 @@
 
 Each case runs in a fresh interpreter: after a warm-up (imports, compiled
 kernels, caches), the document's picture is drawn inside a budget and the
-growth of peak resident memory (``ru_maxrss``) is compared with the bytes the
-budget charged. The estimate must cover the peak (never below it, so the
+growth of peak resident memory is compared with the bytes the budget charged:
+the kernel's peak (``VmHWM``) is reset after the warm-up (``/proc/self/clear_refs``),
+since a warm-up that compiles kernels for the first time peaks higher than the case. The estimate must cover the peak (never below it, so the
 default 1 GB keeps documents under about 1 GB) and stay within a factor of
 it (so that legitimate documents near the limit are not refused).
 """
@@ -19,19 +20,24 @@ import pytest
 from tests.reliability.helpers import EXAMPLES, env
 
 _MEASURE = r"""
-import json, resource, sys
+import gc, json, sys
 import skeletal
 from skeletal.api import picture
 from skeletal.limits import work_budget
+def status(key):
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) * 1024 for line in f if line.startswith(key))
 doc, tolerance, warm = json.loads(sys.argv[1])
 for name in warm:
     picture(skeletal.load(name))
 loaded = skeletal.load(doc, base_dir=warm[0].rsplit("/", 1)[0])
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+gc.collect()
+with open("/proc/self/clear_refs", "w") as f:
+    f.write("5")  # peak resident set := current
+before = status("VmRSS:")
 with work_budget(4 << 30) as budget:
     picture(loaded, tolerance)
-after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-print(json.dumps([budget.used, after - before]))
+print(json.dumps([budget.used, status("VmHWM:") - before]))
 """
 
 WARM = [str(EXAMPLES / n) for n in ("joints.json", "circle_ifs.json", "image_flesh.json",
