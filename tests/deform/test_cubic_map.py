@@ -123,6 +123,14 @@ def test_curves_and_polylines_in_the_straight_frame(path, joint, half, tol, seed
     assert haus <= tol * (1 + 1e-6)
 
 
+def test_a_bevelled_cusp_after_a_turn():
+    """A case the sampled check once accepted at 1.03× the tolerance (check share 0.8)."""
+    inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
+    inner(path=np.array([[0.0, 0.0], [35.0, 0.0], [94.40238978, -46.21784029],
+                         [46.58621469, -50.41467239]]), joint="bevel",
+          half=23.21768563615029, tol=0.01, seed=107071, cusp=True)
+
+
 @pytest.mark.xfail(strict=True, reason="known miss: a bevelled cusp right after a straight "
                    "run; the sampled check accepts a piece 1.8x the tolerance off")
 def test_known_miss_at_a_bevelled_cusp():

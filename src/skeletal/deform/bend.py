@@ -164,11 +164,11 @@ def _vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray
     """
     c = a1 * b0 - a0 * b1
     S = np.concatenate([[0.0], np.cumsum(L)])
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         start = np.where(c != 0, L * b0 * b0 / np.abs(c), np.inf)
         end = np.where(c != 0, L * b1 * b1 / np.abs(c), np.inf)
     same = a0 * a1 > 0  # one end convex, the other concave, on the same side
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         reach_end = np.where(same & (code[:-1] >= BEVEL), L * b1 / np.abs(a1), np.inf)
         reach_start = np.where(same & (code[1:] >= BEVEL), L * b0 / np.abs(a0), np.inf)
     out = []
@@ -200,7 +200,7 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|;
     # near a vertex also at that vertex's limit plus the distance from it (slope 1), so
     # that the two segments meeting on a bisector clamp alike there (no tearing).
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         lim = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
     vlim = np.where(Y >= 0.0, bp.limit_pos[j], bp.limit_neg[j])
     vlim1 = np.where(Y >= 0.0, bp.limit_pos[j + 1], bp.limit_neg[j + 1])

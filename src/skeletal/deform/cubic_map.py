@@ -51,7 +51,7 @@ CHUNK = 16
 SAMPLES = 13
 #: Share of the tolerance the sampled error may reach: the rest covers the curves'
 #: excursions between samples (kinks of the map at the path's vertices).
-CHECK_SHARE = 0.8
+CHECK_SHARE = 0.5
 #: A turn of the sampled image above this (degrees) counts as a possible kink.
 KINK = 20.0
 #: Difference step for derivatives inside a piece, as a share of its parameter span.
