@@ -2,11 +2,13 @@
 
 Each case runs in a fresh interpreter: after a warm-up (imports, compiled
 kernels, caches), the document's picture is drawn inside a budget and the
-growth of peak resident memory is compared with the bytes the budget charged:
-the kernel's peak (``VmHWM``) is reset after the warm-up (``/proc/self/clear_refs``),
-since a warm-up that compiles kernels for the first time peaks higher than the case. The estimate must cover the peak (never below it, so the
-default 1 GB keeps documents under about 1 GB) and stay within a factor of
-it (so that legitimate documents near the limit are not refused).
+growth of peak resident memory is compared with the bytes the budget charged.
+The kernel's peak (``VmHWM``) is reset after the warm-up
+(``/proc/self/clear_refs``), since a warm-up that compiles kernels for the
+first time peaks higher than the case. The estimate must cover the peak (never
+below it, so the default 1 GB keeps documents under about 1 GB) and stay
+within a factor of it (so that legitimate documents near the limit are not
+refused).
 """
 
 from __future__ import annotations
