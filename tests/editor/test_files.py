@@ -43,6 +43,13 @@ def make_stroke_panel(browser, start_server, doc, data, name):
     return page
 
 
+def create_stroke(page, doc, name):
+    """Press the make-stroke panel's create button; the definition as saved in ``doc``."""
+    page.click("[data-testid='define:create']")
+    wait_for(lambda: name in read_doc(doc)["strokes"])
+    return read_doc(doc)["strokes"][name]
+
+
 def test_saved_with_every_change_and_whole_after_kill_9(browser, start_server, tmp_path):
     doc = tmp_path / "kill.json"
     server = start_server(doc)
@@ -121,9 +128,7 @@ def test_make_stroke_with_an_anchored_shape(browser, start_server, tmp_path):
     page.select_option("[data-testid='define:anchor:0']", "start")
     page.fill("[data-testid='define:thickness']", "30")
     page.locator("[data-testid='define:thickness']").press("Tab")
-    page.click("[data-testid='define:create']")
-    wait_for(lambda: "tagged rope" in read_doc(doc)["strokes"])
-    definition = read_doc(doc)["strokes"]["tagged rope"]
+    definition = create_stroke(page, doc, "tagged rope")
     assert definition["anchors"] == {"a1": {"at": "start"}}
     assert definition["flesh"][0] == {**SHAPES["items"][0], "anchor": "a1"}
     assert definition["flesh"][1] == SHAPES["items"][1]
@@ -165,9 +170,7 @@ def test_make_stroke_drawn_backbone_rigid_and_fraction_anchors(browser, start_se
     page.select_option("[data-testid='define:anchor:2']", "fraction")
     page.fill("[data-testid='define:fraction:2']", "0.25")
     page.locator("[data-testid='define:fraction:2']").press("Tab")
-    page.click("[data-testid='define:create']")
-    wait_for(lambda: "arrow" in read_doc(doc)["strokes"])
-    definition = read_doc(doc)["strokes"]["arrow"]
+    definition = create_stroke(page, doc, "arrow")
     zoom = page.evaluate("window.editor.zoom")
     assert np.allclose(definition["backbone"], [[20, 100], [300, 100]], atol=1 / zoom)
     assert definition["thickness"] == pytest.approx(30, abs=2 / zoom)

@@ -17,22 +17,15 @@ from skeletal.geometry import svgpath_tokens
 from skeletal.geometry.svgpath import parse_path
 from skeletal.geometry.svgpath_scan import parse_path_scanned
 from skeletal.geometry.svgpath_tokens import tokenise
+from tests.compiled_loops import numpy_and_compiled
 
 from .test_svgpath import MALFORMED, REAL_WORLD
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(autouse=True, params=["numpy", "compiled"])
-def number_reader(request, monkeypatch):
-    """Every test runs with the numpy number reader and the compiled one (if installed)."""
-    if request.param == "compiled":
-        pytest.importorskip("numba")
-        monkeypatch.setattr(svgpath_tokens, "JIT_MIN_NUMBERS", 1)
-        assert svgpath_tokens._compiled() is not None
-    else:
-        monkeypatch.setattr(svgpath_tokens, "JIT_MIN_NUMBERS", 2**62)
-    return request.param
+#: Every test runs with the numpy number reader and with the compiled one (if installed).
+number_reader = numpy_and_compiled(svgpath_tokens)
 
 
 def _json_paths(value, out):

@@ -5,21 +5,13 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from tests.compiled_loops import numpy_and_compiled
 
 from skeletal.render import numbers
 from skeletal.render.numbers import decimals_for, format_numbers, strip_number
 
-
-@pytest.fixture(autouse=True, params=["numpy", "compiled"])
-def writer(request, monkeypatch):
-    """Every test runs with the numpy writer and with the compiled one (if installed)."""
-    if request.param == "compiled":
-        pytest.importorskip("numba")
-        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 1)
-        assert numbers._compiled() is not None
-    else:
-        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 2**62)
-    return request.param
+#: Every test runs with the numpy writer and with the compiled one (if installed).
+writer = numpy_and_compiled(numbers)
 
 
 def _python(values, decimals):
