@@ -45,7 +45,9 @@ HOOK = """mode => {
   window.samples = [];
   window.parts = [];
   let t0 = null, t1 = null, t2 = null, t3 = null;
-  ed.svg.addEventListener('pointermove', (e) => {
+  // the event the page asks for a re-bend on (raw input where the browser has it)
+  const input = ed.tools.rawInput ? 'pointerrawupdate' : 'pointermove';
+  ed.svg.addEventListener(input, (e) => {
     if (!(e.buttons & 1)) return;
     t0 = e.timeStamp;
     t1 = performance.now();

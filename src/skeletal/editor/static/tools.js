@@ -20,6 +20,10 @@ export class Tools {
     const svg = editor.svg;
     svg.addEventListener("pointerdown", (e) => this.down(e));
     svg.addEventListener("pointermove", (e) => this.move(e));
+    // Pointer input as soon as it reaches the page, not held for the next frame as
+    // pointermove is: a re-bend is asked for at once (secure contexts only).
+    this.rawInput = "onpointerrawupdate" in window;
+    if (this.rawInput) svg.addEventListener("pointerrawupdate", (e) => this.rawMove(e));
     svg.addEventListener("pointerup", (e) => this.up(e));
     svg.addEventListener("pointercancel", () => this.cancel());
     svg.addEventListener("dblclick", (e) => { if (this.tool === "polyline") { e.preventDefault(); this.finishPolyline(); } });
@@ -118,6 +122,15 @@ export class Tools {
       return;
     }
     this.moveSelect(e, p);
+  }
+
+  // A node, handle or width drag follows raw input: the geometry and the request
+  // for its picture at once, the overlay at the next pointermove (once a frame).
+  rawMove(e) {
+    const drag = this.drag;
+    if (!drag || (drag.kind !== "point" && drag.kind !== "width") || !(e.buttons & 1)) return;
+    drag.raw = true;
+    this.editSelect(drag, this.editor.toPage(e));
   }
 
   up(e) {
@@ -243,15 +256,23 @@ export class Tools {
       this.drawOverlay();
       const [x0, y0, x1, y1] = box(drag.start, drag.end);
       el("rect", { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: "marquee", "stroke-width": ed.pixel }, ed.overlay);
-    } else if (drag.kind === "point") {
+    } else if (drag.kind === "point" || drag.kind === "width") {
+      if (!drag.raw) this.editSelect(drag, p);
+      this.drawOverlay(0, 0, drag);
+    }
+  }
+
+  // The dragged node, handle or width arrow moved to p, and its picture asked for.
+  editSelect(drag, p) {
+    const ed = this.editor;
+    if (drag.kind === "point") {
       const dx = p[0] - drag.last[0], dy = p[1] - drag.last[1];
+      if (!dx && !dy) return;
       drag.last = p;
       if (drag.paths) editPoints(drag.paths)[drag.point].move(dx, dy);
       else if (drag.pointsPath) { drag.pointsPath[drag.point][0] += dx; drag.pointsPath[drag.point][1] += dy; }
       drag.item = this.withPath(drag.item, drag);
-      ed.preview(drag.index, drag.item);
-      this.drawOverlay(0, 0, drag);
-    } else if (drag.kind === "width") {
+    } else {
       const ends = pathEnds(drag.item, drag.paths);
       const t = ends.tangent, n = [-t[1], t[0]];
       let v = [p[0] - ends.start[0], p[1] - ends.start[1]];
@@ -260,9 +281,8 @@ export class Tools {
       const shear = Math.max(-85, Math.min(85, Math.atan2(along, across) * 180 / Math.PI));
       const width = Math.max(0.1, 2 * Math.hypot(v[0], v[1]));
       drag.item = { ...drag.item, width: Math.round(width * 100) / 100, shear: Math.round(shear * 10) / 10 };
-      ed.preview(drag.index, drag.item);
-      this.drawOverlay(0, 0, drag);
     }
+    ed.preview(drag.index, drag.item);
   }
 
   withPath(item, drag) {
