@@ -26,6 +26,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -39,12 +40,14 @@ ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
 #: the input's own alignment to frames).
 UNTHROTTLED = ["--disable-frame-rate-limit", "--disable-gpu-vsync"]
 STEPS = 60
+#: A 60 Hz display's frame interval, seconds.
+FRAME = 1 / 60
 
 HOOK = """mode => {
   const ed = window.editor;
   window.samples = [];
   window.parts = [];
-  let t0 = null, t1 = null, t2 = null, t3 = null;
+  let t0 = null, t1 = null, t2 = null;
   // the event the page asks for a re-bend on (raw input where the browser has it)
   const input = ed.tools.rawInput ? 'pointerrawupdate' : 'pointermove';
   ed.svg.addEventListener(input, (e) => {
@@ -55,23 +58,22 @@ HOOK = """mode => {
   }, true);
   const receive = ed.socket.receive.bind(ed.socket);
   ed.socket.receive = (data) => { t2 = performance.now(); receive(data); };
-  const draw = ed.drawPreview.bind(ed);
-  ed.drawPreview = () => { t3 = performance.now(); draw(); };
   window.engine = [];
-  // the page draws a preview at an animation frame and then emits 'preview'; a
-  // message posted then is handled once that frame's style, layout and paint are done
+  // the page draws a preview when it arrives and emits 'preview'; the next animation
+  // frame shows it, and a message posted from that frame's callback is handled once
+  // the frame's style, layout and paint are done
   const after = new MessageChannel();
   let drawn = null, handled = null, received = null, start = null, frame = null;
   after.port1.onmessage = () => {
     const painted = performance.now();
     window.samples.push(painted - start);
-    window.parts.push([handled - start, received - handled, frame - received, drawn - frame,
-                       painted - drawn]);
+    window.parts.push([handled - start, received - handled, drawn - received, frame - drawn,
+                       painted - frame]);
   };
   ed.on('preview', (header) => {
-    start = t0; handled = t1; received = t2; frame = t3; drawn = performance.now();
+    start = t0; handled = t1; received = t2; drawn = performance.now();
     window.engine.push(header.engine_ms);
-    after.port2.postMessage(0);
+    requestAnimationFrame(() => { frame = performance.now(); after.port2.postMessage(0); });
   });
 }"""
 
@@ -146,8 +148,12 @@ def run(mode: str, doc: Path, args: list[str]) -> dict[str, list]:
                 page_box = page.locator("#page").bounding_box()
                 x, y = page_box["x"] + page_box["width"] - 60, page_box["y"] + 40
             mouse("mousePressed", x, y)
+            rng = np.random.default_rng(7)
             for i in range(STEPS + 5):
                 angle = i / 6.0
+                # a hand's input is not in step with the page's frames: each event comes
+                # at a random time within a frame interval after the last one was shown
+                time.sleep(rng.uniform(0, FRAME))
                 mouse("mouseMoved", x + 30 * np.sin(angle), y + 20 * np.cos(angle))
                 page.wait_for_function("n => window.samples.length > n", arg=i)
             mouse("mouseReleased", x, y, buttons=0)
@@ -167,8 +173,8 @@ def summary(samples: list[float]) -> str:
             f"max {a.max():6.1f} ms   ({len(a)} round trips)")
 
 
-PARTS = ("event → handler", "handler → answer", "answer → frame", "frame → drawn",
-         "drawn → painted")
+PARTS = ("event → handler", "handler → answer", "answer → drawn", "drawn → frame",
+         "frame → painted")
 
 
 def report(title: str, base: dict, drag: dict) -> None:

@@ -73,22 +73,17 @@ class Editor {
     this.refresh();
   }
 
-  // Previews are drawn at the next animation frame, the latest one only: answers
-  // that arrive within one frame cost one redraw.
+  // A preview is drawn as soon as it arrives (the next frame shows it): building its
+  // path data while the page waits for that frame keeps it out of the frame's work.
+  // Answers to requests made before clearPreview are dropped.
   onPreview(header, coords) {
     if (header.seq < (this.previewFloor || 0)) return;
-    const due = this.pendingPreview;
-    this.pendingPreview = { header, coords };
-    if (!due) requestAnimationFrame(() => this.drawPreview());
-  }
-
-  drawPreview() {
-    const pending = this.pendingPreview;
-    this.pendingPreview = null;
-    if (!pending || pending.header.seq < (this.previewFloor || 0)) return;
-    const { header, coords } = pending;
     const entry = header.items[0];
-    document.getElementById("status-pointer").textContent = entry.error || "";
+    const status = document.getElementById("status-pointer");
+    if (entry.error || status.dataset.error) {  // the pointer's position stays otherwise
+      status.textContent = entry.error || "";
+      status.dataset.error = entry.error ? "1" : "";
+    }
     let g = this.previewLayer.firstChild;
     if (!g) g = el("g", { "data-testid": "preview" }, this.previewLayer);
     fillGroup(g, entry, coords);
@@ -131,7 +126,7 @@ class Editor {
     this.socket.cancel("preview");
     this.socket.cancel("ink");
     this.previewFloor = this.socket.seq + 1;
-    this.pendingPreview = null;
+    document.getElementById("status-pointer").dataset.error = "";
     this.previewLayer.replaceChildren();
     if (this.previewIndex !== null && this.previewIndex !== undefined) {
       const own = this.items.group(this.previewIndex);

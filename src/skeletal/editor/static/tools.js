@@ -1,7 +1,7 @@
 // The tools: pen (drag to draw), polyline (click points), select (move, marquee,
 // nodes, handles, width arrow), and the keyboard shortcuts.
 
-import { el } from "./view.js";
+import { el, syncChildren } from "./view.js";
 import { clonePaths, distanceToPath, editPoints, movedItem, pathData, pathEnds } from "./geometry.js";
 
 const SNAP_PX = 10;
@@ -109,7 +109,8 @@ export class Tools {
 
   move(e) {
     const p = this.editor.toPage(e);
-    document.getElementById("status-pointer").textContent = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
+    const status = document.getElementById("status-pointer");
+    if (!status.dataset.error) status.textContent = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
     const drag = this.drag;
     if (this.tool === "polyline" && this.polyline) { this.previewPolyline(p); return; }
     if (!drag) return;
@@ -315,17 +316,25 @@ export class Tools {
   }
 
   // -- overlay ----------------------------------------------------------------
+  // During a node drag the overlay keeps its elements and only their changed
+  // attributes are set (a few nodes move; rebuilding all of them cost a frame ~1 ms).
   drawOverlay(dx = 0, dy = 0, live = null) {
     if (this.drag && this.drag.kind === "pen") return;
-    this.editor.overlay.replaceChildren();
-    this.drawEditPoints(dx, dy, live);
-    this.editor.define?.drawGuides();
+    const ed = this.editor;
+    if (live && !ed.define?.active) {
+      const specs = [];
+      this.drawEditPoints(dx, dy, live, specs);
+      syncChildren(ed.overlay, specs);
+      return;
+    }
+    ed.overlay.replaceChildren();
+    this.drawEditPoints(dx, dy, live, ed.overlay);
+    ed.define?.drawGuides();
   }
 
   // Selection boxes; with one item selected, its nodes, handles and width arrow.
-  drawEditPoints(dx, dy, live) {
+  drawEditPoints(dx, dy, live, o) {
     const ed = this.editor;
-    const o = ed.overlay;
     if (!this.state || this.tool !== "select") return;
     const px = ed.pixel;
     for (const i of ed.selection) {

@@ -5,24 +5,36 @@ export const SVG_NS = "http://www.w3.org/2000/svg";
 const ATTR = /([\w:-]+)="([^"]*)"/g;
 
 export function el(name, attrs = {}, parent = null) {
+  if (Array.isArray(parent)) {  // a description, for syncChildren
+    parent.push([name, attrs]);
+    return null;
+  }
   const node = document.createElementNS(SVG_NS, name);
   for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
   if (parent) parent.appendChild(node);
   return node;
 }
 
-function num(v) {
-  return String(Math.round(v * 100) / 100);
+// v with at most two decimals, as String(Math.round(v * 100) / 100) writes it, from
+// integers (printing them is several times faster than printing fractions).
+export function num(v) {
+  let k = Math.round(v * 100);
+  if (!Number.isSafeInteger(k)) return String(k / 100);
+  let sign = "";
+  if (k < 0) { sign = "-"; k = -k; }
+  const whole = Math.floor(k / 100), f = k - whole * 100;
+  if (f === 0) return sign + whole;
+  return sign + whole + (f < 10 ? ".0" + f : f % 10 === 0 ? "." + f / 10 : "." + f);
 }
 
 // Path data of one ring: straight segments through float32 points.
 export function ringData(coords, first, count, closed) {
-  const parts = new Array(count);
+  let d = "";
   for (let i = 0; i < count; i++) {
     const k = 2 * (first + i);
-    parts[i] = num(coords[k]) + " " + num(coords[k + 1]);
+    d += (i ? "L" : "M") + num(coords[k]) + " " + num(coords[k + 1]);
   }
-  return "M" + parts.join("L") + (closed ? "Z" : "");
+  return count && closed ? d + "Z" : d;
 }
 
 function dotsData(coords, first, count, radius) {
@@ -33,6 +45,26 @@ function dotsData(coords, first, count, radius) {
     parts.push(`M${num(coords[k] - radius)} ${num(coords[k + 1])}a${r} ${r} 0 1 0 ${d} 0a${r} ${r} 0 1 0 -${d} 0Z`);
   }
   return parts.join("");
+}
+
+// Make target's children the elements `specs` describes ([name, attrs] pairs, as
+// el() takes them): where target already has those elements (same names and
+// classes, in order) only the attributes that differ are set.
+export function syncChildren(target, specs) {
+  const old = target.children;
+  const same = old.length === specs.length
+    && specs.every(([name, attrs], i) => old[i].tagName === name && old[i].getAttribute("class") === (attrs.class ?? null));
+  if (!same) {
+    target.replaceChildren(...specs.map(([name, attrs]) => el(name, attrs)));
+    return;
+  }
+  specs.forEach(([, attrs], i) => {
+    const node = old[i];
+    for (const k in attrs) {
+      const v = String(attrs[k]);
+      if (node.getAttribute(k) !== v) node.setAttribute(k, v);
+    }
+  });
 }
 
 function parseAttrs(text) {
