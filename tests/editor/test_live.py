@@ -154,3 +154,31 @@ def test_ring_numbers_as_javascript_prints_them(live):
         .map(v => [v, num(v), String(Math.round(v * 100) / 100)]);
     }""")
     assert bad == []
+
+
+def test_pen_samples_raw_input_once(live):
+    """A pen stroke takes each sample once, from raw input, with its pressure, and asks
+    for its live preview there."""
+    page = live
+    page.click("[data-testid='tool:pen']")
+    page.evaluate("""() => {
+      const ed = window.editor;
+      window.inked = []; window.inkOrigins = [];
+      const send = ed.socket.send.bind(ed.socket);
+      ed.socket.send = (m) => { if (m.op === 'ink' && m.commit) window.inked.push(m); send(m); };
+      const request = ed.socket.request.bind(ed.socket);
+      ed.socket.request = (channel, m) => {
+        if (channel === 'ink') window.inkOrigins.push(window.event ? window.event.type : null);
+        request(channel, m);
+      };
+    }""")
+    samples = [(100 + 20 * k, 330 + 15 * math.sin(k / 2), 0.2 + 0.04 * k) for k in range(20)]
+    Input(page).stroke(samples)
+    page.wait_for_function("() => window.inked.length === 1")
+    sent = page.evaluate("() => window.inked[0].samples")
+    origins = page.evaluate("() => window.inkOrigins")
+    assert origins and set(origins) == {"pointerrawupdate"}
+    assert len(sent) == len(samples)
+    zoom = page.evaluate("window.editor.zoom")
+    assert np.allclose(np.array(sent)[:, :2], np.array(samples)[:, :2], atol=1 / zoom)
+    assert np.allclose(np.array(sent)[1:, 2], np.array(samples)[1:, 2], atol=0.01)

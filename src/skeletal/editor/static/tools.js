@@ -116,22 +116,34 @@ export class Tools {
     if (!drag) return;
     if (drag.kind === "guide") { this.editor.define.moveGuide(drag.guide, p); return; }
     if (drag.kind === "pen") {
-      const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
-      for (const ev of events.length ? events : [e]) this.sample(ev);
+      if (!drag.raw) this.inkSamples(e);
       this.drawTrail();
-      if (drag.samples.length >= 2) this.editor.socket.request("ink", this.inkMessage(false));
       return;
     }
     this.moveSelect(e, p);
   }
 
-  // A node, handle or width drag follows raw input: the geometry and the request
-  // for its picture at once, the overlay at the next pointermove (once a frame).
+  // Pen strokes and node, handle or width drags follow raw input: the samples or
+  // geometry and the request for the picture at once, the trail or overlay at the
+  // next pointermove (once a frame).
   rawMove(e) {
     const drag = this.drag;
-    if (!drag || (drag.kind !== "point" && drag.kind !== "width") || !(e.buttons & 1)) return;
-    drag.raw = true;
-    this.editSelect(drag, this.editor.toPage(e));
+    if (!drag || !(e.buttons & 1)) return;
+    if (drag.kind === "pen") {
+      drag.raw = true;
+      this.inkSamples(e);
+    } else if (drag.kind === "point" || drag.kind === "width") {
+      drag.raw = true;
+      this.editSelect(drag, this.editor.toPage(e));
+    }
+  }
+
+  // The pen's samples of event e (all of them where the browser coalesced several),
+  // and the live preview of the stroke so far asked for.
+  inkSamples(e) {
+    const events = e.getCoalescedEvents ? e.getCoalescedEvents() : [e];
+    for (const ev of events.length ? events : [e]) this.sample(ev);
+    if (this.drag.samples.length >= 2) this.editor.socket.request("ink", this.inkMessage(false));
   }
 
   up(e) {
