@@ -4,11 +4,14 @@ A document holds one application of a ~3,000-vertex curved flesh (three wavy
 bands, as in bench_bend.py) along a path of 20 cubic Béziers and 10 corners.
 ``skeletal edit`` serves it; headless chromium (Playwright, CDP input) drags the
 path's middle node in small steps. Each step is one round trip: the pointer
-event on the page → WebSocket → the engine re-bends the item → the page
-replaces the item's path data at the next animation frame → that frame's style,
-layout and paint. Its latency is measured in the page from the pointer event's
-timestamp to the first task after that frame (rasterisation, on other threads,
-is not included), and split into its stages.
+event on the page (``pointerrawupdate``, where the page listens to it) →
+WebSocket → the engine re-bends the item → the page replaces the item's path
+data as the answer arrives → the next animation frame's style, layout and
+paint. Its latency is measured in the page from the pointer event's timestamp
+to the first task after that frame (rasterisation, on other threads, is not
+included), and split into its stages. Each event is sent at a random time
+within a frame interval after the previous step was shown, as a hand's input
+is not in step with the display.
 
 The baseline is the same round trip with an empty update (the page asks for
 the picture of a three-point polygon on each pointer event), so the difference
@@ -59,6 +62,7 @@ HOOK = """mode => {
   const receive = ed.socket.receive.bind(ed.socket);
   ed.socket.receive = (data) => { t2 = performance.now(); receive(data); };
   window.engine = [];
+  window.engineCpu = [];
   // the page draws a preview when it arrives and emits 'preview'; the next animation
   // frame shows it, and a message posted from that frame's callback is handled once
   // the frame's style, layout and paint are done
@@ -73,6 +77,7 @@ HOOK = """mode => {
   ed.on('preview', (header) => {
     start = t0; handled = t1; received = t2; drawn = performance.now();
     window.engine.push(header.engine_ms);
+    window.engineCpu.push(header.engine_cpu_ms);
     requestAnimationFrame(() => { frame = performance.now(); after.port2.postMessage(0); });
   });
 }"""
@@ -159,7 +164,7 @@ def run(mode: str, doc: Path, args: list[str]) -> dict[str, list]:
             mouse("mouseReleased", x, y, buttons=0)
             # the first ones warm up
             out = {k: page.evaluate(f"() => window.{k}")[5:] for k in ("samples", "engine",
-                                                                        "parts")}
+                                                                        "engineCpu", "parts")}
             browser.close()
     finally:
         proc.terminate()
@@ -183,6 +188,7 @@ def report(title: str, base: dict, drag: dict) -> None:
     print(f"  node drag, re-bent       {summary(drag['samples'])}")
     print(f"  of which the engine      {summary(drag['engine'])}  (baseline: "
           f"{statistics.median(base['engine']):.2f} ms)")
+    print(f"  the engine's CPU time    {summary(drag['engineCpu'])}")
     b, g = np.median(base["parts"], axis=0), np.median(drag["parts"], axis=0)
     for name, x, y in zip(PARTS, b, g, strict=True):
         print(f"    {name:18s} median {y:6.1f} ms   (baseline {x:6.1f} ms)")

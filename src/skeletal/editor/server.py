@@ -154,12 +154,15 @@ class Editor:
         elif op == "preview":
             index = message.get("index")
             index = index if isinstance(index, int) else len(s.items)
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), time.process_time()
             part = self.engine.render(message.get("item"), index, s.strokes, s.canvas,
                                       preview_tolerance(message))
+            # the engine's wall time, and its CPU time (all threads; on a loaded machine
+            # the wall time includes waiting for a core)
             header = {"type": "preview", "seq": message.get("seq"), "index": message.get("index"),
                       "channel": message.get("channel"),
-                      "engine_ms": round(1e3 * (time.perf_counter() - start), 2)}
+                      "engine_ms": round(1e3 * (time.perf_counter() - start), 2),
+                      "engine_cpu_ms": round(1e3 * (time.process_time() - cpu), 2)}
             await conn.socket.send_bytes(encode(header, [part]))
         elif op == "ink":
             await self.ink(conn, message)
