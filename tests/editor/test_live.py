@@ -13,6 +13,7 @@ import sys
 import numpy as np
 import pytest
 
+from skeletal.geometry.svgpath import parse_path
 from tests.editor.conftest import read_doc
 from tests.editor.drive import Input, page_rings
 
@@ -47,23 +48,35 @@ def bands(n=150) -> dict:
 
 
 @pytest.fixture(scope="module")
-def live(browser, start_server, tmp_path_factory):
+def served(start_server, tmp_path_factory):
     doc = tmp_path_factory.mktemp("live") / "live.json"
     doc.write_text(json.dumps({"skeletal": 1, "canvas": {"width": 700, "height": 400},
                                "strokes": {"bands": bands()},
                                "items": [{"type": "application", "stroke": "bands",
                                           "path": PATH, "width": 30}]}))
-    server = start_server(doc)
+    return start_server(doc), doc
+
+
+def open_page(browser, served, script=None):
+    server, doc = served
     context = browser.new_context(viewport={"width": 1400, "height": 900})
+    if script:
+        context.add_init_script(script)
     page = context.new_page()
-    errors = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.errors = []
+    page.on("pageerror", lambda e: page.errors.append(str(e)))
     page.goto(server.url)
     page.wait_for_function("() => document.querySelectorAll('#items path').length >= 2")
     page.doc = doc
+    return context, page
+
+
+@pytest.fixture(scope="module")
+def live(browser, served):
+    context, page = open_page(browser, served)
     yield page
     context.close()
-    assert not errors, errors
+    assert not page.errors, page.errors
 
 
 def cli_rings(doc, item, folder, tolerance=None) -> list[np.ndarray]:
@@ -182,3 +195,38 @@ def test_pen_samples_raw_input_once(live):
     zoom = page.evaluate("window.editor.zoom")
     assert np.allclose(np.array(sent)[:, :2], np.array(samples)[:, :2], atol=1 / zoom)
     assert np.allclose(np.array(sent)[1:, 2], np.array(samples)[1:, 2], atol=0.01)
+
+
+def test_node_drag_without_raw_input(browser, served, tmp_path):
+    """In a browser without pointerrawupdate the page asks on pointermove, and the
+    drag ends with the same saved path and picture."""
+    context, page = open_page(browser, served,
+                              "delete window.onpointerrawupdate;")
+    try:
+        assert not page.evaluate("() => window.editor.tools.rawInput")
+        page.click("[data-testid='tool:select']")
+        page.evaluate("() => window.editor.select([0])")
+        page.evaluate(SPY)
+        node = page.locator("#overlay rect[data-role=point]").nth(1)
+        box = [float(node.get_attribute(a)) for a in ("x", "y", "width", "height")]
+        x, y = box[0] + box[2] / 2, box[1] + box[3] / 2
+        inp = Input(page)
+        inp.press(x, y)
+        for k in range(1, 5):
+            inp.move(x - 6 * k, y + 5 * k)
+        page.wait_for_function("() => { const p = window.editor.lastPreview;"
+                               " return p && p.seq === window.editor.socket.seq; }")
+        assert set(page.evaluate("() => window.origins")) == {"pointermove"}
+        rev = int(page.get_attribute("[data-testid=canvas]", "data-revision") or 0)
+        inp.release(x - 24, y + 20)
+        page.wait_for_function("r => Number(document.querySelector('[data-testid=canvas]')"
+                               ".dataset.revision) > r", arg=rev)
+        item = read_doc(page.doc)["items"][0]
+        assert item["path"] == page.evaluate("() => window.sent[window.sent.length - 1]"
+                                             ".item.path")
+        assert np.allclose(parse_path(item["path"])[0].nodes()[1], (x - 24, y + 20),
+                           atol=2e-3)
+        assert same_rings(page_rings(page, 0), cli_rings(page.doc, item, tmp_path))
+        assert not page.errors, page.errors
+    finally:
+        context.close()
