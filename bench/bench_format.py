@@ -30,9 +30,9 @@ def main(n=1_000_000):
     if numbers._compiled() is not None:
         format_numbers(v[:10], 3)  # load the compiled writer outside the timing
         rows["SVG numbers, compiled (format_numbers)"] = best(lambda: format_numbers(v, 3), 5)
-    limit, numbers.JIT_MIN_NUMBERS = numbers.JIT_MIN_NUMBERS, 2**62
+    compiled, numbers._compiled = numbers._compiled, lambda: None  # numpy only
     rows["SVG numbers, numpy (format_numbers)"] = best(lambda: format_numbers(v, 3), 3)
-    numbers.JIT_MIN_NUMBERS = limit
+    numbers._compiled = compiled
     rows.update({
         "SVG numbers, one at a time in Python": best(lambda: _format_python(v, 3, None, None),
                                                       1),

@@ -41,9 +41,9 @@ def main():
             one = np.ones(1, np.int64)  # load the compiled reader outside the timing
             svgpath_tokens._compiled()(np.frombuffer(b"1", np.uint8), one - 1, one)
             rows.append(("parse_path (bulk, compiled numbers)", best(lambda d=d: parse_path(d), 5)))
-        limit, svgpath_tokens.JIT_MIN_NUMBERS = svgpath_tokens.JIT_MIN_NUMBERS, 2**62
+        compiled, svgpath_tokens._compiled = svgpath_tokens._compiled, lambda: None  # numpy only
         rows.append(("parse_path (bulk, numpy)", best(lambda d=d: parse_path(d), 3)))
-        svgpath_tokens.JIT_MIN_NUMBERS = limit
+        svgpath_tokens._compiled = compiled
         rows.append(("parse_path_scanned (command by command)",
                      best(lambda d=d: parse_path_scanned(d), 1)))
         print(f"Path data, {name}: {count:,} coordinates, {len(d) / 1e6:.1f} MB")

@@ -6,18 +6,24 @@ import pytest
 
 
 def numpy_and_compiled(module):
-    """An autouse fixture, parametrised ``"numpy"``/``"compiled"``, that moves
-    ``module.JIT_MIN_NUMBERS`` so every call takes that path (compiled: skipped
-    without numba)."""
+    """An autouse fixture, parametrised ``"numpy"``/``"compiled"``, that moves the
+    module's thresholds (``JIT_MIN_*``) so every call takes that path (compiled: skipped
+    without numba; numpy: its ``_compiled()`` gives nothing, since
+    :func:`skeletal.compiled.use_compiled` picks the compiled loop whenever numba is loaded)."""
 
     @pytest.fixture(autouse=True, params=["numpy", "compiled"])
     def loop(request, monkeypatch):
+        names = [name for name in vars(module) if name.startswith("JIT_MIN_")]
+        assert names, f"{module.__name__} has no JIT_MIN_* threshold"
         if request.param == "compiled":
             pytest.importorskip("numba")
-            monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 1)
+            for name in names:
+                monkeypatch.setattr(module, name, 1)
             assert module._compiled() is not None
         else:
-            monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 2**62)
+            for name in names:
+                monkeypatch.setattr(module, name, 2**62)
+            monkeypatch.setattr(module, "_compiled", lambda: None)
         return request.param
 
     return loop

@@ -18,7 +18,7 @@ PACKAGE = "skeletal"
 #: (without cycles) and of lower layers, never of higher ones. Modules not listed
 #: here are a test failure until they are placed.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "defaults", "suggest", "limits", "arrays", "cluster"),
+    ("errors", "defaults", "suggest", "limits", "arrays", "cluster", "compiled"),
     ("geometry",),
     ("model",),
     ("deform",),

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from skeletal.errors import PathDataError
-from skeletal.geometry import svgpath_tokens
+from skeletal.geometry import svgpath, svgpath_tokens
 from skeletal.geometry.svgpath import parse_path
 from skeletal.geometry.svgpath_scan import parse_path_scanned
 from skeletal.geometry.svgpath_tokens import tokenise
@@ -24,8 +24,10 @@ from .test_svgpath import MALFORMED, REAL_WORLD
 ROOT = Path(__file__).resolve().parents[2]
 
 
-#: Every test runs with the numpy number reader and with the compiled one (if installed).
+#: Every test runs with the numpy number reader and with the compiled one (if installed),
+#: each with and without the compiled whole-path reader in front of it.
 number_reader = numpy_and_compiled(svgpath_tokens)
+path_reader = numpy_and_compiled(svgpath)
 
 
 def _json_paths(value, out):
@@ -83,6 +85,14 @@ def test_corpus_is_large_and_read_in_bulk():
     assert len(CORPUS) > 300
     bulk = sum(tokenise(d) is not None for d in CORPUS)
     assert bulk >= 0.95 * len(CORPUS)  # only packed arc flags go command by command
+
+
+def test_corpus_is_read_in_one_compiled_pass(path_reader):
+    if path_reader == "numpy":
+        pytest.skip("the compiled reader's coverage")
+    from skeletal.geometry.svgpath_jit import read_path
+
+    assert sum(read_path(d) is not None for d in CORPUS) >= 0.99 * len(CORPUS)
 
 
 @pytest.mark.parametrize("d", CORPUS)

@@ -68,8 +68,9 @@ def test_compiled_and_numpy_writers_agree_on_a_large_call(monkeypatch):
                         rng.integers(-50, 50, 5000).astype(float), [0.0, -0.0, -1e-9]])
     pre = np.where(rng.random(len(v)) < 0.1, ord("L"), 0).astype(np.uint8)
     suf = np.where(rng.random(len(v)) < 0.05, ord("Z"), 0).astype(np.uint8)
+    from skeletal.render.numbers_jit import write_numbers as write
     for d in (0, 1, 3, 6, 12):
-        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 1)
+        monkeypatch.setattr(numbers, "_compiled", lambda: write)
         compiled = format_numbers(v, d, pre, suf)
-        monkeypatch.setattr(numbers, "JIT_MIN_NUMBERS", 2**62)
+        monkeypatch.setattr(numbers, "_compiled", lambda: None)
         assert compiled == format_numbers(v, d, pre, suf)

@@ -22,8 +22,12 @@ the same order, one subpath after another.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+
 import numpy as np
 
+from skeletal.compiled import use_compiled
 from skeletal.geometry.arcs import (  # noqa: F401  (re-exported)
     ARC_RELATIVE_ERROR,
     arc_error,
@@ -42,6 +46,9 @@ _END = {ord(c): cols for c, cols in (("M", (0, 1)), ("L", (0, 1)), ("T", (0, 1))
                                       ("C", (4, 5)), ("S", (2, 3)), ("Q", (2, 3)),
                                       ("A", (5, 6)), ("H", (0, -1)), ("V", (-1, 0)))}
 _M, _Z, _H, _V = (ord(c) for c in "MZHV")
+#: Bytes of path data from which the compiled reader is used even before numba is loaded
+#: (:func:`skeletal.compiled.use_compiled`).
+JIT_MIN_BYTES = 200_000
 
 
 def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
@@ -58,6 +65,11 @@ def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
     the position (``at character N``: ``d[N]``, counting from 0) and what was
     expected there; the error's ``position`` attribute holds ``N``.
     """
+    if isinstance(d, str) and use_compiled(len(d), JIT_MIN_BYTES):
+        read = _compiled()
+        subpaths = read(d) if read is not None else None
+        if subpaths is not None:
+            return subpaths
     tokens = tokenise(d) if isinstance(d, str) else None
     if tokens is not None and np.all(np.isfinite(tokens.numbers)):
         with np.errstate(over="ignore", invalid="ignore"):
@@ -65,6 +77,15 @@ def parse_path(d: str, where: str = "path") -> tuple[Subpath, ...]:
         if subpaths is not None:
             return subpaths
     return parse_path_scanned(d, where)
+
+
+@functools.cache
+def _compiled() -> Callable[[str], tuple[Subpath, ...] | None] | None:
+    try:
+        from skeletal.geometry.svgpath_jit import read_path
+    except ImportError:
+        return None
+    return read_path
 
 
 def command_runs(d: str, where: str = "path") -> list[tuple[str, np.ndarray]]:

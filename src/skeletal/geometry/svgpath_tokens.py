@@ -11,22 +11,23 @@ digits give an integer mantissa ``m`` and a decimal exponent ``k``; when
 so one IEEE multiplication or division gives the correctly rounded value,
 the same double as ``float(text)`` (Clinger's fast path). Other numbers
 (more than 18 digits, larger exponents) go through ``float`` one by one.
-From ``JIT_MIN_NUMBERS`` numbers on, the tokens are checked and converted by
-the compiled loop of :mod:`skeletal.geometry.svgpath_jit` when numba is
-installed (the same doubles and the same verdicts; ``SKELETAL_NO_JIT=1`` turns
-it off).
+The tokens are checked and converted by the compiled loop of
+:mod:`skeletal.geometry.svgpath_jit` when :func:`skeletal.compiled.use_compiled`
+says so (numba installed and loaded, or ``JIT_MIN_NUMBERS`` numbers: the same
+doubles and the same verdicts).
 """
 
 from __future__ import annotations
 
 import functools
-import os
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
+
+from skeletal.compiled import use_compiled
 
 _OTHER, _DIGIT, _DOT, _SIGN, _EXP, _SPACE, _COMMA, _LETTER = range(8)
 _CLASS = np.zeros(256, np.int8)
@@ -47,7 +48,7 @@ _NUMERIC = (_CLASS >= _DIGIT) & (_CLASS <= _EXP)
 _POW10F = 10.0 ** np.arange(23)
 _MAX_DIGITS = 18
 _EXACT = 2 ** 53
-#: Number tokens from which the compiled reader (if numba is installed) is used.
+#: Number tokens from which the compiled reader is used even before numba is loaded.
 JIT_MIN_NUMBERS = 20_000
 #: Longest number token read column by column (longer ones go through ``float``).
 _WIDTH = 24
@@ -136,7 +137,7 @@ def _values(d: str, b: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> np.n
     letter, at most one dot, not in the exponent, at most one exponent with
     digits after it, at least one mantissa digit).
     """
-    compiled = _compiled() if len(starts) >= JIT_MIN_NUMBERS else None
+    compiled = _compiled() if use_compiled(len(starts), JIT_MIN_NUMBERS) else None
     if compiled is not None:
         read = compiled(b, starts, ends)
         if read is None:
@@ -197,8 +198,6 @@ def _read_slow(d: str, starts: np.ndarray, ends: np.ndarray, which: np.ndarray,
 @functools.cache
 def _compiled() -> Callable[[np.ndarray, np.ndarray, np.ndarray],
                             tuple[np.ndarray, np.ndarray] | None] | None:
-    if os.environ.get("SKELETAL_NO_JIT"):
-        return None
     try:
         from skeletal.geometry.svgpath_jit import read_numbers
     except ImportError:

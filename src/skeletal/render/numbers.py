@@ -9,9 +9,9 @@ are separated by a space only where the next one needs it (not before
 call are assembled as rows of one ``uint8`` matrix (0 bytes for characters
 not written) and compressed once, without Python string operations per number.
 
-Calls of ``JIT_MIN_NUMBERS`` numbers or more are written by the compiled loop
-of :mod:`skeletal.render.numbers_jit` when numba is installed (the same text;
-``SKELETAL_NO_JIT=1`` turns it off).
+Calls are written by the compiled loop of :mod:`skeletal.render.numbers_jit`
+(the same text) when :func:`skeletal.compiled.use_compiled` says so: numba
+installed and already loaded, or ``JIT_MIN_NUMBERS`` numbers or more.
 
 Where ``|k| ≥ 2**53`` (coordinates beyond about 9e15 / 10^d) the digits of a
 double are no longer those of ``k``, and such calls use Python's ``format``.
@@ -21,11 +21,12 @@ from __future__ import annotations
 
 import functools
 import math
-import os
 
 import numpy as np
 
-#: Numbers per call from which the compiled writer (if numba is installed) is used.
+from skeletal.compiled import use_compiled
+
+#: Numbers per call from which the compiled writer is used even before numba is loaded.
 JIT_MIN_NUMBERS = 20_000
 _EXACT = 2.0 ** 53
 _SPACE, _DOT, _MINUS = ord(" "), ord("."), ord("-")
@@ -52,7 +53,7 @@ def format_numbers(values, decimals: int, prefix: np.ndarray | None = None,
     scaled = np.rint(v * 10.0 ** decimals) if decimals else np.rint(v)
     if not np.all(np.abs(scaled) < _EXACT):
         return _format_python(v, decimals, prefix, suffix)
-    if n >= JIT_MIN_NUMBERS:
+    if use_compiled(n, JIT_MIN_NUMBERS):
         compiled = _compiled()
         if compiled is not None:
             return compiled(scaled, decimals, prefix, suffix)
@@ -61,8 +62,6 @@ def format_numbers(values, decimals: int, prefix: np.ndarray | None = None,
 
 @functools.cache
 def _compiled():
-    if os.environ.get("SKELETAL_NO_JIT"):
-        return None
     try:
         from skeletal.render.numbers_jit import write_numbers
     except ImportError:
