@@ -13,9 +13,14 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from skeletal.errors import InputError
+from skeletal.geometry import fit
 from skeletal.geometry.fit import fit_picture_rings, fit_ring
 from skeletal.geometry.fit_check import polyline_distances
 from skeletal.geometry.path import CUBIC, LINE
+from tests.compiled_loops import numpy_and_compiled
+
+#: Every test runs through the numpy passes and the compiled ones (fit_jit).
+passes = numpy_and_compiled(fit)
 
 SETTINGS = settings(max_examples=40, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])

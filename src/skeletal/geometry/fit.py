@@ -54,7 +54,9 @@ Units are those of the points; ``tolerance`` is a distance in the same units.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+import os
+from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import numpy as np
@@ -63,12 +65,11 @@ import numpy.typing as npt
 from skeletal.errors import InputError
 from skeletal.geometry.fit_corners import Ring, end_tangents, mid_tangents, prepare_ring, units
 from skeletal.geometry.fit_cubic import chord_deviation, fit_cubics
-from skeletal.geometry.fit_runs import Points
+from skeletal.geometry.fit_runs import SPLIT, Points
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 
-#: A run whose fit misses by a factor ``f`` is cut into ``⌊_SPLIT·f^(1/4)⌋`` pieces
-#: of equal arc length when that is three or more, else at its worst point.
-_SPLIT = 0.8
+#: Coordinates per call from which the compiled passes (if numba is installed) are used.
+JIT_MIN_NUMBERS = 20_000
 
 
 def fit_ring(
@@ -147,16 +148,38 @@ def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
     b = np.concatenate([r.b + o for r, o in zip(rings, offset[:-1], strict=True)])
     t0 = np.concatenate([r.t0 for r in rings]).reshape(-1, 2)
     t1 = np.concatenate([r.t1 for r in rings]).reshape(-1, 2)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        kind, start, end, ctrl, task, failed = _fit_runs(
-            pts, a.astype(np.intp), b.astype(np.intp), t0, t1, np.arange(len(a)), tol)
-        ring = np.searchsorted(offset, start, side="right") - 1
-        kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
-                                               failed, tol)
+    compiled = _compiled() if 2 * len(p) >= JIT_MIN_NUMBERS else None
+    if compiled is not None:
+        run_ring = np.repeat(np.arange(len(rings)), [len(r.a) for r in rings])
+        kind, start, end, ctrl = compiled(p, pts.arc, a, b, t0, t1, run_ring, tol)
+    else:
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            kind, start, end, ctrl, task, failed = _fit_runs(
+                pts, a.astype(np.intp), b.astype(np.intp), t0, t1, np.arange(len(a)), tol)
+            ring = np.searchsorted(offset, start, side="right") - 1
+            kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
+                                                   failed, tol)
     ring = np.searchsorted(offset, start, side="right") - 1
     cut = np.searchsorted(ring, np.arange(len(rings) + 1))
     return [_assemble(p, r.p[0], kind[i:j], start[i:j], end[i:j], ctrl[i:j], r.closed)
             for r, i, j in zip(rings, cut[:-1], cut[1:], strict=True)]
+
+
+_Compiled = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                      np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+
+
+@functools.cache
+def _compiled() -> _Compiled | None:
+    """The compiled passes of :mod:`skeletal.geometry.fit_jit`, or ``None`` without numba
+    (or with ``SKELETAL_NO_JIT`` set)."""
+    if os.environ.get("SKELETAL_NO_JIT"):
+        return None
+    try:
+        from skeletal.geometry.fit_jit import fit_runs
+    except ImportError:
+        return None
+    return fit_runs
 
 
 def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.ndarray,
@@ -227,9 +250,9 @@ def _member(x: np.ndarray, table: np.ndarray) -> np.ndarray:
 def _split_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
                 t1: np.ndarray, task: np.ndarray, split: np.ndarray,
                 miss: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Runs ``a..b`` cut at ``split``, or into ``m = ⌊_SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
+    """Runs ``a..b`` cut at ``split``, or into ``m = ⌊SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
     equal arc length; new ends take the local tangent."""
-    m = np.minimum(np.floor(_SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
+    m = np.minimum(np.floor(SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
     m = np.where(m >= 3, m, 2)
     cuts = np.repeat(np.arange(len(a)), m - 1)
     j = np.arange(len(cuts)) - np.repeat(np.cumsum(m - 1) - (m - 1), m - 1) + 1

@@ -14,19 +14,19 @@ from skeletal.arrays import BoolArray, FloatArray, IntArray
 from skeletal.geometry.fit_check import curve_gaps
 from skeletal.geometry.fit_runs import Gather, Points, argmax_by, gather, horner
 
-#: Least-squares solves per fit, each followed by ``_NEWTON`` reparameterisations.
-_ROUNDS = 4
+#: Least-squares solves per fit, each followed by ``NEWTON`` reparameterisations.
+ROUNDS = 4
 
 
-_NEWTON = 2
+NEWTON = 2
 
 
 #: After solve ``r`` a fit goes on only while its error is above the tolerance but
-#: at most ``_CUT[r]`` times it, and has fallen by 5 % at least (``_STALL``, squared).
-_CUT = (50.0, 5.0, 1.5)
+#: at most ``CUT[r]`` times it, and has fallen by 5 % at least (``STALL``, squared).
+CUT = (50.0, 5.0, 1.5)
 
 
-_STALL = 0.95**2
+STALL = 0.95**2
 
 
 def chord_deviation(pts: Points, a: IntArray, b: IntArray) -> FloatArray:
@@ -98,7 +98,7 @@ def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatA
     The first solve minimises the distances to the points at their parameters,
     later ones the distances along the curve's normals there only. A run stops
     once its error is within ``tol``, when it stalls, or when it stays far
-    above ``tol`` (``_CUT``).
+    above ``tol`` (``CUT``).
     """
     k = len(g.start)
     tol2 = tol * tol
@@ -111,7 +111,7 @@ def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatA
     nx: FloatArray | None = None
     ny = np.zeros_like(u)
     pos: slice | IntArray
-    for rnd in range(_ROUNDS):
+    for rnd in range(ROUNDS):
         runs = np.flatnonzero(active)
         if len(runs) == k:
             sub, pos = g, slice(None)
@@ -123,7 +123,7 @@ def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatA
         al = _least_squares(qxs, qys, us, sub.start, tp[:, pos], t01[runs], chord[runs],
                             span[runs], normal)
         K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
-        for _ in range(_NEWTON):
+        for _ in range(NEWTON):
             us, err2, dx, dy = _newton(K, qxs, qys, us, sub.start, sub.stop - 1)
         inv = 1.0 / np.sqrt(dx * dx + dy * dy)
         inv[~np.isfinite(inv)] = 0.0
@@ -138,8 +138,8 @@ def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatA
         alpha[:, won] = al[:, better]
         best2[won] = e2[better]
         best_u[pos] = np.where(better[sub.rid], us, best_u[pos])
-        cut = _CUT[rnd] ** 2 * tol2 if rnd < len(_CUT) else tol2
-        active[runs[(e2 <= tol2) | (e2 > _STALL * prev) | (e2 > cut)]] = False
+        cut = CUT[rnd] ** 2 * tol2 if rnd < len(CUT) else tol2
+        active[runs[(e2 <= tol2) | (e2 > STALL * prev) | (e2 > cut)]] = False
         if not active.any():
             break
     return alpha, best_u

@@ -9,6 +9,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+#: A run whose fit misses by a factor ``f`` is cut into ``⌊SPLIT·f^(1/4)⌋`` pieces
+#: of equal arc length when that is three or more, else at its worst point.
+SPLIT = 0.8
+
 
 class Gather(NamedTuple):
     """The points of runs ``a_r..b_r`` laid end to end.

@@ -1,0 +1,272 @@
+"""Compiled twin (numba) of the fitting passes of :mod:`skeletal.geometry.fit`: every run
+of every ring fitted, split and merged in one call, without Python per run.
+
+Runs are taken one at a time, depth first (a run that fails is cut and its
+pieces are fitted left to right), which yields the pieces in the order the
+numpy path sorts them into; the merging pass then repeats the numpy path's
+rounds of disjoint pairs exactly. With the bit-identical cubics of
+:mod:`skeletal.geometry.fit_jit_cubic`, the output is the numpy path's, segment
+for segment and bit for bit. Used by :func:`skeletal.geometry.fit.fit_picture_rings`
+and :func:`~skeletal.geometry.fit.fit_ring` for large inputs when numba is
+installed (``pip install skeletal[fast]``).
+
+Units are those of the points; ``tol`` is a distance in the same units.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from skeletal.geometry.fit_jit_cubic import WORK_ROWS, chord_deviation, fit_cubic, fmax
+from skeletal.geometry.fit_runs import SPLIT
+from skeletal.geometry.path import CUBIC, LINE
+
+_JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
+_COS_30 = float(np.cos(np.radians(30.0)))
+
+
+@_JIT
+def _units(vx: float, vy: float, fx: float,
+           fy: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    """``fit_corners.units`` of one vector, with its fallback."""
+    n = math.hypot(vx, vy)
+    if not (math.isfinite(n) and n > 0):
+        vx, vy = fx, fy
+        n = math.hypot(vx, vy)
+    return vx / n, vy / n
+
+
+@_JIT
+def _mid_tangent(x: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:  # pragma: no cover
+    """``fit_corners.mid_tangents`` at point ``i`` (parabola through ``i - 1, i, i + 1``)."""
+    abx, aby = x[i] - x[i - 1], y[i] - y[i - 1]
+    acx, acy = x[i + 1] - x[i - 1], y[i + 1] - y[i - 1]
+    d1 = math.hypot(abx, aby)
+    d2 = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
+    f, g = (d2 - d1) / (d1 * d2), d1 / (d2 * (d1 + d2))
+    return _units(f * abx + g * acx, f * aby + g * acy, acx, acy)
+
+
+@_JIT
+def _end_tangent(x: np.ndarray, y: np.ndarray, i: int, j: int,
+                 k: int) -> tuple[float, float]:  # pragma: no cover - compiled
+    """``fit_corners.end_tangents`` at ``i`` towards ``j`` (parabola through ``i, j, k``)."""
+    abx, aby = x[j] - x[i], y[j] - y[i]
+    acx, acy = x[k] - x[i], y[k] - y[i]
+    cx, cy = _units(abx, aby, abx, aby)
+    d1 = math.hypot(abx, aby)
+    d2 = math.hypot(x[k] - x[j], y[k] - y[j])
+    f, g = (d1 + d2) / (d1 * d2), d1 / (d2 * (d1 + d2))
+    tx, ty = _units(f * abx - g * acx, f * aby - g * acy, cx, cy)
+    if tx * cx + ty * cy > _COS_30:
+        return tx, ty
+    return cx, cy
+
+
+@_JIT
+def _first_reaching(v: np.ndarray, lo: int, hi: int, at: float) -> int:  # pragma: no cover
+    """The first index in ``lo..hi`` with ``v[i] ≥ at``, by bisection (``fit._first_reaching``)."""
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if v[mid] < at:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@_JIT
+def _cuts(arc: np.ndarray, a: int, b: int, split: int,
+          miss: float) -> np.ndarray:  # pragma: no cover - compiled
+    """The nodes ``a < … < b`` that cut a failed run (``fit._split_runs``)."""
+    m = int(min(np.floor(SPLIT * fmax(miss, 0.0) ** 0.25), float(b - a)))
+    if m < 3:
+        m = 2
+    nodes = np.empty(m + 1, np.int64)
+    nodes[0] = a
+    count = 1
+    for j in range(1, m):
+        k = split
+        if m >= 3:
+            at = arc[a] + (arc[b] - arc[a]) * (j / m)
+            k = min(max(_first_reaching(arc, a, b, at), a + 1), b - 1)
+        if k > nodes[count - 1]:
+            nodes[count] = k
+            count += 1
+    nodes[count] = b
+    return nodes[:count + 1]
+
+
+@_JIT
+def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb: np.ndarray,
+              rt: np.ndarray, tol: float, ws: np.ndarray,
+              out: np.ndarray, ctrl: np.ndarray) -> tuple[int, np.ndarray]:  # pragma: no cover
+    """Every run ``ra..rb`` (end tangents ``rt`` ``(k, 4)``, NaN: estimate) fitted, in order:
+    rows ``kind, start, end, task`` of ``out`` and the cubics' ``ctrl``; returns the
+    piece count and the runs that failed (sorted, as ``start·len(x) + end``)."""
+    n_pts = x.shape[0]
+    stack = np.empty((n_pts + ra.shape[0], 7))  # a, b, t0x, t0y, t1x, t1y, task
+    failed = np.empty(n_pts, np.int64)
+    n_failed = 0
+    count = 0
+    top = 0
+    for r in range(ra.shape[0] - 1, -1, -1):
+        top = _push(stack, top, ra[r], rb[r], rt[r, 0], rt[r, 1], rt[r, 2], rt[r, 3], r)
+    while top:
+        top -= 1
+        a, b = int(stack[top, 0]), int(stack[top, 1])
+        t0x, t0y, t1x, t1y = stack[top, 2], stack[top, 3], stack[top, 4], stack[top, 5]
+        task = int(stack[top, 6])
+        if b - a == 1 or chord_deviation(x, y, a, b) <= tol:
+            count = _emit(out, count, LINE, a, b, task)
+            continue
+        if t0x != t0x:
+            t0x, t0y = _end_tangent(x, y, a, a + 1, a + 2)
+        if t1x != t1x:
+            t1x, t1y = _end_tangent(x, y, b, b - 1, b - 2)
+            t1x, t1y = -t1x, -t1y
+        ok, split, err, a1, a2 = fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
+        if ok:
+            _store(ctrl[count], x, y, a, b, a1, a2, t0x, t0y, t1x, t1y)
+            count = _emit(out, count, CUBIC, a, b, task)
+            continue
+        failed[n_failed] = a * n_pts + b
+        n_failed += 1
+        nodes = _cuts(arc, a, b, split, err / tol)
+        # pieces pushed right to left, each inner node taking the local tangent
+        sx, sy = t1x, t1y
+        for i in range(nodes.shape[0] - 2, -1, -1):
+            na, nb = nodes[i], nodes[i + 1]
+            if i:
+                ux, uy = _mid_tangent(x, y, na)
+            else:
+                ux, uy = t0x, t0y
+            top = _push(stack, top, na, nb, ux, uy, sx, sy, task)
+            sx, sy = ux, uy
+    return count, np.sort(failed[:n_failed])
+
+
+@_JIT
+def _store(c: np.ndarray, x: np.ndarray, y: np.ndarray, a: int, b: int, a1: float, a2: float,
+           t0x: float, t0y: float, t1x: float, t1y: float) -> None:  # pragma: no cover
+    """The control points ``p_a, p_a + α1·t0, p_b − α2·t1, p_b`` into ``c`` ``(4, 2)``."""
+    c[0, 0], c[0, 1] = x[a], y[a]
+    c[1, 0], c[1, 1] = x[a] + a1 * t0x, y[a] + a1 * t0y
+    c[2, 0], c[2, 1] = x[b] - a2 * t1x, y[b] - a2 * t1y
+    c[3, 0], c[3, 1] = x[b], y[b]
+
+
+@_JIT
+def _push(stack: np.ndarray, top: int, a: int, b: int, t0x: float, t0y: float, t1x: float,
+          t1y: float, task: int) -> int:  # pragma: no cover - compiled
+    row = stack[top]
+    row[0], row[1], row[2], row[3], row[4], row[5], row[6] = a, b, t0x, t0y, t1x, t1y, task
+    return top + 1
+
+
+@_JIT
+def _emit(out: np.ndarray, count: int, kind: int, a: int, b: int,
+          task: int) -> int:  # pragma: no cover - compiled
+    row = out[count]
+    row[0], row[1], row[2], row[3] = kind, a, b, task
+    return count + 1
+
+
+@_JIT
+def _merge(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray, ctrl: np.ndarray,
+           count: int, run_ring: np.ndarray, failed: np.ndarray, tol: float,
+           ws: np.ndarray) -> int:  # pragma: no cover - compiled
+    """``fit._merge_pieces`` in place on the pieces ``out[:count]``: the same rounds of
+    disjoint pairs; returns the new piece count."""
+    n_pts = x.shape[0]
+    tried = np.zeros(count, np.bool_)  # tried[q]: merging q with q + 1 failed
+    cand = np.zeros(count, np.bool_)
+    merged = np.zeros(count, np.bool_)
+    while count > 1:
+        found = False
+        for q in range(count - 1):
+            k, nxt = out[q], out[q + 1]
+            c = (nxt[0] == k[0] and run_ring[nxt[3]] == run_ring[k[3]] and not tried[q]
+                 and (k[0] == LINE or nxt[3] == k[3]))
+            if c:
+                key = k[1] * n_pts + nxt[2]
+                i = np.searchsorted(failed, key)
+                c = not (i < failed.shape[0] and failed[i] == key)
+            cand[q] = c
+            found = found or c
+        if not found:
+            break
+        head = 0
+        for q in range(count - 1):
+            merged[q] = False
+            if not cand[q]:
+                continue
+            if q == 0 or not cand[q - 1]:
+                head = q
+            if (q - head) % 2:
+                continue
+            if _merge_pair(x, y, arc, out, ctrl, q, tol, ws):
+                merged[q] = True
+                tried[q] = False
+                if q > 0:
+                    tried[q - 1] = False
+            else:
+                tried[q] = True
+        kept = 0
+        for q in range(count):
+            if q > 0 and merged[q - 1]:
+                continue
+            out[kept] = out[q]
+            ctrl[kept] = ctrl[q]
+            tried[kept] = tried[q]
+            kept += 1
+        count = kept
+    return count
+
+
+@_JIT
+def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
+                ctrl: np.ndarray, q: int, tol: float,
+                ws: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """Piece ``q`` and ``q + 1`` as one, if the check allows: lines within ``tol`` of
+    their chord, cubics refitted with the outer tangents."""
+    a, b = out[q, 1], out[q + 1, 2]
+    if out[q, 0] == LINE:
+        ok = chord_deviation(x, y, a, b) <= tol
+    else:
+        left, right = ctrl[q], ctrl[q + 1]
+        t0x, t0y = _units(left[1, 0] - left[0, 0], left[1, 1] - left[0, 1],
+                          left[2, 0] - left[0, 0], left[2, 1] - left[0, 1])
+        t1x, t1y = _units(right[3, 0] - right[2, 0], right[3, 1] - right[2, 1],
+                          right[3, 0] - right[1, 0], right[3, 1] - right[1, 1])
+        ok, _, _, a1, a2 = fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
+        if ok:
+            _store(ctrl[q], x, y, a, b, a1, a2, t0x, t0y, t1x, t1y)
+    if ok:
+        out[q, 2] = b
+    return ok
+
+
+def fit_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
+             t1: np.ndarray, run_ring: np.ndarray,
+             tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pieces ``(kind, start, end, ctrl)`` of the runs ``a..b`` of all rings' points ``p``
+    (``arc`` the length along each ring, ``t0``/``t1`` ``(k, 2)`` the runs' end tangents,
+    NaN: estimate; ``run_ring`` the ring of each run), as the numpy passes of
+    :mod:`skeletal.geometry.fit` give them: sorted by start, merged."""
+    x = np.ascontiguousarray(p[:, 0], np.float64)
+    y = np.ascontiguousarray(p[:, 1], np.float64)
+    arc = np.ascontiguousarray(arc, np.float64)
+    n = len(x)
+    ws = np.empty((WORK_ROWS, n))
+    out = np.empty((n, 4), np.int64)
+    ctrl = np.full((n, 4, 2), np.nan)
+    rt = np.ascontiguousarray(np.hstack([t0.reshape(-1, 2), t1.reshape(-1, 2)]), np.float64)
+    count, failed = _fit_runs(x, y, arc, a.astype(np.int64), b.astype(np.int64), rt, tol, ws,
+                              out, ctrl)
+    count = _merge(x, y, arc, out, ctrl, count, run_ring.astype(np.int64), failed, tol, ws)
+    return (out[:count, 0].astype(np.int8), out[:count, 1].astype(np.intp),
+            out[:count, 2].astype(np.intp), ctrl[:count])

@@ -1,0 +1,165 @@
+"""The compiled fitter (numba) against the numpy one: the same segments, bit for bit, on
+rough rings (corners, near-duplicate points, collinear runs, arcs, zigzags; tiny, huge
+and far-off coordinates), and both within tolerance of the input both ways, checked by
+shapely's Hausdorff distance to a dense sampling of the curves (not the fitter's check).
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from skeletal.errors import InputError
+from skeletal.geometry import fit
+from skeletal.geometry.path import LINE
+from tests.geometry.test_fit import bent_stroke_picture, deviation
+
+pytest.importorskip("numba")
+
+SETTINGS = settings(max_examples=60, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow])
+
+
+@contextlib.contextmanager
+def path(compiled: bool):
+    """Every fit in the block through the compiled loops (or the numpy passes)."""
+    old = fit.JIT_MIN_NUMBERS
+    fit.JIT_MIN_NUMBERS = 1 if compiled else 2**62
+    try:
+        yield
+    finally:
+        fit.JIT_MIN_NUMBERS = old
+
+
+def both(points, closed, tolerance):
+    with path(False):
+        ref = fit.fit_ring(points, closed, tolerance)
+    with path(True):
+        got = fit.fit_ring(points, closed, tolerance)
+    return ref, got
+
+
+def assert_same(ref, got):
+    assert got.closed == ref.closed
+    assert np.array_equal(got.start, ref.start)
+    assert np.array_equal(got.kinds, ref.kinds)
+    assert np.array_equal(got.ctrl, ref.ctrl)  # bit for bit
+
+
+@st.composite
+def rough_rings(draw):
+    """A random walk of straight runs, arcs, corners, repeated points and zigzags, in
+    base units (about 100 across), scaled by ``scale`` and moved by ``offset``."""
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    pos, heading = np.zeros(2), rng.uniform(0, 2 * np.pi)
+    pts = [pos.copy()]
+    for _ in range(draw(st.integers(1, 12))):
+        kind = draw(st.sampled_from(["line", "arc", "corner", "repeat", "zigzag"]))
+        if kind == "corner":
+            heading += rng.choice([-1, 1]) * rng.uniform(0.5, 2.8)
+            continue
+        if kind == "repeat":
+            jitter = rng.choice([0.0, 1e-13, 1e-9, 1e-6])
+            pts.extend(pos + rng.normal(size=2) * jitter for _ in range(rng.integers(1, 4)))
+            continue
+        k = int(rng.integers(2, 60))
+        length = rng.uniform(0.5, 60.0)
+        if kind == "arc":
+            sweep = rng.uniform(-3.0, 3.0)
+            h = heading + sweep * np.arange(1, k + 1) / k
+            steps = length / k * np.c_[np.cos(h), np.sin(h)]
+            heading += sweep
+        else:
+            steps = np.repeat([[np.cos(heading), np.sin(heading)]], k, axis=0) * length / k
+            if kind == "zigzag":
+                amp = rng.choice([1e-3, 0.02, 0.5])
+                steps += amp * np.c_[-np.sin(heading), np.cos(heading)] * (
+                    (-1.0) ** np.arange(k))[:, None]
+        walk = pos + np.cumsum(steps, axis=0)
+        pts.extend(walk)
+        pos = walk[-1]
+    scale = draw(st.sampled_from([1e-4, 1.0, 1.0, 30.0, 1e5]))
+    offset = draw(st.sampled_from([0.0, 0.0, 1e4, -3e6]))
+    tolerance = draw(st.sampled_from([0.01, 0.05, 0.3])) * scale
+    return np.array(pts) * scale + offset, draw(st.booleans()), tolerance
+
+
+def within(points, closed, sp, tolerance):
+    if sp.segment_count == 0:  # all points merged into one
+        return np.hypot(*(points - sp.start).T).max() <= 1e-9 * tolerance
+    # the Hausdorff distance is computed about the origin: far-off rings are moved back
+    shift = points.min(axis=0)
+    moved = type(sp)(sp.start - shift, sp.kinds, sp.ctrl - shift, sp.closed)
+    slack = 1e-14 * np.abs(shift).max()  # rounding of the control points far off
+    return deviation(points - shift, closed, moved, tolerance) <= 1.01 * tolerance + slack
+
+
+@SETTINGS
+@given(rough_rings())
+def test_compiled_fits_rough_rings_as_numpy_does(ring):
+    points, closed, tolerance = ring
+    ref, got = both(points, closed, tolerance)
+    assert_same(ref, got)
+    assert within(points, closed, got, tolerance)
+
+
+@SETTINGS
+@given(st.integers(0, 2**32 - 1), st.sampled_from([0.01, 0.05, 0.5]))
+def test_compiled_fits_noisy_circles_as_numpy_does(seed, tolerance):
+    # long runs (over 128 points: numpy's pairwise sums split them) with noise
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(100, 3000))
+    th = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    r = rng.uniform(5, 500) + rng.normal(size=n) * rng.choice([0.0, 1e-3, 0.03])
+    points = np.c_[r * np.cos(th), r * np.sin(th)]
+    ref, got = both(points, True, tolerance)
+    assert_same(ref, got)
+    assert within(points, True, got, tolerance)
+
+
+def test_compiled_fits_a_bent_stroke_as_numpy_does():
+    pic = bent_stroke_picture()
+    with path(False):
+        ref = fit.fit_picture_rings(pic, 0.045)
+    with path(True):
+        got = fit.fit_picture_rings(pic, 0.045)
+    assert len(ref) == len(got)
+    for r, g in zip(ref, got, strict=True):
+        assert_same(r, g)
+
+
+@pytest.mark.parametrize("points, closed, segments", [
+    ([[1.0, 2.0]] * 5, True, 0),                    # one point, repeated: nothing to fit
+    ([[1.0, 2.0]] * 5, False, 0),
+    ([[0.0, 0.0], [3.0, 4.0]], False, 1),           # two points
+    ([[0.0, 0.0], [3.0, 4.0]], True, 2),            # there and back
+    ([[0.0, 0.0], [1e-12, 0.0], [3.0, 4.0]], False, 1),  # a near-duplicate merged
+    ([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [1.0, 0.0]], False, 2),  # doubling back
+])
+def test_compiled_degenerate_rings(points, closed, segments):
+    points = np.array(points)
+    ref, got = both(points, closed, 0.05)
+    assert_same(ref, got)
+    assert got.segment_count == segments
+    assert np.all(got.kinds == LINE)
+
+
+def test_compiled_path_rejects_what_numpy_rejects():
+    with path(True):
+        with pytest.raises(InputError):
+            fit.fit_ring(np.array([[0.0, 0.0], [np.nan, 1.0], [2.0, 2.0]]), False, 0.1)
+        with pytest.raises(InputError):
+            fit.fit_ring(np.zeros((3, 2)), False, 0.0)
+
+
+def test_small_inputs_stay_on_the_numpy_path(monkeypatch):
+    def fail(*args):
+        raise AssertionError("compiled passes used below JIT_MIN_NUMBERS")
+
+    monkeypatch.setattr(fit, "_compiled", lambda: fail)
+    th = np.linspace(0, 6, 200)
+    fit.fit_ring(np.c_[np.cos(th), np.sin(th)] * 50, False, 0.05)
