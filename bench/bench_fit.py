@@ -3,25 +3,64 @@
 The picture is ``bench_bend``'s ~3,000-vertex curved flesh (three wavy bands)
 bent along 20 Béziers with 10 corners; its rings are fitted at ``0.9·0.05``,
 the tolerance ``picture_to_svg`` uses by default. Prints, from one run, the
-fit time (all rings at once with ``fit_picture_rings``, and ring by ring with
-``fit_ring`` as ``picture_to_svg`` does) beside a plain numpy pass over the
-same points (``np.diff`` and the edge lengths), and the segment counts. Times
-are the best of several repeats (the machine is shared; ratios matter more
-than absolute figures).
+fit time of the numpy passes and of the compiled ones (numba; the default
+when installed), all rings at once with ``fit_picture_rings`` as
+``picture_to_svg`` does and ring by ring with ``fit_ring``, beside a plain
+numpy pass over the same points (``np.diff`` and the edge lengths), the
+segment counts, and what a new process pays once to load the compiled
+fitter from numba's cache. Times are the best of several repeats (the
+machine is shared; ratios matter more than absolute figures).
 
 Run as ``python bench/bench_fit.py``.
 """
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
 
 from skeletal.deform.apply import apply
-from skeletal.geometry.fit import fit_picture_rings, fit_ring
+from skeletal.geometry import fit
 from skeletal.geometry.path import CUBIC
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application
+
+#: Run in a new process: the cost of importing numba and of the first compiled fit.
+_LOAD = """
+import time
+import numpy as np
+t0 = time.perf_counter()
+import numba
+t1 = time.perf_counter()
+from skeletal.geometry import fit
+fit.JIT_MIN_NUMBERS = 1
+th = np.linspace(0, 6, 50)
+fit.fit_ring(np.c_[np.cos(th), np.sin(th)] * 50, False, 0.05)
+t2 = time.perf_counter()
+print(t1 - t0, t2 - t1)
+"""
+
+
+def timed(threshold: int, fn, repeats: int) -> float:
+    old = fit.JIT_MIN_NUMBERS
+    fit.JIT_MIN_NUMBERS = threshold
+    try:
+        fn()
+        return best(fn, repeats)
+    finally:
+        fit.JIT_MIN_NUMBERS = old
+
+
+def load_cost() -> tuple[float, float]:
+    """``(numba import, first compiled fit)`` in seconds, in a new process."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    out = subprocess.run([sys.executable, "-c", _LOAD], capture_output=True, text=True,
+                         env=env, check=True).stdout.split()
+    return float(out[0]), float(out[1])
 
 
 def main():
@@ -36,21 +75,43 @@ def main():
             d = np.diff(p, axis=0)
             np.hypot(d[:, 0], d[:, 1])
 
-    fitted = fit_picture_rings(pic, tolerance)
+    def all_rings():
+        return fit.fit_picture_rings(pic, tolerance)
+
+    def each_ring():
+        return [fit.fit_ring(p, c, tolerance) for p, c in rings]
+
     t_base = best(baseline, 50)
-    t_all = best(lambda: fit_picture_rings(pic, tolerance), 9)
-    t_each = best(lambda: [fit_ring(p, c, tolerance) for p, c in rings], 9)
+    numpy_path, compiled = 2**62, 1
+    rows = {
+        "fit_picture_rings, numpy passes": timed(numpy_path, all_rings, 9),
+        "fit_ring ring by ring, numpy passes": timed(numpy_path, each_ring, 9),
+    }
+    if fit._compiled() is not None:
+        rows["fit_picture_rings, compiled (default)"] = timed(compiled, all_rings, 30)
+        rows["fit_ring ring by ring, compiled"] = timed(compiled, each_ring, 30)
+    fitted = all_rings()
     kinds = np.concatenate([sp.kinds for sp in fitted])
     cubics = int(np.count_nonzero(kinds == CUBIC))
     print(f"Fitting {len(rings)} rings, {vertices:,} vertices of a bent stroke, "
           f"tolerance {tolerance:g}:")
-    print(f"  np.diff + edge lengths (baseline) {t_base * 1e3:8.3f} ms")
-    print(f"  fit_picture_rings (all at once)   {t_all * 1e3:8.2f} ms"
-          f"  {t_all / t_base:7.0f}x baseline")
-    print(f"  fit_ring, ring by ring            {t_each * 1e3:8.2f} ms"
-          f"  {t_each / t_base:7.0f}x baseline")
+    print(f"  {'np.diff + edge lengths (baseline)':40s} {t_base * 1e3:8.3f} ms")
+    for name, t in rows.items():
+        print(f"  {name:40s} {t * 1e3:8.2f} ms  {t / t_base:7.0f}x baseline")
     print(f"  segments: {len(kinds):,} ({cubics:,} cubics, {len(kinds) - cubics:,} lines), "
           f"{vertices / len(kinds):.1f} vertices per segment")
+    print("| | time | × baseline |")
+    print("|---|---|---|")
+    print(f"| np.diff + edge lengths (baseline) | {t_base * 1e3:.3f} ms | 1 |")
+    for name, t in rows.items():
+        print(f"| {name} | {t * 1e3:.2f} ms | {t / t_base:.0f} |")
+    if fit._compiled() is not None:
+        ratio = rows["fit_picture_rings, numpy passes"] / rows[
+            "fit_picture_rings, compiled (default)"]
+        print(f"| compiled vs numpy, all rings | | {ratio:.1f}× faster |")
+        numba_import, first_fit = load_cost()
+        print(f"| new process: import numba | {numba_import * 1e3:.0f} ms | |")
+        print(f"| new process: first compiled fit (cache load) | {first_fit * 1e3:.0f} ms | |")
 
 
 if __name__ == "__main__":
