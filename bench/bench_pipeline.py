@@ -25,6 +25,7 @@ from bench_inkscape import segments
 import skeletal
 from skeletal.api import render_bytes
 from skeletal.deform.apply import apply
+from skeletal.geometry import fit
 
 
 def document() -> dict:
@@ -48,6 +49,17 @@ def direct_picture(doc: dict):
     return skeletal.Picture.concat([apply(replace(item, curves=True)) for item in loaded.items])
 
 
+def numpy_fitter(measure):
+    """``measure()`` with the cubic fitter's numpy passes (the default is the compiled
+    fitter where numba is installed)."""
+    old = fit.JIT_MIN_NUMBERS
+    fit.JIT_MIN_NUMBERS = 2**62
+    try:
+        return measure()
+    finally:
+        fit.JIT_MIN_NUMBERS = old
+
+
 def main(threads: int = 1):
     try:
         import numba
@@ -65,6 +77,8 @@ def main(threads: int = 1):
         "load (dict -> Document)": best(lambda: skeletal.load(doc)),
         "picture (apply)": best(lambda: loaded.picture()),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
+        "SVG, cubics fitted by the numpy passes": numpy_fitter(
+            lambda: best(lambda: render_bytes(pic, ".svg"))),
         "SVG, straight segments": best(lambda: render_bytes(pic, ".svg", fit=False)),
         "geometry JSON": best(lambda: render_bytes(pic, ".json")),
     }

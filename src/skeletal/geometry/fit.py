@@ -63,7 +63,14 @@ import numpy as np
 import numpy.typing as npt
 
 from skeletal.errors import InputError
-from skeletal.geometry.fit_corners import Ring, end_tangents, mid_tangents, prepare_ring, units
+from skeletal.geometry.fit_corners import (
+    Ring,
+    check_points,
+    end_tangents,
+    mid_tangents,
+    prepare_ring,
+    units,
+)
 from skeletal.geometry.fit_cubic import chord_deviation, fit_cubics
 from skeletal.geometry.fit_runs import SPLIT, Points
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
@@ -85,7 +92,7 @@ def fit_ring(
     vertex is kept sharp.
     """
     _check_tolerance(tolerance)
-    return _fit_rings([prepare_ring(points, closed, tolerance, corner_angle)], tolerance)[0]
+    return _fit([points], [closed], tolerance, corner_angle)[0]
 
 
 class _Shape(Protocol):
@@ -119,10 +126,10 @@ def fit_picture_rings(picture: RingSource, tolerance: float,
     chosen = [r for r in range(picture.ring_count)
               if kinds[owner[r]] == "path" and len(picture.ring(r))
               and (skip is None or not skip[r])]
-    rings = [prepare_ring(picture.ring(r), bool(picture.ring_closed[r]), tolerance, 35.0)
-             for r in chosen]
+    fitted = _fit([picture.ring(r) for r in chosen],
+                  [bool(picture.ring_closed[r]) for r in chosen], tolerance, 35.0)
     out: list[Subpath | None] = [None] * picture.ring_count
-    for r, sp in zip(chosen, _fit_rings(rings, tolerance), strict=True):
+    for r, sp in zip(chosen, fitted, strict=True):
         out[r] = sp
     return tuple(out)
 
@@ -132,10 +139,25 @@ def _check_tolerance(tolerance: float) -> None:
         raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
 
 
-# -- ring preparation ---------------------------------------------------------
-
-
 # -- all runs at once -------------------------------------------------------------
+
+
+def _fit(points: Sequence[npt.ArrayLike], closed: Sequence[bool], tol: float,
+         corner_angle: float) -> list[Subpath]:
+    """The rings fitted together: by the compiled passes from ``JIT_MIN_NUMBERS``
+    coordinates on when numba is installed, else by the numpy passes."""
+    arrays = [check_points(p) for p in points]
+    compiled = _compiled() if 2 * sum(len(p) for p in arrays) >= JIT_MIN_NUMBERS else None
+    if compiled is None:
+        return _fit_rings([prepare_ring(p, c, tol, corner_angle)
+                           for p, c in zip(arrays, closed, strict=True)], tol)
+    if not arrays:
+        return []
+    flags = [bool(c) for c in closed]
+    p, first, kind, start, end, ctrl = compiled(arrays, flags, tol, corner_angle)
+    cut = np.searchsorted(start, first)
+    return [_assemble(p, p[first[r]], kind[i:j], start[i:j], end[i:j], ctrl[i:j], flags[r])
+            for r, (i, j) in enumerate(zip(cut[:-1], cut[1:], strict=True))]
 
 
 def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
@@ -148,25 +170,20 @@ def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
     b = np.concatenate([r.b + o for r, o in zip(rings, offset[:-1], strict=True)])
     t0 = np.concatenate([r.t0 for r in rings]).reshape(-1, 2)
     t1 = np.concatenate([r.t1 for r in rings]).reshape(-1, 2)
-    compiled = _compiled() if 2 * len(p) >= JIT_MIN_NUMBERS else None
-    if compiled is not None:
-        run_ring = np.repeat(np.arange(len(rings)), [len(r.a) for r in rings])
-        kind, start, end, ctrl = compiled(p, pts.arc, a, b, t0, t1, run_ring, tol)
-    else:
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            kind, start, end, ctrl, task, failed = _fit_runs(
-                pts, a.astype(np.intp), b.astype(np.intp), t0, t1, np.arange(len(a)), tol)
-            ring = np.searchsorted(offset, start, side="right") - 1
-            kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
-                                                   failed, tol)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        kind, start, end, ctrl, task, failed = _fit_runs(
+            pts, a.astype(np.intp), b.astype(np.intp), t0, t1, np.arange(len(a)), tol)
+        ring = np.searchsorted(offset, start, side="right") - 1
+        kind, start, end, ctrl = _merge_pieces(pts, kind, start, end, ctrl, task, ring,
+                                               failed, tol)
     ring = np.searchsorted(offset, start, side="right") - 1
     cut = np.searchsorted(ring, np.arange(len(rings) + 1))
     return [_assemble(p, r.p[0], kind[i:j], start[i:j], end[i:j], ctrl[i:j], r.closed)
             for r, i, j in zip(rings, cut[:-1], cut[1:], strict=True)]
 
 
-_Compiled = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                      np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+_Compiled = Callable[[list[np.ndarray], list[bool], float, float],
+                     tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
 
 
 @functools.cache
@@ -176,10 +193,10 @@ def _compiled() -> _Compiled | None:
     if os.environ.get("SKELETAL_NO_JIT"):
         return None
     try:
-        from skeletal.geometry.fit_jit import fit_runs
+        from skeletal.geometry.fit_jit import fit_rings
     except ImportError:
         return None
-    return fit_runs
+    return fit_rings
 
 
 def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.ndarray,

@@ -28,13 +28,19 @@ class Ring(NamedTuple):
     t1: np.ndarray
 
 
-def prepare_ring(points: npt.ArrayLike, closed: bool, tolerance: float,
-                 corner_angle: float) -> Ring:
+def check_points(points: npt.ArrayLike) -> np.ndarray:
+    """``points`` as a float ``(m, 2)`` array; :class:`InputError` if empty or not finite."""
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     if not len(p):
         raise InputError("a ring needs at least one point", "points")
     if not np.all(np.isfinite(p)):
         raise InputError("ring points must be finite", "points")
+    return p
+
+
+def prepare_ring(points: npt.ArrayLike, closed: bool, tolerance: float,
+                 corner_angle: float) -> Ring:
+    p = check_points(points)
     p = _dedupe(p, closed, 1e-9 * tolerance)
     closed = bool(closed)
     if len(p) == 1:

@@ -20,7 +20,15 @@ import math
 import numba
 import numpy as np
 
-from skeletal.geometry.fit_jit_cubic import WORK_ROWS, chord_deviation, fit_cubic, fmax
+from skeletal.geometry.fit_jit_cubic import (
+    WORK_ROWS,
+    chord_deviation,
+    fit_cubic,
+    fmax,
+    mid_tangent,
+    units,
+)
+from skeletal.geometry.fit_jit_prepare import prepare_rings
 from skeletal.geometry.fit_runs import SPLIT
 from skeletal.geometry.path import CUBIC, LINE
 
@@ -29,38 +37,16 @@ _COS_30 = float(np.cos(np.radians(30.0)))
 
 
 @_JIT
-def _units(vx: float, vy: float, fx: float,
-           fy: float) -> tuple[float, float]:  # pragma: no cover - compiled
-    """``fit_corners.units`` of one vector, with its fallback."""
-    n = math.hypot(vx, vy)
-    if not (math.isfinite(n) and n > 0):
-        vx, vy = fx, fy
-        n = math.hypot(vx, vy)
-    return vx / n, vy / n
-
-
-@_JIT
-def _mid_tangent(x: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:  # pragma: no cover
-    """``fit_corners.mid_tangents`` at point ``i`` (parabola through ``i - 1, i, i + 1``)."""
-    abx, aby = x[i] - x[i - 1], y[i] - y[i - 1]
-    acx, acy = x[i + 1] - x[i - 1], y[i + 1] - y[i - 1]
-    d1 = math.hypot(abx, aby)
-    d2 = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
-    f, g = (d2 - d1) / (d1 * d2), d1 / (d2 * (d1 + d2))
-    return _units(f * abx + g * acx, f * aby + g * acy, acx, acy)
-
-
-@_JIT
 def _end_tangent(x: np.ndarray, y: np.ndarray, i: int, j: int,
                  k: int) -> tuple[float, float]:  # pragma: no cover - compiled
     """``fit_corners.end_tangents`` at ``i`` towards ``j`` (parabola through ``i, j, k``)."""
     abx, aby = x[j] - x[i], y[j] - y[i]
     acx, acy = x[k] - x[i], y[k] - y[i]
-    cx, cy = _units(abx, aby, abx, aby)
+    cx, cy = units(abx, aby, abx, aby)
     d1 = math.hypot(abx, aby)
     d2 = math.hypot(x[k] - x[j], y[k] - y[j])
     f, g = (d1 + d2) / (d1 * d2), d1 / (d2 * (d1 + d2))
-    tx, ty = _units(f * abx - g * acx, f * aby - g * acy, cx, cy)
+    tx, ty = units(f * abx - g * acx, f * aby - g * acy, cx, cy)
     if tx * cx + ty * cy > _COS_30:
         return tx, ty
     return cx, cy
@@ -141,7 +127,7 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
         for i in range(nodes.shape[0] - 2, -1, -1):
             na, nb = nodes[i], nodes[i + 1]
             if i:
-                ux, uy = _mid_tangent(x, y, na)
+                ux, uy = mid_tangent(x[na - 1], y[na - 1], x[na], y[na], x[na + 1], y[na + 1])
             else:
                 ux, uy = t0x, t0y
             top = _push(stack, top, na, nb, ux, uy, sx, sy, task)
@@ -238,9 +224,9 @@ def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
         ok = chord_deviation(x, y, a, b) <= tol
     else:
         left, right = ctrl[q], ctrl[q + 1]
-        t0x, t0y = _units(left[1, 0] - left[0, 0], left[1, 1] - left[0, 1],
+        t0x, t0y = units(left[1, 0] - left[0, 0], left[1, 1] - left[0, 1],
                           left[2, 0] - left[0, 0], left[2, 1] - left[0, 1])
-        t1x, t1y = _units(right[3, 0] - right[2, 0], right[3, 1] - right[2, 1],
+        t1x, t1y = units(right[3, 0] - right[2, 0], right[3, 1] - right[2, 1],
                           right[3, 0] - right[1, 0], right[3, 1] - right[1, 1])
         ok, _, _, a1, a2 = fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
         if ok:
@@ -250,23 +236,33 @@ def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
     return ok
 
 
-def fit_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
-             t1: np.ndarray, run_ring: np.ndarray,
-             tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Pieces ``(kind, start, end, ctrl)`` of the runs ``a..b`` of all rings' points ``p``
-    (``arc`` the length along each ring, ``t0``/``t1`` ``(k, 2)`` the runs' end tangents,
-    NaN: estimate; ``run_ring`` the ring of each run), as the numpy passes of
-    :mod:`skeletal.geometry.fit` give them: sorted by start, merged."""
-    x = np.ascontiguousarray(p[:, 0], np.float64)
-    y = np.ascontiguousarray(p[:, 1], np.float64)
-    arc = np.ascontiguousarray(arc, np.float64)
-    n = len(x)
-    ws = np.empty((WORK_ROWS, n))
-    out = np.empty((n, 4), np.int64)
-    ctrl = np.full((n, 4, 2), np.nan)
-    rt = np.ascontiguousarray(np.hstack([t0.reshape(-1, 2), t1.reshape(-1, 2)]), np.float64)
-    count, failed = _fit_runs(x, y, arc, a.astype(np.int64), b.astype(np.int64), rt, tol, ws,
-                              out, ctrl)
-    count = _merge(x, y, arc, out, ctrl, count, run_ring.astype(np.int64), failed, tol, ws)
-    return (out[:count, 0].astype(np.int8), out[:count, 1].astype(np.intp),
-            out[:count, 2].astype(np.intp), ctrl[:count])
+def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float,
+              corner_angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                            np.ndarray, np.ndarray]:
+    """The rings ``points`` (finite ``(m, 2)`` arrays, one point or more) prepared and
+    fitted as :mod:`skeletal.geometry.fit` does: ``(p, first, kind, start, end, ctrl)``,
+    the prepared points end to end, where each ring begins in them ``(R + 1,)``, and
+    the pieces sorted by start (``ctrl`` ``(k, 4, 2)`` for cubics)."""
+    sizes = np.array([len(q) for q in points], np.int64)
+    offset = np.zeros(len(points) + 1, np.int64)
+    np.cumsum(sizes, out=offset[1:])
+    raw = np.concatenate(points) if points else np.zeros((0, 2))
+    n = int(offset[-1]) + len(points)
+    px, py, arc = np.empty(n), np.empty(n), np.empty(n)
+    first = np.empty(len(points) + 1, np.int64)
+    runs = np.empty((n, 3), np.int64)
+    tangents = np.empty((n, 4))
+    angles = np.radians(np.array([corner_angle, 15.0, 10.0], np.float64))
+    k = prepare_rings(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]), offset,
+                      np.array(closed, np.bool_), tol, angles, px, py, arc, first, runs,
+                      tangents)
+    m = int(first[-1])
+    x, y, arc = px[:m], py[:m], arc[:m]
+    ws = np.empty((WORK_ROWS, max(m, 256)))
+    out = np.empty((max(m, 1), 4), np.int64)
+    ctrl = np.empty((max(m, 1), 4, 2))
+    count, failed = _fit_runs(x, y, arc, runs[:k, 0].copy(), runs[:k, 1].copy(), tangents[:k],
+                              tol, ws, out, ctrl)
+    count = _merge(x, y, arc, out, ctrl, count, runs[:k, 2].copy(), failed, tol, ws)
+    return (np.column_stack([x, y]), first, out[:count, 0].astype(np.int8),
+            out[:count, 1], out[:count, 2], ctrl[:count])

@@ -25,10 +25,12 @@ from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, STALL
 
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
-#: Rows of the workspace: local x, y, parameters, best parameters, normals x, y,
-#: Newton parameters, squared errors, derivative x, y, five products to sum.
-WORK_ROWS = 15
+#: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
+#: normals x, y, Newton parameters, squared errors, derivative x, y, five products to
+#: sum, the stack of the pairwise sums.
+WORK_ROWS = 16
 _QX, _QY, _U, _BEST, _NX, _NY, _US, _ERR2, _DX, _DY, _P0 = range(11)
+_STACK = 15
 
 #: Chord bounds are taken over this many segments either side of the chord's own.
 _WINDOW = 2
@@ -64,46 +66,45 @@ def _block(v: np.ndarray, lo: int, n: int) -> float:  # pragma: no cover - compi
 
 
 @_JIT
-def pairwise(v: np.ndarray, lo: int, n: int) -> float:  # pragma: no cover - compiled
+def pairwise(v: np.ndarray, lo: int, n: int,
+             stack: np.ndarray) -> float:  # pragma: no cover - compiled
     """numpy's pairwise sum of ``v[lo:lo + n]`` (same blocks, same order): above 128
     values the halves (the first a multiple of 8) are summed apart and added. An
-    explicit stack instead of recursion (a cached recursive function does not load)."""
+    explicit stack (``stack``, 256 values) instead of recursion: a cached recursive
+    function does not load."""
     if n <= 128:
         return _block(v, lo, n)
-    los = np.empty(64, np.int64)
-    ns = np.empty(64, np.int64)
-    stage = np.zeros(64, np.int64)
-    left = np.empty(64)
     depth = 0
-    los[0], ns[0] = lo, n
+    stack[0], stack[64], stack[128] = lo, n, 0.0
     ret = 0.0
     while depth >= 0:
-        start, m = los[depth], ns[depth]
+        start, m = int(stack[depth]), int(stack[64 + depth])
         if m <= 128:
             ret = _block(v, start, m)
             depth -= 1
             continue
         half = m // 2
         half -= half % 8
-        if stage[depth] == 0:
-            stage[depth] = 1
-            los[depth + 1], ns[depth + 1], stage[depth + 1] = start, half, 0
+        stage = stack[128 + depth]
+        if stage == 0.0:
+            stack[128 + depth] = 1.0
+            stack[depth + 1], stack[65 + depth], stack[129 + depth] = start, half, 0.0
             depth += 1
-        elif stage[depth] == 1:
-            left[depth] = ret
-            stage[depth] = 2
-            los[depth + 1], ns[depth + 1], stage[depth + 1] = start + half, m - half, 0
+        elif stage == 1.0:
+            stack[192 + depth] = ret
+            stack[128 + depth] = 2.0
+            stack[depth + 1], stack[65 + depth], stack[129 + depth] = start + half, m - half, 0.0
             depth += 1
         else:
-            ret = left[depth] + ret
+            ret = stack[192 + depth] + ret
             depth -= 1
     return ret
 
 
 @_JIT
-def total(v: np.ndarray, n: int) -> float:  # pragma: no cover - compiled
+def total(v: np.ndarray, n: int, stack: np.ndarray) -> float:  # pragma: no cover - compiled
     """``np.add.reduceat`` of the segment ``v[:n]`` (``n ≥ 1``)."""
-    return float(v[0]) + pairwise(v, 1, n - 1)
+    return float(v[0]) + pairwise(v, 1, n - 1, stack)
 
 
 @_JIT
@@ -190,8 +191,10 @@ def _least_squares(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t
             s0[i], s1[i], s2[i] = b1 * b1, b1 * b2, b2 * b2
             s3[i] = b1 * (t0x * cx + t0y * cy)
             s4[i] = b2 * (t1x * cx + t1y * cy)
-    c11, c22, r1, r2 = total(s0, n), total(s2, n), total(s3, n), -total(s4, n)
-    c12 = -total(s1, n) if normal else -t01 * total(s1, n)
+    stack = ws[_STACK]
+    c11, c22 = total(s0, n, stack), total(s2, n, stack)
+    r1, r2 = total(s3, n, stack), -total(s4, n, stack)
+    c12 = -total(s1, n, stack) if normal else -t01 * total(s1, n, stack)
     det = c11 * c22 - c12 * c12
     alpha1 = (c12 * r2 - c22 * r1) / det
     alpha2 = (c12 * r1 - c11 * r2) / det
@@ -321,7 +324,8 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
     errs = ws[_P0]
     for i in range(n):
         errs[i] = math.sqrt(err2[i])
-    gap = curve_gaps(x, y, a, b, (k1x, k1y, k2x, k2y, k3x, k3y), ox, oy, best_u, errs, tol)
+    gap = curve_gaps(x, y, a, b, (k1x, k1y, k2x, k2y, k3x, k3y), ox, oy, best_u, errs, tol,
+                     ws[_P0 + 1], ws[_P0 + 2])
     if gap >= 0:
         return False, a + min(max(gap, 1), n - 2), err, a1, a2
     return True, 0, err, a1, a2
@@ -329,11 +333,11 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
 
 @_JIT
 def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: np.ndarray,
-                     err: np.ndarray, tol: float) -> tuple[int, np.ndarray]:  # pragma: no cover
+                     err: np.ndarray, tol: float, weak: np.ndarray,
+                     count: np.ndarray) -> tuple[int, np.ndarray]:  # pragma: no cover
     """The weak intervals of ``curve_gaps`` cut into sampled chords: ``(-1, chords)`` with
-    rows ``lo, hi, interval, bound``, or ``(interval, empty)`` for a hopeless one."""
-    weak = np.zeros(n - 1, np.float64)
-    count = np.zeros(n - 1, np.int64)
+    rows ``lo, hi, interval, bound``, or ``(interval, empty)`` for a hopeless one
+    (``weak``, ``count``: scratch rows)."""
     hopeless = -1
     total_chords = 0
     for i in range(n - 1):
@@ -342,6 +346,7 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
         a1x, a1y = 2.0 * k2x + 6.0 * u1 * k3x, 2.0 * k2y + 6.0 * u1 * k3y
         bound = math.sqrt(maximum(a0x * a0x + a0y * a0y, a1x * a1x + a1y * a1y))
         h = abs(u1 - u0)
+        count[i] = 0.0
         if not maximum(err[i], err[i + 1]) + bound * h * h / 8.0 > tol:
             continue
         width = fmax(u0, u1) - fmin(u0, u1)
@@ -350,14 +355,14 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
         if bound * (step * step) / 8.0 >= 0.5 * tol:
             hopeless = i
         weak[i] = bound
-        count[i] = int(m)
+        count[i] = m
         total_chords += int(m)
     if hopeless >= 0:
         return hopeless, np.zeros((0, 4))
     chords = np.empty((total_chords, 4))
     c = 0
     for i in range(n - 1):
-        m = count[i]
+        m = int(count[i])
         if m == 0:
             continue
         lo = fmin(u[i], u[i + 1])
@@ -374,12 +379,13 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
 @_JIT
 def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
                k: tuple[float, float, float, float, float, float], ox: float, oy: float,
-               u: np.ndarray, err: np.ndarray, tol: float) -> int:  # pragma: no cover
+               u: np.ndarray, err: np.ndarray, tol: float, weak: np.ndarray,
+               count: np.ndarray) -> int:  # pragma: no cover - compiled
     """``fit_check.curve_gaps`` for one run: -1 if its cubic (local coefficients ``k``,
     origin ``ox, oy``) lies within ``tol`` of the polyline ``a..b``, else the run
-    position of a point next to the worst place found."""
+    position of a point next to the worst place found (``weak``, ``count``: scratch)."""
     n = b - a + 1
-    hopeless, chords = _interval_chords(n, k[2], k[3], k[4], k[5], u, err, tol)
+    hopeless, chords = _interval_chords(n, k[2], k[3], k[4], k[5], u, err, tol, weak, count)
     if hopeless >= 0:
         return hopeless
     for rounds in range(4):
@@ -476,3 +482,27 @@ def _chord_bound(x: np.ndarray, y: np.ndarray, k: tuple[float, float, float, flo
 def _takes(key: float, old: float) -> bool:  # pragma: no cover - compiled
     """Whether ``np.argmin`` moves from the value ``old`` to ``key`` (it stops at a NaN)."""
     return old == old and (key != key or key < old)
+
+
+@_JIT
+def units(vx: float, vy: float, fx: float,
+          fy: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    """``fit_corners.units`` of one vector, with its fallback."""
+    n = math.hypot(vx, vy)
+    if not (math.isfinite(n) and n > 0):
+        vx, vy = fx, fy
+        n = math.hypot(vx, vy)
+    return vx / n, vy / n
+
+
+@_JIT
+def mid_tangent(ax: float, ay: float, bx: float, by: float, cx: float,
+                cy: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    """``fit_corners.mid_tangents``: the unit tangent at ``b`` of the parabola through
+    ``a, b, c`` (chord-length parameters)."""
+    abx, aby = bx - ax, by - ay
+    acx, acy = cx - ax, cy - ay
+    d1 = math.hypot(abx, aby)
+    d2 = math.hypot(cx - bx, cy - by)
+    f, g = (d2 - d1) / (d1 * d2), d1 / (d2 * (d1 + d2))
+    return units(f * abx + g * acx, f * aby + g * acy, acx, acy)
