@@ -45,14 +45,17 @@ print(t1 - t0, t2 - t1)
 """
 
 
-def timed(threshold: int, fn, repeats: int) -> float:
-    old = fit.JIT_MIN_NUMBERS
-    fit.JIT_MIN_NUMBERS = threshold
+def timed(compiled: bool, fn, repeats: int) -> float:
+    """Best time of ``fn`` with the compiled fitter or the numpy passes."""
+    old, loops = fit.JIT_MIN_NUMBERS, fit._compiled
+    fit.JIT_MIN_NUMBERS = 1 if compiled else 2**62
+    if not compiled:
+        fit._compiled = lambda: None
     try:
         fn()
         return best(fn, repeats)
     finally:
-        fit.JIT_MIN_NUMBERS = old
+        fit.JIT_MIN_NUMBERS, fit._compiled = old, loops
 
 
 def load_cost() -> tuple[float, float]:
@@ -82,7 +85,7 @@ def main():
         return [fit.fit_ring(p, c, tolerance) for p, c in rings]
 
     t_base = best(baseline, 50)
-    numpy_path, compiled = 2**62, 1
+    numpy_path, compiled = False, True
     rows = {
         "fit_picture_rings, numpy passes": timed(numpy_path, all_rings, 9),
         "fit_ring ring by ring, numpy passes": timed(numpy_path, each_ring, 9),

@@ -52,12 +52,12 @@ def direct_picture(doc: dict):
 def numpy_fitter(measure):
     """``measure()`` with the cubic fitter's numpy passes (the default is the compiled
     fitter where numba is installed)."""
-    old = fit.JIT_MIN_NUMBERS
-    fit.JIT_MIN_NUMBERS = 2**62
+    loops = fit._compiled
+    fit._compiled = lambda: None
     try:
         return measure()
     finally:
-        fit.JIT_MIN_NUMBERS = old
+        fit._compiled = loops
 
 
 def main(threads: int = 1):

@@ -27,12 +27,15 @@ SETTINGS = settings(max_examples=60, deadline=None,
 @contextlib.contextmanager
 def path(compiled: bool):
     """Every fit in the block through the compiled loops (or the numpy passes)."""
-    old = fit.JIT_MIN_NUMBERS
+    old, loops = fit.JIT_MIN_NUMBERS, fit._compiled
     fit.JIT_MIN_NUMBERS = 1 if compiled else 2**62
+    if not compiled:
+        fit._compiled = lambda: None
     try:
+        assert compiled == (fit._compiled() is not None)
         yield
     finally:
-        fit.JIT_MIN_NUMBERS = old
+        fit.JIT_MIN_NUMBERS, fit._compiled = old, loops
 
 
 def both(points, closed, tolerance):
@@ -156,10 +159,19 @@ def test_compiled_path_rejects_what_numpy_rejects():
             fit.fit_ring(np.zeros((3, 2)), False, 0.0)
 
 
-def test_small_inputs_stay_on_the_numpy_path(monkeypatch):
-    def fail(*args):
-        raise AssertionError("compiled passes used below JIT_MIN_NUMBERS")
+def test_the_shared_rule_picks_the_path(monkeypatch):
+    # skeletal.compiled.use_compiled decides, given the coordinate count and the threshold
+    asked = []
 
+    def rule(size, threshold):
+        asked.append((size, threshold))
+        return False
+
+    def fail(*args):
+        raise AssertionError("compiled passes used where the rule says numpy")
+
+    monkeypatch.setattr(fit, "use_compiled", rule)
     monkeypatch.setattr(fit, "_compiled", lambda: fail)
     th = np.linspace(0, 6, 200)
     fit.fit_ring(np.c_[np.cos(th), np.sin(th)] * 50, False, 0.05)
+    assert asked == [(400, fit.JIT_MIN_NUMBERS)]

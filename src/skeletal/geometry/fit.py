@@ -55,13 +55,13 @@ Units are those of the points; ``tolerance`` is a distance in the same units.
 from __future__ import annotations
 
 import functools
-import os
 from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
+from skeletal.compiled import use_compiled
 from skeletal.errors import InputError
 from skeletal.geometry.fit_corners import (
     Ring,
@@ -75,7 +75,8 @@ from skeletal.geometry.fit_cubic import chord_deviation, fit_cubics
 from skeletal.geometry.fit_runs import SPLIT, Points
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 
-#: Coordinates per call from which the compiled passes (if numba is installed) are used.
+#: Coordinates per call from which the compiled passes (if numba is installed) are used
+#: in a process that has not imported numba yet (:func:`skeletal.compiled.use_compiled`).
 JIT_MIN_NUMBERS = 20_000
 
 
@@ -144,10 +145,12 @@ def _check_tolerance(tolerance: float) -> None:
 
 def _fit(points: Sequence[npt.ArrayLike], closed: Sequence[bool], tol: float,
          corner_angle: float) -> list[Subpath]:
-    """The rings fitted together: by the compiled passes from ``JIT_MIN_NUMBERS``
-    coordinates on when numba is installed, else by the numpy passes."""
+    """The rings fitted together: by the compiled passes where
+    :func:`skeletal.compiled.use_compiled` says so (numba loaded, or from
+    ``JIT_MIN_NUMBERS`` coordinates on), else by the numpy passes."""
     arrays = [check_points(p) for p in points]
-    compiled = _compiled() if 2 * sum(len(p) for p in arrays) >= JIT_MIN_NUMBERS else None
+    size = 2 * sum(len(p) for p in arrays)
+    compiled = _compiled() if use_compiled(size, JIT_MIN_NUMBERS) else None
     if compiled is None:
         return _fit_rings([prepare_ring(p, c, tol, corner_angle)
                            for p, c in zip(arrays, closed, strict=True)], tol)
@@ -188,10 +191,7 @@ _Compiled = Callable[[list[np.ndarray], list[bool], float, float],
 
 @functools.cache
 def _compiled() -> _Compiled | None:
-    """The compiled passes of :mod:`skeletal.geometry.fit_jit`, or ``None`` without numba
-    (or with ``SKELETAL_NO_JIT`` set)."""
-    if os.environ.get("SKELETAL_NO_JIT"):
-        return None
+    """The compiled passes of :mod:`skeletal.geometry.fit_jit`, or ``None`` without numba."""
     try:
         from skeletal.geometry.fit_jit import fit_rings
     except ImportError:

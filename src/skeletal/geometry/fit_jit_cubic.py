@@ -26,11 +26,11 @@ from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, STALL
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 #: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
-#: normals x, y, Newton parameters, squared errors, derivative x, y, five products to
-#: sum, the stack of the pairwise sums.
-WORK_ROWS = 16
-_QX, _QY, _U, _BEST, _NX, _NY, _US, _ERR2, _DX, _DY, _P0 = range(11)
-_STACK = 15
+#: normals x, y, squared errors, the points' offsets from the curve x, y, five products
+#: to sum, the stack of the pairwise sums.
+WORK_ROWS = 15
+_QX, _QY, _U, _BEST, _NX, _NY, _ERR2, _RX, _RY, _P0 = range(10)
+_STACK = 14
 
 #: Chord bounds are taken over this many segments either side of the chord's own.
 _WINDOW = 2
@@ -218,17 +218,26 @@ def local_power(a1: float, a2: float, ex: float, ey: float, t0x: float, t0y: flo
 
 
 @_JIT
-def _newton(ws: np.ndarray, n: int, k1x: float, k1y: float, k2x: float, k2y: float, k3x: float,
-            k3y: float) -> float:  # pragma: no cover - compiled
-    """One Newton step of the parameters ``ws[_US]`` in place (``fit_cubic._newton``); leaves
-    the squared errors and the derivative before the step in ``ws``, returns the largest
-    squared error."""
-    qx, qy, u, err2, dxs, dys = ws[_QX], ws[_QY], ws[_US], ws[_ERR2], ws[_DX], ws[_DY]
+def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, float],
+            step: int) -> float:  # pragma: no cover - compiled
+    """Newton step ``step`` (of ``NEWTON``) of the parameters ``ws[_U]`` in place
+    (``fit_cubic._newton``); leaves the squared errors in ``ws``, returns the largest.
+
+    The points' offsets from the curve at the parameters are kept for the next step
+    (exactly the values it would compute); the last step leaves the unit normals at
+    the parameters before it."""
+    k1x, k1y, k2x, k2y, k3x, k3y = k
+    qx, qy, u, err2, rx, ry = ws[_QX], ws[_QY], ws[_U], ws[_ERR2], ws[_RX], ws[_RY]
+    nx, ny = ws[_NX], ws[_NY]
+    last = step == NEWTON - 1
     worst = 0.0
     for i in range(n):
         t = u[i]
-        x = t * (k1x + t * (k2x + t * k3x)) - qx[i]
-        y = t * (k1y + t * (k2y + t * k3y)) - qy[i]
+        if step == 0:
+            x = t * (k1x + t * (k2x + t * k3x)) - qx[i]
+            y = t * (k1y + t * (k2y + t * k3y)) - qy[i]
+        else:
+            x, y = rx[i], ry[i]
         dx = k1x + t * (2.0 * k2x + 3.0 * t * k3x)
         dy = k1y + t * (2.0 * k2y + 3.0 * t * k3y)
         ddx = 2.0 * k2x + 6.0 * t * k3x
@@ -245,9 +254,22 @@ def _newton(ws: np.ndarray, n: int, k1x: float, k1y: float, k2x: float, k2y: flo
         vy = v * (k1y + v * (k2y + v * k3y)) - qy[i]
         ev2 = vx * vx + vy * vy
         if ev2 < e2:
-            u[i] = t + (v - t)
+            w = t + (v - t)
+            u[i] = w
+            if not last:
+                if w == v:
+                    rx[i], ry[i] = vx, vy
+                else:
+                    rx[i] = w * (k1x + w * (k2x + w * k3x)) - qx[i]
+                    ry[i] = w * (k1y + w * (k2y + w * k3y)) - qy[i]
+        elif not last:
+            rx[i], ry[i] = x, y
         err2[i] = fmin(ev2, e2)
-        dxs[i], dys[i] = dx, dy
+        if last:
+            inv = 1.0 / math.sqrt(dx * dx + dy * dy)
+            if not math.isfinite(inv):
+                inv = 0.0
+            nx[i], ny[i] = -dy * inv, dx * inv
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
     return worst
 
@@ -259,7 +281,7 @@ def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: flo
     """The best ``(α1, α2)`` of ``fit_cubic._refine`` for the run in ``ws``; its parameters
     are left in ``ws[_BEST]``."""
     tol2 = tol * tol
-    u, best_u, us, nx, ny, dxs, dys = ws[_U], ws[_BEST], ws[_US], ws[_NX], ws[_NY], ws[_DX], ws[_DY]
+    u, best_u = ws[_U], ws[_BEST]
     best_u[:n] = u[:n]
     alpha1 = alpha2 = 0.0
     best2 = math.inf
@@ -267,20 +289,13 @@ def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: flo
     for rnd in range(ROUNDS):
         al1, al2 = _least_squares(ws, n, t0x, t0y, t1x, t1y, ex, ey, t01, chord, span, rnd > 0)
         k1x, k1y, k2x, k2y, k3x, k3y = local_power(al1, al2, ex, ey, t0x, t0y, t1x, t1y)
-        us[:n] = u[:n]
         e2 = 0.0
-        for _ in range(NEWTON):
-            e2 = _newton(ws, n, k1x, k1y, k2x, k2y, k3x, k3y)
-        for i in range(n):
-            inv = 1.0 / math.sqrt(dxs[i] * dxs[i] + dys[i] * dys[i])
-            if not math.isfinite(inv):
-                inv = 0.0
-            nx[i], ny[i] = -dys[i] * inv, dxs[i] * inv
-        u[:n] = us[:n]
+        for step in range(NEWTON):
+            e2 = _newton(ws, n, (k1x, k1y, k2x, k2y, k3x, k3y), step)
         prev = best2
         if e2 < prev:
             alpha1, alpha2, best2 = al1, al2, e2
-            best_u[:n] = us[:n]
+            best_u[:n] = u[:n]
         cut = CUT[rnd] * CUT[rnd] * tol2 if rnd < len(CUT) else tol2
         if e2 <= tol2 or e2 > STALL * prev or e2 > cut:
             break
