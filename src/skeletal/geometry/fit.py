@@ -54,21 +54,30 @@ Units are those of the points; ``tolerance`` is a distance in the same units.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import functools
+from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
+from skeletal.compiled import use_compiled
 from skeletal.errors import InputError
-from skeletal.geometry.fit_corners import Ring, end_tangents, mid_tangents, prepare_ring, units
+from skeletal.geometry.fit_corners import (
+    Ring,
+    check_points,
+    end_tangents,
+    mid_tangents,
+    prepare_ring,
+    units,
+)
 from skeletal.geometry.fit_cubic import chord_deviation, fit_cubics
-from skeletal.geometry.fit_runs import Points
+from skeletal.geometry.fit_runs import SPLIT, Points
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 
-#: A run whose fit misses by a factor ``f`` is cut into ``⌊_SPLIT·f^(1/4)⌋`` pieces
-#: of equal arc length when that is three or more, else at its worst point.
-_SPLIT = 0.8
+#: Coordinates per call from which the compiled passes (if numba is installed) are used
+#: in a process that has not imported numba yet (:func:`skeletal.compiled.use_compiled`).
+JIT_MIN_NUMBERS = 20_000
 
 
 def fit_ring(
@@ -84,7 +93,7 @@ def fit_ring(
     vertex is kept sharp.
     """
     _check_tolerance(tolerance)
-    return _fit_rings([prepare_ring(points, closed, tolerance, corner_angle)], tolerance)[0]
+    return _fit([points], [closed], tolerance, corner_angle)[0]
 
 
 class _Shape(Protocol):
@@ -118,10 +127,10 @@ def fit_picture_rings(picture: RingSource, tolerance: float,
     chosen = [r for r in range(picture.ring_count)
               if kinds[owner[r]] == "path" and len(picture.ring(r))
               and (skip is None or not skip[r])]
-    rings = [prepare_ring(picture.ring(r), bool(picture.ring_closed[r]), tolerance, 35.0)
-             for r in chosen]
+    fitted = _fit([picture.ring(r) for r in chosen],
+                  [bool(picture.ring_closed[r]) for r in chosen], tolerance, 35.0)
     out: list[Subpath | None] = [None] * picture.ring_count
-    for r, sp in zip(chosen, _fit_rings(rings, tolerance), strict=True):
+    for r, sp in zip(chosen, fitted, strict=True):
         out[r] = sp
     return tuple(out)
 
@@ -131,10 +140,27 @@ def _check_tolerance(tolerance: float) -> None:
         raise InputError(f"tolerance must be a positive number, got {tolerance!r}", "tolerance")
 
 
-# -- ring preparation ---------------------------------------------------------
-
-
 # -- all runs at once -------------------------------------------------------------
+
+
+def _fit(points: Sequence[npt.ArrayLike], closed: Sequence[bool], tol: float,
+         corner_angle: float) -> list[Subpath]:
+    """The rings fitted together: by the compiled passes where
+    :func:`skeletal.compiled.use_compiled` says so (numba loaded, or from
+    ``JIT_MIN_NUMBERS`` coordinates on), else by the numpy passes."""
+    arrays = [check_points(p) for p in points]
+    size = 2 * sum(len(p) for p in arrays)
+    compiled = _compiled() if use_compiled(size, JIT_MIN_NUMBERS) else None
+    if compiled is None:
+        return _fit_rings([prepare_ring(p, c, tol, corner_angle)
+                           for p, c in zip(arrays, closed, strict=True)], tol)
+    if not arrays:
+        return []
+    flags = [bool(c) for c in closed]
+    p, first, kind, start, end, ctrl = compiled(arrays, flags, tol, corner_angle)
+    cut = np.searchsorted(start, first)
+    return [_assemble(p, p[first[r]], kind[i:j], start[i:j], end[i:j], ctrl[i:j], flags[r])
+            for r, (i, j) in enumerate(zip(cut[:-1], cut[1:], strict=True))]
 
 
 def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
@@ -157,6 +183,20 @@ def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:
     cut = np.searchsorted(ring, np.arange(len(rings) + 1))
     return [_assemble(p, r.p[0], kind[i:j], start[i:j], end[i:j], ctrl[i:j], r.closed)
             for r, i, j in zip(rings, cut[:-1], cut[1:], strict=True)]
+
+
+_Compiled = Callable[[list[np.ndarray], list[bool], float, float],
+                     tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+
+
+@functools.cache
+def _compiled() -> _Compiled | None:
+    """The compiled passes of :mod:`skeletal.geometry.fit_jit`, or ``None`` without numba."""
+    try:
+        from skeletal.geometry.fit_jit import fit_rings
+    except ImportError:
+        return None
+    return fit_rings
 
 
 def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.ndarray,
@@ -227,9 +267,9 @@ def _member(x: np.ndarray, table: np.ndarray) -> np.ndarray:
 def _split_runs(p: np.ndarray, arc: np.ndarray, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
                 t1: np.ndarray, task: np.ndarray, split: np.ndarray,
                 miss: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Runs ``a..b`` cut at ``split``, or into ``m = ⌊_SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
+    """Runs ``a..b`` cut at ``split``, or into ``m = ⌊SPLIT·miss^(1/4)⌋ ≥ 3`` pieces of
     equal arc length; new ends take the local tangent."""
-    m = np.minimum(np.floor(_SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
+    m = np.minimum(np.floor(SPLIT * np.fmax(miss, 0.0) ** 0.25), b - a).astype(np.intp)
     m = np.where(m >= 3, m, 2)
     cuts = np.repeat(np.arange(len(a)), m - 1)
     j = np.arange(len(cuts)) - np.repeat(np.cumsum(m - 1) - (m - 1), m - 1) + 1
