@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -102,7 +102,15 @@ def _evaluation(given: Evaluation | None) -> Evaluation:
 
 @dataclass(frozen=True, eq=False)
 class Document(_document.Document):
-    """A checked document (:class:`skeletal.io.document.Document`) that can draw itself."""
+    """A checked document (:class:`skeletal.io.document.Document`) that can draw itself.
+
+    It keeps one evaluation for the calls of :meth:`picture` given none, so that
+    drawing it again (at any tolerance) reuses the flattened, prepared flesh of
+    its definitions (bounded: :data:`~skeletal.deform.evaluation.STORE_LIMITS`).
+    """
+
+    _evaluation: Evaluation = field(default_factory=evaluation, init=False, repr=False,
+                                    compare=False)
 
     @classmethod
     def of(cls, document: _document.Document) -> Document:
@@ -113,8 +121,10 @@ class Document(_document.Document):
 
     def picture(self, tolerance: float = TOLERANCE, *,
                 evaluation: Evaluation | None = None) -> Picture:
-        """Every item drawn in order (see :func:`skeletal.api.picture`)."""
-        return picture(self, tolerance, evaluation=evaluation)
+        """Every item drawn in order (see :func:`skeletal.api.picture`); without an
+        ``evaluation``, the document's own."""
+        return picture(self, tolerance,
+                       evaluation=self._evaluation if evaluation is None else evaluation)
 
 
 # -- loading ----------------------------------------------------------------------------

@@ -116,3 +116,39 @@ def test_cache_is_bounded_and_drops_the_least_recently_used():
     for k in range(STORE_LIMITS["prepared"] + 5):
         apply(Application(_stroke(), Subpath.polyline([[0, 0], [100, 3.0 * k]]), width=16.0), ev)
     assert len(ev.cache.store("prepared")) == STORE_LIMITS["prepared"]
+
+
+def _document():
+    import skeletal
+
+    d = "M0 -8 C30 -14 70 -2 100 -8 L100 8 C70 14 30 2 0 8 Z"
+    return skeletal.load({
+        "skeletal": 1, "canvas": {"width": 300, "height": 100},
+        "strokes": {"s": {"backbone": [[0, 0], [100, 0]], "thickness": 16,
+                          "flesh": [{"type": "path", "d": d, "fill": "#000"}]}},
+        "items": [{"type": "application", "stroke": "s", "path": "M0 0 L80 20 L150 40",
+                   "width": 16}] * 2})
+
+
+def test_a_document_drawn_again_reuses_its_prepared_flesh():
+    doc = _document()
+    first = doc.picture()
+    cache = doc._evaluation.cache
+    misses = cache.misses
+    again = doc.picture()
+    assert cache.misses == misses and cache.hits > 0  # nothing prepared or flattened again
+    assert again == first  # exact equality
+    assert doc.picture(0.01) != first and cache.misses > misses  # another tolerance: its own
+    assert len(cache.store("prepared")) <= STORE_LIMITS["prepared"]
+    misses = cache.misses
+    fresh = doc.picture(evaluation=Evaluation())
+    assert fresh == first and cache.misses == misses  # a given evaluation is used instead
+
+
+def test_a_new_document_has_its_own_evaluation():
+    from dataclasses import replace as copy
+
+    doc = _document()
+    doc.picture()
+    other = copy(doc, title="x")
+    assert other._evaluation is not doc._evaluation and len(other._evaluation.cache) == 0

@@ -9,7 +9,7 @@ from hypothesis.extra.numpy import arrays
 from svgelements import CubicBezier, Move, Path
 
 from skeletal.errors import InputError
-from skeletal.geometry.flatten import flatten, flatten_path
+from skeletal.geometry.flatten import flatten, flatten_path, flatten_points
 from skeletal.geometry.path import CUBIC, Subpath
 from skeletal.geometry.svgpath import parse_path
 
@@ -135,3 +135,34 @@ def test_flatten_path_and_read_only():
 def test_bad_tolerance(tol):
     with pytest.raises(InputError, match="tolerance"):
         flatten(parse_path("M0 0 L1 1")[0], tol)
+
+
+_coord = st.sampled_from([0.0, -0.0, 1.0, -2.5, 1e-14, 3.25])
+
+
+@st.composite
+def _path_data(draw):
+    """Path data mixing lines and curves, with repeated and signed-zero coordinates."""
+    d = f"M{draw(_coord)} {draw(_coord)}"
+    for cmd in draw(st.lists(st.sampled_from("LLCQ"), min_size=1, max_size=8)):
+        n = {"L": 2, "C": 6, "Q": 4}[cmd]
+        d += cmd + " ".join(str(draw(_coord)) for _ in range(n))
+    return d + draw(st.sampled_from(["", "Z"]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(_path_data(), st.sampled_from([0.01, 0.3]))
+def test_flatten_points_are_flattens_doubles(d, tol):
+    """The points-only flattening (straight-only fast path included) gives the same
+    doubles as :func:`flatten`, signed zeros included."""
+    for sp in parse_path(d):
+        pts = flatten(sp, tol)[0]
+        fast = flatten_points(sp, tol)
+        assert fast.shape == pts.shape and fast.tobytes() == pts.tobytes()
+        assert not fast.flags.writeable
+
+
+def test_flatten_points_refuses_what_flatten_refuses():
+    sp = Subpath.polyline([[0.0, 0.0], [1.0, 1.0]])
+    with pytest.raises(InputError):
+        flatten_points(sp, 0.0)

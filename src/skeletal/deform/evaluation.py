@@ -14,6 +14,7 @@ API layer builds evaluations with it.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, TypeVar
@@ -44,40 +45,46 @@ class Cache:
     def __init__(self, limits: dict[str, int] | None = None) -> None:
         self._stores: dict[str, dict[Hashable, Any]] = {}
         self._limits = dict(limits or {})
+        self._lock = threading.Lock()
         self.hits = 0
         self.misses = 0
 
     def get(self, store: str, key: Hashable, make: Callable[[], T]) -> T:
         """The value of ``key`` in ``store``, made by ``make()`` the first time."""
-        entries = self._stores.setdefault(store, {})
-        if key in entries:
-            self.hits += 1
-            found: T = entries.pop(key)
-            entries[key] = found  # most recently used last
-            return found
-        self.misses += 1
+        with self._lock:
+            entries = self._stores.setdefault(store, {})
+            if key in entries:
+                self.hits += 1
+                found: T = entries.pop(key)
+                entries[key] = found  # most recently used last
+                return found
+            self.misses += 1
         value = make()
         limit = self._limits.get(store)
-        while limit is not None and len(entries) >= max(limit, 1):
-            del entries[next(iter(entries))]
-        entries[key] = value
+        with self._lock:
+            entries.pop(key, None)
+            while limit is not None and entries and len(entries) >= max(limit, 1):
+                del entries[next(iter(entries))]
+            entries[key] = value
         return value
 
     def store(self, name: str) -> dict[Hashable, Any]:
         """The dict behind ``name`` (created empty), for callers that manage their own keys;
         trimmed to the store's limit (oldest entries first) each time it is asked for."""
-        entries = self._stores.setdefault(name, {})
-        limit = self._limits.get(name)
-        while limit is not None and len(entries) > max(limit, 1):
-            del entries[next(iter(entries))]
+        with self._lock:
+            entries = self._stores.setdefault(name, {})
+            limit = self._limits.get(name)
+            while limit is not None and len(entries) > max(limit, 1):
+                del entries[next(iter(entries))]
         return entries
 
     def clear(self, store: str | None = None) -> None:
         """Forget one store, or everything."""
-        if store is None:
-            self._stores.clear()
-        else:
-            self._stores.pop(store, None)
+        with self._lock:
+            if store is None:
+                self._stores.clear()
+            else:
+                self._stores.pop(store, None)
 
     def __len__(self) -> int:
         return sum(len(s) for s in self._stores.values())

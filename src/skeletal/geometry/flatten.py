@@ -50,15 +50,64 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     subpath without (non-degenerate) segments gives its start, a corner.
     """
     tol = check_tolerance(tolerance)
+    cub, kinds, eps = kept_segments(sp)
+    if len(cub) == 0:
+        return _frozen(sp.start[None].copy()), _frozen(np.ones(1, bool))
+    pts, first = _segment_points(cub, kinds, tol)
+    d_start, d_end = end_directions(cub, eps)
+    corner = np.zeros(len(pts), bool)
+    corner[first[1:]] = _turn(d_end[:-1], d_start[1:]) > CORNER_ANGLE
+    if sp.closed:
+        corner[0] = _turn(d_end[-1:], d_start[:1])[0] > CORNER_ANGLE
+    else:
+        pts = np.vstack([pts, cub[-1, 3][None]])
+        corner = np.append(corner, True)
+        corner[0] = True
+    pts, corner = drop_repeats(pts, corner, sp.closed)
+    return _frozen(pts), _frozen(corner)
+
+
+def flatten_points(sp: Subpath, tolerance: float) -> np.ndarray:
+    """The points of :func:`flatten` (the same doubles), without the corner analysis;
+    a subpath of straight segments only is read off its nodes."""
+    tol = check_tolerance(tolerance)
+    cub, kinds, _ = kept_segments(sp)
+    if len(cub) == 0:
+        return _frozen(sp.start[None].copy())
+    pts, _ = _segment_points(cub, kinds, tol)
+    if not sp.closed:
+        pts = np.vstack([pts, cub[-1, 3][None]])
+    return _frozen(drop_repeated_points(pts, sp.closed))
+
+
+def kept_segments(sp: Subpath) -> tuple[np.ndarray, np.ndarray, float]:
+    """``sp``'s cubics ``(n, 4, 2)`` and kinds without those whose control points all
+    coincide up to rounding, and the rounding-noise length ``eps``
+    (:data:`DEGENERATE` of the largest coordinate); coordinates must be finite."""
     cubics = sp.cubics()
     if not (np.all(np.isfinite(cubics)) and np.all(np.isfinite(sp.start))):
         raise GeometryError("subpath coordinates must be finite", "path")
     eps = DEGENERATE * (float(np.abs(cubics).max()) if len(cubics) else 0.0)
     keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
-    cub, kinds = cubics[keep], sp.kinds[keep]
-    if len(cub) == 0:
-        return _frozen(sp.start[None].copy()), _frozen(np.ones(1, bool))
+    if keep.all():
+        return cubics, sp.kinds, eps
+    return cubics[keep], sp.kinds[keep], eps
 
+
+def _segment_points(cub: np.ndarray, kinds: np.ndarray,
+                    tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """The points of every segment but its end (uniform pieces, see the module
+    docstring), and the index of each segment's first point."""
+    if np.all(kinds == LINE):
+        # one piece each, at t = 0: the Bernstein sum below with s = 1, t = 0 (the same
+        # doubles, signed zeros included)
+        charge(len(cub), "points", "tolerance", f"flattening to tolerance {tol:g}; use a "
+                                                "larger tolerance")
+        pts = cub[:, 0] * 1.0
+        pts += 0.0 * cub[:, 1]
+        pts += 0.0 * cub[:, 2]
+        pts += 0.0 * cub[:, 3]
+        return pts, np.arange(len(cub))
     pieces = np.where(kinds == LINE, 1, uniform_piece_counts(cub, tol))
     total = int(pieces.sum())
     charge(total, "points", "tolerance", f"flattening to tolerance {tol:g}; use a larger "
@@ -71,18 +120,7 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     pts += (3.0 * s * s * t) * cub[seg, 1]
     pts += (3.0 * s * t * t) * cub[seg, 2]
     pts += (t * t * t) * cub[seg, 3]
-
-    d_start, d_end = end_directions(cub, eps)
-    corner = np.zeros(total, bool)
-    corner[first[1:]] = _turn(d_end[:-1], d_start[1:]) > CORNER_ANGLE
-    if sp.closed:
-        corner[0] = _turn(d_end[-1:], d_start[:1])[0] > CORNER_ANGLE
-    else:
-        pts = np.vstack([pts, cub[-1, 3][None]])
-        corner = np.append(corner, True)
-        corner[0] = True
-    pts, corner = drop_repeats(pts, corner, sp.closed)
-    return _frozen(pts), _frozen(corner)
+    return pts, first
 
 
 def flatten_path(subpaths: Iterable[Subpath],
@@ -114,6 +152,19 @@ def drop_repeats(pts: np.ndarray, flags: np.ndarray,
         flags[0] |= flags[-1]
         pts, flags = pts[:-1], flags[:-1]
     return pts, flags
+
+
+def drop_repeated_points(pts: np.ndarray, closed: bool) -> np.ndarray:
+    """The points of :func:`drop_repeats` alone."""
+    if len(pts) == 0:
+        return pts
+    run_start = np.ones(len(pts), bool)
+    run_start[1:] = np.any(pts[1:] != pts[:-1], axis=1)
+    if not run_start.all():
+        pts = pts[run_start]
+    if closed and len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
+        pts = pts[:-1]
+    return pts
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:

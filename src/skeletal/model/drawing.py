@@ -9,7 +9,7 @@ import numpy as np
 
 from skeletal.errors import InputError
 from skeletal.geometry.dash import dash_polyline
-from skeletal.geometry.flatten import DEGENERATE, flatten
+from skeletal.geometry.flatten import flatten_points, kept_segments
 from skeletal.geometry.outline import stroke_outline
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.union import union_rings
@@ -68,10 +68,8 @@ def _ring_curves(segments: list[Any]) -> RingCurves | None:
 def subpath_segments(sp: Subpath) -> tuple[np.ndarray, np.ndarray]:
     """Control polygons ``(n, 4, 2)`` and straight flags of ``sp``'s segments, those whose
     control points all coincide (up to rounding, as :func:`flatten` drops them) left out."""
-    cubics = sp.cubics()
-    eps = DEGENERATE * (float(np.abs(cubics).max()) if len(cubics) else 0.0)
-    keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
-    return cubics[keep], sp.kinds[keep] == LINE
+    cub, kinds, _ = kept_segments(sp)
+    return cub, kinds == LINE
 
 
 #: Placeholder index of vertices that follow their nearest anchor, until resolved.
@@ -117,7 +115,7 @@ def _path_parts(anchor_index: _AnchorIndex, shape: PathShape, tolerance: float) 
     ids: list[np.ndarray] = []
     offset = 0
     for sp in shape.subpaths:
-        pts, _ = flatten(sp, tolerance)
+        pts = flatten_points(sp, tolerance)
         ctrl, line = subpath_segments(sp)
         rings.append((pts, sp.closed, (ctrl, line)) if len(ctrl) else (pts, sp.closed))
         if isinstance(anchor, tuple):
