@@ -5,19 +5,21 @@ from __future__ import annotations
 import pytest
 
 
-def numpy_and_compiled(module):
-    """An autouse fixture, parametrised ``"numpy"``/``"compiled"``, that moves
-    ``module.JIT_MIN_NUMBERS`` so every call takes that path (compiled: skipped
-    without numba)."""
+def numpy_and_compiled(*modules, autouse=True):
+    """A fixture, parametrised ``"numpy"``/``"compiled"`` (autouse unless told), that
+    moves every module's ``JIT_MIN_NUMBERS`` so every call takes that path (compiled:
+    skipped without numba)."""
 
-    @pytest.fixture(autouse=True, params=["numpy", "compiled"])
+    @pytest.fixture(autouse=autouse, params=["numpy", "compiled"])
     def loop(request, monkeypatch):
         if request.param == "compiled":
             pytest.importorskip("numba")
-            monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 1)
-            assert module._compiled() is not None
+            for module in modules:
+                monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 1)
+                assert module._compiled() is not None
         else:
-            monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 2**62)
+            for module in modules:
+                monkeypatch.setattr(module, "JIT_MIN_NUMBERS", 2**62)
         return request.param
 
     return loop

@@ -20,7 +20,26 @@ def test_same_as_numpy(joint):
     bp = prepare(path, None, joint, 4.0)
     X = rng.uniform(-10, bp.length + 10, 50_000)
     Y = rng.uniform(-8, 8, 50_000)
-    np.testing.assert_allclose(bend_jit(bp, X, Y), bend(bp, X, Y), rtol=0, atol=1e-9)
+    # the same doubles (so the kernel chosen for a batch never changes a drawing), also
+    # at the vertices, on the path (signed zeros) and far out in the joint zones
+    X = np.concatenate([X, bp.S, bp.S, bp.S + 1e-9, [-0.0, 0.0, 0.0]])
+    Y = np.concatenate([Y, np.zeros(len(bp.S)), np.full(len(bp.S), -0.0),
+                        rng.choice([-0.0, 0.0, 5.0, -5.0, 1e3, -1e3], len(bp.S) + 3)])
+    assert bend_jit(bp, X, Y).tobytes() == bend(bp, X, Y).tobytes()
+
+
+def test_inconsistent_frames_are_refused_once_checked():
+    from dataclasses import replace
+
+    from skeletal.deform.bend_jit import _CHECKED
+    from skeletal.errors import GeometryError
+
+    bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
+    bend_jit(bp, np.array([1.0]), np.array([0.5]))
+    assert bp in _CHECKED  # frames checked once per path
+    for bad in (replace(bp, L=bp.L[:-1]), replace(bp, buckets=bp.buckets + 5)):
+        with pytest.raises(GeometryError, match="inconsistent"):
+            bend_jit(bad, np.array([1.0]), np.array([0.5]))
 
 
 def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
@@ -34,7 +53,7 @@ def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
     dispatch._compiled.cache_clear()
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
     dispatch.bend_many(bp, np.array([1.0, 12.0]), np.array([0.5, -0.5]))
-    assert len(calls) == (1 if kernel == "numba" else 0)
+    assert len(calls) == (1 if kernel == "compiled" else 0)
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])

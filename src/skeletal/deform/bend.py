@@ -257,24 +257,27 @@ def joint_zone_points(bp: BendPath, j: np.ndarray, xi: np.ndarray, Yc: np.ndarra
     rnd = np.where(isfar, jf[idx], jn[idx]) == ROUND
     if rnd.any():
         # Lines of constant Y are arcs of radius |Y| about the corner.
-        alpha = np.einsum("ij,ij->i", yp[rnd], yp[rnd])
-        beta = np.einsum("ij,ij->i", yp[rnd], d[rnd])
-        gamma = np.einsum("ij,ij->i", d[rnd], d[rnd]) - y[rnd] ** 2
+        yr, dr, y_r = yp[rnd], d[rnd], y[rnd]
+        alpha = yr[:, 0] * yr[:, 0] + yr[:, 1] * yr[:, 1]
+        beta = yr[:, 0] * dr[:, 0] + yr[:, 1] * dr[:, 1]
+        gamma = dr[:, 0] * dr[:, 0] + dr[:, 1] * dr[:, 1] - y_r * y_r
         disc = np.sqrt(np.maximum(beta * beta - alpha * gamma, 0.0))
-        lam[rnd] = (-beta + np.sign(y[rnd]) * disc) / alpha
+        lam[rnd] = np.where(y_r != 0.0, (-beta + np.copysign(disc, y_r)) / alpha, -beta / alpha)
     bev = ~rnd
     if bev.any():
         # Bevel lines: (Q - C)·B = Y·(B·N), perpendicular to the bisector.
-        den = np.einsum("ij,ij->i", yp[bev], Bc[bev])
-        num = y[bev] * bc[bev] - np.einsum("ij,ij->i", d[bev], Bc[bev])
+        yb, db, Bb = yp[bev], d[bev], Bc[bev]
+        den = yb[:, 0] * Bb[:, 0] + yb[:, 1] * Bb[:, 1]
+        num = y[bev] * bc[bev] - (db[:, 0] * Bb[:, 0] + db[:, 1] * Bb[:, 1])
         lam[bev] = num / np.where(np.abs(den) < 1e-12, 1e-12, den)
     q = base[idx] + lam[:, None] * yp
     # joint-zone points lie within |Y| of the corner; guard near-degenerate intersections
+    # (the same arithmetic, in the same order, as the compiled kernel: identical doubles)
     off = q - C
-    dist = np.hypot(off[:, 0], off[:, 1])
+    dist = np.sqrt(off[:, 0] * off[:, 0] + off[:, 1] * off[:, 1])
     over = dist > np.abs(y)
     if over.any():
-        q[over] = C[over] + off[over] * (np.abs(y[over]) / dist[over])[:, None]
+        q[over] = C[over] + off[over] * np.abs(y[over])[:, None] / dist[over][:, None]
     return idx, q
 
 

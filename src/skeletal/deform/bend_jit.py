@@ -1,7 +1,8 @@
 """Optional compiled bend kernel (numba): the same mapping as :func:`bend.bend`, one
-loop per point, spread over the cores (``numba.prange``) for large inputs. Used for
-large point sets when numba is installed (``pip install skeletal[fast]``); results
-agree with the numpy kernel to 1e-9 (serial and parallel give identical doubles).
+loop per point, spread over the cores (``numba.prange``) for large inputs. Used
+when numba is installed (``pip install skeletal[fast]``); it gives the numpy
+kernel's doubles (the same arithmetic in the same order; serial
+and parallel alike), so which kernel bends a batch never changes a drawing.
 
 The compiled loop indexes arrays without bounds checks, so :func:`bend_jit`
 checks its preconditions before the call (finite inputs of equal length,
@@ -15,6 +16,7 @@ from __future__ import annotations
 import math
 import threading
 import types
+import weakref
 from collections.abc import Callable
 from typing import Any
 
@@ -142,13 +144,24 @@ def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray, *,
 
 def check_preconditions(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> None:
     """What the compiled loop assumes (it indexes without bounds checks), checked in one
-    pass over the inputs; :class:`GeometryError` if it does not hold."""
-    M = len(bp.L)
+    pass over the inputs (the path's frames once per :class:`BendPath`: its arrays are
+    read-only); :class:`GeometryError` if it does not hold."""
     if len(X) != len(Y):
         raise GeometryError(f"expected as many X as Y values, got {len(X)} and {len(Y)}",
                             "bend")
     if not (np.isfinite(X).all() and np.isfinite(Y).all()):
         raise GeometryError("the straight-frame coordinates are not all finite", "bend")
+    if bp not in _CHECKED:
+        _check_frames(bp)
+        _CHECKED[bp] = True
+
+
+#: Bend paths whose frames passed :func:`_check_frames`.
+_CHECKED: weakref.WeakKeyDictionary[BendPath, bool] = weakref.WeakKeyDictionary()
+
+
+def _check_frames(bp: BendPath) -> None:
+    M = len(bp.L)
     per_vertex = (bp.points, bp.S, bp.B, bp.joint, bp.limit_pos, bp.limit_neg)
     per_segment = (bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1)
     if (M < 1 or any(len(a) != M + 1 for a in per_vertex)

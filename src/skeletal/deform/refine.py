@@ -8,7 +8,10 @@ path vertex), then halved until the mapped midpoint of each piece lies within
 
 from __future__ import annotations
 
+import functools
+import os
 from collections.abc import Callable
+from types import ModuleType
 from typing import NamedTuple
 
 import numpy as np
@@ -17,6 +20,9 @@ from skeletal.limits import charge
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
+#: Edge count from which the bookkeeping runs through the compiled loops
+#: (:mod:`skeletal.deform.refine_jit`, when numba is installed); the same doubles.
+JIT_MIN_NUMBERS = 32
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -50,8 +56,12 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     if pieces is not None:
         frep, ft = fixed_cuts(xa, xb, pieces, length)
         rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
-    start = _first_pieces(edges, a, b, mapped, mapping, rep, tcut)
-    pe, t, q = _halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
+    loops = _compiled() if len(edges.e) >= JIT_MIN_NUMBERS else None
+    first_pieces, halved = (_first_pieces, _halved) if loops is None else (
+        functools.partial(_first_pieces_compiled, loops),
+        functools.partial(_halved_compiled, loops))
+    start = first_pieces(edges, a, b, mapped, mapping, rep, tcut)
+    pe, t, q = halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
     # refined edge points, plus vertices that start no edge, in ring order
     lone = np.flatnonzero(~edges.has_edge)
     vert = np.concatenate([edges.e[pe], lone])
@@ -149,6 +159,56 @@ def _halved(cur: _Pieces, a: np.ndarray, b: np.ndarray,
                       np.concatenate([tm[bad], c1[bad]]), np.concatenate([cq0[bad], qm[bad]]),
                       np.concatenate([qm[bad], cq1[bad]]))
     return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
+
+
+def _first_pieces_compiled(loops: ModuleType, edges: _Edges, a: np.ndarray, b: np.ndarray,
+                           mapped: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
+                           rep: np.ndarray, tcut: np.ndarray) -> _Pieces:
+    """:func:`_first_pieces` through the compiled loops."""
+    e = edges.e
+    edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
+    tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
+    order = _order(edge_id, tval)
+    pe, t0, t1, inner, rows = loops.cut_pieces(edge_id[order], tval[order], e, a, b)
+    q_inner = mapping(rows) if len(inner) else np.zeros((0, 2))
+    q0, q1 = loops.piece_ends(pe, t0, inner, q_inner, e, edges.nxt, mapped)
+    return _Pieces(pe, t0, t1, q0, q1)
+
+
+def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarray,
+                     mapping: Callable[[np.ndarray], np.ndarray], tolerance: float,
+                     depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_halved` through the compiled loops."""
+    out_e, out_t, out_q = [cur.pe], [cur.t0], [cur.q0]
+    ce, c0, c1, cq0, cq1 = cur
+    for _ in range(depth):
+        if not len(ce):
+            break
+        tm, rows = loops.midpoints(ce, c0, c1, a, b)
+        qm = mapping(rows)
+        be, bt, bq, ce, c0, c1, cq0, cq1 = loops.halve(ce, c0, c1, cq0, cq1, tm, qm,
+                                                        float(tolerance))
+        if not len(be):
+            break
+        charge(3 * len(be), "points", "tolerance", f"refining edges to tolerance "
+                                                   f"{tolerance:g}; use a larger tolerance "
+                                                   "or a smaller width")
+        out_e.append(be)
+        out_t.append(bt)
+        out_q.append(bq)
+    return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
+
+
+@functools.cache
+def _compiled() -> ModuleType | None:
+    """The compiled loops, or ``None`` without numba (or with ``SKELETAL_NO_JIT`` set)."""
+    if os.environ.get("SKELETAL_NO_JIT"):
+        return None
+    try:
+        from skeletal.deform import refine_jit
+    except ImportError:
+        return None
+    return refine_jit
 
 
 def _at(a: np.ndarray, b: np.ndarray, edges: np.ndarray, t: np.ndarray) -> np.ndarray:

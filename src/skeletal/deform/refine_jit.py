@@ -1,0 +1,139 @@
+"""Optional compiled (numba) loops of :mod:`skeletal.deform.refine`'s bookkeeping.
+
+Each loop does in one pass what the numpy twin does with a dozen array
+operations, with the same arithmetic in the same order (no fast-math), so the
+two give identical doubles; the mapping of points to the page stays a call
+back into Python between the loops, with the same batches of points as the
+numpy twin. Used when numba is installed (``pip install skeletal[fast]``)
+and ``SKELETAL_NO_JIT`` is unset.
+
+The loops index without bounds checks: their callers pass edge indices into
+``a``/``b``/``e`` that the numpy twin would index too (built by
+:func:`skeletal.deform.refine._edges` and the cut functions, never from input).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
+
+
+@_jit
+def cut_pieces(edge_id: np.ndarray, tval: np.ndarray, e: np.ndarray, a: np.ndarray,
+               b: np.ndarray) -> tuple[np.ndarray, ...]:  # pragma: no cover
+    """Pieces between consecutive sorted cuts of one edge (a repeated cut dropped, the
+    first piece of an edge kept): ``(pe, t0, t1, inner, rows)``, ``inner`` the pieces
+    starting inside their edge and ``rows`` the straight-frame rows of those starts."""
+    n = edge_id.shape[0]
+    pe = np.empty(max(n - 1, 0), np.int64)
+    t0 = np.empty(max(n - 1, 0))
+    t1 = np.empty(max(n - 1, 0))
+    m = 0
+    for i in range(n - 1):
+        if edge_id[i + 1] == edge_id[i]:
+            first = m == 0 or pe[m - 1] != edge_id[i]
+            if tval[i + 1] > tval[i] or first:
+                pe[m] = edge_id[i]
+                t0[m] = tval[i]
+                t1[m] = tval[i + 1]
+                m += 1
+    inner = np.empty(m, np.int64)
+    k = 0
+    for i in range(m):
+        if t0[i] > 0.0:
+            inner[k] = i
+            k += 1
+    rows = np.empty((k, a.shape[1]))
+    for r in range(k):
+        i = inner[r]
+        _lerp(a, b, pe[i], t0[i], rows, r)
+    return pe[:m], t0[:m], t1[:m], inner[:k], rows
+
+
+@_jit
+def piece_ends(pe: np.ndarray, t0: np.ndarray, inner: np.ndarray, q_inner: np.ndarray,
+               e: np.ndarray, nxt: np.ndarray,
+               mapped: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """Mapped start ``q0`` and end ``q1`` of every piece: an edge's vertex where the
+    piece starts (ends) at it, else ``q_inner`` (the mapped inner cuts)."""
+    m = pe.shape[0]
+    q0 = np.empty((m, 2))
+    for i in range(m):
+        if t0[i] == 0.0:
+            v = e[pe[i]]
+            q0[i, 0] = mapped[v, 0]
+            q0[i, 1] = mapped[v, 1]
+        else:
+            q0[i, 0] = 0.0
+            q0[i, 1] = 0.0
+    for r in range(inner.shape[0]):
+        q0[inner[r], 0] = q_inner[r, 0]
+        q0[inner[r], 1] = q_inner[r, 1]
+    q1 = np.empty((m, 2))
+    for i in range(m):
+        if i == m - 1 or pe[i + 1] != pe[i]:
+            v = nxt[e[pe[i]]]
+            q1[i, 0] = mapped[v, 0]
+            q1[i, 1] = mapped[v, 1]
+        else:
+            q1[i, 0] = q0[i + 1, 0]
+            q1[i, 1] = q0[i + 1, 1]
+    return q0, q1
+
+
+@_jit
+def midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndarray,
+              b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """The middle fraction ``tm`` of every piece and its straight-frame row."""
+    n = ce.shape[0]
+    tm = np.empty(n)
+    rows = np.empty((n, a.shape[1]))
+    for i in range(n):
+        tm[i] = 0.5 * (c0[i] + c1[i])
+        _lerp(a, b, ce[i], tm[i], rows, i)
+    return tm, rows
+
+
+@_jit
+def halve(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray, cq1: np.ndarray,
+          tm: np.ndarray, qm: np.ndarray,
+          tolerance: float) -> tuple[np.ndarray, ...]:  # pragma: no cover
+    """The pieces whose mapped midpoint ``qm`` is further than ``tolerance`` from their
+    mapped chord, halved: ``(bad_e, bad_t, bad_q, ce, c0, c1, cq0, cq1)``, the edge,
+    middle fraction and mapped middle of each, then the halves (all left halves,
+    then all right halves, as the numpy twin concatenates them)."""
+    n = ce.shape[0]
+    bad = np.empty(n, np.int64)
+    k = 0
+    for i in range(n):
+        dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
+        dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
+        if math.hypot(dx, dy) > tolerance:
+            bad[k] = i
+            k += 1
+    be, bt, bq = np.empty(k, np.int64), np.empty(k), np.empty((k, 2))
+    ne, n0, n1 = np.empty(2 * k, np.int64), np.empty(2 * k), np.empty(2 * k)
+    nq0, nq1 = np.empty((2 * k, 2)), np.empty((2 * k, 2))
+    for r in range(k):
+        i = bad[r]
+        be[r], bt[r] = ce[i], tm[i]
+        ne[r], ne[k + r] = ce[i], ce[i]
+        n0[r], n0[k + r] = c0[i], tm[i]
+        n1[r], n1[k + r] = tm[i], c1[i]
+        for c in range(2):
+            bq[r, c] = qm[i, c]
+            nq0[r, c], nq0[k + r, c] = cq0[i, c], qm[i, c]
+            nq1[r, c], nq1[k + r, c] = qm[i, c], cq1[i, c]
+    return be, bt, bq, ne, n0, n1, nq0, nq1
+
+
+@_jit
+def _lerp(a: np.ndarray, b: np.ndarray, edge: int, t: float, out: np.ndarray,
+          row: int) -> None:  # pragma: no cover
+    """``out[row] = a[edge] + t·(b[edge] − a[edge])``, as the numpy twin computes it."""
+    for c in range(a.shape[1]):
+        out[row, c] = a[edge, c] + t * (b[edge, c] - a[edge, c])
