@@ -22,10 +22,10 @@ def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     """
     if len(X) >= JIT_MIN_NUMBERS:
         kernel = _compiled()
-        if kernel is not None:
+        if kernel is not None and np.isfinite(X).all() and np.isfinite(Y).all():
             bent: np.ndarray = kernel(bp, X, Y)
             return bent
-    return bend(bp, X, Y)
+    return bend(bp, X, Y)  # non-finite points too: their results are refused downstream
 
 
 @functools.cache
