@@ -51,17 +51,23 @@ def kernel_figures(n=1_000_000):
 
         for parallel in (False, True):  # compile outside the timing
             bend_jit(bp, X[:10], Y[:10], parallel=parallel)
-        rows["bend, compiled, 1 thread"] = best(lambda: bend_jit(bp, X, Y, parallel=False))
+        serial = "bend, compiled, 1 thread"
+        rows[serial] = best(lambda: bend_jit(bp, X, Y, parallel=False))
         threads = numba.get_num_threads()
-        rows[f"bend, compiled, {threads} threads"] = best(
+        rows[f"bend, compiled, {threads} threads (prange)"] = best(
             lambda: bend_jit(bp, X, Y, parallel=True))
     except ImportError:
-        pass
+        serial = None
     base = rows["affine (numpy baseline)"]
     print(f"Bend kernel, {n:,} points on a 200-segment polyline (round joints):")
     for name, t in rows.items():
-        print(f"  {name:28s} {t * 1e3:8.1f} ms  {n / t / 1e6:8.1f} M points/s"
+        print(f"  {name:36s} {t * 1e3:8.1f} ms  {n / t / 1e6:8.1f} M points/s"
               f"  {t / base:6.1f}x affine")
+    print("| kernel | M points/s | x affine (numpy baseline) | x compiled, 1 thread |")
+    print("|---|---|---|---|")
+    for name, t in rows.items():
+        ratio = f"{rows[serial] / t:.2f}" if serial and "compiled" in name else ""
+        print(f"| {name} | {n / t / 1e6:.1f} | {t / base:.2f} | {ratio} |")
 
 
 def flesh_3000():

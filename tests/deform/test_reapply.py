@@ -30,7 +30,9 @@ def test_dragging_the_path_end_hits_the_flesh_cache():
         misses.append(ev.cache.misses)
     # a few tolerance steps, not one preparation per frame
     assert len(ev.cache.store("prepared")) <= 3
-    assert misses[-1] <= 2 * len(ev.cache.store("prepared"))  # prepared + its flattening
+    # prepared + its flattening; and every new path framed once
+    assert len(ev.cache.store("bend_path")) == 12
+    assert misses[-1] - 12 <= 2 * len(ev.cache.store("prepared"))
 
 
 def test_cached_flesh_keeps_the_output_within_tolerance():
@@ -136,7 +138,8 @@ def test_a_document_drawn_again_reuses_its_prepared_flesh():
     cache = doc._evaluation.cache
     misses = cache.misses
     again = doc.picture()
-    assert cache.misses == misses and cache.hits > 0  # nothing prepared or flattened again
+    # nothing prepared, flattened or framed again
+    assert cache.misses == misses and cache.hits > 0 and len(cache.store("bend_path")) == 2
     assert again == first  # exact equality
     assert doc.picture(0.01) != first and cache.misses > misses  # another tolerance: its own
     assert len(cache.store("prepared")) <= STORE_LIMITS["prepared"]

@@ -183,7 +183,8 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     ``evaluation`` a fresh one is used (it has no recursion renderer:
     :func:`skeletal.api.apply` supplies one).
     """
-    frame = _Straight(app, bend_path(app), evaluation_or_new(evaluation))
+    evaluation = evaluation_or_new(evaluation)
+    frame = _Straight(app, framed_path(app, evaluation), evaluation)
     bp = frame.bp
     flesh, rows, rigid, owner, ring_refine = frame.flesh()
     if flesh.shape_count == 0:
@@ -216,6 +217,14 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
     out = relayered(flesh, out, abs(app.nominal_width / app.stroke.thickness), owner)
     out = _hide_backfaces(flesh, out, mirrors(app))
     return out if app.tint is None else tinted(out, app.tint)
+
+
+def framed_path(app: Application, evaluation: Evaluation) -> BendPath:
+    """:func:`~skeletal.deform.mapping.bend_path` of ``app``, memoised in ``evaluation``'s
+    cache (store ``"bend_path"``) under everything it depends on: the path object (paths
+    are frozen), the tolerance, the joint and the mitre limit."""
+    key = (app.path, float(app.tolerance), app.joint, float(app.mitre_limit))
+    return evaluation.cache.get("bend_path", key, lambda: bend_path(app))
 
 
 def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,

@@ -29,7 +29,8 @@ T = TypeVar("T")
 #: dropped first): enough for every definition of a large document or font at a few
 #: tolerances, bounded for an editor that keeps one evaluation alive across edits.
 STORE_LIMITS: dict[str, int] = {"prepared": 512, "flesh": 512, "condensation": 512,
-                                "expand": 64, "ifs_points": 64, "acyclic": 4096}
+                                "bend_path": 512, "expand": 64, "ifs_points": 64,
+                                "acyclic": 4096}
 
 
 class Cache:

@@ -36,9 +36,8 @@ def bend_path(app: Application) -> BendPath:
     with the lateral offset).
     """
     pts, corner = flatten(app.path, PATH_SHARE * app.tolerance)
-    start, _ = end_directions(app.path.cubics()[:1], 1e-12 * _scale(pts))
-    _, end = end_directions(app.path.cubics()[-1:], 1e-12 * _scale(pts))
-    return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[0]))
+    start, end = end_directions(app.path.cubics()[[0, -1]], 1e-12 * _scale(pts))
+    return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[1]))
 
 
 def _scale(pts: np.ndarray) -> float:

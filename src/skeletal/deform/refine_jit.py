@@ -131,7 +131,7 @@ def halve(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray, cq1: 
     return be, bt, bq, ne, n0, n1, nq0, nq1
 
 
-@_jit
+@numba.njit(inline="always")
 def _lerp(a: np.ndarray, b: np.ndarray, edge: int, t: float, out: np.ndarray,
           row: int) -> None:  # pragma: no cover
     """``out[row] = a[edge] + t·(b[edge] − a[edge])``, as the numpy twin computes it."""
