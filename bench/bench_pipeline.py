@@ -6,8 +6,11 @@ Béziers and 10 corners, round joints, tolerance 0.05. Prints, from one run,
 each step (``skeletal.load`` of the dict, ``.picture()``, SVG bytes with
 fitted cubics and with straight segments) beside a baseline measured in the
 same run: ``json.loads(json.dumps(doc))`` of the same document (the least
-any reader of it must do). The default is one thread for numba (the
-target is per core); pass ``--threads N`` to change it.
+any reader of it must do). ``.picture()`` is timed twice: drawing the loaded
+document again (its own evaluation keeps the flattened flesh and the framed
+path) and with a fresh evaluation (everything flattened and framed). The
+default is one thread for numba (the target is per core); pass
+``--threads N`` to change it.
 
 Run as ``python bench/bench_pipeline.py``.
 """
@@ -23,7 +26,7 @@ from bench_bend import best, flesh_3000, path_20_beziers_10_corners
 from bench_inkscape import segments
 
 import skeletal
-from skeletal.api import render_bytes
+from skeletal.api import evaluation, render_bytes
 from skeletal.deform.apply import apply
 
 
@@ -63,7 +66,9 @@ def main(threads: int = 1):
     rows = {
         "json round trip of the document (baseline)": best(lambda: json.loads(json.dumps(doc))),
         "load (dict -> Document)": best(lambda: skeletal.load(doc)),
-        "picture (apply)": best(lambda: loaded.picture()),
+        "picture (apply), drawn again": best(lambda: loaded.picture()),
+        "picture (apply), fresh evaluation": best(
+            lambda: loaded.picture(evaluation=evaluation())),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
         "SVG, straight segments": best(lambda: render_bytes(pic, ".svg", fit=False)),
         "geometry JSON": best(lambda: render_bytes(pic, ".json")),
@@ -79,7 +84,7 @@ def main(threads: int = 1):
     print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners, "
           f"{len(pic.coords):,} output vertices, {threads} thread(s):")
     for name, t in rows.items():
-        print(f"  {name:44s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
+        print(f"  {name:54s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
     fit_nodes = segments(render_bytes(pic, ".svg").decode())
     direct_nodes = segments(render_bytes(direct, ".svg").decode())
     print(f"  segments: fitted {fit_nodes:,}, mapped directly {direct_nodes:,} "

@@ -75,15 +75,22 @@ def main(steps: int = 40):
                                                              steps),
     }
     base = rows["bend kernel over the flesh (baseline)"]
+    framed = len(kept.cache.store("bend_path")) - 1  # each moved path is framed once
     print(f"Re-application: {len(prep.px):,}-vertex curved flesh along 20 Béziers + 10 "
-          f"corners, middle node dragged ({kept.cache.misses - misses} cache misses "
-          f"over {steps} steps):")
+          f"corners, middle node dragged ({kept.cache.misses - misses - framed} prepared-flesh "
+          f"cache misses over {steps} steps):")
     for name, t in rows.items():
         print(f"  {name:46s} {t * 1e3:8.2f} ms  {t / base:6.1f}x baseline")
     first = rows["first application (fresh evaluation)"]
     again = rows["re-application, path moved (kept evaluation)"]
+    share = refinement_share(apps, kept)
     print(f"  re-application costs {again / first:.2f} of the first application")
-    print(f"  refinement's share of a re-application: {refinement_share(apps, kept):.0%}")
+    print(f"  refinement's share of a re-application: {share:.0%}")
+    print("| step | time | x baseline |")
+    print("|---|---|---|")
+    for name, t in rows.items():
+        print(f"| {name} | {t * 1e3:.2f} ms | {t / base:.1f} |")
+    print(f"| refinement's share of a re-application | {share:.0%} | |")
 
 
 def refinement_share(apps, kept) -> float:
