@@ -67,11 +67,13 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     return _frozen(pts), _frozen(corner)
 
 
-def flatten_points(sp: Subpath, tolerance: float) -> np.ndarray:
+def flatten_points(sp: Subpath, tolerance: float,
+                   kept: tuple[np.ndarray, np.ndarray, float] | None = None) -> np.ndarray:
     """The points of :func:`flatten` (the same doubles), without the corner analysis;
-    a subpath of straight segments only is read off its nodes."""
+    a subpath of straight segments only is read off its nodes. ``kept`` is
+    :func:`kept_segments` of ``sp`` if the caller has it."""
     tol = check_tolerance(tolerance)
-    cub, kinds, _ = kept_segments(sp)
+    cub, kinds, _ = kept_segments(sp) if kept is None else kept
     if len(cub) == 0:
         return _frozen(sp.start[None].copy())
     pts, _ = _segment_points(cub, kinds, tol)

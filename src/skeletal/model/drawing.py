@@ -9,7 +9,7 @@ import numpy as np
 
 from skeletal.errors import InputError
 from skeletal.geometry.dash import dash_polyline
-from skeletal.geometry.flatten import flatten_points, kept_segments
+from skeletal.geometry.flatten import check_tolerance, flatten_points, kept_segments
 from skeletal.geometry.outline import stroke_outline
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.geometry.union import union_rings
@@ -115,8 +115,10 @@ def _path_parts(anchor_index: _AnchorIndex, shape: PathShape, tolerance: float) 
     ids: list[np.ndarray] = []
     offset = 0
     for sp in shape.subpaths:
-        pts = flatten_points(sp, tolerance)
-        ctrl, line = subpath_segments(sp)
+        check_tolerance(tolerance)  # refused before the coordinates are looked at
+        kept = kept_segments(sp)
+        pts = flatten_points(sp, tolerance, kept)
+        ctrl, line = kept[0], kept[1] == LINE
         rings.append((pts, sp.closed, (ctrl, line)) if len(ctrl) else (pts, sp.closed))
         if isinstance(anchor, tuple):
             nodes = sp.segment_count + (0 if sp.closed else 1)
