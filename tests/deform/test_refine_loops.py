@@ -103,3 +103,20 @@ def test_compiled_and_numpy_bookkeeping_give_the_same_doubles(case):
             refine_module.JIT_MIN_NUMBERS = kept
     (q0, o0), (q1, o1) = results
     assert q0.tobytes() == q1.tobytes() and o0.tolist() == o1.tolist()
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.sampled_from([-0.0, 0.0, 0.5, 1.0, 2.5, 3.0, 1e-300]), min_size=2,
+                max_size=30),
+       st.lists(st.sampled_from([0.0, 0.5, 1.0, 1.0, 2.0, 2.5]), max_size=8))
+def test_compiled_partition_cuts_are_numpys(xs, parts):
+    """Crossings of pieces in both directions, zero-length pieces and partitions at the
+    ends: the same pieces, the same fractions (signed zeros included)."""
+    loops = refine_module._compiled()
+    if loops is None:
+        pytest.skip("numba is not installed")
+    x = np.array(xs)
+    partitions = np.sort(np.array(parts, dtype=np.float64))
+    rep, t = refine_module.partition_cuts(x[:-1], x[1:], partitions)
+    crep, ct = refine_module._partition_cuts_compiled(loops, x[:-1], x[1:], partitions)
+    assert rep.tolist() == crep.tolist() and t.tobytes() == ct.tobytes()

@@ -52,11 +52,12 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     mapped = mapping(pts)
     # fixed cuts are placed by the unsheared straight frame: alike in every master
     xa, xb = (a[:, 0], b[:, 0]) if pieces is not None else (split_x(a), split_x(b))
-    rep, tcut = partition_cuts(xa, xb, partitions)
+    loops = _compiled() if len(edges.e) >= JIT_MIN_NUMBERS else None
+    rep, tcut = (partition_cuts(xa, xb, partitions) if loops is None
+                 else _partition_cuts_compiled(loops, xa, xb, partitions))
     if pieces is not None:
         frep, ft = fixed_cuts(xa, xb, pieces, length)
         rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
-    loops = _compiled() if len(edges.e) >= JIT_MIN_NUMBERS else None
     first_pieces, halved = (_first_pieces, _halved) if loops is None else (
         functools.partial(_first_pieces_compiled, loops),
         functools.partial(_halved_compiled, loops))
@@ -173,6 +174,20 @@ def _first_pieces_compiled(loops: ModuleType, edges: _Edges, a: np.ndarray, b: n
     q_inner = mapping(rows) if len(inner) else np.zeros((0, 2))
     q0, q1 = loops.piece_ends(pe, t0, inner, q_inner, e, edges.nxt, mapped)
     return _Pieces(pe, t0, t1, q0, q1)
+
+
+def _partition_cuts_compiled(loops: ModuleType, xa: np.ndarray, xb: np.ndarray,
+                             partitions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`partition_cuts` (ends excluded) through the compiled loops; non-finite
+    ends go to the numpy twin."""
+    if not (np.isfinite(xa).all() and np.isfinite(xb).all() and np.isfinite(partitions).all()):
+        return partition_cuts(xa, xb, partitions)
+    k0, cnt = loops.crossing_counts(xa, xb, partitions)
+    total = int(cnt.sum())
+    charge(total, "points", "tolerance", "splitting edges at the path's vertices; "
+                                         "use a larger tolerance")
+    rep, t = loops.crossings(xa, xb, partitions, k0, cnt, total)
+    return rep, t
 
 
 def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarray,

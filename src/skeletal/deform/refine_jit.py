@@ -137,3 +137,41 @@ def _lerp(a: np.ndarray, b: np.ndarray, edge: int, t: float, out: np.ndarray,
     """``out[row] = a[edge] + t·(b[edge] − a[edge])``, as the numpy twin computes it."""
     for c in range(a.shape[1]):
         out[row, c] = a[edge, c] + t * (b[edge, c] - a[edge, c])
+
+
+@_jit
+def crossing_counts(xa: np.ndarray, xb: np.ndarray,
+                    partitions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """First partition index strictly inside each piece ``xa[i] → xb[i]`` and how many
+    lie strictly inside (finite inputs)."""
+    n = xa.shape[0]
+    k0 = np.empty(n, np.int64)
+    cnt = np.empty(n, np.int64)
+    for i in range(n):
+        lo, hi = min(xa[i], xb[i]), max(xa[i], xb[i])
+        k0[i] = np.searchsorted(partitions, lo, side="right")
+        cnt[i] = max(np.searchsorted(partitions, hi, side="left") - k0[i], 0)
+    return k0, cnt
+
+
+@_jit
+def crossings(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, k0: np.ndarray,
+              cnt: np.ndarray, total: int) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """The piece index and fraction of every crossing counted by :func:`crossing_counts`
+    (a NaN fraction is 0.5, fractions clipped to [0, 1], as the numpy twin does)."""
+    rep = np.empty(total, np.int64)
+    t = np.empty(total)
+    m = 0
+    for i in range(xa.shape[0]):
+        for c in range(cnt[i]):
+            v = (partitions[k0[i] + c] - xa[i]) / (xb[i] - xa[i])
+            if v != v:
+                v = 0.5
+            elif v < 0.0:
+                v = 0.0
+            elif v > 1.0:
+                v = 1.0
+            rep[m] = i
+            t[m] = v
+            m += 1
+    return rep, t

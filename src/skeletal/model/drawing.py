@@ -116,9 +116,9 @@ def _path_parts(anchor_index: _AnchorIndex, shape: PathShape, tolerance: float) 
     offset = 0
     for sp in shape.subpaths:
         check_tolerance(tolerance)  # refused before the coordinates are looked at
-        kept = kept_segments(sp)
-        pts = flatten_points(sp, tolerance, kept)
-        ctrl, line = kept[0], kept[1] == LINE
+        segments = kept_segments(sp)
+        pts = flatten_points(sp, tolerance, segments)
+        ctrl, line = segments[0], segments[1] == LINE
         rings.append((pts, sp.closed, (ctrl, line)) if len(ctrl) else (pts, sp.closed))
         if isinstance(anchor, tuple):
             nodes = sp.segment_count + (0 if sp.closed else 1)
