@@ -1,7 +1,7 @@
 // The tools: pen (drag to draw), polyline (click points), select (move, marquee,
 // nodes, handles, width arrow), and the keyboard shortcuts.
 
-import { el } from "./view.js";
+import { el, syncChildren } from "./view.js";
 import { clonePaths, distanceToPath, editPoints, movedItem, pathData, pathEnds } from "./geometry.js";
 
 const SNAP_PX = 10;
@@ -20,6 +20,10 @@ export class Tools {
     const svg = editor.svg;
     svg.addEventListener("pointerdown", (e) => this.down(e));
     svg.addEventListener("pointermove", (e) => this.move(e));
+    // Pointer input as soon as it reaches the page, not held for the next frame as
+    // pointermove is: a re-bend is asked for at once (secure contexts only).
+    this.rawInput = "onpointerrawupdate" in window;
+    if (this.rawInput) svg.addEventListener("pointerrawupdate", (e) => this.rawMove(e));
     svg.addEventListener("pointerup", (e) => this.up(e));
     svg.addEventListener("pointercancel", () => this.cancel());
     svg.addEventListener("dblclick", (e) => { if (this.tool === "polyline") { e.preventDefault(); this.finishPolyline(); } });
@@ -105,7 +109,8 @@ export class Tools {
 
   move(e) {
     const p = this.editor.toPage(e);
-    document.getElementById("status-pointer").textContent = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
+    const status = document.getElementById("status-pointer");
+    if (!status.dataset.error) status.textContent = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
     const drag = this.drag;
     if (this.tool === "polyline" && this.polyline) { this.previewPolyline(p); return; }
     if (!drag) return;
@@ -118,6 +123,15 @@ export class Tools {
       return;
     }
     this.moveSelect(e, p);
+  }
+
+  // A node, handle or width drag follows raw input: the geometry and the request
+  // for its picture at once, the overlay at the next pointermove (once a frame).
+  rawMove(e) {
+    const drag = this.drag;
+    if (!drag || (drag.kind !== "point" && drag.kind !== "width") || !(e.buttons & 1)) return;
+    drag.raw = true;
+    this.editSelect(drag, this.editor.toPage(e));
   }
 
   up(e) {
@@ -243,15 +257,23 @@ export class Tools {
       this.drawOverlay();
       const [x0, y0, x1, y1] = box(drag.start, drag.end);
       el("rect", { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: "marquee", "stroke-width": ed.pixel }, ed.overlay);
-    } else if (drag.kind === "point") {
+    } else if (drag.kind === "point" || drag.kind === "width") {
+      if (!drag.raw) this.editSelect(drag, p);
+      this.drawOverlay(0, 0, drag);
+    }
+  }
+
+  // The dragged node, handle or width arrow moved to p, and its picture asked for.
+  editSelect(drag, p) {
+    const ed = this.editor;
+    if (drag.kind === "point") {
       const dx = p[0] - drag.last[0], dy = p[1] - drag.last[1];
+      if (!dx && !dy) return;
       drag.last = p;
       if (drag.paths) editPoints(drag.paths)[drag.point].move(dx, dy);
       else if (drag.pointsPath) { drag.pointsPath[drag.point][0] += dx; drag.pointsPath[drag.point][1] += dy; }
       drag.item = this.withPath(drag.item, drag);
-      ed.preview(drag.index, drag.item);
-      this.drawOverlay(0, 0, drag);
-    } else if (drag.kind === "width") {
+    } else {
       const ends = pathEnds(drag.item, drag.paths);
       const t = ends.tangent, n = [-t[1], t[0]];
       let v = [p[0] - ends.start[0], p[1] - ends.start[1]];
@@ -260,9 +282,8 @@ export class Tools {
       const shear = Math.max(-85, Math.min(85, Math.atan2(along, across) * 180 / Math.PI));
       const width = Math.max(0.1, 2 * Math.hypot(v[0], v[1]));
       drag.item = { ...drag.item, width: Math.round(width * 100) / 100, shear: Math.round(shear * 10) / 10 };
-      ed.preview(drag.index, drag.item);
-      this.drawOverlay(0, 0, drag);
     }
+    ed.preview(drag.index, drag.item);
   }
 
   withPath(item, drag) {
@@ -295,17 +316,25 @@ export class Tools {
   }
 
   // -- overlay ----------------------------------------------------------------
+  // During a node drag the overlay keeps its elements and only their changed
+  // attributes are set (a few nodes move; rebuilding all of them cost a frame ~1 ms).
   drawOverlay(dx = 0, dy = 0, live = null) {
     if (this.drag && this.drag.kind === "pen") return;
-    this.editor.overlay.replaceChildren();
-    this.drawEditPoints(dx, dy, live);
-    this.editor.define?.drawGuides();
+    const ed = this.editor;
+    if (live && !ed.define?.active) {
+      const specs = [];
+      this.drawEditPoints(dx, dy, live, specs);
+      syncChildren(ed.overlay, specs);
+      return;
+    }
+    ed.overlay.replaceChildren();
+    this.drawEditPoints(dx, dy, live, ed.overlay);
+    ed.define?.drawGuides();
   }
 
   // Selection boxes; with one item selected, its nodes, handles and width arrow.
-  drawEditPoints(dx, dy, live) {
+  drawEditPoints(dx, dy, live, o) {
     const ed = this.editor;
-    const o = ed.overlay;
     if (!this.state || this.tool !== "select") return;
     const px = ed.pixel;
     for (const i of ed.selection) {
