@@ -91,8 +91,10 @@ class _Straight:
     def page(self, rows: np.ndarray) -> np.ndarray:
         """Rows ``(n, 3+)`` to page points (rigid correction added when present)."""
         Xs, Ys = self.sheared(rows)
-        out = self.kernel(self.bp, Xs, Ys)
-        return out + rows[:, 3:5] if rows.shape[1] >= 5 else out
+        out = self.kernel(self.bp, Xs, Ys)  # a new array: the correction is added in place
+        if rows.shape[1] >= 5:
+            out += rows[:, 3:5]
+        return out
 
     def rigid_angle(self, X: np.ndarray) -> np.ndarray:
         """The normal's page angle (radians) that a rigid part at ``X`` turns by: ``θ(X)``,
