@@ -167,10 +167,13 @@ def _first_pieces_compiled(loops: ModuleType, edges: _Edges, a: np.ndarray, b: n
                            rep: np.ndarray, tcut: np.ndarray) -> _Pieces:
     """:func:`_first_pieces` through the compiled loops."""
     e = edges.e
-    edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
-    tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
-    order = _order(edge_id, tval)
-    pe, t0, t1, inner, rows = loops.cut_pieces(edge_id[order], tval[order], e, a, b)
+    edge_id, tval, ok = loops.ordered_cuts(len(e), rep, tcut)
+    if not ok:  # cuts not in one run per edge (fixed cuts added): sort them
+        edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
+        tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
+        order = _order(edge_id, tval)
+        edge_id, tval = edge_id[order], tval[order]
+    pe, t0, t1, inner, rows = loops.cut_pieces(edge_id, tval, e, a, b)
     q_inner = mapping(rows) if len(inner) else np.zeros((0, 2))
     q0, q1 = loops.piece_ends(pe, t0, inner, q_inner, e, edges.nxt, mapped)
     return _Pieces(pe, t0, t1, q0, q1)

@@ -175,3 +175,59 @@ def crossings(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, k0: np.nda
             t[m] = v
             m += 1
     return rep, t
+
+
+@_jit
+def ordered_cuts(n_edges: int, rep: np.ndarray,
+                 tcut: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:  # pragma: no cover
+    """Every edge's start (``t = 0``), its cuts and its end (``t = 1``) in the order of a
+    stable sort by ``edge + t/2`` (:func:`skeletal.deform.refine._order`), without
+    sorting: ``rep`` must list edges in order, and each edge's cut keys must run one way
+    (partition crossings do: fractions are monotone in the partition). Equal keys keep
+    their given order. ``ok`` is false (and the arrays unusable) if an edge's cut keys
+    do not run one way."""
+    m = rep.shape[0]
+    edge_id = np.empty(2 * n_edges + m, np.int64)
+    tval = np.empty(2 * n_edges + m)
+    key = np.empty(m)
+    for i in range(m):
+        key[i] = rep[i] + 0.5 * tcut[i]
+    w = 0
+    c = 0
+    for e in range(n_edges):
+        edge_id[w] = e
+        tval[w] = 0.0
+        w += 1
+        start = c
+        while c < m and rep[c] == e:
+            c += 1
+        up = True
+        down = True
+        for i in range(start + 1, c):
+            if key[i] < key[i - 1]:
+                up = False
+            elif key[i] > key[i - 1]:
+                down = False
+        if up:
+            for i in range(start, c):
+                edge_id[w] = e
+                tval[w] = tcut[i]
+                w += 1
+        elif down:
+            # descending keys: runs of equal keys from the last, each in its given order
+            hi = c
+            while hi > start:
+                lo = hi - 1
+                while lo > start and key[lo - 1] == key[hi - 1]:
+                    lo -= 1
+                for i in range(lo, hi):
+                    edge_id[w] = e
+                    tval[w] = tcut[i]
+                    w += 1
+                hi = lo
+        else:
+            return edge_id, tval, False
+        edge_id[w] = e
+        tval[w] = 1.0
+        w += 1
+    return edge_id, tval, c == m
