@@ -4,6 +4,10 @@ Edges are refined in the anchored straight frame, where they are straight:
 first split where they cross a partition boundary (the arc length of every
 path vertex), then halved until the mapped midpoint of each piece lies within
 ``tolerance`` (page units) of the mapped chord.
+
+From :data:`JIT_MIN_NUMBERS` edges the bookkeeping (cuts, ordering, halving)
+runs through compiled loops (:mod:`skeletal.deform.refine_jit`) when numba is
+installed; the numpy functions here are their twin, giving the same doubles.
 """
 
 from __future__ import annotations
