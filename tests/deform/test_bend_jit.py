@@ -50,7 +50,7 @@ def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
     calls = []
     real = jit.bend_jit
     monkeypatch.setattr(jit, "bend_jit", lambda *a: calls.append(1) or real(*a))
-    dispatch._compiled.cache_clear()
+    getattr(dispatch._compiled, "cache_clear", lambda: None)()
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
     dispatch.bend_many(bp, np.array([1.0, 12.0]), np.array([0.5, -0.5]))
     assert len(calls) == (1 if kernel == "compiled" else 0)

@@ -93,14 +93,16 @@ def cases(draw):
 @settings(max_examples=60, deadline=None)
 @given(cases())
 def test_compiled_and_numpy_bookkeeping_give_the_same_doubles(case):
-    pytest.importorskip("numba")
-    results, kept = [], refine_module.JIT_MIN_NUMBERS
-    for threshold in (2**62, 1):
-        refine_module.JIT_MIN_NUMBERS = threshold
+    real = refine_module._compiled
+    if real() is None:
+        pytest.skip("numba is not installed (or this is the numpy run)")
+    results = []
+    for loops in (lambda: None, real):
+        refine_module._compiled = loops
         try:
             results.append(_run(*case))
         finally:
-            refine_module.JIT_MIN_NUMBERS = kept
+            refine_module._compiled = real
     (q0, o0), (q1, o1) = results
     assert q0.tobytes() == q1.tobytes() and o0.tolist() == o1.tolist()
 

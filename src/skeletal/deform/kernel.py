@@ -1,4 +1,6 @@
-"""The bend kernel to use: compiled (numba) when installed, else numpy (the same doubles)."""
+"""The bend kernel to use: compiled (numba) or numpy, which give the same doubles; the
+compiled one as :func:`skeletal.compiled.use_compiled` says (numba installed and
+already loaded, or a large input)."""
 
 from __future__ import annotations
 
@@ -8,11 +10,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.deform.bend import BendPath, bend
 
-#: Point count from which the compiled kernel (if numba is installed) is used: every
-#: call, since its fixed cost (~20 µs) is below the numpy kernel's (~150 µs).
-JIT_MIN_NUMBERS = 1
+#: Point count from which the compiled kernel (if numba is installed) is used even
+#: before numba is loaded; once it is, every call is compiled (its fixed cost, ~20 µs,
+#: is below the numpy kernel's, 130–340 µs).
+JIT_MIN_NUMBERS = 256
 
 
 def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
@@ -20,7 +24,7 @@ def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
 
     Set the environment variable ``SKELETAL_NO_JIT=1`` to always use numpy.
     """
-    if len(X) >= JIT_MIN_NUMBERS:
+    if use_compiled(len(X), JIT_MIN_NUMBERS):
         kernel = _compiled()
         if kernel is not None and np.isfinite(X).all() and np.isfinite(Y).all():
             bent: np.ndarray = kernel(bp, X, Y)
@@ -30,7 +34,7 @@ def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
 
 @functools.cache
 def _compiled() -> Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray] | None:
-    if os.environ.get("SKELETAL_NO_JIT"):
+    if os.environ.get(NO_JIT):
         return None
     try:
         from skeletal.deform.bend_jit import bend_jit

@@ -5,9 +5,9 @@ first split where they cross a partition boundary (the arc length of every
 path vertex), then halved until the mapped midpoint of each piece lies within
 ``tolerance`` (page units) of the mapped chord.
 
-From :data:`JIT_MIN_NUMBERS` edges the bookkeeping (cuts, ordering, halving)
-runs through compiled loops (:mod:`skeletal.deform.refine_jit`) when numba is
-installed; the numpy functions here are their twin, giving the same doubles.
+The bookkeeping (cuts, ordering, halving) runs through compiled loops
+(:mod:`skeletal.deform.refine_jit`) when :func:`skeletal.compiled.use_compiled`
+says so; the numpy functions here are their twin, giving the same doubles.
 """
 
 from __future__ import annotations
@@ -20,13 +20,15 @@ from typing import NamedTuple
 
 import numpy as np
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.limits import charge
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
 #: Edge count from which the bookkeeping runs through the compiled loops
-#: (:mod:`skeletal.deform.refine_jit`, when numba is installed); the same doubles.
-JIT_MIN_NUMBERS = 32
+#: (:mod:`skeletal.deform.refine_jit`, when numba is installed) even before numba is
+#: loaded (:func:`skeletal.compiled.use_compiled`); the same doubles either way.
+JIT_MIN_NUMBERS = 256
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -56,7 +58,7 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     mapped = mapping(pts)
     # fixed cuts are placed by the unsheared straight frame: alike in every master
     xa, xb = (a[:, 0], b[:, 0]) if pieces is not None else (split_x(a), split_x(b))
-    loops = _compiled() if len(edges.e) >= JIT_MIN_NUMBERS else None
+    loops = _compiled() if use_compiled(len(edges.e), JIT_MIN_NUMBERS) else None
     rep, tcut = (partition_cuts(xa, xb, partitions) if loops is None
                  else _partition_cuts_compiled(loops, xa, xb, partitions))
     if pieces is not None:
@@ -224,7 +226,7 @@ def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarr
 @functools.cache
 def _compiled() -> ModuleType | None:
     """The compiled loops, or ``None`` without numba (or with ``SKELETAL_NO_JIT`` set)."""
-    if os.environ.get("SKELETAL_NO_JIT"):
+    if os.environ.get(NO_JIT):
         return None
     try:
         from skeletal.deform import refine_jit
