@@ -28,6 +28,7 @@ from bench_inkscape import segments
 import skeletal
 from skeletal.api import evaluation, render_bytes
 from skeletal.deform.apply import apply
+from skeletal.geometry import fit
 
 
 def document() -> dict:
@@ -51,6 +52,17 @@ def direct_picture(doc: dict):
     return skeletal.Picture.concat([apply(replace(item, curves=True)) for item in loaded.items])
 
 
+def numpy_fitter(measure):
+    """``measure()`` with the cubic fitter's numpy passes (the default is the compiled
+    fitter where numba is installed)."""
+    loops = fit._compiled
+    fit._compiled = lambda: None
+    try:
+        return measure()
+    finally:
+        fit._compiled = loops
+
+
 def main(threads: int = 1):
     try:
         import numba
@@ -70,6 +82,8 @@ def main(threads: int = 1):
         "picture (apply), fresh evaluation": best(
             lambda: loaded.picture(evaluation=evaluation())),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
+        "SVG, cubics fitted by the numpy passes": numpy_fitter(
+            lambda: best(lambda: render_bytes(pic, ".svg"))),
         "SVG, straight segments": best(lambda: render_bytes(pic, ".svg", fit=False)),
         "geometry JSON": best(lambda: render_bytes(pic, ".json")),
     }
