@@ -13,9 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from skeletal.defaults import Method
 from skeletal.deform.bend import BendPath
-from skeletal.deform.cubic_map import map_runs, ring_polylines, segment_runs
+from skeletal.deform.cubic_map import Smooth, map_runs, ring_polylines, segment_runs
 from skeletal.deform.evaluation import Evaluation, evaluation_or_new
 from skeletal.deform.frame import anchored_frame, flipped, mirrors, sections, width_shear
 from skeletal.deform.higher import (
@@ -32,12 +31,15 @@ from skeletal.deform.mapping import (
     bend_kernel,
     bend_path,
     definition_tolerance,
+    maps_curves,
     normal_angle,
+    path_share,
 )
 from skeletal.deform.paint import bend_paints, relayered
 from skeletal.deform.prepared import Prepared, local_points, prepare
 from skeletal.deform.refine import refine
 from skeletal.deform.rigid import rigid_correction
+from skeletal.deform.smooth_path import smooth_path
 from skeletal.deform.tile import Piece, layout, split_at
 from skeletal.errors import RecursionLimitError
 from skeletal.limits import charge, check_magnitude
@@ -202,7 +204,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
                              frame.page, split_x, bp.S[1:-1], tolerance,
                              pieces=app.subdivision, length=bp.length)
     coords, offsets, curves = _with_curves(frame, flesh, owner, curved, coords, offsets,
-                                           tolerance)
+                                           (1 - path_share(app)) * app.tolerance)
     shapes = _scaled_shapes(flesh, [abs(app.nominal_width / frame.pieces[k].stroke.thickness)
                                     for k in owner])
     coords, offsets, shapes = warp_images(
@@ -225,8 +227,7 @@ def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,
     ``app.curves`` asks for it. The naive method and fixed subdivisions keep refined
     polylines."""
     R = flesh.ring_count
-    if (not app.curves or flesh.curves is None or app.method == Method.NAIVE
-            or app.subdivision is not None):
+    if not maps_curves(app) or flesh.curves is None:
         return np.zeros(R, bool)
     vring = flesh.vertex_ring()
     stiff = np.zeros(R, bool)
@@ -256,18 +257,27 @@ def _with_curves(frame: _Straight, flesh: Picture, owner: list[int], curved: np.
     run_piece, run_anchor = ring_piece[run_ring], ring_anchor[run_ring]
     bp = frame.bp
 
-    def point_map(q: np.ndarray, run: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def straight(q: np.ndarray, run: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         k, ids = run_piece[run], run_anchor[run]
         rows = np.empty((len(q), 3))
         for kk in (np.unique(k) if len(k) and k.min() != k.max() else k[:1]):
             at = k == kk
             px, py = frame.pieces[kk].stroke.local(q[at])
             rows[at] = frame.frame(int(kk), px, py, ids[at], memo=False)
-        Xs, Ys = frame.sheared(rows)
-        return frame.kernel(bp, Xs, Ys), Xs
+        return frame.sheared(rows)
 
-    mapped = map_runs(runs, point_map, CURVE_SHARE * tolerance, bp.S[1:-1],
-                      bp.S[1:-1][bp.corner[1:-1]])
+    def bend(Xs: np.ndarray, Ys: np.ndarray) -> np.ndarray:
+        return frame.kernel(bp, Xs, Ys)
+
+    def point_map(q: np.ndarray, run: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        Xs, Ys = straight(q, run)
+        return bend(Xs, Ys), Xs
+
+    app = frame.app
+    sp = smooth_path(app.path, path_share(app) * app.tolerance, bp)
+    corners = bp.S[1:-1][bp.corner[1:-1]]
+    mapped = map_runs(runs, point_map, CURVE_SHARE * tolerance, corners, corners,
+                      None if sp is None else Smooth(straight, bend, sp))
     seg_sizes = np.bincount(run_ring[mapped.run], minlength=len(chosen))
     seg_off = np.concatenate([[0], np.cumsum(seg_sizes)])
     cpts, coff = ring_polylines(mapped.ctrl, mapped.line, seg_off, closed,

@@ -10,13 +10,19 @@ application uses), so every image point is exactly what the kernel gives.
 A piece ``[u0, u1]`` of a run becomes the Hermite cubic with ends ``D(u0)``,
 ``D(u1)`` and inner control points ``D ± D'·(u1−u0)/3``. ``D'`` is
 
-- inside one segment (``u1 − u0 ≤ 1``): one-sided second-order differences of
-  ``D`` at steps of ``1e-4·(u1−u0)`` inside the piece (the map is only piecewise
-  smooth; the steps never leave the piece);
+- inside one segment (``u1 − u0 ≤ 1``): one-sided, along the piece;
 - at a vertex of a piece spanning several straight segments: the mean of the
   one-sided derivatives along the segments on either side (one side at the
   ends of an open chain), so a dense polyline of a smooth curve becomes a few
   cubics.
+
+A one-sided derivative is, given a :class:`Smooth` map, the smooth map's Jacobian
+(:mod:`skeletal.deform.smooth_path`: the path's own curves, continuous between its
+corners) times the straight frame's derivative (second-order differences of the
+frame, width and shear, which have no kinks from the path's flattening); elsewhere
+(next to a corner, past the path's ends, in the clamp or a joint zone, or without a
+smooth map) second-order differences of ``D`` itself. Differences step ``1e-4`` of
+the piece's parameter span and stay inside it (the map is only piecewise smooth).
 
 Every cubic is checked against ``D`` at 13 or more interior parameters (every
 vertex of a multi-segment piece, and on pieces of at most 8 segments every edge
@@ -29,6 +35,12 @@ map there), else in halves, down to ``2^-MAX_DEPTH`` of a segment, past which a
 piece is written straight. End points are exact ``D`` values shared by
 neighbouring pieces, so the output joins continuously.
 
+The check compares with ``D``, the map along the flattened path, while the tangents
+follow the smooth map ``F``; ``|F − D|`` is at most the path's flattening error there,
+so the path must be flattened well inside the check's share (``CHECK_SHARE·tolerance``)
+for pieces to pass across its vertices: the caller flattens it accordingly
+(:data:`skeletal.deform.mapping.CURVE_PATH_SHARE`).
+
 Units: definition units in, page units out; ``tolerance`` is a page distance.
 """
 
@@ -39,6 +51,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from skeletal.deform.smooth_path import SmoothPath
 from skeletal.geometry.bezier import uniform_piece_counts
 from skeletal.limits import charge
 
@@ -63,6 +76,16 @@ CORNER_TURN = 35.0
 #: ``point_map(points (n, 2), run (n,))`` → ``(page (n, 2), X (n,))``: page points and
 #: the bending arc length of each (where the path's corners are).
 PointMap = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+
+class Smooth(NamedTuple):
+    """The point map in its two steps, and the smooth map beside it: ``straight(points,
+    run)`` gives straight-frame ``(X, Y)`` after width and shear, ``bend(X, Y)`` the page
+    points (``point_map`` is their composition), ``path`` the path's curves."""
+
+    straight: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+    bend: Callable[[np.ndarray, np.ndarray], np.ndarray]
+    path: SmoothPath
 
 
 class Runs(NamedTuple):
@@ -105,17 +128,20 @@ class _Pieces(NamedTuple):
 
 
 def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
-             partitions: np.ndarray, corners: np.ndarray | None = None) -> Mapped:
+             partitions: np.ndarray, corners: np.ndarray | None = None,
+             smooth: Smooth | None = None) -> Mapped:
     """Every run mapped to page cubics within ``tolerance`` of ``D`` (see the module
     docstring). ``partitions`` are the sorted arc lengths where the map has kinks (the
-    path's interior vertices): failing pieces are split there first. Pieces crossing
-    one of the sorted ``corners`` (where a joint zone may reach out between samples,
-    e.g. to a mitre's tip) are always split there."""
+    path's corners): failing pieces are split there first. Pieces crossing one of the
+    sorted ``corners`` (where a joint zone may reach out between samples, e.g. to a
+    mitre's tip) are always split there. ``smooth`` gives the tangents between the
+    path's corners (else differences of ``D`` do)."""
     if runs.runs == 0:
         z = np.zeros(0)
         return Mapped(np.zeros(0, np.int64), z, z, np.zeros((0, 4, 2)), np.zeros(0, bool))
     sizes = np.diff(runs.offsets)
-    vq, vx, vt, voff = _vertex_values(runs, sizes, point_map)
+    diff = _Differences(runs, sizes, point_map, smooth, CHECK_SHARE * tolerance)
+    vq, vx, vt, voff = _vertex_values(runs, sizes, diff)
     cur = _first_pieces(runs, sizes, vq, vx, voff)
     done: list[tuple[np.ndarray, ...]] = []
     partitions = np.asarray(partitions, dtype=np.float64)
@@ -123,7 +149,7 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     while len(cur.run):
         charge(SAMPLES * len(cur.run), "points", "tolerance",
                f"mapping flesh curves to tolerance {tolerance:g}; use a larger tolerance")
-        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vq, vx, vt, voff, point_map,
+        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vq, vx, vt, voff, diff,
                                          tolerance, partitions, corners)
         tiny = (cur.u1 - cur.u0 <= 2.0**-MAX_DEPTH) & ~ok
         keep = ok | tiny
@@ -141,6 +167,51 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     return Mapped(run[order], u0[order], u1[order], ctrl[order], line[order])
 
 
+class _Differences:
+    """One-sided derivatives ``dD/du`` of runs (see the module docstring)."""
+
+    def __init__(self, runs: Runs, sizes: np.ndarray, point_map: PointMap,
+                 smooth: Smooth | None, gap: float):
+        self.runs, self.sizes, self.point_map, self.smooth = runs, sizes, point_map, smooth
+        self.gap = gap
+
+    def __call__(self, run: np.ndarray, u: np.ndarray, q: np.ndarray, h: np.ndarray,
+                 sign: float) -> np.ndarray:
+        """Derivatives along ``+u`` at parameters ``u`` of runs ``run`` (``q = D(u)``),
+        from steps ``h`` towards ``sign·u`` (inside the piece)."""
+        n = len(run)
+        if not n:
+            return np.zeros((0, 2))
+        hh = h[:, None] if np.ndim(h) else h
+        if self.smooth is None:
+            f1, f2 = self._page(run, u, h, sign)
+            return sign * (-3.0 * q + 4.0 * f1 - f2) / (2.0 * hh)
+        pts = evaluate(self.runs, self.sizes, np.tile(run, 3),
+                       np.concatenate([u, u + sign * h, u + 2.0 * sign * h]))
+        X, Y = self.smooth.straight(pts, np.tile(run, 3))
+        X0, X1, X2 = np.split(X, 3)
+        Y0, Y1, Y2 = np.split(Y, 3)
+        sc = sign / (2.0 * h)
+        out = self.smooth.path.tangents(X0, Y0, sc * (-3.0 * X0 + 4.0 * X1 - X2),
+                                        sc * (-3.0 * Y0 + 4.0 * Y1 - Y2), X1, q, self.gap)
+        bad = np.flatnonzero(np.isnan(out[:, 0]))
+        if len(bad):
+            f = self.smooth.bend(np.concatenate([X1[bad], X2[bad]]),
+                                 np.concatenate([Y1[bad], Y2[bad]]))
+            f1, f2 = np.split(f, 2)
+            hb = (h[bad] if np.ndim(h) else np.full(len(bad), h))[:, None]
+            out[bad] = sign * (-3.0 * q[bad] + 4.0 * f1 - f2) / (2.0 * hb)
+        return out
+
+    def _page(self, run: np.ndarray, u: np.ndarray, h: np.ndarray,
+              sign: float) -> tuple[np.ndarray, np.ndarray]:
+        pts = evaluate(self.runs, self.sizes, np.tile(run, 2),
+                       np.concatenate([u + sign * h, u + 2.0 * sign * h]))
+        f, _ = self.point_map(pts, np.tile(run, 2))
+        f1, f2 = np.split(f, 2)
+        return f1, f2
+
+
 def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> Any:
     """Definition points of runs ``run`` at parameters ``u`` ``(n, 2)``; exact at vertices."""
     k = np.clip(np.floor(u), 0, sizes[run] - 1).astype(np.int64)
@@ -154,27 +225,22 @@ def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> A
     return out
 
 
-def _vertex_values(runs: Runs, sizes: np.ndarray, point_map: PointMap) -> Any:
+def _vertex_values(runs: Runs, sizes: np.ndarray, diff: _Differences) -> Any:
     """``D``, ``X`` and the tangent ``dD/du`` at every vertex (``m + 1`` per run), and
     each run's first vertex row. The tangent is the mean of the one-sided derivatives
     along the segments on either side (one side at the ends of an open chain; a loop
-    wraps around), each from second-order differences inside its segment."""
+    wraps around)."""
     voff = np.concatenate([[0], np.cumsum(sizes + 1)])
     V = int(voff[-1])
     vrun = np.repeat(np.arange(runs.runs), sizes + 1)
     k = (np.arange(V) - voff[vrun]).astype(np.float64)
     m = sizes[vrun]
     right, left = np.flatnonzero(k < m), np.flatnonzero(k > 0)
-    h = STEP
-    u = np.concatenate([k, k[right] + h, k[right] + 2 * h, k[left] - h, k[left] - 2 * h])
-    run = np.concatenate([vrun, vrun[right], vrun[right], vrun[left], vrun[left]])
-    q, x = point_map(evaluate(runs, sizes, run, u), run)
-    vq, vx = q[:V], x[:V]
-    r1, r2, l1, l2 = np.split(q[V:], np.cumsum([len(right), len(right), len(left)]))
+    vq, vx = diff.point_map(evaluate(runs, sizes, vrun, k), vrun)
     dr = np.full((V, 2), np.nan)
     dl = np.full((V, 2), np.nan)
-    dr[right] = (-3.0 * vq[right] + 4.0 * r1 - r2) / (2 * h)
-    dl[left] = (3.0 * vq[left] - 4.0 * l1 + l2) / (2 * h)
+    dr[right] = diff(vrun[right], k[right], vq[right], STEP, 1.0)
+    dl[left] = diff(vrun[left], k[left], vq[left], STEP, -1.0)
     loop = np.flatnonzero(runs.loop)
     first, last = voff[loop], voff[loop + 1] - 1
     dl[first], dr[last] = dl[last], dr[first]
@@ -204,7 +270,7 @@ def _multi(runs: Runs, p: _Pieces) -> Any:
 
 
 def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: Any,
-           point_map: PointMap, tol: float, partitions: np.ndarray, corners: np.ndarray) -> Any:
+           diff: _Differences, tol: float, partitions: np.ndarray, corners: np.ndarray) -> Any:
     """Hermite cubics of pieces ``p`` and their check: control polygons, whether the
     cubic (or its chord: ``line``) is within ``tol``,
     and a parameter where the piece crosses a corner (NaN if none)."""
@@ -225,25 +291,18 @@ def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: 
     at_vertex = multi[owner] & (us == np.round(us))
     vi = np.flatnonzero(at_vertex)
     ei = np.flatnonzero(~at_vertex)
-    # difference points for derivatives inside single-segment pieces
-    single = np.flatnonzero(~multi)
-    h = STEP * span[single]
-    du = np.concatenate([p.u0[single] + h, p.u0[single] + 2 * h,
-                         p.u1[single] - h, p.u1[single] - 2 * h])
-    allrun = np.concatenate([p.run[owner[ei]], np.tile(p.run[single], 4)])
-    q, x = point_map(evaluate(runs, sizes, allrun, np.concatenate([us[ei], du])), allrun)
+    q, x = diff.point_map(evaluate(runs, sizes, p.run[owner[ei]], us[ei]), p.run[owner[ei]])
     qs, xs = np.empty((len(us), 2)), np.empty(len(us))
-    qs[ei], xs[ei] = q[: len(ei)], x[: len(ei)]
+    qs[ei], xs[ei] = q, x
     vrow = voff[p.run[owner[vi]]] + np.round(us[vi]).astype(np.int64)
     qs[vi], xs[vi] = vq[vrow], vx[vrow]
-    q = q[len(ei):]
+    # derivatives inside single-segment pieces
+    single = np.flatnonzero(~multi)
+    h = STEP * span[single]
     T0 = np.empty((n, 2))
     T1 = np.empty((n, 2))
-    if len(single):
-        f1, f2, g1, g2 = np.split(q, 4)
-        hh = (2.0 * h)[:, None]
-        T0[single] = (-3.0 * p.q0[single] + 4.0 * f1 - f2) / hh
-        T1[single] = (3.0 * p.q1[single] - 4.0 * g1 + g2) / hh
+    T0[single] = diff(p.run[single], p.u0[single], p.q0[single], h, 1.0)
+    T1[single] = diff(p.run[single], p.u1[single], p.q1[single], h, -1.0)
     mi = np.flatnonzero(multi)
     if len(mi):
         base = voff[p.run[mi]]

@@ -24,6 +24,10 @@ from skeletal.model.stroke import Stroke
 
 #: Share of the tolerance spent on flattening the path; the rest bounds refinement.
 PATH_SHARE = 0.5
+#: The path's share when the flesh is mapped directly to cubics (``curves``): the
+#: cubics follow the smooth path's Jacobian and are checked against the map along the
+#: flattened one, so the two must stay well within the check's share of each other.
+CURVE_PATH_SHARE = 0.05
 #: Samples of a profile used to bound its largest magnitude.
 PROFILE_SAMPLES = 257
 
@@ -35,10 +39,21 @@ def bend_path(app: Application) -> BendPath:
     flattened segments' (which lag by half a segment's turn: an error that grows
     with the lateral offset).
     """
-    pts, corner = flatten(app.path, PATH_SHARE * app.tolerance)
+    pts, corner = flatten(app.path, path_share(app) * app.tolerance)
     start, _ = end_directions(app.path.cubics()[:1], 1e-12 * _scale(pts))
     _, end = end_directions(app.path.cubics()[-1:], 1e-12 * _scale(pts))
     return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[0]))
+
+
+def maps_curves(app: Application) -> bool:
+    """Whether ``app`` maps its flesh's curves directly to cubics (``curves``, the
+    skeletal method, adaptive refinement)."""
+    return app.curves and app.method != Method.NAIVE and app.subdivision is None
+
+
+def path_share(app: Application) -> float:
+    """The share of ``app.tolerance`` its path's flattening may use."""
+    return CURVE_PATH_SHARE if maps_curves(app) else PATH_SHARE
 
 
 def _scale(pts: np.ndarray) -> float:
