@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from skeletal.deform.bend import prepare
-from skeletal.deform.cubic_map import CORNER_TURN, map_runs, segment_runs
+from skeletal.deform.cubic_map import CORNER_TURN, Stages, map_runs, segment_runs
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.mapping import point_map
 from skeletal.geometry.path import Subpath
@@ -81,6 +81,12 @@ def straight_frame_map(bp):
     return lambda q, run=None: (bend_many(bp, q[:, 0], q[:, 1]), q[:, 0])
 
 
+def straight_frame_stages(bp):
+    """The same map in its two steps (points are their own straight frame)."""
+    return Stages(lambda q, run: (q[:, 0].copy(), q[:, 1].copy()),
+                  lambda X, Y: bend_many(bp, X, Y), bp, None)
+
+
 @st.composite
 def paths(draw):
     n = draw(st.integers(2, 6))
@@ -98,10 +104,12 @@ def paths(draw):
 @settings(max_examples=30, deadline=None, phases=FAST, derandomize=True)
 @given(path=paths(), joint=st.sampled_from(["mitre", "bevel", "round"]),
        half=st.floats(2.0, 25.0), tol=st.sampled_from([0.01, 0.05, 0.2]),
-       seed=st.integers(0, 2**31 - 1), cusp=st.booleans())
-def test_curves_and_polylines_in_the_straight_frame(path, joint, half, tol, seed, cusp):
+       seed=st.integers(0, 2**31 - 1), cusp=st.booleans(), stages=st.booleans())
+def test_curves_and_polylines_in_the_straight_frame(path, joint, half, tol, seed, cusp,
+                                                    stages):
     """Random cubics and wavy polylines across the whole straight frame, bent along
-    random corner paths (cusps included): within ``tol`` of the kernel, both ways."""
+    random corner paths (cusps included): within ``tol`` of the kernel, both ways; with
+    the map's stages (cuts where the kernel's smooth piece changes) and without."""
     if cusp:
         path = np.vstack([path, path[-1] - 0.5 * (path[-1] - path[-2])])
     bp = prepare(path, None, joint, 4.0)
@@ -117,18 +125,20 @@ def test_curves_and_polylines_in_the_straight_frame(path, joint, half, tol, seed
     line = np.r_[np.zeros(k, bool), np.ones(len(wave) - 1, bool)]
     runs, _ = segment_runs(ctrl, line, np.array([0, k, len(ctrl)]), np.array([False, False]))
     D = straight_frame_map(bp)
-    mapped = map_runs(runs, D, tol, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
+    mapped = map_runs(runs, D, tol, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]],
+                      straight_frame_stages(bp) if stages else None)
     param, haus = worst_errors(runs, mapped, lambda q: D(q)[0])
     assert param <= tol * (1 + 1e-6)
     assert haus <= tol * (1 + 1e-6)
 
 
-def test_a_bevelled_cusp_after_a_turn():
+@pytest.mark.parametrize("stages", [False, True])
+def test_a_bevelled_cusp_after_a_turn(stages):
     """A case the sampled check once accepted at 1.03× the tolerance (check share 0.8)."""
     inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
     inner(path=np.array([[0.0, 0.0], [35.0, 0.0], [94.40238978, -46.21784029],
                          [46.58621469, -50.41467239]]), joint="bevel",
-          half=23.21768563615029, tol=0.01, seed=107071, cusp=True)
+          half=23.21768563615029, tol=0.01, seed=107071, cusp=True, stages=stages)
 
 
 @pytest.mark.xfail(strict=True, reason="known miss: a bevelled cusp right after a straight "
@@ -137,7 +147,15 @@ def test_known_miss_at_a_bevelled_cusp():
     inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
     inner(path=np.array([[0.0, 0.0], [50.156, 0.0], [79.717, -3.8e-13], [55.396, 100.9],
                          [50.273, 162.592], [30.560, 271.644]]), joint="bevel",
-          half=11.86773004225958, tol=0.05, seed=2_147_483_646, cusp=True)
+          half=11.86773004225958, tol=0.05, seed=2_147_483_646, cusp=True, stages=False)
+
+
+def test_the_bevelled_cusp_after_a_straight_run_with_stages():
+    """The known miss above, cut where the kernel's regime changes: within tolerance."""
+    inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
+    inner(path=np.array([[0.0, 0.0], [50.156, 0.0], [79.717, -3.8e-13], [55.396, 100.9],
+                         [50.273, 162.592], [30.560, 271.644]]), joint="bevel",
+          half=11.86773004225958, tol=0.05, seed=2_147_483_646, cusp=True, stages=True)
 
 
 @settings(max_examples=20, deadline=None, phases=FAST, derandomize=True)
@@ -216,3 +234,24 @@ def test_a_closed_smooth_polygon_is_one_loop():
     mapped = map_runs(runs, D, 0.01, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
     param, _ = worst_errors(runs, mapped, lambda q: D(q)[0])
     assert param <= 0.01 * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("stages", [False, True])
+def test_a_dense_polyline_becomes_few_cubics_either_way(stages):
+    """The dense band of :func:`test_a_dense_polyline_becomes_few_cubics`, cut where the
+    kernel's regime changes (with stages) or at corner crossings: both within tolerance."""
+    path = np.array([[0, 0], [100, 0], [150, 60], [250, 40], [260, 120], [400, 120]], float)
+    bp = prepare(path, None, "round", 4.0)
+    x = np.linspace(0, bp.length, 1000)
+    ring = np.vstack([np.column_stack([x, 8 + 3 * np.sin(x / 7)]),
+                      np.column_stack([x[::-1], -8 + 2 * np.sin(x[::-1] / 5)])])
+    ring = np.vstack([ring, ring[:1]])
+    runs, _ = segment_runs(line_ctrl(ring), np.ones(len(ring) - 1, bool),
+                           np.array([0, len(ring) - 1]), np.array([True]))
+    D = straight_frame_map(bp)
+    corners = bp.S[1:-1][bp.corner[1:-1]]
+    mapped = map_runs(runs, D, 0.02, corners, corners,
+                      straight_frame_stages(bp) if stages else None)
+    assert len(mapped.run) < len(ring) / 5
+    param, haus = worst_errors(runs, mapped, lambda q: D(q)[0])
+    assert param <= 0.02 * (1 + 1e-6) and haus <= 0.02 * (1 + 1e-6)

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from skeletal.deform.bend import BendPath
-from skeletal.deform.cubic_map import Smooth, map_runs, ring_polylines, segment_runs
+from skeletal.deform.cubic_map import Stages, map_runs, ring_polylines, segment_runs
 from skeletal.deform.evaluation import Evaluation, evaluation_or_new
 from skeletal.deform.frame import anchored_frame, flipped, mirrors, sections, width_shear
 from skeletal.deform.higher import (
@@ -277,7 +277,7 @@ def _with_curves(frame: _Straight, flesh: Picture, owner: list[int], curved: np.
     sp = smooth_path(app.path, path_share(app) * app.tolerance, bp)
     corners = bp.S[1:-1][bp.corner[1:-1]]
     mapped = map_runs(runs, point_map, CURVE_SHARE * tolerance, corners, corners,
-                      None if sp is None else Smooth(straight, bend, sp))
+                      Stages(straight, bend, bp, sp))
     seg_sizes = np.bincount(run_ring[mapped.run], minlength=len(chosen))
     seg_off = np.concatenate([[0], np.cumsum(seg_sizes)])
     cpts, coff = ring_polylines(mapped.ctrl, mapped.line, seg_off, closed,

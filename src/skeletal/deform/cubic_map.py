@@ -16,13 +16,14 @@ A piece ``[u0, u1]`` of a run becomes the Hermite cubic with ends ``D(u0)``,
   ends of an open chain), so a dense polyline of a smooth curve becomes a few
   cubics.
 
-A one-sided derivative is, given a :class:`Smooth` map, the smooth map's Jacobian
-(:mod:`skeletal.deform.smooth_path`: the path's own curves, continuous between its
-corners) times the straight frame's derivative (second-order differences of the
-frame, width and shear, which have no kinks from the path's flattening); elsewhere
-(next to a corner, past the path's ends, in the clamp or a joint zone, or without a
-smooth map) second-order differences of ``D`` itself. Differences step ``1e-4`` of
-the piece's parameter span and stay inside it (the map is only piecewise smooth).
+A one-sided derivative is, given the map's :class:`Stages` and a smooth path, the
+smooth map's Jacobian (:mod:`skeletal.deform.smooth_path`: the path's own curves,
+continuous between its corners) times the straight frame's derivative
+(second-order differences of the frame, width and shear, which have no kinks from
+the path's flattening); elsewhere (next to a corner, past the path's ends, in the
+clamp or a joint zone, or without a smooth map) second-order differences of ``D``
+itself. Differences step ``1e-4`` of the piece's parameter span and stay inside it
+(the map is only piecewise smooth).
 
 Every cubic is checked against ``D`` at 13 or more interior parameters (every
 vertex of a multi-segment piece, and on pieces of at most 8 segments every edge
@@ -51,7 +52,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from skeletal.deform.smooth_path import SmoothPath
+from skeletal.deform.bend import BendPath
+from skeletal.deform.smooth_path import SmoothPath, kernel_regimes, kink_lengths
 from skeletal.geometry.bezier import uniform_piece_counts
 from skeletal.limits import charge
 
@@ -69,6 +71,10 @@ CHECK_SHARE = 0.5
 KINK = 20.0
 #: Difference step for derivatives inside a piece, as a share of its parameter span.
 STEP = 1e-4
+#: A change of the kernel's smooth piece between two samples is located in ``ROUNDS``
+#: rounds, each cutting the bracket into ``SECTIONS`` (to ``16^-6 ≈ 6e-8`` of it).
+SECTIONS = 16
+ROUNDS = 6
 
 #: Straight segments meeting at a turn above this (degrees) start a new chain.
 CORNER_TURN = 35.0
@@ -78,14 +84,16 @@ CORNER_TURN = 35.0
 PointMap = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
-class Smooth(NamedTuple):
-    """The point map in its two steps, and the smooth map beside it: ``straight(points,
-    run)`` gives straight-frame ``(X, Y)`` after width and shear, ``bend(X, Y)`` the page
-    points (``point_map`` is their composition), ``path`` the path's curves."""
+class Stages(NamedTuple):
+    """The point map in its two steps: ``straight(points, run)`` gives straight-frame
+    ``(X, Y)`` after width and shear, ``bend(X, Y)`` the page points along ``bp``
+    (``point_map`` is their composition); ``path`` is the smooth map of the path's own
+    curves under ``bp``, if there is one."""
 
     straight: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
     bend: Callable[[np.ndarray, np.ndarray], np.ndarray]
-    path: SmoothPath
+    bp: BendPath
+    path: SmoothPath | None
 
 
 class Runs(NamedTuple):
@@ -129,19 +137,21 @@ class _Pieces(NamedTuple):
 
 def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
              partitions: np.ndarray, corners: np.ndarray | None = None,
-             smooth: Smooth | None = None) -> Mapped:
+             stages: Stages | None = None) -> Mapped:
     """Every run mapped to page cubics within ``tolerance`` of ``D`` (see the module
     docstring). ``partitions`` are the sorted arc lengths where the map has kinks (the
     path's corners): failing pieces are split there first. Pieces crossing one of the
     sorted ``corners`` (where a joint zone may reach out between samples, e.g. to a
-    mitre's tip) are always split there. ``smooth`` gives the tangents between the
-    path's corners (else differences of ``D`` do)."""
+    mitre's tip) are always split there. With the map's ``stages``, pieces are split
+    where the kernel's smooth piece changes instead (:func:`kernel_regimes`, found by
+    bisection), and the smooth path's Jacobian gives the tangents between the path's
+    corners (else differences of ``D`` do)."""
     if runs.runs == 0:
         z = np.zeros(0)
         return Mapped(np.zeros(0, np.int64), z, z, np.zeros((0, 4, 2)), np.zeros(0, bool))
     sizes = np.diff(runs.offsets)
-    diff = _Differences(runs, sizes, point_map, smooth, CHECK_SHARE * tolerance)
-    vq, vx, vt, voff = _vertex_values(runs, sizes, diff)
+    diff = _Differences(runs, sizes, point_map, stages, CHECK_SHARE * tolerance)
+    vq, vx, vg, vt, voff = _vertex_values(runs, sizes, diff)
     cur = _first_pieces(runs, sizes, vq, vx, voff)
     done: list[tuple[np.ndarray, ...]] = []
     partitions = np.asarray(partitions, dtype=np.float64)
@@ -149,7 +159,7 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
     while len(cur.run):
         charge(SAMPLES * len(cur.run), "points", "tolerance",
                f"mapping flesh curves to tolerance {tolerance:g}; use a larger tolerance")
-        ctrl, ok, line, cross_u = _check(runs, sizes, cur, vq, vx, vt, voff, diff,
+        ctrl, ok, line, cross_u = _check(runs, sizes, cur, (vq, vx, vg, vt, voff), diff,
                                          tolerance, partitions, corners)
         tiny = (cur.u1 - cur.u0 <= 2.0**-MAX_DEPTH) & ~ok
         keep = ok | tiny
@@ -157,7 +167,7 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
         bad = ~keep
         if not bad.any():
             break
-        cur = _split(runs, sizes, _take(cur, bad), cross_u[bad], point_map)
+        cur = _split(runs, sizes, _take(cur, bad), cross_u[bad], diff)
     run, u0, u1, ctrl, line = (np.concatenate(c) for c in zip(*done, strict=True))
     straight = ctrl[line]
     straight[:, 1] = (2.0 * straight[:, 0] + straight[:, 3]) / 3.0
@@ -168,48 +178,75 @@ def map_runs(runs: Runs, point_map: PointMap, tolerance: float,
 
 
 class _Differences:
-    """One-sided derivatives ``dD/du`` of runs (see the module docstring)."""
+    """The map of runs' points, their kernel regimes and one-sided derivatives
+    ``dD/du`` (see the module docstring)."""
 
     def __init__(self, runs: Runs, sizes: np.ndarray, point_map: PointMap,
-                 smooth: Smooth | None, gap: float):
-        self.runs, self.sizes, self.point_map, self.smooth = runs, sizes, point_map, smooth
+                 stages: Stages | None, gap: float):
+        self.runs, self.sizes, self.point_map, self.stages = runs, sizes, point_map, stages
         self.gap = gap
+        self.kinks = None if stages is None else kink_lengths(stages.bp)
 
-    def __call__(self, run: np.ndarray, u: np.ndarray, q: np.ndarray, h: np.ndarray,
-                 sign: float) -> np.ndarray:
+    def page(self, run: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, Any]:
+        """``D``, ``X`` and the kernel regime (``None`` without stages) at ``u``."""
+        pts = evaluate(self.runs, self.sizes, run, u)
+        if self.stages is None:
+            q, x = self.point_map(pts, run)
+            return q, x, None
+        X, Y = self.stages.straight(pts, run)
+        return self.stages.bend(X, Y), X, self.regimes(X, Y)
+
+    def regimes(self, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        assert self.stages is not None and self.kinks is not None
+        return kernel_regimes(self.stages.bp, self.kinks, X, Y)
+
+    def __call__(self, run: np.ndarray, u: np.ndarray, q: np.ndarray, h: Any,
+                 sign: float) -> tuple[np.ndarray, Any]:
         """Derivatives along ``+u`` at parameters ``u`` of runs ``run`` (``q = D(u)``),
-        from steps ``h`` towards ``sign·u`` (inside the piece)."""
-        n = len(run)
-        if not n:
-            return np.zeros((0, 2))
-        hh = h[:, None] if np.ndim(h) else h
-        if self.smooth is None:
-            f1, f2 = self._page(run, u, h, sign)
-            return sign * (-3.0 * q + 4.0 * f1 - f2) / (2.0 * hh)
+        from steps ``h`` towards ``sign·u`` (inside the piece), and the kernel regime at
+        the first step (``None`` without stages)."""
+        h = np.broadcast_to(np.asarray(h, dtype=np.float64), u.shape)
+        if not len(run):
+            return np.zeros((0, 2)), None if self.stages is None else np.zeros(0, np.int64)
+        if self.stages is None:
+            pts = evaluate(self.runs, self.sizes, np.tile(run, 2),
+                           np.concatenate([u + sign * h, u + 2.0 * sign * h]))
+            f1, f2 = np.split(self.point_map(pts, np.tile(run, 2))[0], 2)
+            return sign * (-3.0 * q + 4.0 * f1 - f2) / (2.0 * h[:, None]), None
         pts = evaluate(self.runs, self.sizes, np.tile(run, 3),
                        np.concatenate([u, u + sign * h, u + 2.0 * sign * h]))
-        X, Y = self.smooth.straight(pts, np.tile(run, 3))
+        X, Y = self.stages.straight(pts, np.tile(run, 3))
         X0, X1, X2 = np.split(X, 3)
         Y0, Y1, Y2 = np.split(Y, 3)
-        sc = sign / (2.0 * h)
-        out = self.smooth.path.tangents(X0, Y0, sc * (-3.0 * X0 + 4.0 * X1 - X2),
-                                        sc * (-3.0 * Y0 + 4.0 * Y1 - Y2), X1, q, self.gap)
+        out = np.full((len(run), 2), np.nan)
+        if self.stages.path is not None:
+            sc = sign / (2.0 * h)
+            out = self.stages.path.tangents(X0, Y0, sc * (-3.0 * X0 + 4.0 * X1 - X2),
+                                            sc * (-3.0 * Y0 + 4.0 * Y1 - Y2), X1, q, self.gap)
         bad = np.flatnonzero(np.isnan(out[:, 0]))
         if len(bad):
-            f = self.smooth.bend(np.concatenate([X1[bad], X2[bad]]),
-                                 np.concatenate([Y1[bad], Y2[bad]]))
-            f1, f2 = np.split(f, 2)
-            hb = (h[bad] if np.ndim(h) else np.full(len(bad), h))[:, None]
-            out[bad] = sign * (-3.0 * q[bad] + 4.0 * f1 - f2) / (2.0 * hb)
-        return out
+            f1, f2 = np.split(self.stages.bend(np.concatenate([X1[bad], X2[bad]]),
+                                               np.concatenate([Y1[bad], Y2[bad]])), 2)
+            out[bad] = sign * (-3.0 * q[bad] + 4.0 * f1 - f2) / (2.0 * h[bad, None])
+        return out, self.regimes(X1, Y1)
 
-    def _page(self, run: np.ndarray, u: np.ndarray, h: np.ndarray,
-              sign: float) -> tuple[np.ndarray, np.ndarray]:
-        pts = evaluate(self.runs, self.sizes, np.tile(run, 2),
-                       np.concatenate([u + sign * h, u + 2.0 * sign * h]))
-        f, _ = self.point_map(pts, np.tile(run, 2))
-        f1, f2 = np.split(f, 2)
-        return f1, f2
+    def bisect(self, run: np.ndarray, ua: np.ndarray, ub: np.ndarray) -> np.ndarray:
+        """A parameter within ``SECTIONS^-ROUNDS`` of ``ub − ua`` past a change of the
+        kernel regime between ``ua`` and ``ub`` (where their regimes differ): each round
+        looks at ``SECTIONS − 1`` points between them and keeps the first change."""
+        assert self.stages is not None
+        ga = self.page(run, ua)[2]
+        f = np.arange(1, SECTIONS) / SECTIONS
+        rr = np.repeat(run, SECTIONS - 1)
+        for _ in range(ROUNDS):
+            um = ua[:, None] + f * (ub - ua)[:, None]
+            X, Y = self.stages.straight(evaluate(self.runs, self.sizes, rr, um.ravel()), rr)
+            same = (self.regimes(X, Y) == np.repeat(ga, SECTIONS - 1)).reshape(um.shape)
+            k = np.argmin(same, axis=1)  # the first point past the change
+            k = np.where(same.all(axis=1), SECTIONS - 1, k)
+            full = np.column_stack([ua, um, ub])
+            ua, ub = full[np.arange(len(ua)), k], full[np.arange(len(ua)), k + 1]
+        return ub
 
 
 def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> Any:
@@ -226,26 +263,26 @@ def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> A
 
 
 def _vertex_values(runs: Runs, sizes: np.ndarray, diff: _Differences) -> Any:
-    """``D``, ``X`` and the tangent ``dD/du`` at every vertex (``m + 1`` per run), and
-    each run's first vertex row. The tangent is the mean of the one-sided derivatives
-    along the segments on either side (one side at the ends of an open chain; a loop
-    wraps around)."""
+    """``D``, ``X``, the kernel regime (or ``None``) and the tangent ``dD/du`` at every
+    vertex (``m + 1`` per run), and each run's first vertex row. The tangent is the
+    mean of the one-sided derivatives along the segments on either side (one side at
+    the ends of an open chain; a loop wraps around)."""
     voff = np.concatenate([[0], np.cumsum(sizes + 1)])
     V = int(voff[-1])
     vrun = np.repeat(np.arange(runs.runs), sizes + 1)
     k = (np.arange(V) - voff[vrun]).astype(np.float64)
     m = sizes[vrun]
     right, left = np.flatnonzero(k < m), np.flatnonzero(k > 0)
-    vq, vx = diff.point_map(evaluate(runs, sizes, vrun, k), vrun)
+    vq, vx, vg = diff.page(vrun, k)
     dr = np.full((V, 2), np.nan)
     dl = np.full((V, 2), np.nan)
-    dr[right] = diff(vrun[right], k[right], vq[right], STEP, 1.0)
-    dl[left] = diff(vrun[left], k[left], vq[left], STEP, -1.0)
+    dr[right] = diff(vrun[right], k[right], vq[right], STEP, 1.0)[0]
+    dl[left] = diff(vrun[left], k[left], vq[left], STEP, -1.0)[0]
     loop = np.flatnonzero(runs.loop)
     first, last = voff[loop], voff[loop + 1] - 1
     dl[first], dr[last] = dl[last], dr[first]
     vt = np.where(np.isnan(dl), dr, np.where(np.isnan(dr), dl, 0.5 * (dl + dr)))
-    return vq, vx, np.nan_to_num(vt), voff
+    return vq, vx, vg, np.nan_to_num(vt), voff
 
 
 def _first_pieces(runs: Runs, sizes: Any, vq: Any, vx: Any, voff: Any) -> _Pieces:
@@ -269,11 +306,13 @@ def _multi(runs: Runs, p: _Pieces) -> Any:
     return runs.line[runs.offsets[p.run]] & (p.u1 - p.u0 > 1.0)
 
 
-def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: Any,
-           diff: _Differences, tol: float, partitions: np.ndarray, corners: np.ndarray) -> Any:
+def _check(runs: Runs, sizes: Any, p: _Pieces, verts: tuple[Any, ...], diff: _Differences,
+           tol: float, partitions: np.ndarray, corners: np.ndarray) -> Any:
     """Hermite cubics of pieces ``p`` and their check: control polygons, whether the
-    cubic (or its chord: ``line``) is within ``tol``,
-    and a parameter where the piece crosses a corner (NaN if none)."""
+    cubic (or its chord: ``line``) is within ``tol``, and where to cut the piece if it
+    fails: parameters ``(n, 2)`` bracketing a change of the kernel regime, or twice the
+    parameter where it crosses a corner (NaN if none)."""
+    vq, vx, vg, vt, voff = verts
     n = len(p.run)
     multi = _multi(runs, p)
     span = p.u1 - p.u0
@@ -291,7 +330,7 @@ def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: 
     at_vertex = multi[owner] & (us == np.round(us))
     vi = np.flatnonzero(at_vertex)
     ei = np.flatnonzero(~at_vertex)
-    q, x = diff.point_map(evaluate(runs, sizes, p.run[owner[ei]], us[ei]), p.run[owner[ei]])
+    q, x, g = diff.page(p.run[owner[ei]], us[ei])
     qs, xs = np.empty((len(us), 2)), np.empty(len(us))
     qs[ei], xs[ei] = q, x
     vrow = voff[p.run[owner[vi]]] + np.round(us[vi]).astype(np.int64)
@@ -301,13 +340,12 @@ def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: 
     h = STEP * span[single]
     T0 = np.empty((n, 2))
     T1 = np.empty((n, 2))
-    T0[single] = diff(p.run[single], p.u0[single], p.q0[single], h, 1.0)
-    T1[single] = diff(p.run[single], p.u1[single], p.q1[single], h, -1.0)
+    T0[single], g0 = diff(p.run[single], p.u0[single], p.q0[single], h, 1.0)
+    T1[single], g1 = diff(p.run[single], p.u1[single], p.q1[single], h, -1.0)
     mi = np.flatnonzero(multi)
-    if len(mi):
-        base = voff[p.run[mi]]
-        T0[mi] = vt[base + np.round(p.u0[mi]).astype(np.int64)]
-        T1[mi] = vt[base + np.round(p.u1[mi]).astype(np.int64)]
+    base = voff[p.run[mi]]
+    r0, r1 = base + np.round(p.u0[mi]).astype(np.int64), base + np.round(p.u1[mi]).astype(np.int64)
+    T0[mi], T1[mi] = vt[r0], vt[r1]
     third = (span / 3.0)[:, None]
     ctrl = np.stack([p.q0, p.q0 + T0 * third, p.q1 - T1 * third, p.q1], axis=1)
     c = ctrl[owner]
@@ -316,19 +354,54 @@ def _check(runs: Runs, sizes: Any, p: _Pieces, vq: Any, vx: Any, vt: Any, voff: 
     bez = (r * r * r) * c[:, 0] + (3.0 * r * r * ss) * c[:, 1]
     bez += (3.0 * r * ss * ss) * c[:, 2] + (ss * ss * ss) * c[:, 3]
     chord = r * c[:, 0] + ss * c[:, 3]
-    e_cubic = np.hypot(*(bez - qs).T)
-    e_line = np.hypot(*(chord - qs).T)
     starts = np.cumsum(cnt) - cnt
-    worst_cubic = np.maximum.reduceat(e_cubic, starts)
-    worst_line = np.maximum.reduceat(e_line, starts)
+    worst_cubic = np.maximum.reduceat(np.hypot(*(bez - qs).T), starts)
+    worst_line = np.maximum.reduceat(np.hypot(*(chord - qs).T), starts)
     kinked = _kinks(p, owner, qs, starts, cnt, tol)
     line = (worst_line <= CHECK_SHARE * tol) & ~kinked
     ok = line | (worst_cubic <= CHECK_SHARE * tol) & ~kinked & np.all(np.isfinite(ctrl),
                                                                      axis=(1, 2))
+    if g is not None:
+        gs = np.empty(len(us), np.int64)
+        gs[ei], gs[vi] = g, vg[vrow]
+        ends = (np.concatenate([single, mi]), np.concatenate([single, mi]))
+        lo = (np.concatenate([p.u0[single] + h, p.u0[mi]]), np.concatenate([g0, vg[r0]]))
+        hi = (np.concatenate([p.u1[single] - h, p.u1[mi]]), np.concatenate([g1, vg[r1]]))
+        cut, must = _regime_cut(p, owner, us, gs, ends, lo, hi)
+        return ctrl, ok & ~must, line & ~must, cut
     cross = _corner_crossing(p, owner, us, xs, partitions, n)
     at_corner = _corner_crossing(p, owner, us, xs, corners, n)
     must = (at_corner > p.u0 + 1e-6 * span) & (at_corner < p.u1 - 1e-6 * span)
-    return ctrl, ok & ~must, line & ~must, np.where(must, at_corner, cross)
+    cut = np.where(must, at_corner, cross)
+    return ctrl, ok & ~must, line & ~must, np.stack([cut, cut], axis=1)
+
+
+def _regime_cut(p: _Pieces, owner: Any, us: Any, gs: Any, ends: Any, lo: Any,
+                hi: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Per piece, the two consecutive samples nearest its middle whose kernel regimes
+    differ (NaN if none), and whether the piece crosses one of the kernel's kinks (a
+    corner: it is cut there even if it passed). ``lo``/``hi`` are ``(u, regime)`` just
+    inside the pieces ``ends``."""
+    n = len(p.run)
+    u = np.concatenate([us, lo[0], hi[0]])
+    g = np.concatenate([gs, lo[1], hi[1]])
+    grp = np.concatenate([owner, ends[0], ends[1]])
+    order = np.lexsort((u, grp))
+    u, g, grp = u[order], g[order], grp[order]
+    a = np.flatnonzero((grp[1:] == grp[:-1]) & (g[1:] != g[:-1]))
+    cut = np.full((n, 2), np.nan)
+    must = np.zeros(n, bool)
+    if not len(a):
+        return cut, must
+    pa = grp[a]
+    must[pa[g[a] // 8 != g[a + 1] // 8]] = True
+    off = np.abs(u[a] + u[a + 1] - p.u0[pa] - p.u1[pa])
+    pick = np.lexsort((off, pa))
+    first = np.ones(len(pick), bool)
+    first[1:] = pa[pick][1:] != pa[pick][:-1]
+    chosen = a[pick][first]
+    cut[grp[chosen], 0], cut[grp[chosen], 1] = u[chosen], u[chosen + 1]
+    return cut, must
 
 
 def _kinks(p: _Pieces, owner: Any, qs: Any, starts: Any, cnt: Any, tol: float) -> Any:
@@ -391,15 +464,23 @@ def _corner_crossing(p: _Pieces, owner: Any, us: Any, xs: Any, corners: Any, n: 
     return out
 
 
-def _split(runs: Runs, sizes: Any, p: _Pieces, cross_u: Any, point_map: PointMap) -> _Pieces:
-    """Failing pieces in two: multi-segment ones at their middle vertex, others at a
-    partition crossing when there is one inside them, else in halves."""
+def _split(runs: Runs, sizes: Any, p: _Pieces, cut: Any, diff: _Differences) -> _Pieces:
+    """Failing pieces in two: at a change of the kernel regime bracketed by ``cut``
+    (found by bisection; multi-segment pieces at the vertex nearest it), else at the
+    corner crossing ``cut`` gives (without stages), else multi-segment pieces at their
+    middle vertex and others in halves."""
     multi = _multi(runs, p)
     span = p.u1 - p.u0
     mid = 0.5 * (p.u0 + p.u1)
-    inner = (cross_u > p.u0 + 1e-6 * span) & (cross_u < p.u1 - 1e-6 * span)
-    um = np.where(multi, np.round(mid), np.where(inner, cross_u, mid))
-    qm, xm = point_map(evaluate(runs, sizes, p.run, um), p.run)
+    a, b = cut[:, 0], cut[:, 1]
+    inner = (a > p.u0 + 1e-6 * span) & (b < p.u1 - 1e-6 * span)
+    um = np.where(inner, a, mid)
+    kink = np.flatnonzero(inner & (a != b) & ~multi)
+    if len(kink):
+        um[kink] = diff.bisect(p.run[kink], a[kink], b[kink])
+    vertex = np.clip(np.round(np.where(inner, 0.5 * (a + b), mid)), p.u0 + 1.0, p.u1 - 1.0)
+    um = np.where(multi, vertex, um)
+    qm, xm, _ = diff.page(p.run, um)
     return _Pieces(np.concatenate([p.run, p.run]), np.concatenate([p.u0, um]),
                    np.concatenate([um, p.u1]), np.concatenate([p.q0, qm]),
                    np.concatenate([qm, p.q1]), np.concatenate([p.x0, xm]),

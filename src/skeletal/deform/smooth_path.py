@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skeletal.deform.bend import BendPath
+from skeletal.deform.bend import BEVEL, BendPath
 from skeletal.geometry.bezier import uniform_piece_counts
 from skeletal.geometry.flatten import DEGENERATE
 from skeletal.geometry.path import LINE, Subpath
@@ -32,6 +32,8 @@ from skeletal.geometry.path import LINE, Subpath
 _ZERO = 1e-12
 #: ``1 − Y·κ`` below this counts as folding: the clamp acts there, not ``F``.
 _FOLD = 0.05
+#: Arc lengths this close to a kink (relative to the path's length) count as past it.
+KINK_SNAP = 1e-9
 
 
 @dataclass(frozen=True, eq=False)
@@ -126,3 +128,43 @@ def smooth_path(path: Subpath, tolerance: float, bp: BendPath) -> SmoothPath | N
     whole = (j1 == j0) | ((j1 == j0 + 1) & (vt[1:] == 0.0))
     usable = whole & ~bp.corner[:-1] & ~bp.corner[1:]
     return SmoothPath(bp, cub[j0], vt[:-1], t1, usable)
+
+
+def kink_lengths(bp: BendPath) -> np.ndarray:
+    """Sorted arc lengths where the kernel's map has a kink across all ``Y``: the path's
+    ends, its corners and the far ends of the segments next to them (where the mitre
+    mapping's offset direction starts turning towards the bisector)."""
+    c = np.flatnonzero(bp.corner)
+    v = np.concatenate([[0, len(bp.S) - 1], c - 1, c, c + 1])
+    return np.unique(bp.S[np.clip(v, 0, len(bp.S) - 1)])
+
+
+def kernel_regimes(bp: BendPath, kinks: np.ndarray, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """A code for the smooth piece of the kernel's map (:func:`skeletal.deform.bend.bend`)
+    that each straight-frame point ``(X, Y)`` falls in: which interval of ``kinks``, which
+    no-fold limit clamps it (none, the segment's, either vertex's) and whether it is in
+    a joint zone. The map is smooth (up to the path's flattening) where the code is
+    constant; the tests check these conditions against the kernel."""
+    j, xi = bp.locate(X)
+    xc = np.clip(xi, 0.0, 1.0)
+    L = bp.L[j]
+    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
+    D = (1.0 - xc) * b0 + xc * b1
+    c = a1 * b0 - a0 * b1
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        seg = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
+    pos = Y >= 0.0
+    vlim = np.where(pos, bp.limit_pos[j], bp.limit_neg[j]) + xc * L
+    vlim1 = np.where(pos, bp.limit_pos[j + 1], bp.limit_neg[j + 1]) + (1.0 - xc) * L
+    terms = np.stack([seg, vlim, vlim1])
+    lim = terms.min(axis=0)
+    clamp = np.where(np.abs(Y) > lim, 1 + terms.argmin(axis=0), 0)
+    Yc = np.sign(Y) * np.minimum(np.abs(Y), lim)
+    A = (1.0 - xc) * a0 + xc * a1
+    far = (bp.joint[j + 1] >= BEVEL) & (Yc * a1 > 0.0) & (Yc * A > (1.0 - xi) * L * D)
+    near = (bp.joint[j] >= BEVEL) & (Yc * a0 < 0.0) & (Yc * A < -xi * L * D)
+    # a point within KINK_SNAP of a kink counts as past it: flesh lying along a kink
+    # (an end, a mitre line) keeps one code despite rounding
+    snap = KINK_SNAP * max(bp.length, 1.0)
+    code: np.ndarray = np.searchsorted(kinks - snap, X, side="right") * 8 + clamp * 2 + (far | near)
+    return code
