@@ -84,7 +84,7 @@ class SmoothPath:
         map does not apply or ``F`` is further than ``gap`` from the kernel's ``D``."""
         F, FX, FY, ok = self.frames(X, Y, side)
         ok &= np.hypot(*(F - D).T) <= gap
-        out = FX * dX[:, None] + FY * dY[:, None]
+        out: np.ndarray = FX * dX[:, None] + FY * dY[:, None]
         out[~ok] = np.nan
         return out
 
