@@ -28,9 +28,14 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+import shapely
+
 import skeletal
 from skeletal.api import render_bytes
 from skeletal.deform.apply import apply
+from skeletal.deform.mapping import point_map
+from skeletal.geometry.svgpath import parse_path
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOL_PLACES = [ROOT.parent / "shared" / "tools", ROOT.parent.parent / "shared" / "tools"]
@@ -63,6 +68,68 @@ def segments(svg: str) -> int:
             n = len(re.findall(r"-?(?:\d+\.?\d*|\.\d+)", args))
             count += {"M": 0, "Z": 1, "L": n // 2, "C": n // 6}[letter]
     return count
+
+
+def _polylines(cubics: np.ndarray, n: int) -> np.ndarray:
+    """Segments ``(k, 2, 2)`` of every cubic ``(m, 4, 2)`` cut into ``n`` equal parameter steps."""
+    t = np.linspace(0.0, 1.0, n + 1)[:, None, None]
+    c = cubics[None]
+    s = 1.0 - t
+    p = (s**3 * c[:, :, 0] + 3 * s * s * t * c[:, :, 1] + 3 * s * t * t * c[:, :, 2]
+         + t**3 * c[:, :, 3])
+    return np.stack([p[:-1], p[1:]], axis=2).reshape(-1, 2, 2)
+
+
+def _directed(points: np.ndarray, segs: np.ndarray) -> float:
+    """Largest distance from ``points`` to the nearest of segments ``segs`` (shapely)."""
+    tree = shapely.STRtree(shapely.linestrings(segs))
+    _, d = tree.query_nearest(shapely.points(points), return_distance=True, all_matches=False)
+    return float(d.max())
+
+
+def _dense_image(D, cubics: np.ndarray, spacing: float) -> np.ndarray:
+    """Segments ``(k, 2, 2)`` of the images under ``D`` of every cubic, cut until each
+    image chord is at most ``spacing`` long (halving the parameter steps that are longer)."""
+    seg = np.repeat(np.arange(len(cubics)), 8)
+    t0 = np.tile(np.arange(8) / 8, len(cubics))
+    t1 = t0 + 1 / 8
+    out = []
+    for _ in range(40):
+        ends = D(np.concatenate([_at(cubics[seg], t0), _at(cubics[seg], t1)]))
+        a, b = np.split(ends, 2)
+        long = np.hypot(*(b - a).T) > spacing
+        out.append(np.stack([a[~long], b[~long]], axis=1))
+        if not long.any():
+            break
+        mid = 0.5 * (t0[long] + t1[long])
+        seg, t0, t1 = (np.concatenate([seg[long], seg[long]]), np.concatenate([t0[long], mid]),
+                       np.concatenate([mid, t1[long]]))
+    return np.concatenate(out)
+
+
+def _at(c: np.ndarray, t: np.ndarray) -> np.ndarray:
+    t = t[:, None]
+    s = 1.0 - t
+    return s**3 * c[:, 0] + 3 * s * s * t * c[:, 1] + 3 * s * t * t * c[:, 2] + t**3 * c[:, 3]
+
+
+def written_error(doc: dict, svg: str, curves: bool) -> float:
+    """Largest distance both ways between the outlines written in ``svg`` (parsed back) and
+    the exact deformation of the document's flesh: the application's own point map
+    (``curves`` as drawn: its path flattened as that drawing's), every flesh segment's
+    image cut into chords of at most 0.02 page units."""
+    loaded = skeletal.load(doc)
+    exact = []
+    for item in loaded.items:
+        D = point_map(replace(item, curves=curves))
+        for shape in item.stroke.shapes:
+            for sp in shape.subpaths:
+                exact.append(_dense_image(D, sp.cubics(), 0.02))
+    ex = np.concatenate(exact)
+    written = np.concatenate([_polylines(sp.cubics(), 64)
+                              for d in re.findall(r' d="([^"]+)"', svg)
+                              for sp in parse_path(d) if sp.segment_count])
+    return max(_directed(written[:, 0], ex), _directed(ex[:, 0], written))
 
 
 def direct_picture(doc: dict):

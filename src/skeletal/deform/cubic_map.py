@@ -72,9 +72,10 @@ KINK = 20.0
 #: Difference step for derivatives inside a piece, as a share of its parameter span.
 STEP = 1e-4
 #: A change of the kernel's smooth piece between two samples is located in ``ROUNDS``
-#: rounds, each cutting the bracket into ``SECTIONS`` (to ``16^-6 ≈ 6e-8`` of it).
+#: rounds, each cutting the bracket into ``SECTIONS`` (to ``16^-4 ≈ 1.5e-5`` of it, at
+#: most ``1e-6`` of the piece's span).
 SECTIONS = 16
-ROUNDS = 6
+ROUNDS = 4
 
 #: Straight segments meeting at a turn above this (degrees) start a new chain.
 CORNER_TURN = 35.0
@@ -253,12 +254,15 @@ def evaluate(runs: Runs, sizes: np.ndarray, run: np.ndarray, u: np.ndarray) -> A
     """Definition points of runs ``run`` at parameters ``u`` ``(n, 2)``; exact at vertices."""
     k = np.clip(np.floor(u), 0, sizes[run] - 1).astype(np.int64)
     t = (u - k)[:, None]
-    c = runs.ctrl[runs.offsets[run] + k]
+    row = runs.offsets[run] + k
+    lin = runs.line[row]
     s = 1.0 - t
-    out = (s * s * s) * c[:, 0] + (3.0 * s * s * t) * c[:, 1]
-    out += (3.0 * s * t * t) * c[:, 2] + (t * t * t) * c[:, 3]
-    lin = runs.line[runs.offsets[run] + k]
-    out[lin] = s[lin] * c[lin, 0] + t[lin] * c[lin, 3]
+    out = s * runs.ctrl[row, 0] + t * runs.ctrl[row, 3]  # straight segments
+    cub = np.flatnonzero(~lin)
+    if len(cub):
+        c, tc, sc = runs.ctrl[row[cub]], t[cub], s[cub]
+        out[cub] = (sc * sc * sc) * c[:, 0] + (3.0 * sc * sc * tc) * c[:, 1] + (
+            3.0 * sc * tc * tc) * c[:, 2] + (tc * tc * tc) * c[:, 3]
     return out
 
 
