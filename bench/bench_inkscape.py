@@ -89,7 +89,8 @@ def _directed(points: np.ndarray, segs: np.ndarray) -> float:
 
 def _dense_image(D, cubics: np.ndarray, spacing: float) -> np.ndarray:
     """Segments ``(k, 2, 2)`` of the images under ``D`` of every cubic, cut until each
-    image chord is at most ``spacing`` long (halving the parameter steps that are longer)."""
+    image chord is at most ``spacing`` long (halving the parameter steps that are longer;
+    after 40 halvings a chord still longer spans a jump of the map and is kept)."""
     seg = np.repeat(np.arange(len(cubics)), 8)
     t0 = np.tile(np.arange(8) / 8, len(cubics))
     t1 = t0 + 1 / 8
@@ -100,6 +101,9 @@ def _dense_image(D, cubics: np.ndarray, spacing: float) -> np.ndarray:
         long = np.hypot(*(b - a).T) > spacing
         out.append(np.stack([a[~long], b[~long]], axis=1))
         if not long.any():
+            break
+        if len(out) == 40:  # jumps of the map (a tear at a corner): bridged, as drawn
+            out.append(np.stack([a[long], b[long]], axis=1))
             break
         mid = 0.5 * (t0[long] + t1[long])
         seg, t0, t1 = (np.concatenate([seg[long], seg[long]]), np.concatenate([t0[long], mid]),
@@ -178,6 +182,10 @@ def main(jobs_wanted: int = 20):
         dtimes.append(time.perf_counter() - t)
         dnodes.append(segments(svg.decode()))
     direct = sorted(dtimes)[len(dtimes) // 2]
+    fit_err = written_error(docs[0], render_bytes(skeletal.load(docs[0]).picture(),
+                                                  ".svg").decode(), False)
+    direct_err = written_error(docs[0], render_bytes(direct_picture(docs[0]), ".svg").decode(),
+                               True)
     vertices = sum(len(re.findall(r"[LM]", d)) for d in jobs[0]["flesh"])
     print(f"Pattern Along Path, {len(jobs)} jobs ({vertices:,}-vertex wavy flesh, "
           f"200-segment skeleton), {report['inkscape']}:")
@@ -187,6 +195,8 @@ def main(jobs_wanted: int = 20):
           f"{sum(nodes) / len(nodes):8.0f} segments/job  {ink_per_job / ours:6.1f}x faster")
     print(f"  skeletal, flesh mapped to cubics, per job {direct * 1e3:9.1f} ms  "
           f"{sum(dnodes) / len(dnodes):8.0f} segments/job  {ink_per_job / direct:6.1f}x faster")
+    print(f"  largest distance to the exact deformation, both ways (job 1): fitted "
+          f"{fit_err:.4f}, mapped directly {direct_err:.4f} (tolerance 0.05)")
     print("| | per job | segments per job | x Inkscape |")
     print("|---|---|---|---|")
     print(f"| Inkscape (baseline) | {ink_per_job * 1e3:.0f} ms | "

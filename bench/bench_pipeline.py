@@ -20,7 +20,7 @@ from dataclasses import replace
 
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
-from bench_inkscape import segments
+from bench_inkscape import segments, written_error
 
 import skeletal
 from skeletal.api import render_bytes
@@ -80,10 +80,19 @@ def main(threads: int = 1):
           f"{len(pic.coords):,} output vertices, {threads} thread(s):")
     for name, t in rows.items():
         print(f"  {name:44s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
-    fit_nodes = segments(render_bytes(pic, ".svg").decode())
-    direct_nodes = segments(render_bytes(direct, ".svg").decode())
+    fit_svg, direct_svg = render_bytes(pic, ".svg").decode(), render_bytes(direct, ".svg").decode()
+    fit_nodes, direct_nodes = segments(fit_svg), segments(direct_svg)
+    fit_err, direct_err = written_error(doc, fit_svg, False), written_error(doc, direct_svg, True)
     print(f"  segments: fitted {fit_nodes:,}, mapped directly {direct_nodes:,} "
-          "(both within the tolerance 0.05 by construction)")
+          f"({direct_nodes / fit_nodes:.2f}x); largest distance to the exact deformation, "
+          f"both ways: fitted {fit_err:.4f}, mapped directly {direct_err:.4f} (tolerance 0.05)")
+    direct_row = rows["picture, flesh mapped to cubics (load + apply)"]
+    plain_row = rows["load (dict -> Document)"] + rows["picture (apply)"]
+    print(f"| direct vs polyline load + apply | {direct_row * 1e3:.2f} ms | "
+          f"{plain_row * 1e3:.2f} ms | {direct_row / plain_row:.2f}x |")
+    print(f"| segments, direct vs fitted | {direct_nodes} | {fit_nodes} | "
+          f"{direct_nodes / fit_nodes:.2f}x |")
+    print(f"| largest error, direct vs fitted | {direct_err:.4f} | {fit_err:.4f} | |")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():

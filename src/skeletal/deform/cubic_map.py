@@ -30,16 +30,19 @@ vertex of a multi-segment piece, and on pieces of at most 8 segments every edge
 midpoint); the distance at matching
 parameters bounds the distance between the curves both ways. A piece whose
 chord also passes the check becomes a straight segment. Failing pieces are
-split, all of a round in one vectorised pass: multi-segment pieces at their
-middle vertex, others where they cross a vertex of the path (the kink of the
-map there), else in halves, down to ``2^-MAX_DEPTH`` of a segment, past which a
+split, all of a round in one vectorised pass: where the kernel's smooth piece
+changes between two samples (with :class:`Stages`; pieces crossing a corner are
+cut there even if they pass), else where they cross a vertex of the path (without
+stages), else multi-segment pieces at their middle vertex (at the vertex nearest a
+change) and others in halves, down to ``2^-MAX_DEPTH`` of a segment, past which a
 piece is written straight. End points are exact ``D`` values shared by
 neighbouring pieces, so the output joins continuously.
 
 The check compares with ``D``, the map along the flattened path, while the tangents
-follow the smooth map ``F``; ``|F − D|`` is at most the path's flattening error there,
-so the path must be flattened well inside the check's share (``CHECK_SHARE·tolerance``)
-for pieces to pass across its vertices: the caller flattens it accordingly
+follow the smooth map ``F``; along the path ``|F − D|`` is at most the path's
+flattening error, so the path must be flattened well inside the check's share
+(``CHECK_SHARE·tolerance``) for pieces to pass across its vertices: the caller
+flattens it accordingly
 (:data:`skeletal.deform.mapping.CURVE_PATH_SHARE`).
 
 Units: definition units in, page units out; ``tolerance`` is a page distance.
