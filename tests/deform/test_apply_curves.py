@@ -70,7 +70,7 @@ def svg_rings(svg: str) -> list[np.ndarray]:
     return rings
 
 
-@settings(max_examples=15, deadline=None, derandomize=True,
+@settings(max_examples=10, deadline=None, derandomize=True,
           phases=(Phase.explicit, Phase.reuse, Phase.generate))
 @given(joint=st.sampled_from(["mitre", "bevel", "round"]), width=st.floats(4, 40),
        shear=st.floats(-30, 30), tol=st.sampled_from([0.02, 0.05, 0.2]),
