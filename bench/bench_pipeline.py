@@ -3,7 +3,8 @@
 A ~3,000-vertex curved flesh (``bench_bend``'s three wavy bands, given as
 SVG path data so that loading parses it) applied along a path of 20 cubic
 Béziers and 10 corners, round joints, tolerance 0.05. Prints, from one run,
-each step (``skeletal.load`` of the dict, ``.picture()``, SVG bytes with
+each step (``skeletal.load`` of the dict, also with the path readers' numpy
+loops as a process without numba runs them, ``.picture()``, SVG bytes with
 fitted cubics and with straight segments) beside a baseline measured in the
 same run: ``json.loads(json.dumps(doc))`` of the same document (the least
 any reader of it must do). The default is one thread for numba (the
@@ -15,6 +16,7 @@ Run as ``python bench/bench_pipeline.py``.
 from __future__ import annotations
 
 import json
+import os
 import sys
 from dataclasses import replace
 
@@ -25,6 +27,7 @@ from bench_inkscape import segments
 import skeletal
 from skeletal.api import render_bytes
 from skeletal.deform.apply import apply
+from skeletal.geometry import svgpath, svgpath_tokens
 
 
 def document() -> dict:
@@ -40,6 +43,17 @@ def document() -> dict:
                                   "flesh": flesh}},
             "items": [{"type": "application", "stroke": "bands",
                        "path": path_20_beziers_10_corners(), "width": 24, "joint": "round"}]}
+
+
+def without_compiled_readers(fn):
+    """``fn()`` with the path readers' compiled loops switched off (numpy only, as in a
+    process that never loads numba)."""
+    saved = svgpath._compiled, svgpath_tokens._compiled
+    svgpath._compiled = svgpath_tokens._compiled = lambda: None
+    try:
+        return fn()
+    finally:
+        svgpath._compiled, svgpath_tokens._compiled = saved
 
 
 def direct_picture(doc: dict):
@@ -63,6 +77,8 @@ def main(threads: int = 1):
     rows = {
         "json round trip of the document (baseline)": best(lambda: json.loads(json.dumps(doc))),
         "load (dict -> Document)": best(lambda: skeletal.load(doc)),
+        "load, path readers without numba": without_compiled_readers(
+            lambda: best(lambda: skeletal.load(doc))),
         "picture (apply)": best(lambda: loaded.picture()),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
         "SVG, straight segments": best(lambda: render_bytes(pic, ".svg", fit=False)),
@@ -76,6 +92,7 @@ def main(threads: int = 1):
     rows["load + picture + SVG, cubics mapped directly"] = best(
         lambda: render_bytes(direct_picture(doc), ".svg"))
     base = rows["json round trip of the document (baseline)"]
+    print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners, "
           f"{len(pic.coords):,} output vertices, {threads} thread(s):")
     for name, t in rows.items():

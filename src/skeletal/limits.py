@@ -130,8 +130,7 @@ def check_magnitude(coords: np.ndarray, where: str | None, what: str = "the resu
     a = np.asarray(coords, dtype=np.float64)
     if a.size == 0:
         return
-    with np.errstate(invalid="ignore"):
-        big = float(np.max(np.abs(a)))
+    big = max(float(a.max()), -float(a.min()))  # NaN if any is NaN (max and min propagate it)
     if not big <= MAX_MAGNITUDE:  # also NaN
         shown = "non-finite" if not math.isfinite(big) else f"{big:.3g}"
         raise GeometryError(f"{what} has coordinates of magnitude {shown}; at most "

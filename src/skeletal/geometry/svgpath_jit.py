@@ -347,14 +347,12 @@ def read_path(d: str) -> tuple[Subpath, ...] | None:
     if read is None:
         return None
     cmds, nums = read
-    arity = _ARITY[cmds[:, 0] & 0xDF]  # the upper-case letter's
-    groups = np.where(arity > 0, cmds[:, 2] // np.maximum(arity, 1), 1)
-    moveto, close = (cmds[:, 0] & 0xDF) == 77, (cmds[:, 0] & 0xDF) == 90
-    room = int(groups.sum())
-    nsubs = int(moveto.sum() + close.sum())
+    # a segment per number or command at most (each takes one, or is a "Z"), a subpath
+    # per command, an arc per seven numbers
+    room = len(nums) + len(cmds)
     kinds, ctrl = np.empty(room, np.int8), np.empty((room, 3, 2))
-    subs, starts = np.empty((nsubs, 2), np.int64), np.empty((nsubs, 2))
-    arcs = np.empty((int(groups[(cmds[:, 0] & 0xDF) == 65].sum()), 9))
+    subs, starts = np.empty((len(cmds), 2), np.int64), np.empty((len(cmds), 2))
+    arcs = np.empty((len(nums) // 7, 9))
     nseg, nsub, narc = _build(cmds, nums, kinds, ctrl, subs, starts, arcs)
     kinds, ctrl, starts, arcs = kinds[:nseg], ctrl[:nseg], starts[:nsub], arcs[:narc]
     first = subs[:nsub, 0]
@@ -362,7 +360,7 @@ def read_path(d: str) -> tuple[Subpath, ...] | None:
         kinds, ctrl, first = _with_arc_pieces(kinds, ctrl, first, arcs)
     if not (np.isfinite(ctrl).all() and np.isfinite(starts).all()):
         return None
-    bounds = np.append(first, len(kinds)).tolist()
+    bounds = first.tolist() + [len(kinds)]
     closed = subs[:nsub, 1].tolist()
     return tuple(Subpath(starts[k], kinds[bounds[k]:bounds[k + 1]], ctrl[bounds[k]:bounds[k + 1]],
                          bool(closed[k])) for k in range(nsub))

@@ -40,7 +40,7 @@ from skeletal.io.checks import (
     unit_interval,
 )
 from skeletal.io.images import load_image
-from skeletal.limits import check_magnitude
+from skeletal.limits import MAX_MAGNITUDE, check_magnitude
 from skeletal.model.shapes import NEAREST, ImageShape, PathShape, PointsShape
 from skeletal.model.style import Style
 from skeletal.suggest import did_you_mean
@@ -322,6 +322,8 @@ def path_data(d, pointer: str) -> tuple[Subpath, ...]:
     if not subpaths:
         raise Problem(pointer, f"expected path data with at least one segment, got {describe(d)}")
     for sp in subpaths:
+        if max(float(sp.ctrl.max()), -float(sp.ctrl.min()), *np.abs(sp.start)) <= MAX_MAGNITUDE:
+            continue  # (the parsed numbers are finite)
         try:
             check_magnitude(np.concatenate([sp.start[None], sp.ctrl.reshape(-1, 2)]), pointer,
                             "the path data")

@@ -50,13 +50,13 @@ def format_numbers(values, decimals: int, prefix: np.ndarray | None = None,
     n = len(v)
     if n == 0:
         return ""
+    compiled = _compiled() if use_compiled(n, JIT_MIN_NUMBERS) else None
+    if compiled is not None:
+        text = compiled(v, decimals, prefix, suffix)
+        return _format_python(v, decimals, prefix, suffix) if text is None else text
     scaled = np.rint(v * 10.0 ** decimals) if decimals else np.rint(v)
     if not np.all(np.abs(scaled) < _EXACT):
         return _format_python(v, decimals, prefix, suffix)
-    if use_compiled(n, JIT_MIN_NUMBERS):
-        compiled = _compiled()
-        if compiled is not None:
-            return compiled(scaled, decimals, prefix, suffix)
     return _format_numpy(scaled, decimals, prefix, suffix)
 
 

@@ -139,6 +139,8 @@ class _Writer:
     def path_data(self, s: int) -> str:
         picture, fmt = self.picture, self.fmt
         info = picture.shapes[s]
+        if self.fitted is None and info.kind != "points":
+            return _shape_polyline_data(picture, s, fmt)
         first = int(picture.shape_offsets[s])
         rings = [(k, r, c) for k, (r, c) in enumerate(picture.rings_of(s), first) if len(r)]
         if not rings:
@@ -351,6 +353,23 @@ def _polyline_data(rings: list[tuple[np.ndarray, bool]], fmt: _Formatter) -> str
     suffix = np.zeros(len(values), np.uint8)
     closed = np.array([c for _, c in rings], bool)
     suffix[ends[closed] - 1] = ord("Z")
+    return fmt.join(values, prefix, suffix)
+
+
+def _shape_polyline_data(picture: Picture, s: int, fmt: _Formatter) -> str:
+    """:func:`_polyline_data` of shape ``s``'s rings, straight from the picture's arrays
+    (its rings are consecutive; empty ones write nothing)."""
+    r0, r1 = picture.shape_offsets[s], picture.shape_offsets[s + 1]
+    offsets = picture.ring_offsets[r0:r1 + 1]
+    values = picture.coords[offsets[0]:offsets[-1]].ravel()
+    if not len(values):
+        return ""
+    starts, ends = 2 * (offsets[:-1] - offsets[0]), 2 * (offsets[1:] - offsets[0])
+    used = ends > starts
+    prefix = np.zeros(len(values), np.uint8)
+    prefix[starts[used]] = ord("M")
+    suffix = np.zeros(len(values), np.uint8)
+    suffix[ends[used & picture.ring_closed[r0:r1]] - 1] = ord("Z")
     return fmt.join(values, prefix, suffix)
 
 
