@@ -1,7 +1,7 @@
 """Optional compiled number writer (numba): the text of
 :func:`skeletal.render.numbers.format_numbers`, one loop over the numbers writing
-bytes into one buffer. Used for large calls when numba is installed
-(``pip install skeletal[fast]``); the text is byte-for-byte the numpy writer's
+bytes into one buffer. Used as :func:`skeletal.compiled.use_compiled` says when
+numba is installed (``pip install skeletal[fast]``); the text is byte-for-byte the numpy writer's
 (``tests/render/test_numbers.py``).
 
 The loop scales and rounds each value itself (``k = rint(v·10^d)``, the
