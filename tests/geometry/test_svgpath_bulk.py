@@ -95,6 +95,16 @@ def test_corpus_is_read_in_one_compiled_pass(path_reader):
     assert sum(read_path(d) is not None for d in CORPUS) >= 0.99 * len(CORPUS)
 
 
+def test_dense_data_is_read_compiled_and_agrees(path_reader):
+    """Commands every 2.5 bytes take the compiled reader's second, larger room."""
+    d = "M0 0" + "h1v-1" * 2000 + "zzz"
+    _assert_same(d)
+    if path_reader == "compiled":
+        from skeletal.geometry.svgpath_jit import read_path
+
+        assert read_path(d) is not None
+
+
 @pytest.mark.parametrize("d", CORPUS)
 def test_corpus_agrees(d):
     _assert_same(d)

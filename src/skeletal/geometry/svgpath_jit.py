@@ -368,12 +368,18 @@ def read_path(d: str) -> tuple[Subpath, ...] | None:
 
 def _read_tokens(d: str, b: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     """``(cmds, nums)`` of :func:`_tokens`, numbers off the fast path read by ``float``;
-    ``None`` unless plainly valid with finite numbers, or if it takes more room than a
-    few bytes per byte of data (hostile data goes to the other readers)."""
-    nums = np.empty(len(b) // 2 + 8)
-    cmds = np.empty((len(b) // 4 + 8, 3), np.int64)
-    slow = np.empty((len(b) // 16 + 8, 3), np.int64)
-    status, nn, nc, ns = _tokens(b, _POW10, nums, cmds, slow)
+    ``None`` unless plainly valid with finite numbers. Room for the usual density of
+    numbers, commands and slow numbers first, then for the densest but one (a number a
+    byte, a command every second byte, which numbers need: at most 26 bytes of arrays
+    per byte of data); denser data (``zzzz…``) is left to the other readers."""
+    n = len(b)
+    for room in ((n // 2, n // 4, n // 16), (n, n // 2, n // 4)):
+        nums = np.empty(room[0] + 8)
+        cmds = np.empty((room[1] + 8, 3), np.int64)
+        slow = np.empty((room[2] + 8, 3), np.int64)
+        status, nn, nc, ns = _tokens(b, _POW10, nums, cmds, slow)
+        if status != ROOM:
+            break
     if status != OK:
         return None
     nums = nums[:nn]
