@@ -3,7 +3,8 @@
 A ~3,000-vertex curved flesh (``bench_bend``'s three wavy bands, given as
 SVG path data so that loading parses it) applied along a path of 20 cubic
 Béziers and 10 corners, round joints, tolerance 0.05. Prints, from one run,
-each step (``skeletal.load`` of the dict, ``.picture()``, SVG bytes with
+each step (``skeletal.load`` of the dict, also with the path readers' numpy
+loops as a process without numba runs them, ``.picture()``, SVG bytes with
 fitted cubics and with straight segments) beside a baseline measured in the
 same run: ``json.loads(json.dumps(doc))`` of the same document (the least
 any reader of it must do). ``.picture()`` is timed twice: drawing the loaded
@@ -18,17 +19,18 @@ Run as ``python bench/bench_pipeline.py``.
 from __future__ import annotations
 
 import json
+import os
 import sys
 from dataclasses import replace
 
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
-from bench_inkscape import segments
+from bench_inkscape import segments, written_error
 
 import skeletal
 from skeletal.api import evaluation, render_bytes
 from skeletal.deform.apply import apply
-from skeletal.geometry import fit
+from skeletal.geometry import fit, svgpath, svgpath_tokens
 
 
 def document() -> dict:
@@ -44,6 +46,17 @@ def document() -> dict:
                                   "flesh": flesh}},
             "items": [{"type": "application", "stroke": "bands",
                        "path": path_20_beziers_10_corners(), "width": 24, "joint": "round"}]}
+
+
+def without_compiled_readers(fn):
+    """``fn()`` with the path readers' compiled loops switched off (numpy only, as in a
+    process that never loads numba)."""
+    saved = svgpath._compiled, svgpath_tokens._compiled
+    svgpath._compiled = svgpath_tokens._compiled = lambda: None
+    try:
+        return fn()
+    finally:
+        svgpath._compiled, svgpath_tokens._compiled = saved
 
 
 def direct_picture(doc: dict):
@@ -78,6 +91,8 @@ def main(threads: int = 1):
     rows = {
         "json round trip of the document (baseline)": best(lambda: json.loads(json.dumps(doc))),
         "load (dict -> Document)": best(lambda: skeletal.load(doc)),
+        "load, path readers without numba": without_compiled_readers(
+            lambda: best(lambda: skeletal.load(doc))),
         "picture (apply), drawn again": best(lambda: loaded.picture()),
         "picture (apply), fresh evaluation": best(
             lambda: loaded.picture(evaluation=evaluation())),
@@ -95,14 +110,24 @@ def main(threads: int = 1):
     rows["load + picture + SVG, cubics mapped directly"] = best(
         lambda: render_bytes(direct_picture(doc), ".svg"))
     base = rows["json round trip of the document (baseline)"]
+    print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     print(f"End to end: {vertices:,}-vertex flesh along 20 Béziers + 10 corners, "
           f"{len(pic.coords):,} output vertices, {threads} thread(s):")
     for name, t in rows.items():
         print(f"  {name:54s} {t * 1e3:8.2f} ms  {t / base:7.1f}x baseline")
-    fit_nodes = segments(render_bytes(pic, ".svg").decode())
-    direct_nodes = segments(render_bytes(direct, ".svg").decode())
+    fit_svg, direct_svg = render_bytes(pic, ".svg").decode(), render_bytes(direct, ".svg").decode()
+    fit_nodes, direct_nodes = segments(fit_svg), segments(direct_svg)
+    fit_err, direct_err = written_error(doc, fit_svg, False), written_error(doc, direct_svg, True)
     print(f"  segments: fitted {fit_nodes:,}, mapped directly {direct_nodes:,} "
-          "(both within the tolerance 0.05 by construction)")
+          f"({direct_nodes / fit_nodes:.2f}x); largest distance to the exact deformation, "
+          f"both ways: fitted {fit_err:.4f}, mapped directly {direct_err:.4f} (tolerance 0.05)")
+    direct_row = rows["picture, flesh mapped to cubics (load + apply)"]
+    plain_row = rows["load (dict -> Document)"] + rows["picture (apply), fresh evaluation"]
+    print(f"| direct vs polyline load + apply | {direct_row * 1e3:.2f} ms | "
+          f"{plain_row * 1e3:.2f} ms | {direct_row / plain_row:.2f}x |")
+    print(f"| segments, direct vs fitted | {direct_nodes} | {fit_nodes} | "
+          f"{direct_nodes / fit_nodes:.2f}x |")
+    print(f"| largest error, direct vs fitted | {direct_err:.4f} | {fit_err:.4f} | |")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():
