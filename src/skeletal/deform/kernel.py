@@ -1,4 +1,6 @@
-"""The bend kernel to use: compiled (numba) for large inputs when installed, else numpy."""
+"""The bend kernel to use: compiled (numba) or numpy, which give the same doubles; the
+compiled one as :func:`skeletal.compiled.use_compiled` says (numba installed and
+already loaded, or a large input)."""
 
 from __future__ import annotations
 
@@ -8,28 +10,31 @@ from collections.abc import Callable
 
 import numpy as np
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.deform.bend import BendPath, bend
 
-#: Point count from which the compiled kernel (if numba is installed) is used.
-JIT_MIN_POINTS = 256
+#: Point count from which the compiled kernel (if numba is installed) is used even
+#: before numba is loaded; once it is, every call is compiled (its fixed cost, ~20 µs,
+#: is below the numpy kernel's, 130–340 µs).
+JIT_MIN_NUMBERS = 256
 
 
 def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """:func:`bend`, through the compiled kernel for large inputs when it is available.
+    """:func:`bend`, through the compiled kernel when it is available (identical doubles).
 
     Set the environment variable ``SKELETAL_NO_JIT=1`` to always use numpy.
     """
-    if len(X) >= JIT_MIN_POINTS:
+    if use_compiled(len(X), JIT_MIN_NUMBERS):
         kernel = _compiled()
-        if kernel is not None:
+        if kernel is not None and np.isfinite(X).all() and np.isfinite(Y).all():
             bent: np.ndarray = kernel(bp, X, Y)
             return bent
-    return bend(bp, X, Y)
+    return bend(bp, X, Y)  # non-finite points too: their results are refused downstream
 
 
 @functools.cache
 def _compiled() -> Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray] | None:
-    if os.environ.get("SKELETAL_NO_JIT"):
+    if os.environ.get(NO_JIT):
         return None
     try:
         from skeletal.deform.bend_jit import bend_jit

@@ -4,19 +4,31 @@ Edges are refined in the anchored straight frame, where they are straight:
 first split where they cross a partition boundary (the arc length of every
 path vertex), then halved until the mapped midpoint of each piece lies within
 ``tolerance`` (page units) of the mapped chord.
+
+The bookkeeping (cuts, ordering, halving) runs through compiled loops
+(:mod:`skeletal.deform.refine_jit`) when :func:`skeletal.compiled.use_compiled`
+says so; the numpy functions here are their twin, giving the same doubles.
 """
 
 from __future__ import annotations
 
+import functools
+import os
 from collections.abc import Callable
+from types import ModuleType
 from typing import NamedTuple
 
 import numpy as np
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.limits import charge
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
+#: Edge count from which the bookkeeping runs through the compiled loops
+#: (:mod:`skeletal.deform.refine_jit`, when numba is installed) even before numba is
+#: loaded (:func:`skeletal.compiled.use_compiled`); the same doubles either way.
+JIT_MIN_NUMBERS = 256
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -46,12 +58,17 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     mapped = mapping(pts)
     # fixed cuts are placed by the unsheared straight frame: alike in every master
     xa, xb = (a[:, 0], b[:, 0]) if pieces is not None else (split_x(a), split_x(b))
-    rep, tcut = partition_cuts(xa, xb, partitions)
+    loops = _compiled() if use_compiled(len(edges.e), JIT_MIN_NUMBERS) else None
+    rep, tcut = (partition_cuts(xa, xb, partitions) if loops is None
+                 else _partition_cuts_compiled(loops, xa, xb, partitions))
     if pieces is not None:
         frep, ft = fixed_cuts(xa, xb, pieces, length)
         rep, tcut = np.concatenate([rep, frep]), np.concatenate([tcut, ft])
-    start = _first_pieces(edges, a, b, mapped, mapping, rep, tcut)
-    pe, t, q = _halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
+    first_pieces, halved = (_first_pieces, _halved) if loops is None else (
+        functools.partial(_first_pieces_compiled, loops),
+        functools.partial(_halved_compiled, loops))
+    start = first_pieces(edges, a, b, mapped, mapping, rep, tcut)
+    pe, t, q = halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
     # refined edge points, plus vertices that start no edge, in ring order
     lone = np.flatnonzero(~edges.has_edge)
     vert = np.concatenate([edges.e[pe], lone])
@@ -149,6 +166,73 @@ def _halved(cur: _Pieces, a: np.ndarray, b: np.ndarray,
                       np.concatenate([tm[bad], c1[bad]]), np.concatenate([cq0[bad], qm[bad]]),
                       np.concatenate([qm[bad], cq1[bad]]))
     return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
+
+
+def _first_pieces_compiled(loops: ModuleType, edges: _Edges, a: np.ndarray, b: np.ndarray,
+                           mapped: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
+                           rep: np.ndarray, tcut: np.ndarray) -> _Pieces:
+    """:func:`_first_pieces` through the compiled loops."""
+    e = edges.e
+    edge_id, tval, ok = loops.ordered_cuts(len(e), rep, tcut)
+    if not ok:  # cuts not in one run per edge (fixed cuts added): sort them
+        edge_id = np.concatenate([np.arange(len(e)), rep, np.arange(len(e))])
+        tval = np.concatenate([np.zeros(len(e)), tcut, np.ones(len(e))])
+        order = _order(edge_id, tval)
+        edge_id, tval = edge_id[order], tval[order]
+    pe, t0, t1, inner, rows = loops.cut_pieces(edge_id, tval, e, a, b)
+    q_inner = mapping(rows) if len(inner) else np.zeros((0, 2))
+    q0, q1 = loops.piece_ends(pe, t0, inner, q_inner, e, edges.nxt, mapped)
+    return _Pieces(pe, t0, t1, q0, q1)
+
+
+def _partition_cuts_compiled(loops: ModuleType, xa: np.ndarray, xb: np.ndarray,
+                             partitions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`partition_cuts` (ends excluded) through the compiled loops; non-finite
+    ends go to the numpy twin."""
+    if not (np.isfinite(xa).all() and np.isfinite(xb).all() and np.isfinite(partitions).all()):
+        return partition_cuts(xa, xb, partitions)
+    k0, cnt = loops.crossing_counts(xa, xb, partitions)
+    total = int(cnt.sum())
+    charge(total, "points", "tolerance", "splitting edges at the path's vertices; "
+                                         "use a larger tolerance")
+    rep, t = loops.crossings(xa, xb, partitions, k0, cnt, total)
+    return rep, t
+
+
+def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarray,
+                     mapping: Callable[[np.ndarray], np.ndarray], tolerance: float,
+                     depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_halved` through the compiled loops."""
+    out_e, out_t, out_q = [cur.pe], [cur.t0], [cur.q0]
+    ce, c0, c1, cq0, cq1 = cur
+    for _ in range(depth):
+        if not len(ce):
+            break
+        tm, rows = loops.midpoints(ce, c0, c1, a, b)
+        qm = mapping(rows)
+        be, bt, bq, ce, c0, c1, cq0, cq1 = loops.halve(ce, c0, c1, cq0, cq1, tm, qm,
+                                                        float(tolerance))
+        if not len(be):
+            break
+        charge(3 * len(be), "points", "tolerance", f"refining edges to tolerance "
+                                                   f"{tolerance:g}; use a larger tolerance "
+                                                   "or a smaller width")
+        out_e.append(be)
+        out_t.append(bt)
+        out_q.append(bq)
+    return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
+
+
+@functools.cache
+def _compiled() -> ModuleType | None:
+    """The compiled loops, or ``None`` without numba (or with ``SKELETAL_NO_JIT`` set)."""
+    if os.environ.get(NO_JIT):
+        return None
+    try:
+        from skeletal.deform import refine_jit
+    except ImportError:
+        return None
+    return refine_jit
 
 
 def _at(a: np.ndarray, b: np.ndarray, edges: np.ndarray, t: np.ndarray) -> np.ndarray:
