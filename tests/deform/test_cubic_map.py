@@ -195,8 +195,9 @@ def test_straight_edges_on_a_straight_path_stay_single_lines():
     assert np.array_equal(mapped.ctrl[:, 0], D(poly[:-1])[0])
 
 
-def test_a_dense_polyline_becomes_few_cubics():
-    """A 2,000-vertex wavy band bent around corners: far fewer pieces than edges."""
+def dense_band():
+    """A 2,000-vertex wavy band along a path with round corners: its bend path, runs,
+    ring and straight-frame map."""
     path = np.array([[0, 0], [100, 0], [150, 60], [250, 40], [260, 120], [400, 120]], float)
     bp = prepare(path, None, "round", 4.0)
     x = np.linspace(0, bp.length, 1000)
@@ -206,6 +207,12 @@ def test_a_dense_polyline_becomes_few_cubics():
     runs, _ = segment_runs(line_ctrl(ring), np.ones(len(ring) - 1, bool),
                            np.array([0, len(ring) - 1]), np.array([True]))
     D = straight_frame_map(bp)
+    return bp, runs, ring, D
+
+
+def test_a_dense_polyline_becomes_few_cubics():
+    """A 2,000-vertex wavy band bent around corners: far fewer pieces than edges."""
+    bp, runs, ring, D = dense_band()
     mapped = map_runs(runs, D, 0.02, bp.S[1:-1], bp.S[1:-1][bp.corner[1:-1]])
     assert len(mapped.run) < len(ring) / 5
     param, haus = worst_errors(runs, mapped, lambda q: D(q)[0])
@@ -240,15 +247,7 @@ def test_a_closed_smooth_polygon_is_one_loop():
 def test_a_dense_polyline_becomes_few_cubics_either_way(stages):
     """The dense band of :func:`test_a_dense_polyline_becomes_few_cubics`, cut where the
     kernel's regime changes (with stages) or at corner crossings: both within tolerance."""
-    path = np.array([[0, 0], [100, 0], [150, 60], [250, 40], [260, 120], [400, 120]], float)
-    bp = prepare(path, None, "round", 4.0)
-    x = np.linspace(0, bp.length, 1000)
-    ring = np.vstack([np.column_stack([x, 8 + 3 * np.sin(x / 7)]),
-                      np.column_stack([x[::-1], -8 + 2 * np.sin(x[::-1] / 5)])])
-    ring = np.vstack([ring, ring[:1]])
-    runs, _ = segment_runs(line_ctrl(ring), np.ones(len(ring) - 1, bool),
-                           np.array([0, len(ring) - 1]), np.array([True]))
-    D = straight_frame_map(bp)
+    bp, runs, ring, D = dense_band()
     corners = bp.S[1:-1][bp.corner[1:-1]]
     mapped = map_runs(runs, D, 0.02, corners, corners,
                       straight_frame_stages(bp) if stages else None)

@@ -191,20 +191,8 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     """Page positions ``(n, 2)`` of straight-frame points ``X``, ``Y`` (each ``(n,)``)."""
     X = np.asarray(X, dtype=np.float64)
     Y = np.asarray(Y, dtype=np.float64)
-    j, xi = bp.locate(X)
-    xc = np.clip(xi, 0.0, 1.0)
-    L = bp.L[j]
-    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
-    D = (1.0 - xc) * b0 + xc * b1
-    c = a1 * b0 - a0 * b1
-    # No folding: on the side where Y·c < 0 the lateral offset is clamped at L·D²/|c|;
-    # near a vertex also at that vertex's limit plus the distance from it (slope 1), so
-    # that the two segments meeting on a bisector clamp alike there (no tearing).
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        lim = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
-    vlim = np.where(Y >= 0.0, bp.limit_pos[j], bp.limit_neg[j])
-    vlim1 = np.where(Y >= 0.0, bp.limit_pos[j + 1], bp.limit_neg[j + 1])
-    lim = np.minimum(lim, np.minimum(vlim + xc * L, vlim1 + (1.0 - xc) * L))
+    j, xi, xc, D, (seg, vlim, vlim1) = clamp_terms(bp, X, Y)
+    lim = np.minimum(seg, np.minimum(vlim, vlim1))
     Yc = np.sign(Y) * np.minimum(np.abs(Y), lim)
     flat = D <= 1e-12
     Ds = np.where(flat, 1.0, D)
@@ -216,6 +204,31 @@ def bend(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     idx, q = joint_zone_points(bp, j, xi, Yc, Yp, base)
     out[idx] = q
     return out
+
+
+def clamp_terms(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> tuple[
+        np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+        tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Where straight-frame points ``X``, ``Y`` fall and the no-fold limits on their offset.
+
+    Returns the segment ``j``, the position ``xi`` along it (clipped: ``xc``), the
+    interpolated normal scale ``D``, and three limits on ``|Y|`` (page units): the
+    segment's own, ``L·D²/|c|`` on the side where ``Y·c < 0`` (else infinite), and each
+    end vertex's limit plus the distance from that vertex (slope 1, so that the two
+    segments meeting on a bisector clamp alike there: no tearing).
+    """
+    j, xi = bp.locate(X)
+    xc = np.clip(xi, 0.0, 1.0)
+    L = bp.L[j]
+    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
+    D = (1.0 - xc) * b0 + xc * b1
+    c = a1 * b0 - a0 * b1
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        seg = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
+    pos = Y >= 0.0
+    vlim = np.where(pos, bp.limit_pos[j], bp.limit_neg[j]) + xc * L
+    vlim1 = np.where(pos, bp.limit_pos[j + 1], bp.limit_neg[j + 1]) + (1.0 - xc) * L
+    return j, xi, xc, D, (seg, vlim, vlim1)
 
 
 def joint_zone_points(bp: BendPath, j: np.ndarray, xi: np.ndarray, Yc: np.ndarray,

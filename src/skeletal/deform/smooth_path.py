@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from skeletal.deform.bend import BEVEL, BendPath
+from skeletal.deform.bend import BEVEL, BendPath, clamp_terms
 from skeletal.geometry.bezier import uniform_piece_counts
 from skeletal.geometry.flatten import DEGENERATE
 from skeletal.geometry.path import LINE, Subpath
@@ -145,18 +145,10 @@ def kernel_regimes(bp: BendPath, kinks: np.ndarray, X: np.ndarray, Y: np.ndarray
     no-fold limit clamps it (none, the segment's, either vertex's) and whether it is in
     a joint zone. The map is smooth (up to the path's flattening) where the code is
     constant; the tests check these conditions against the kernel."""
-    j, xi = bp.locate(X)
-    xc = np.clip(xi, 0.0, 1.0)
+    j, xi, xc, D, limits = clamp_terms(bp, X, Y)
     L = bp.L[j]
-    a0, b0, a1, b1 = bp.a0[j], bp.b0[j], bp.a1[j], bp.b1[j]
-    D = (1.0 - xc) * b0 + xc * b1
-    c = a1 * b0 - a0 * b1
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        seg = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
-    pos = Y >= 0.0
-    vlim = np.where(pos, bp.limit_pos[j], bp.limit_neg[j]) + xc * L
-    vlim1 = np.where(pos, bp.limit_pos[j + 1], bp.limit_neg[j + 1]) + (1.0 - xc) * L
-    terms = np.stack([seg, vlim, vlim1])
+    a0, a1 = bp.a0[j], bp.a1[j]
+    terms = np.stack(limits)
     lim = terms.min(axis=0)
     clamp = np.where(np.abs(Y) > lim, 1 + terms.argmin(axis=0), 0)
     Yc = np.sign(Y) * np.minimum(np.abs(Y), lim)
