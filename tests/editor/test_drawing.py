@@ -411,6 +411,9 @@ def test_import_svg_by_picker_and_drop(page, doc):
 
 
 def test_export_uses_the_cli_writers(page, doc, tmp_path):
+    if not items(doc):  # on its own: draw something to export (the document is created)
+        Input(page).stroke(wave(150, 200, 450, 60, n=30))
+        wait_items(page, doc, 1)
     for fmt in ("svg", "png", "pdf"):
         response = page.request.get(f"{page.server.origin}/export?format={fmt}")
         assert response.ok
