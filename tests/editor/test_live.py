@@ -154,7 +154,7 @@ def test_node_drag_previews_are_the_engines_pictures(live, tmp_path):
 def test_ring_numbers_as_javascript_prints_them(live):
     """The page's fast number printing gives String(Math.round(v * 100) / 100) exactly."""
     bad = live.evaluate("""async () => {
-      const { num } = await import('/static/view.js');
+      const { num } = await import('/static/pathdata.js');
       const values = [0, -0, 0.004, -0.004, 0.005, -0.005, 0.015, 1.005, -1.005, 0.1, 0.5,
                       -0.5, 9.99, 10, 99.995, 123456.785, -98765.4321, 1e-9, 2.675, 1e15, -1e15];
       let seed = 1;
@@ -165,6 +165,40 @@ def test_ring_numbers_as_javascript_prints_them(live):
       }
       return values.filter(v => num(v) !== String(Math.round(v * 100) / 100))
         .map(v => [v, num(v), String(Math.round(v * 100) / 100)]);
+    }""")
+    assert bad == []
+
+
+def test_path_data_bytes_as_the_string_writer_gives_them(live):
+    """The page's byte writer of path data gives exactly the concatenated ring strings
+    (ringData, num), for rings of random, huge, non-finite and signed-zero values."""
+    bad = live.evaluate("""async () => {
+      const { ringData, ringsData } = await import('/static/pathdata.js');
+      const special = [0, -0, 0.004, -0.004, 0.005, -0.005, 9.995, 99.995, 21474836.47,
+                       21474836.48, -21474836.48, 1e15, -1e15, 1e20, -3.4e38, NaN,
+                       Infinity, -Infinity];
+      let seed = 7;
+      const random = () => (seed = (seed * 48271) % 2147483647) / 2147483647;
+      const failures = [];
+      for (let trial = 0; trial < 40; trial++) {
+        const n = 1 + Math.floor(random() * 400);
+        const coords = new Float32Array(2 * n);
+        for (let i = 0; i < 2 * n; i++) {
+          coords[i] = random() < 0.05 ? special[Math.floor(random() * special.length)]
+            : (random() - 0.5) * 10 ** Math.floor(random() * 9);
+        }
+        // rings of random lengths (some empty), open or closed, from a random base
+        const base = Math.floor(random() * 3), rings = [];
+        for (let first = 0; first < n - base;) {
+          const count = Math.min(n - base - first, Math.floor(random() * 50));
+          rings.push([first, count, random() < 0.5]);
+          first += count || 1;
+        }
+        const want = rings.map(([f, c, z]) => ringData(coords, base + f, c, z)).join("");
+        const got = ringsData(coords, base, rings);
+        if (got !== want) failures.push([trial, got.slice(0, 80), want.slice(0, 80)]);
+      }
+      return failures;
     }""")
     assert bad == []
 

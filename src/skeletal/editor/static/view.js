@@ -1,6 +1,8 @@
 // Drawing what the engine sends: one <g data-item="INDEX"> per item, built from
 // float32 rings and the SVG writer's attributes for each shape.
 
+import { num, ringsData } from "./pathdata.js";
+
 export const SVG_NS = "http://www.w3.org/2000/svg";
 const ATTR = /([\w:-]+)="([^"]*)"/g;
 
@@ -13,28 +15,6 @@ export function el(name, attrs = {}, parent = null) {
   for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
   if (parent) parent.appendChild(node);
   return node;
-}
-
-// v with at most two decimals, as String(Math.round(v * 100) / 100) writes it, from
-// integers (printing them is several times faster than printing fractions).
-export function num(v) {
-  let k = Math.round(v * 100);
-  if (!Number.isSafeInteger(k)) return String(k / 100);
-  let sign = "";
-  if (k < 0) { sign = "-"; k = -k; }
-  const whole = Math.floor(k / 100), f = k - whole * 100;
-  if (f === 0) return sign + whole;
-  return sign + whole + (f < 10 ? ".0" + f : f % 10 === 0 ? "." + f / 10 : "." + f);
-}
-
-// Path data of one ring: straight segments through float32 points.
-export function ringData(coords, first, count, closed) {
-  let d = "";
-  for (let i = 0; i < count; i++) {
-    const k = 2 * (first + i);
-    d += (i ? "L" : "M") + num(coords[k]) + " " + num(coords[k + 1]);
-  }
-  return count && closed ? d + "Z" : d;
 }
 
 function dotsData(coords, first, count, radius) {
@@ -90,9 +70,10 @@ export function fillGroup(g, entry, coords) {
       continue;
     }
     let d = "";
-    for (const [first, count, closed] of shape.rings) {
-      d += shape.kind === "points" ? dotsData(coords, base + first, count, shape.radius)
-        : ringData(coords, base + first, count, closed);
+    if (shape.kind === "points") {
+      for (const [first, count] of shape.rings) d += dotsData(coords, base + first, count, shape.radius);
+    } else {
+      d = ringsData(coords, base, shape.rings);
     }
     if (d) paths.push([d, shape.attrs]);
   }
