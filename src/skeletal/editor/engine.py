@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from skeletal import api, library
+from skeletal.defaults import TOLERANCE
 from skeletal.deform.evaluation import Evaluation
 from skeletal.errors import InputError, SkeletalError, ValidationError, error_line
 from skeletal.io.checks import Problems
@@ -112,7 +113,9 @@ def dependencies(names, strokes: dict, applied=applied_strokes) -> dict:
 
 
 class _Definitions:
-    """Canonical JSON and applied strokes of definitions, remembered by identity.
+    """Digests of the canonical JSON and applied strokes of definitions, remembered
+    by identity (a definition's text can be ~100 kB: hashing it again for every
+    preview of an item that applies it cost more than the item's own key).
 
     The session replaces definitions whole and never changes one in place, so
     an object seen before has the same text; the object is kept with its entry
@@ -129,11 +132,15 @@ class _Definitions:
         if hit is None or hit[0] is not definition:
             if len(self._seen) >= self.SIZE:
                 self._seen.clear()
-            hit = (definition, canonical(definition), frozenset(applied_strokes(definition)))
+            text = canonical(definition)
+            digest = hashlib.blake2b(text.encode(), digest_size=16).hexdigest()
+            hit = (definition, digest, frozenset(applied_strokes(definition)))
             self._seen[id(definition)] = hit
         return hit
 
-    def text(self, definition) -> str:
+    def digest(self, definition) -> str:
+        """A digest of the definition's canonical JSON (128 bits: equal digests mean
+        equal definitions)."""
         return self._entry(definition)[1]
 
     def applied(self, definition) -> frozenset:
@@ -160,7 +167,7 @@ class Engine:
     def definitions_key(self, deps: dict) -> str:
         """Text that changes whenever one of the definitions ``deps`` (or an SVG
         file one of them reads) changes."""
-        parts = [f"{name}\n{self._defs.text(deps[name])}" for name in sorted(deps)]
+        parts = [f"{name}\n{self._defs.digest(deps[name])}" for name in sorted(deps)]
         for name in sorted(deps):
             d = deps[name]
             if isinstance(d, dict) and isinstance(d.get("svg"), str):
@@ -208,7 +215,9 @@ class Engine:
         parsed = parse_item(ctx, item, pointer)
         if p.items:
             raise ValidationError(p.items, self.source)
-        fixed: frozenset[int] = frozenset()
+        # the tolerance goes into the application as it is built (one check of its
+        # parameters, not a second one when api.picture replaces the tolerance)
+        tol = TOLERANCE if tolerance is None else tolerance
         evaluation = None
         if isinstance(parsed, ApplicationSpec):
             try:
@@ -219,16 +228,14 @@ class Engine:
                 where = e.where or f"{pointer}/stroke"
                 raise InputError(e.message, f"{self.source}: {where}" if self.source
                                  else where) from None
-            fixed = frozenset({0}) if "tolerance" in parsed.params else frozenset()
             try:
-                parsed = api.Application(stroke, parsed.path, **parsed.params)
+                parsed = api.Application(stroke, parsed.path,
+                                         **{"tolerance": tol, **parsed.params})
             except InputError as e:
                 raise located(e, pointer, self.source) from None
-        doc = api.Document(dict(canvas), {}, (parsed,), self.source, fixed)
+        doc = api.Document(dict(canvas), {}, (parsed,), self.source, frozenset({0}))
         try:
-            if tolerance is None:
-                return api.picture(doc, evaluation=evaluation)
-            return api.picture(doc, tolerance, evaluation=evaluation)
+            return api.picture(doc, tol, evaluation=evaluation)
         except InputError as e:
             # Document.picture names /items/0: this item's own place is wanted.
             raise InputError(e.message, f"{self.source}: {pointer}" if self.source
@@ -271,21 +278,27 @@ class Engine:
         bbox = [float(v) for v in picture.bounds()] if len(picture.coords) else None
         if any(_rich(info) for info in picture.shapes):
             return Rendered(key, ({"kind": "svg", "svg": _fragment(picture, key)},), bbox=bbox)
-        shapes = []
         offsets = picture.ring_offsets
+        # every ring as [first, count, closed] at once; empty rings are not sent
+        rings = np.column_stack([offsets[:-1], np.diff(offsets), picture.ring_closed]).tolist()
+        shapes = []
         for s, info in enumerate(picture.shapes):
-            first, last = int(picture.shape_offsets[s]), int(picture.shape_offsets[s + 1])
             attrs = self.attributes(info)
             if attrs is None:
                 continue
+            first, last = int(picture.shape_offsets[s]), int(picture.shape_offsets[s + 1])
             entry: dict[str, Any] = {"kind": info.kind, "attrs": attrs,
-                     "rings": [[int(offsets[r]), int(offsets[r + 1] - offsets[r]),
-                                bool(picture.ring_closed[r])] for r in range(first, last)
-                               if offsets[r + 1] > offsets[r]]}
+                                     "rings": [[r[0], r[1], bool(r[2])]
+                                               for r in rings[first:last] if r[1]]}
             if info.kind == "points":
                 entry["radius"] = float(info.radius)
             shapes.append(entry)
-        return Rendered(key, tuple(shapes), picture.coords.astype(np.float32), bbox)
+        return Rendered(key, tuple(shapes), _float32(picture.coords), bbox)
+
+
+def _float32(coords: np.ndarray) -> np.ndarray:
+    """``coords`` as C-contiguous little-endian float32 (what :func:`encode` sends)."""
+    return np.ascontiguousarray(coords, dtype="<f4")
 
 
 def _rich(info: ShapeInfo) -> bool:
@@ -322,6 +335,6 @@ def encode(header: dict, parts: list[Rendered]) -> bytes:
         base += len(part.coords)
     head = json.dumps({**header, "items": entries}, separators=(",", ":")).encode()
     head += b" " * (-len(head) % 4)
-    coords = [p.coords.ravel() for p in parts if len(p.coords)]
-    block = np.concatenate(coords).astype("<f4").tobytes() if coords else b""
-    return struct.pack("<I", len(head)) + head + block
+    # each part's coordinates are float32 already (pack): their bytes, joined once
+    return b"".join([struct.pack("<I", len(head)), head,
+                     *(_float32(p.coords).data for p in parts if len(p.coords))])

@@ -18,6 +18,7 @@ page does not have yet.
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import re
@@ -380,6 +381,10 @@ def run(path: str, port: int | None = None, open_browser: bool = True) -> None:
     port = sock.getsockname()[1]
     editor = Editor(doc, guard.new_token(), port)
     editor.warm_up()
+    # what is loaded by now (modules, compiled kernels, the document) lives as long as
+    # the server: out of the collector's way, a full collection during a drag does not
+    # walk it again
+    gc.freeze()
     url = f"http://127.0.0.1:{port}/?token={editor.token}"
     print(url, flush=True)
     for line in editor.session.errors:

@@ -35,6 +35,7 @@ class Editor {
     $("redo").onclick = () => this.redo();
     $("stage").addEventListener("wheel", (e) => this.onWheel(e), { passive: false });
     window.addEventListener("resize", () => this.fit());
+    $("stage").addEventListener("scroll", () => this.transformChanged(), { passive: true });
   }
 
   // -- server messages ------------------------------------------------------
@@ -90,7 +91,7 @@ class Editor {
     this.previewIndex = header.index;
     if (header.index !== null && header.index !== undefined) {
       const own = this.items.group(header.index);
-      if (own) own.style.display = "none";
+      if (own && own.style.display !== "none") own.style.display = "none";
     }
     this.lastPreview = header;
     this.emit("preview", header);
@@ -163,9 +164,20 @@ class Editor {
 
   // -- view -----------------------------------------------------------------
   toPage(event) {
-    const m = this.svg.getScreenCTM().inverse();
+    const m = this.held || this.svg.getScreenCTM().inverse();
     const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(m);
     return [p.x, p.y];
+  }
+
+  // While the pointer is down the screen → page transform is read once, not per event:
+  // reading it right after a preview was drawn would force that preview's style and
+  // layout at once, in the input handler. Zooming or scrolling reads it again.
+  holdTransform(on) {
+    this.held = on ? this.svg.getScreenCTM().inverse() : null;
+  }
+
+  transformChanged() {
+    if (this.held) this.holdTransform(true);
   }
 
   setZoom(zoom) {
@@ -174,6 +186,7 @@ class Editor {
     this.svg.style.width = `${width * this.zoom}px`;
     this.svg.style.height = `${height * this.zoom}px`;
     $("status-zoom").textContent = `${Math.round(this.zoom * 100)} %`;
+    this.transformChanged();
     this.tools.drawOverlay();
   }
 

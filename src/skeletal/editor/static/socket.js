@@ -1,10 +1,12 @@
 // The WebSocket to the engine: JSON requests out, JSON state and binary pictures in.
 // Binary messages: uint32 header length, JSON header, float32 coordinates.
 
+const utf8 = new TextDecoder();
+
 export function decode(buffer) {
   const view = new DataView(buffer);
   const length = view.getUint32(0, true);
-  const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, length)));
+  const header = JSON.parse(utf8.decode(new Uint8Array(buffer, 4, length)));
   const coords = new Float32Array(buffer, 4 + length);
   return { header, coords };
 }

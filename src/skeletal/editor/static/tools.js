@@ -70,6 +70,7 @@ export class Tools {
   // -- pointer ----------------------------------------------------------------
   down(e) {
     if (e.button !== 0 || !this.state) return;
+    this.editor.holdTransform(true);
     const p = this.editor.toPage(e);
     const guide = e.target.dataset?.guide;
     if (guide && this.editor.define.active) {  // a handle of the stroke being defined
@@ -147,6 +148,7 @@ export class Tools {
   }
 
   up(e) {
+    this.editor.holdTransform(false);
     const drag = this.drag;
     if (!drag) return;
     if (drag.kind === "guide") { this.drag = null; return; }
@@ -169,6 +171,7 @@ export class Tools {
   }
 
   cancel() {
+    this.editor.holdTransform(false);
     this.drag = null;
     this.polyline = null;
     this.editor.clearPreview();
