@@ -136,3 +136,9 @@ def check_magnitude(coords: np.ndarray, where: str | None, what: str = "the resu
         raise GeometryError(f"{what} has coordinates of magnitude {shown}; at most "
                             f"{MAX_MAGNITUDE:.0e} are allowed (a width, scale or size too "
                             "large for its stroke?)", where)
+
+
+def open_budget() -> Budget | None:
+    """The budget open in this context, or ``None`` (each charge is then held against the
+    default limit alone)."""
+    return _current.get()

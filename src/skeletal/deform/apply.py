@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from skeletal.defaults import Method, StrokeStyle
 from skeletal.deform.bend import BendPath
 from skeletal.deform.cubic_map import Stages, map_runs, ring_polylines, segment_runs
 from skeletal.deform.evaluation import Evaluation, evaluation_or_new
@@ -37,7 +38,7 @@ from skeletal.deform.mapping import (
 )
 from skeletal.deform.paint import bend_paints, relayered
 from skeletal.deform.prepared import Prepared, local_points, prepare
-from skeletal.deform.refine import refine
+from skeletal.deform.refine import PlainMap, refine
 from skeletal.deform.rigid import rigid_correction
 from skeletal.deform.smooth_path import smooth_path
 from skeletal.deform.tile import Piece, layout, split_at
@@ -86,6 +87,16 @@ class _Straight:
         self.kernel = bend_kernel(app)
         self._memo: dict[tuple[int, float, int, int], tuple[np.ndarray, np.ndarray, _Rows]] = {}
         self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
+
+    def plain_map(self) -> PlainMap | None:
+        """:meth:`page` as data where it can be (constant width and shear, the sausage
+        style, the skeletal method), for refinement in one compiled call."""
+        app = self.app
+        if (app.width_profile is not None or app.shear_profile is not None
+                or app.style != StrokeStyle.SAUSAGE or app.method == Method.NAIVE):
+            return None
+        phi = np.radians(app.shear)  # as width_shear computes it
+        return PlainMap(self.bp, np.sin(phi), np.cos(phi))
 
     def sheared(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return width_shear(self.app, self.whole, self.theta, rows[:, 0], rows[:, 1], rows[:, 2])
@@ -205,7 +216,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
                                  np.diff(flesh.ring_offsets)[plain])]),
                              flesh.ring_closed[plain], ring_refine[plain],
                              frame.page, split_x, bp.S[1:-1], tolerance,
-                             pieces=app.subdivision, length=bp.length)
+                             pieces=app.subdivision, length=bp.length, plain=frame.plain_map())
     coords, offsets, curves = _with_curves(frame, flesh, owner, curved, coords, offsets,
                                            (1 - path_share(app)) * app.tolerance)
     shapes = _scaled_shapes(flesh, [abs(app.nominal_width / frame.pieces[k].stroke.thickness)

@@ -7,7 +7,9 @@ path vertex), then halved until the mapped midpoint of each piece lies within
 
 The bookkeeping (cuts, ordering, halving) runs through compiled loops
 (:mod:`skeletal.deform.refine_jit`) when :func:`skeletal.compiled.use_compiled`
-says so; the numpy functions here are their twin, giving the same doubles.
+says so; the numpy functions here are their twin, giving the same doubles. A
+page map given as data (:class:`PlainMap`) lets the whole refinement run in one
+compiled call (:mod:`skeletal.deform.refine_fused`), with the same doubles again.
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ from typing import NamedTuple
 import numpy as np
 
 from skeletal.compiled import NO_JIT, use_compiled
-from skeletal.limits import charge
+from skeletal.deform.bend import BendPath
+from skeletal.limits import BYTES_PER, DEFAULT_LIMIT, charge, open_budget
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
@@ -29,13 +32,28 @@ MAX_DEPTH = 16
 #: (:mod:`skeletal.deform.refine_jit`, when numba is installed) even before numba is
 #: loaded (:func:`skeletal.compiled.use_compiled`); the same doubles either way.
 JIT_MIN_NUMBERS = 256
+#: The charges refinement makes, in order (the codes :mod:`skeletal.deform.refine_fused`
+#: logs them by): the edges and vertices, the partition splits, the fixed cuts and
+#: each halving round.
+EDGES, SPLITS, FIXED, HALVING = range(4)
+
+
+class PlainMap(NamedTuple):
+    """A page map of rows as data: ``X + Y·sin φ``, ``Y·cos φ`` (``sin_phi``, ``cos_phi``
+    computed as :func:`skeletal.deform.frame.width_shear` computes them) bent along
+    ``bp`` by the skeletal kernel, the rows' columns 3:5 (rigid correction) added when
+    present. Its split ``X`` is the sheared ``X``."""
+
+    bp: BendPath
+    sin_phi: float
+    cos_phi: float
 
 
 def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
            ring_refine: np.ndarray, mapping: Callable[[np.ndarray], np.ndarray],
            split_x: Callable[[np.ndarray], np.ndarray], partitions: np.ndarray,
            tolerance: float, *, pieces: int | None = None,
-           length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+           length: float = 1.0, plain: PlainMap | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Refine and map rings; returns page coordinates ``(n, 2)`` and new ring offsets.
 
     With ``pieces``, edges are instead cut into equal pieces (see :func:`fixed_cuts`;
@@ -48,12 +66,19 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
     are interpolated too); ``mapping`` takes such rows to the page.
     ``split_x(rows)`` gives the bending arc length of rows (where partitions
     apply); ``partitions`` are sorted arc lengths. Rings with
-    ``ring_refine[r] == False`` (dots) are mapped vertex by vertex.
+    ``ring_refine[r] == False`` (dots) are mapped vertex by vertex. ``plain``, if
+    given, is ``mapping`` (and ``split_x``) as data: with the compiled loops the
+    whole refinement then runs in one compiled call.
     """
     if len(pts) == 0:
         return np.zeros((0, 2)), np.asarray(ring_offsets)
+    if plain is not None:
+        fused = _refined_fused(pts, ring_offsets, ring_closed, ring_refine, plain, partitions,
+                               tolerance, pieces, length)
+        if fused is not None:
+            return fused
     edges = _edges(len(pts), ring_offsets, ring_closed, ring_refine)
-    charge(len(pts) + len(edges.e), "points", "tolerance", "mapping the flesh")
+    _charge(EDGES, len(pts) + len(edges.e), tolerance, pieces)
     a, b = pts[edges.e], pts[edges.nxt[edges.e]]
     mapped = mapping(pts)
     # fixed cuts are placed by the unsheared straight frame: alike in every master
@@ -156,9 +181,7 @@ def _halved(cur: _Pieces, a: np.ndarray, b: np.ndarray,
         bad = np.hypot(*(qm - 0.5 * (cq0 + cq1)).T) > tolerance
         if not bad.any():
             break
-        charge(3 * int(bad.sum()), "points", "tolerance", f"refining edges to tolerance "
-                                                          f"{tolerance:g}; use a larger tolerance "
-                                                          "or a smaller width")
+        _charge(HALVING, 3 * int(bad.sum()), tolerance)
         out_e.append(ce[bad])
         out_t.append(tm[bad])
         out_q.append(qm[bad])
@@ -193,8 +216,7 @@ def _partition_cuts_compiled(loops: ModuleType, xa: np.ndarray, xb: np.ndarray,
         return partition_cuts(xa, xb, partitions)
     k0, cnt = loops.crossing_counts(xa, xb, partitions)
     total = int(cnt.sum())
-    charge(total, "points", "tolerance", "splitting edges at the path's vertices; "
-                                         "use a larger tolerance")
+    _charge(SPLITS, total)
     rep, t = loops.crossings(xa, xb, partitions, k0, cnt, total)
     return rep, t
 
@@ -214,13 +236,70 @@ def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarr
                                                         float(tolerance))
         if not len(be):
             break
-        charge(3 * len(be), "points", "tolerance", f"refining edges to tolerance "
-                                                   f"{tolerance:g}; use a larger tolerance "
-                                                   "or a smaller width")
+        _charge(HALVING, 3 * len(be), tolerance)
         out_e.append(be)
         out_t.append(bt)
         out_q.append(bq)
     return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
+
+
+def _charge(kind: int, count: int, tolerance: float = 0.0, pieces: int | None = None) -> None:
+    """Charge refinement's work of ``kind`` (``EDGES`` …) to the budget."""
+    if kind == EDGES:
+        charge(count, "points", "tolerance", "mapping the flesh")
+    elif kind == SPLITS:
+        charge(count, "points", "tolerance", "splitting edges at the path's vertices; "
+                                             "use a larger tolerance")
+    elif kind == FIXED:
+        charge(count, "points", "subdivision", f"a fixed subdivision of {pieces}; use a "
+                                               "smaller subdivision")
+    else:
+        charge(count, "points", "tolerance", f"refining edges to tolerance {tolerance:g}; "
+                                             "use a larger tolerance or a smaller width")
+
+
+def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
+                   ring_refine: np.ndarray, plain: PlainMap, partitions: np.ndarray,
+                   tolerance: float, pieces: int | None,
+                   length: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """:func:`refine` in one compiled call, or ``None`` where it does not apply (no compiled
+    loops, non-finite input) or the budget refuses the work (the numpy twin then refuses
+    it with its own message)."""
+    fused = _fused() if _compiled() is not None and use_compiled(
+        len(pts), JIT_MIN_NUMBERS) else None
+    pts = np.ascontiguousarray(pts, dtype=np.float64)
+    partitions = np.ascontiguousarray(partitions, dtype=np.float64)
+    if fused is None or not (np.isfinite(pts).all() and np.isfinite(partitions).all()
+                             and np.isfinite(plain.sin_phi) and np.isfinite(plain.cos_phi)):
+        return None
+    frames = fused.kernel_frames(plain.bp)
+    budget = open_budget()
+    state = np.array([DEFAULT_LIMIT if budget is None else budget.limit,
+                      0.0 if budget is None else budget.used, 0.0, BYTES_PER["points"],
+                      0.0 if budget is None else 1.0])
+    log = np.zeros((4 + MAX_DEPTH, 2), np.int64)
+    out, counts, ok = fused.refine_plain(
+        pts, np.asarray(ring_offsets, np.int64), np.asarray(ring_closed, np.bool_),
+        np.asarray(ring_refine, np.bool_), partitions, float(tolerance),
+        0 if pieces is not None else MAX_DEPTH, -1 if pieces is None else int(pieces),
+        float(length), float(plain.sin_phi), float(plain.cos_phi), frames, state, log)
+    if not ok:
+        return None
+    for kind, count in log[:int(state[2])].tolist():
+        _charge(kind, count, tolerance, pieces)
+    return out, np.concatenate([[0], np.cumsum(counts)])
+
+
+@functools.cache
+def _fused() -> ModuleType | None:
+    """The fused compiled refinement, or ``None`` without numba (or with ``SKELETAL_NO_JIT``)."""
+    if os.environ.get(NO_JIT):
+        return None
+    try:
+        from skeletal.deform import refine_fused
+    except ImportError:
+        return None
+    return refine_fused
 
 
 @functools.cache
@@ -251,8 +330,7 @@ def fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int,
     share = (hi - lo) / length if length > 0 else np.zeros(len(xa))
     cnt = np.minimum(1 + np.floor(pieces * share).astype(np.int64), pieces)
     extra = cnt - 1
-    charge(int(extra.sum()), "points", "subdivision", f"a fixed subdivision of {pieces}; use a "
-                                                      "smaller subdivision")
+    _charge(FIXED, int(extra.sum()), pieces=pieces)
     rep = np.repeat(np.arange(len(xa)), extra)
     k = np.arange(extra.sum()) - np.repeat(np.cumsum(extra) - extra, extra) + 1
     return rep, k / cnt[rep]
@@ -274,8 +352,7 @@ def partition_cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, *,
     k0 = np.searchsorted(partitions, lo, side="left" if at_ends else "right")
     k1 = np.searchsorted(partitions, hi, side="right" if at_ends else "left")
     cnt = np.maximum(k1 - k0, 0)
-    charge(int(cnt.sum()), "points", "tolerance", "splitting edges at the path's vertices; "
-                                                  "use a larger tolerance")
+    _charge(SPLITS, int(cnt.sum()))
     rep = np.repeat(np.arange(len(xa)), cnt)
     kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -1,0 +1,343 @@
+"""Optional compiled (numba) refinement in one call, for page maps given as data.
+
+:func:`skeletal.deform.refine.refine` with a :class:`~skeletal.deform.refine.PlainMap`
+(constant shear, the skeletal bend, rigid correction columns added after it) runs
+here whole: first pieces, every halving round and the mapping of each round's
+batch through the compiled serial bend kernel, without returning to Python. The
+arithmetic is the numpy twin's in the same order (no fast-math), so the doubles
+and the point order are the same; the bookkeeping loops are
+:mod:`skeletal.deform.refine_jit`'s.
+
+Work is charged as the numpy twin charges it, in the same order and before it is
+allocated, against a copy of the budget's state (``state``: limit, used, count of
+charges, bytes per point, whether the budget is shared); every charge is logged
+(``log``: kind, count) for the caller to replay into the real budget, and the call
+stops at the first charge the budget refuses.
+
+Points keep the numpy twin's order without sorting: every piece start is a node of
+a list per edge, each midpoint linked in after its piece's start; the list order
+is then checked against the twin's stable sort key (``vertex + t/2``, ties by
+creation order) and, where rounding makes them differ, the nodes are sorted by it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from skeletal.deform.bend import BendPath
+from skeletal.deform.bend_jit import _serial, check_preconditions
+from skeletal.deform.refine_jit import (
+    crossing_counts,
+    crossings,
+    cut_pieces,
+    midpoints,
+    ordered_cuts,
+    piece_ends,
+)
+
+_jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
+
+#: Kinds of logged charges (:data:`skeletal.deform.refine.EDGES` …), in the order the
+#: numpy twin makes them.
+EDGES, SPLITS, FIXED, HALVING = 0, 1, 2, 3
+
+
+def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
+    """``bp``'s arrays in the compiled kernel's order, checked for it
+    (:class:`~skeletal.errors.GeometryError` if inconsistent)."""
+    check_preconditions(bp, np.zeros(0), np.zeros(0))
+    return (bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
+            bp.limit_pos, bp.limit_neg, bp.buckets)
+
+
+@_jit
+def page(rows: np.ndarray, sin_phi: float, cos_phi: float,
+         frames: tuple) -> np.ndarray:  # type: ignore[type-arg]  # pragma: no cover
+    """Rows ``(n, k)`` to the page: ``X + Y·sin φ``, ``Y·cos φ`` bent along ``frames``
+    (the :class:`~skeletal.deform.bend.BendPath` arrays in the kernel's order), plus
+    columns 3:5 where ``k ≥ 5``."""
+    n = rows.shape[0]
+    xs = np.empty(n)
+    ys = np.empty(n)
+    for i in range(n):
+        xs[i] = rows[i, 0] + rows[i, 1] * sin_phi
+        ys[i] = rows[i, 1] * cos_phi
+    out = np.empty((n, 2))
+    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+    if rows.shape[1] >= 5:
+        for i in range(n):
+            out[i, 0] += rows[i, 3]
+            out[i, 1] += rows[i, 4]
+    return out
+
+
+@_jit
+def _charge(state: np.ndarray, log: np.ndarray, kind: int,
+            count: int) -> bool:  # pragma: no cover
+    """Log a charge of ``count`` points; false if the budget refuses it
+    (:meth:`skeletal.limits.Budget.charge`'s test, on ``state``)."""
+    k = int(state[2])
+    log[k, 0] = kind
+    log[k, 1] = count
+    state[2] = k + 1
+    cost = float(count) * state[3]
+    used = state[1] if state[4] != 0.0 else 0.0
+    if not math.isfinite(cost) or used + cost > state[0]:
+        return False
+    state[1] = used + cost
+    return True
+
+
+@_jit
+def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
+           ring_refine: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """Every vertex's ring and next vertex, whether it starts an edge, the edges' start
+    vertices ``e`` and each vertex's edge (-1 for none), as ``refine._edges``."""
+    ring = np.empty(n, np.int64)
+    nxt = np.empty(n, np.int64)
+    has_edge = np.zeros(n, np.bool_)
+    edge_of = np.full(n, -1, np.int64)
+    e = np.empty(n, np.int64)
+    ne = 0
+    for r in range(ring_offsets.shape[0] - 1):
+        lo, hi = ring_offsets[r], ring_offsets[r + 1]
+        for v in range(lo, hi):
+            ring[v] = r
+            last = v + 1 == hi
+            nxt[v] = lo if last else v + 1
+            if ring_refine[r] and not (last and not ring_closed[r]) and hi - lo > 1:
+                has_edge[v] = True
+                edge_of[v] = ne
+                e[ne] = v
+                ne += 1
+    return ring, nxt, has_edge, edge_of, e[:ne]
+
+
+@_jit
+def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, state: np.ndarray,
+                log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """``refine.fixed_cuts`` (charged), or empty arrays and false if refused."""
+    n = xa.shape[0]
+    cnt = np.empty(n, np.int64)
+    total = 0
+    for i in range(n):
+        lo = min(max(min(xa[i], xb[i]), 0.0), length)
+        hi = min(max(max(xa[i], xb[i]), 0.0), length)
+        share = (hi - lo) / length if length > 0 else 0.0
+        cnt[i] = min(1 + np.int64(math.floor(pieces * share)), pieces)
+        total += cnt[i] - 1
+    if not _charge(state, log, FIXED, total):
+        return np.empty(0, np.int64), np.empty(0), False
+    rep = np.empty(total, np.int64)
+    t = np.empty(total)
+    m = 0
+    for i in range(n):
+        for k in range(1, cnt[i]):
+            rep[m] = i
+            t[m] = k / cnt[i]
+            m += 1
+    return rep, t, True
+
+
+@_jit
+def _cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, pieces: int, length: float,
+          state: np.ndarray, log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """Every edge's start, cuts (partition crossings, then fixed cuts) and end, in the order
+    of ``refine._order`` (``edge + t/2``, stable), and whether the budget allowed them."""
+    k0, cnt = crossing_counts(xa, xb, partitions)
+    total = 0
+    for i in range(cnt.shape[0]):
+        total += cnt[i]
+    empty = (np.empty(0, np.int64), np.empty(0), False)
+    if not _charge(state, log, SPLITS, total):
+        return empty
+    rep, tcut = crossings(xa, xb, partitions, k0, cnt, total)
+    if pieces >= 0:
+        frep, ft, ok = _fixed_cuts(xa, xb, pieces, length, state, log)
+        if not ok:
+            return empty
+        rep, tcut = np.concatenate((rep, frep)), np.concatenate((tcut, ft))
+    ne = xa.shape[0]
+    edge_id, tval, ok = ordered_cuts(ne, rep, tcut)
+    if not ok:  # cuts not in one run per edge (fixed cuts added): sort them
+        edge_id = np.concatenate((np.arange(ne), rep, np.arange(ne)))
+        tval = np.concatenate((np.zeros(ne), tcut, np.ones(ne)))
+        order = np.argsort(edge_id + 0.5 * tval, kind="mergesort")
+        edge_id, tval = edge_id[order], tval[order]
+    return edge_id, tval, True
+
+
+@_jit
+def _grow(a: np.ndarray, size: int) -> np.ndarray:  # pragma: no cover
+    """``a`` (1-D or 2-D) copied into a first axis of ``size``."""
+    out = np.empty((size,) + a.shape[1:], a.dtype)
+    out[:a.shape[0]] = a
+    return out
+
+
+@_jit
+def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray,
+             a: np.ndarray, b: np.ndarray, tolerance: float, depth: int, sin_phi: float,
+             cos_phi: float, frames: tuple, state: np.ndarray,
+             log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """``refine._halved`` with the nodes linked in edge order: every node's edge ``ne_``,
+    fraction ``nt``, mapped point ``nq`` and next node ``nn`` (-1 at an edge's end), in
+    the twin's order (first pieces, then each round's midpoints), the node count and
+    whether the budget allowed every round."""
+    m = pe.shape[0]
+    cap = max(2 * m, 16)
+    ne_, nt, nq, nn = np.empty(cap, np.int64), np.empty(cap), np.empty((cap, 2)), \
+        np.empty(cap, np.int64)
+    for i in range(m):
+        ne_[i], nt[i], nq[i, 0], nq[i, 1] = pe[i], t0[i], q0[i, 0], q0[i, 1]
+        nn[i] = i + 1 if i + 1 < m and pe[i + 1] == pe[i] else -1
+    count = m
+    ce, c0, c1, cq0, cq1, cs = pe, t0, t1, q0, q1, np.arange(m)
+    for _ in range(depth):
+        k = ce.shape[0]
+        if k == 0:
+            break
+        tm, rows = midpoints(ce, c0, c1, a, b)
+        qm = page(rows, sin_phi, cos_phi, frames)
+        bad = np.empty(k, np.int64)
+        nb = 0
+        for i in range(k):
+            dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
+            dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
+            if math.hypot(dx, dy) > tolerance:
+                bad[nb] = i
+                nb += 1
+        if nb == 0:
+            break
+        if not _charge(state, log, HALVING, 3 * nb):
+            return ne_, nt, nq, nn, count, False
+        if count + nb > cap:
+            cap = max(2 * cap, count + nb)
+            ne_, nt, nq, nn = _grow(ne_, cap), _grow(nt, cap), _grow(nq, cap), _grow(nn, cap)
+        ne2, n0, n1, s2 = np.empty(2 * nb, np.int64), np.empty(2 * nb), np.empty(2 * nb), \
+            np.empty(2 * nb, np.int64)
+        nq0, nq1 = np.empty((2 * nb, 2)), np.empty((2 * nb, 2))
+        for r in range(nb):
+            i = bad[r]
+            node = count + r
+            ne_[node], nt[node], nq[node, 0], nq[node, 1] = ce[i], tm[i], qm[i, 0], qm[i, 1]
+            nn[node] = nn[cs[i]]
+            nn[cs[i]] = node
+            # all left halves, then all right halves, as the twin concatenates them
+            ne2[r], n0[r], n1[r], s2[r] = ce[i], c0[i], tm[i], cs[i]
+            ne2[nb + r], n0[nb + r], n1[nb + r], s2[nb + r] = ce[i], tm[i], c1[i], node
+            for c in range(2):
+                nq0[r, c], nq1[r, c] = cq0[i, c], qm[i, c]
+                nq0[nb + r, c], nq1[nb + r, c] = qm[i, c], cq1[i, c]
+        count += nb
+        ce, c0, c1, cq0, cq1, cs = ne2, n0, n1, nq0, nq1, s2
+    return ne_, nt, nq, nn, count, True
+
+
+@_jit
+def _assemble(ring: np.ndarray, has_edge: np.ndarray, edge_of: np.ndarray, e: np.ndarray,
+              head: np.ndarray, ne_: np.ndarray, nt: np.ndarray, nq: np.ndarray,
+              nn: np.ndarray, count: int, mapped: np.ndarray,
+              n_rings: int) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """Output points in ring order (each edge's nodes, vertices that start no edge) and
+    the point count per ring; sorted by the twin's key where the list order is not its."""
+    n = ring.shape[0]
+    n_lone = n - e.shape[0]
+    out = np.empty((count + n_lone, 2))
+    counts = np.zeros(n_rings, np.int64)
+    w, lone, ok = 0, 0, True
+    last_key, last_idx = -math.inf, -1
+    for v in range(n):
+        start = w
+        node = head[edge_of[v]] if has_edge[v] else -1
+        if node < 0:
+            out[w] = mapped[v]
+            key, idx = float(v), count + lone
+            ok = ok and (key > last_key or (key == last_key and idx > last_idx))
+            last_key, last_idx = key, idx
+            lone += 1
+            w += 1
+        while node >= 0:
+            out[w] = nq[node]
+            key = v + 0.5 * nt[node]
+            ok = ok and (key > last_key or (key == last_key and node > last_idx))
+            last_key, last_idx = key, node
+            node = nn[node]
+            w += 1
+        counts[ring[v]] += w - start
+    if not ok:
+        out = _sorted(has_edge, e, ne_, nt, nq, count, mapped)
+    return out, counts
+
+
+@_jit
+def _sorted(has_edge: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray,
+            nq: np.ndarray, count: int, mapped: np.ndarray) -> np.ndarray:  # pragma: no cover
+    """The nodes, then the vertices that start no edge, in the twin's order: a stable sort
+    by ``vertex + t/2``."""
+    n = has_edge.shape[0]
+    n_lone = n - e.shape[0]
+    key = np.empty(count + n_lone)
+    q = np.empty((count + n_lone, 2))
+    for i in range(count):
+        key[i] = e[ne_[i]] + 0.5 * nt[i]
+        q[i] = nq[i]
+    w = count
+    for v in range(n):
+        if not has_edge[v]:
+            key[w] = v + 0.5 * 0.0
+            q[w] = mapped[v]
+            w += 1
+    return q[np.argsort(key, kind="mergesort")]
+
+
+@_jit
+def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
+                 ring_refine: np.ndarray, partitions: np.ndarray, tolerance: float, depth: int,
+                 pieces: int, length: float, sin_phi: float, cos_phi: float, frames: tuple,
+                 state: np.ndarray,
+                 log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+    """``refine.refine`` of finite rows ``pts`` mapped by :func:`page` (``pieces`` -1 for
+    adaptive refinement): page points, points per ring and whether the budget allowed
+    the work (if not, the points are unusable)."""
+    n, k = pts.shape
+    ring, nxt, has_edge, edge_of, e = _edges(n, ring_offsets, ring_closed, ring_refine)
+    ne = e.shape[0]
+    n_rings = ring_offsets.shape[0] - 1
+    refused = (np.empty((0, 2)), np.empty(0, np.int64), False)
+    if not _charge(state, log, EDGES, n + ne):
+        return refused
+    a, b = np.empty((ne, k)), np.empty((ne, k))
+    for i in range(ne):
+        for c in range(k):
+            a[i, c] = pts[e[i], c]
+            b[i, c] = pts[nxt[e[i]], c]
+    mapped = page(pts, sin_phi, cos_phi, frames)
+    # fixed cuts are placed by the unsheared straight frame, partitions by the sheared
+    xa, xb = np.empty(ne), np.empty(ne)
+    for i in range(ne):
+        if pieces >= 0:
+            xa[i], xb[i] = a[i, 0], b[i, 0]
+        else:
+            xa[i] = a[i, 0] + a[i, 1] * sin_phi
+            xb[i] = b[i, 0] + b[i, 1] * sin_phi
+    edge_id, tval, ok = _cuts(xa, xb, partitions, pieces, length, state, log)
+    if not ok:
+        return refused
+    pe, t0, t1, inner, rows = cut_pieces(edge_id, tval, e, a, b)
+    q_inner = page(rows, sin_phi, cos_phi, frames)
+    q0, q1 = piece_ends(pe, t0, inner, q_inner, e, nxt, mapped)
+    ne_, nt, nq, nn, count, ok = _halving(pe, t0, t1, q0, q1, a, b, tolerance, depth, sin_phi,
+                                          cos_phi, frames, state, log)
+    if not ok:
+        return refused
+    head = np.full(ne, -1, np.int64)
+    for i in range(pe.shape[0] - 1, -1, -1):
+        head[pe[i]] = i
+    out, counts = _assemble(ring, has_edge, edge_of, e, head, ne_, nt, nq, nn, count, mapped,
+                            n_rings)
+    return out, counts, True
