@@ -23,6 +23,7 @@ creation order) and, where rounding makes them differ, the nodes are sorted by i
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
@@ -55,7 +56,7 @@ def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
 
 @_jit
 def page(rows: np.ndarray, sin_phi: float, cos_phi: float,
-         frames: tuple) -> np.ndarray:  # type: ignore[type-arg]  # pragma: no cover
+         frames: tuple[np.ndarray, ...]) -> np.ndarray:  # pragma: no cover
     """Rows ``(n, k)`` to the page: ``X + Y·sin φ``, ``Y·cos φ`` bent along ``frames``
     (the :class:`~skeletal.deform.bend.BendPath` arrays in the kernel's order), plus
     columns 3:5 where ``k ≥ 5``."""
@@ -94,7 +95,7 @@ def _charge(state: np.ndarray, log: np.ndarray, kind: int,
 
 @_jit
 def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
-           ring_refine: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+           ring_refine: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
     """Every vertex's ring and next vertex, whether it starts an edge, the edges' start
     vertices ``e`` and each vertex's edge (-1 for none), as ``refine._edges``."""
     ring = np.empty(n, np.int64)
@@ -119,7 +120,7 @@ def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
 
 @_jit
 def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, state: np.ndarray,
-                log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+                log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.fixed_cuts`` (charged), or empty arrays and false if refused."""
     n = xa.shape[0]
     cnt = np.empty(n, np.int64)
@@ -128,7 +129,7 @@ def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, stat
         lo = min(max(min(xa[i], xb[i]), 0.0), length)
         hi = min(max(max(xa[i], xb[i]), 0.0), length)
         share = (hi - lo) / length if length > 0 else 0.0
-        cnt[i] = min(1 + np.int64(math.floor(pieces * share)), pieces)
+        cnt[i] = min(1 + int(math.floor(pieces * share)), pieces)
         total += cnt[i] - 1
     if not _charge(state, log, FIXED, total):
         return np.empty(0, np.int64), np.empty(0), False
@@ -145,7 +146,7 @@ def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, stat
 
 @_jit
 def _cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, pieces: int, length: float,
-          state: np.ndarray, log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+          state: np.ndarray, log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
     """Every edge's start, cuts (partition crossings, then fixed cuts) and end, in the order
     of ``refine._order`` (``edge + t/2``, stable), and whether the budget allowed them."""
     k0, cnt = crossing_counts(xa, xb, partitions)
@@ -182,8 +183,8 @@ def _grow(a: np.ndarray, size: int) -> np.ndarray:  # pragma: no cover
 @_jit
 def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray,
              a: np.ndarray, b: np.ndarray, tolerance: float, depth: int, sin_phi: float,
-             cos_phi: float, frames: tuple, state: np.ndarray,
-             log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+             cos_phi: float, frames: tuple[np.ndarray, ...], state: np.ndarray,
+             log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
     """``refine._halved`` with the nodes linked in edge order: every node's edge ``ne_``,
     fraction ``nt``, mapped point ``nq`` and next node ``nn`` (-1 at an edge's end), in
     the twin's order (first pieces, then each round's midpoints), the node count and
@@ -242,7 +243,7 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
 def _assemble(ring: np.ndarray, has_edge: np.ndarray, edge_of: np.ndarray, e: np.ndarray,
               head: np.ndarray, ne_: np.ndarray, nt: np.ndarray, nq: np.ndarray,
               nn: np.ndarray, count: int, mapped: np.ndarray,
-              n_rings: int) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+              n_rings: int) -> tuple[Any, ...]:  # pragma: no cover
     """Output points in ring order (each edge's nodes, vertices that start no edge) and
     the point count per ring; sorted by the twin's key where the list order is not its."""
     n = ring.shape[0]
@@ -298,9 +299,9 @@ def _sorted(has_edge: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray
 @_jit
 def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
                  ring_refine: np.ndarray, partitions: np.ndarray, tolerance: float, depth: int,
-                 pieces: int, length: float, sin_phi: float, cos_phi: float, frames: tuple,
-                 state: np.ndarray,
-                 log: np.ndarray) -> tuple:  # type: ignore[type-arg]  # pragma: no cover
+                 pieces: int, length: float, sin_phi: float, cos_phi: float,
+                 frames: tuple[np.ndarray, ...], state: np.ndarray,
+                 log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.refine`` of finite rows ``pts`` mapped by :func:`page` (``pieces`` -1 for
     adaptive refinement): page points, points per ring and whether the budget allowed
     the work (if not, the points are unusable)."""
