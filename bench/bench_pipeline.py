@@ -7,9 +7,11 @@ each step (``skeletal.load`` of the dict, also with the path readers' numpy
 loops as a process without numba runs them, ``.picture()``, SVG bytes with
 fitted cubics and with straight segments) beside a baseline measured in the
 same run: ``json.loads(json.dumps(doc))`` of the same document (the least
-any reader of it must do). ``.picture()`` is timed twice: drawing the loaded
-document again (its own evaluation keeps the flattened flesh and the framed
-path) and with a fresh evaluation (everything flattened and framed). The
+any reader of it must do). ``.picture()`` is timed drawing the loaded document
+again (its own evaluation keeps the flattened flesh and the framed
+path) and with a fresh evaluation (everything flattened and framed), and drawn
+again with refinement returning to Python for each halving round's mapping (the
+path before refinement ran in one compiled call) as that row's baseline. The
 default is one thread for numba (the target is per core); pass
 ``--threads N`` to change it.
 
@@ -29,6 +31,7 @@ from bench_inkscape import segments, written_error
 
 import skeletal
 from skeletal.api import evaluation, render_bytes
+from skeletal.deform import refine
 from skeletal.deform.apply import apply
 from skeletal.geometry import fit, svgpath, svgpath_tokens
 
@@ -65,6 +68,17 @@ def direct_picture(doc: dict):
     return skeletal.Picture.concat([apply(replace(item, curves=True)) for item in loaded.items])
 
 
+def without_fused_refinement(measure):
+    """``measure()`` with refinement calling back into Python for each halving round's
+    mapping (its compiled bookkeeping kept), as before the fused compiled call."""
+    fused = refine._fused
+    refine._fused = lambda: None
+    try:
+        return measure()
+    finally:
+        refine._fused = fused
+
+
 def numpy_fitter(measure):
     """``measure()`` with the cubic fitter's numpy passes (the default is the compiled
     fitter where numba is installed)."""
@@ -96,6 +110,8 @@ def main(threads: int = 1):
         "picture (apply), drawn again": best(lambda: loaded.picture()),
         "picture (apply), fresh evaluation": best(
             lambda: loaded.picture(evaluation=evaluation())),
+        "picture (apply), drawn again, refinement mapping per round": without_fused_refinement(
+            lambda: best(lambda: loaded.picture())),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
         "SVG, cubics fitted by the numpy passes": numpy_fitter(
             lambda: best(lambda: render_bytes(pic, ".svg"))),
@@ -128,6 +144,10 @@ def main(threads: int = 1):
     print(f"| segments, direct vs fitted | {direct_nodes} | {fit_nodes} | "
           f"{direct_nodes / fit_nodes:.2f}x |")
     print(f"| largest error, direct vs fitted | {direct_err:.4f} | {fit_err:.4f} | |")
+    fused_row = rows["picture (apply), drawn again"]
+    round_row = rows["picture (apply), drawn again, refinement mapping per round"]
+    print(f"| apply drawn again, refinement in one compiled call vs mapping per round | "
+          f"{fused_row * 1e3:.2f} ms | {round_row * 1e3:.2f} ms | {round_row / fused_row:.2f}x |")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():

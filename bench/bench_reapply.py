@@ -6,7 +6,9 @@ rigid anchored head) along the 20-Bézier, 10-corner path of
 drag-to-redraw). Prints, from one run: the first application (a fresh
 evaluation: flattening, preparation, bending, refinement), re-application
 along the moved path with one evaluation kept across steps (its prepared
-flesh reused) and refinement's share of it, and, as the baseline, the bend
+flesh reused) and refinement's share of it, the same with refinement returning
+to Python for each halving round's mapping (before it ran in one compiled
+call), and, as the baseline, the bend
 kernel alone over the flesh's vertices in the straight frame (the least any
 re-application must do).
 
@@ -15,6 +17,7 @@ Run as ``python bench/bench_reapply.py``.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import replace
 
@@ -23,6 +26,7 @@ from bench_bend import best, path_20_beziers_10_corners
 
 from skeletal.api import apply, evaluation
 from skeletal.deform import apply as apply_module
+from skeletal.deform import refine as refine_module
 from skeletal.deform.apply import prepared_flesh
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.mapping import bend_path
@@ -73,6 +77,8 @@ def main(steps: int = 40):
         "first application (fresh evaluation)": best(lambda: apply(app, evaluation()), 5),
         "re-application, path moved (kept evaluation)": best(lambda: apply(next(drag), kept),
                                                              steps),
+        "re-application, refinement mapping per round": without_fused_refinement(
+            lambda: best(lambda: apply(next(drag), kept), steps)),
     }
     base = rows["bend kernel over the flesh (baseline)"]
     framed = len(kept.cache.store("bend_path")) - 1  # each moved path is framed once
@@ -84,13 +90,30 @@ def main(steps: int = 40):
     first = rows["first application (fresh evaluation)"]
     again = rows["re-application, path moved (kept evaluation)"]
     share = refinement_share(apps, kept)
+    before = without_fused_refinement(lambda: refinement_share(apps, kept))
+    per_round = rows["re-application, refinement mapping per round"]
+    print(f"  load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     print(f"  re-application costs {again / first:.2f} of the first application")
-    print(f"  refinement's share of a re-application: {share:.0%}")
+    print(f"  refinement's share of a re-application: {share:.0%} "
+          f"(mapping per round: {before:.0%})")
+    print(f"  refinement in one compiled call: re-application {per_round / again:.2f}x faster")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():
         print(f"| {name} | {t * 1e3:.2f} ms | {t / base:.1f} |")
     print(f"| refinement's share of a re-application | {share:.0%} | |")
+    print(f"| the same, refinement mapping per round | {before:.0%} | |")
+
+
+def without_fused_refinement(measure):
+    """``measure()`` with refinement calling back into Python for each halving round's
+    mapping (its compiled bookkeeping kept), as before the fused compiled call."""
+    fused = refine_module._fused
+    refine_module._fused = lambda: None
+    try:
+        return measure()
+    finally:
+        refine_module._fused = fused
 
 
 def refinement_share(apps, kept) -> float:
