@@ -264,3 +264,57 @@ def test_node_drag_without_raw_input(browser, served, tmp_path):
         assert not page.errors, page.errors
     finally:
         context.close()
+
+
+OVERLAY_SPY = """() => {
+  const tools = window.editor.tools;
+  window.overlaid = [];
+  const draw = tools.drawOverlay.bind(tools);
+  tools.drawOverlay = (...args) => {
+    const drag = tools.drag, origin = window.event ? window.event.type : null;
+    if (drag && drag.kind === 'point') window.overlaid.push(origin);
+    draw(...args);
+  };
+}"""
+
+
+def test_node_drag_overlay_goes_with_its_preview(live):
+    """On raw input the nodes are moved when the preview they belong to is drawn (one
+    frame shows both); when answers come later than a frame, the overlay follows the
+    pointer's frame-aligned events by itself."""
+    page = live
+    page.click("[data-testid='tool:select']")
+    page.evaluate("() => window.editor.select([0])")
+    page.evaluate(SPY)
+    page.evaluate(OVERLAY_SPY)
+    node = page.locator("#overlay rect[data-role=point]").nth(2)
+    box = [float(node.get_attribute(a)) for a in ("x", "y", "width", "height")]
+    x, y = box[0] + box[2] / 2, box[1] + box[3] / 2
+    inp = Input(page)
+    inp.press(x, y)
+    for k in range(1, 5):
+        inp.move(x + 3 * k, y - 4 * k)
+        page.wait_for_function("() => { const p = window.editor.lastPreview;"
+                               " return p && p.seq === window.editor.socket.seq; }")
+    assert page.evaluate("() => window.overlaid.length") >= 4
+    assert set(page.evaluate("() => window.overlaid")) == {"message"}
+    # answers held back for 150 ms: the nodes do not wait for them
+    page.evaluate("""() => {
+      window.overlaid = [];
+      const ws = window.editor.socket.ws, send = ws.send.bind(ws);
+      window.restoreSend = () => { ws.send = send; };
+      ws.send = (m) => setTimeout(() => send(m), 150);
+    }""")
+    for k in range(5, 9):
+        inp.move(x + 3 * k, y - 4 * k)
+        page.wait_for_timeout(40)
+    page.wait_for_function("() => window.overlaid.includes('pointermove')")
+    moved = [float(node.get_attribute(a)) for a in ("x", "y", "width", "height")]
+    page.wait_for_function("() => { const p = window.editor.lastPreview;"
+                           " return p && p.seq === window.editor.socket.seq; }")
+    rev = int(page.get_attribute("[data-testid=canvas]", "data-revision") or 0)
+    inp.release(x + 24, y - 32)
+    page.wait_for_function("r => Number(document.querySelector('[data-testid=canvas]')"
+                           ".dataset.revision) > r", arg=rev)
+    page.evaluate("() => window.restoreSend()")
+    assert moved[0] + moved[2] / 2 > x + 12

@@ -93,6 +93,7 @@ class Editor {
       const own = this.items.group(header.index);
       if (own && own.style.display !== "none") own.style.display = "none";
     }
+    this.tools.previewShown();
     this.lastPreview = header;
     this.emit("preview", header);
   }

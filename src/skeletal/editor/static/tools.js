@@ -5,6 +5,8 @@ import { el, syncChildren } from "./view.js";
 import { clonePaths, distanceToPath, editPoints, movedItem, pathData, pathEnds } from "./geometry.js";
 
 const SNAP_PX = 10;
+// how long a node drag's overlay waits for the preview it belongs to (a 60 Hz frame)
+const OVERLAY_WAIT_MS = 17;
 const DEFAULT_STROKE = "library:tapered-ink";
 
 function typing(target) {
@@ -274,7 +276,11 @@ export class Tools {
       el("rect", { x: x0, y: y0, width: x1 - x0, height: y1 - y0, class: "marquee", "stroke-width": ed.pixel }, ed.overlay);
     } else if (drag.kind === "point" || drag.kind === "width") {
       if (!drag.raw) this.editSelect(drag, p);
-      this.drawOverlay(0, 0, drag);
+      // on raw input the overlay is drawn with the preview it belongs to (one frame
+      // shows both, and no frame's work competes with the engine meanwhile), unless
+      // that preview is later than a frame interval
+      const waiting = drag.unshown !== undefined && drag.unshown !== null;
+      if (!drag.raw || (waiting && performance.now() - drag.unshown > OVERLAY_WAIT_MS)) this.overlayDrag(drag);
     }
   }
 
@@ -298,6 +304,7 @@ export class Tools {
       const width = Math.max(0.1, 2 * Math.hypot(v[0], v[1]));
       drag.item = { ...drag.item, width: Math.round(width * 100) / 100, shear: Math.round(shear * 10) / 10 };
     }
+    drag.unshown ??= performance.now();  // the first change the overlay does not show yet
     ed.preview(drag.index, drag.item);
   }
 
@@ -331,6 +338,18 @@ export class Tools {
   }
 
   // -- overlay ----------------------------------------------------------------
+  // The overlay of a node, handle or width drag at the drag's current geometry.
+  overlayDrag(drag) {
+    drag.unshown = null;
+    this.drawOverlay(0, 0, drag);
+  }
+
+  // A preview arrived: the overlay of the drag it belongs to goes with it.
+  previewShown() {
+    const drag = this.drag;
+    if (drag && drag.raw && (drag.kind === "point" || drag.kind === "width")) this.overlayDrag(drag);
+  }
+
   // During a node drag the overlay keeps its elements and only their changed
   // attributes are set (a few nodes move; rebuilding all of them cost a frame ~1 ms).
   drawOverlay(dx = 0, dy = 0, live = null) {
