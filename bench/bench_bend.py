@@ -3,19 +3,25 @@
 Prints, from one run: bend-kernel throughput (numpy and, when numba is
 installed, compiled) for 1,000,000 points on a 200-segment polyline beside a
 plain numpy affine transform of the same points; the naive normal-offset
-method; and end-to-end ``apply`` + SVG for a ~3,000-vertex curved flesh
-along a path of 20 Béziers and 10 corners. Times are the best of several
-repeats (the machine is shared; ratios matter more than absolute figures).
+method; framing a moved path (flattening and ``bend.prepare``, as the editor's drag
+does every step), compiled beside the numpy passes; and end-to-end ``apply`` + SVG
+for a ~3,000-vertex curved flesh along a path of 20 Béziers and 10 corners. Times are
+the best of several repeats (the machine is shared; ratios matter more than absolute figures).
 """
 
 from __future__ import annotations
 
+import contextlib
 import time
 
 import numpy as np
 
+import skeletal.deform.bend as bend_module
+import skeletal.geometry.bezier as bezier_module
+import skeletal.geometry.flatten as flatten_module
 from skeletal.deform.apply import apply
 from skeletal.deform.bend import bend, naive, prepare
+from skeletal.deform.mapping import bend_path
 from skeletal.geometry.path import Subpath
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
@@ -95,6 +101,63 @@ def path_20_beziers_10_corners():
     return " ".join(parts)
 
 
+@contextlib.contextmanager
+def numpy_framing():
+    """Flattening and framing through their numpy passes."""
+    modules = (flatten_module, bezier_module, bend_module)
+    saved = [m._compiled for m in modules]
+    for m in modules:
+        m._compiled = lambda: None
+    try:
+        yield
+    finally:
+        for m, fn in zip(modules, saved, strict=True):
+            m._compiled = fn
+
+
+def moved_paths(d, count=16):
+    """``d`` parsed ``count`` times, its 7th curve's end node moved a little each time
+    (a drag: one node changes, the other segments stay)."""
+    sp = parse_path(d)[0]
+    out = []
+    for k in range(count):
+        ctrl = sp.ctrl.copy()
+        ctrl[6, 2] += (0.3 * k, -0.2 * k)
+        ctrl[7, 0] += (0.3 * k, -0.2 * k)
+        out.append(Subpath(sp.start, sp.kinds, ctrl, sp.closed))
+    return out
+
+
+def framing_figures():
+    stroke = flesh_3000()
+    apps = [Application(stroke, sp, width=24.0, joint="round")
+            for sp in moved_paths(path_20_beziers_10_corners())]
+    bp = bend_path(apps[0])
+
+    def frame_all():
+        for app in apps:
+            bend_path(app)
+
+    with numpy_framing():
+        t_numpy = best(frame_all, 15) / len(apps)
+    try:
+        import numba  # noqa: F401
+        frame_all()  # load the compiled loops outside the timing
+        t_jit = best(frame_all, 15) / len(apps)
+    except ImportError:
+        t_jit = None
+    print(f"Framing a moved path (20 Béziers + 10 corners, {len(bp.points):,} vertices; "
+          "flatten + end directions + prepare):")
+    print(f"  numpy passes (baseline)  {t_numpy * 1e3:8.3f} ms")
+    if t_jit is not None:
+        print(f"  compiled                 {t_jit * 1e3:8.3f} ms   ({t_numpy / t_jit:.1f}x)")
+    print("| framing a moved path | ms | x numpy (baseline) |")
+    print("|---|---|---|")
+    print(f"| numpy passes (baseline) | {t_numpy * 1e3:.3f} | 1.00 |")
+    if t_jit is not None:
+        print(f"| compiled | {t_jit * 1e3:.3f} | {t_numpy / t_jit:.1f} |")
+
+
 def end_to_end():
     stroke = flesh_3000()
     d = path_20_beziers_10_corners()
@@ -124,4 +187,5 @@ def end_to_end():
 
 if __name__ == "__main__":
     kernel_figures()
+    framing_figures()
     end_to_end()

@@ -1,17 +1,24 @@
-"""Flattening: Hausdorff distance to svgelements' exact curves, exact lines, corner flags."""
+"""Flattening: Hausdorff distance to svgelements' exact curves, exact lines, corner flags;
+every test runs through the numpy passes and the compiled loops."""
 
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from svgelements import CubicBezier, Move, Path
 
-from skeletal.errors import InputError
+import skeletal.geometry.bezier as bezier_module
+import skeletal.geometry.flatten as flatten_module
+from skeletal.errors import InputError, LimitError
+from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten, flatten_path, flatten_points
-from skeletal.geometry.path import CUBIC, Subpath
+from skeletal.geometry.path import CUBIC, LINE, Subpath
 from skeletal.geometry.svgpath import parse_path
+from tests.compiled_loops import numpy_and_compiled
+
+loop = numpy_and_compiled(flatten_module, bezier_module)
 
 # micro-unit grid: GEOS distances break down on coordinates near underflow
 COORD = st.integers(-10**8, 10**8).map(lambda i: i / 10**6)
@@ -166,3 +173,32 @@ def test_flatten_points_refuses_what_flatten_refuses():
     sp = Subpath.polyline([[0.0, 0.0], [1.0, 1.0]])
     with pytest.raises(InputError):
         flatten_points(sp, 0.0)
+
+
+@settings(max_examples=200, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])  # the loop is fixed
+@given(_path_data(), st.sampled_from([1e-3, 0.01, 0.3]))
+def test_compiled_flattening_gives_numpys_doubles(loop, d, tol):
+    """The compiled loops and the numpy passes agree bit for bit (points, corner flags,
+    piece counts, end directions), signed zeros included."""
+    if loop == "compiled":
+        pytest.skip("compares the compiled loops with the numpy passes")
+    jit = pytest.importorskip("skeletal.geometry.flatten_jit")
+    for sp in parse_path(d):
+        cub, kinds, eps = flatten_module.kept_segments(sp)
+        pieces = jit.piece_counts(cub, kinds == LINE, tol, bezier_module.MAX_PIECES)
+        assert pieces.tolist() == np.where(
+            kinds == LINE, 1, bezier_module.uniform_piece_counts(cub, tol)).tolist()
+        pts, corner = flatten(sp, tol)
+        if len(cub):
+            got = jit.polyline(cub, pieces, sp.closed, eps, flatten_module.CORNER_ANGLE)
+            assert got[0].tobytes() == pts.tobytes() and got[1].tolist() == corner.tolist()
+        for a, b in zip(jit.end_directions(sp.cubics(), 1e-9),
+                        end_directions(sp.cubics(), 1e-9), strict=True):
+            assert a.tobytes() == b.tobytes()
+
+
+def test_huge_piece_counts_are_charged_before_any_allocation():
+    sp = parse_path("M0 0 C 1e300 0 -1e300 1 1 1")[0]
+    with pytest.raises(LimitError, match="tolerance"):
+        flatten(sp, 1e-300)

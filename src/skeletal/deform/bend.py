@@ -9,12 +9,16 @@ straight continuation past the free ends.
 
 from __future__ import annotations
 
+import functools
+import os
+import types
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import GeometryError
 
@@ -25,9 +29,13 @@ JOINT_CODES = {Joint.MITRE: MITRE, Joint.BEVEL: BEVEL, Joint.ROUND: ROUND}
 _ZERO = 1e-12
 #: An end tangent further than this from its end segment's direction is ignored (radians).
 _END_ANGLE = np.radians(20.0)
+_COS_END_ANGLE = float(np.cos(_END_ANGLE))
 #: |N_in + N_out| = 2·cos(turn/2) below this counts as an exact reversal (cusp):
 #: turns within ~3e-5° of 180°, where the bisector's direction is lost to rounding.
 _CUSP = 1e-6
+#: Vertex count from which :func:`prepare` runs compiled before numba is loaded
+#: (:func:`skeletal.compiled.use_compiled`; the same doubles either way).
+JIT_MIN_VERTICES = 20_000
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
@@ -99,55 +107,117 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = J
     c = np.ones(len(p), bool) if corner is None else np.asarray(corner, bool).copy()
     if len(p) < 2 or not np.all(np.isfinite(p)):
         raise GeometryError("a path needs at least two finite points", "path")
-    scale = max(float(np.abs(p).max()), 1.0)
-    seg = np.hypot(*np.diff(p, axis=0).T)
-    keep = np.concatenate([[True], seg > _ZERO * scale])
-    if not keep.all():
-        # A dropped duplicate passes its corner flag on to the vertex it duplicates.
-        group = np.cumsum(keep) - 1
-        merged = np.zeros(int(group[-1]) + 1, bool)
-        np.logical_or.at(merged, group, c)
-        p, c = p[keep], merged
+    kind = JOINT_CODES[Joint.of(joint, "joint")]
+    jit = _compiled() if use_compiled(len(p), JIT_MIN_VERTICES) else None
+    if jit is not None:
+        arrays = jit.frames(np.ascontiguousarray(p), np.ascontiguousarray(c),
+                            _end_rows(end_tangents), kind, MITRE, BEVEL, float(mitre_limit),
+                            _ZERO, _CUSP, _COS_END_ANGLE)
+        if len(arrays[0]) < 2:
+            raise GeometryError("the path has zero length", "path")
+        return BendPath(*(_ro(a) for a in arrays))
+    p, c = _drop_short(p, c)
     if len(p) < 2:
         raise GeometryError("the path has zero length", "path")
-    d = np.diff(p, axis=0)
-    L = np.hypot(d[:, 0], d[:, 1])
-    T = d / L[:, None]
-    N = np.stack([-T[:, 1], T[:, 0]], axis=1)
-    M = len(L)
+    M = len(p) - 1
     B = np.empty((M + 1, 2))
-    B[0], B[-1] = N[0], N[-1]
-    if end_tangents is not None:
-        for k, seg in ((0, 0), (-1, -1)):
-            t = np.asarray(end_tangents[k], dtype=np.float64)
-            if np.all(np.isfinite(t)) and abs(np.hypot(*t) - 1.0) < 1e-6 \
-                    and float(t @ T[seg]) > np.cos(_END_ANGLE):
-                B[k] = (-t[1], t[0])
-    if M > 1:
-        s = N[:-1] + N[1:]
-        n = np.hypot(s[:, 0], s[:, 1])
-        cusp = n < _CUSP
-        B[1:-1] = np.where(cusp[:, None], T[:-1], s / np.where(cusp, 1.0, n)[:, None])
-    S = np.concatenate([[0.0], np.cumsum(L)])
-    a0 = np.einsum("ij,ij->i", B[:-1], T)
-    # b = cos(turn/2) ≥ 0 in exact arithmetic; rounding must not make it negative
-    b0 = np.maximum(np.einsum("ij,ij->i", B[:-1], N), 0.0)
-    a1 = np.einsum("ij,ij->i", B[1:], T)
-    b1 = np.maximum(np.einsum("ij,ij->i", B[1:], N), 0.0)
-    code = np.zeros(M + 1, np.int8)
-    c[0] = c[-1] = False
-    if M > 1:
-        bis = b1[:-1]  # cos(turn/2) at each interior vertex; 0 at a cusp
-        kind = np.full(M - 1, JOINT_CODES[Joint.of(joint, "joint")], np.int8)
-        past = bis * mitre_limit < 1.0 - 1e-12
-        kind = np.where((kind == MITRE) & past, BEVEL, kind)
-        code[1:-1] = np.where(c[1:-1], kind, SMOOTH)
+    B[0] = _end_normal(p[1] - p[0], end_tangents, 0)
+    B[-1] = _end_normal(p[-1] - p[-2], end_tangents, -1)
+    S, T, N, L, a0, b0, a1, b1 = _segment_frames(p, B)
+    code = _joint_codes(c, b1, kind, mitre_limit)
     lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1, code)
     nb = 4 * M
     buckets = np.clip(np.searchsorted(S, np.arange(nb) * (S[-1] / nb), side="right") - 1,
                       0, M - 1).astype(np.int64)
     arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg, buckets)
     return BendPath(*(_ro(a) for a in arrays))
+
+
+def _end_rows(end_tangents: np.ndarray | Sequence[npt.ArrayLike] | None) -> np.ndarray:
+    """The two end tangents as a ``(2, 2)`` array, NaN rows where not given as 2-vectors."""
+    out = np.full((2, 2), np.nan)
+    if end_tangents is not None:
+        for k in (0, -1):
+            t = np.asarray(end_tangents[k], dtype=np.float64)
+            if t.shape == (2,):
+                out[k] = t
+    return out
+
+
+def _drop_short(p: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``p`` without points within ``_ZERO`` (relative) of the point before; a dropped
+    duplicate passes its corner flag on to the vertex it duplicates."""
+    scale = max(float(np.abs(p).max()), 1.0)
+    seg = np.hypot(*np.diff(p, axis=0).T)
+    keep = np.concatenate([[True], seg > _ZERO * scale])
+    if keep.all():
+        return p, c
+    group = np.cumsum(keep) - 1
+    merged = np.zeros(int(group[-1]) + 1, bool)
+    np.logical_or.at(merged, group, c)
+    return p[keep], merged
+
+
+def _end_normal(d: np.ndarray, end_tangents: np.ndarray | Sequence[npt.ArrayLike] | None,
+                k: int) -> tuple[float, float]:
+    """The normal at end ``k`` (0 or −1) of a path whose end segment is ``d``: the
+    segment's own, or the end tangent's turned by +90° when it is usable."""
+    L = float(np.hypot(d[0], d[1]))
+    tx, ty = float(d[0]) / L, float(d[1]) / L
+    if end_tangents is not None:
+        t = np.asarray(end_tangents[k], dtype=np.float64)
+        if t.shape == (2,) and np.all(np.isfinite(t)) and abs(float(np.hypot(*t)) - 1.0) < 1e-6 \
+                and float(t[0]) * tx + float(t[1]) * ty > _COS_END_ANGLE:
+            return -float(t[1]), float(t[0])
+    return -ty, tx
+
+
+def _segment_frames(p: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``S``, ``T``, ``N``, ``L`` of the segments of ``p``, the interior bisectors (into
+    ``B``, whose end rows the caller sets), and ``a0, b0, a1, b1``."""
+    d = np.diff(p, axis=0)
+    L = np.hypot(d[:, 0], d[:, 1])
+    T = d / L[:, None]
+    N = np.stack([-T[:, 1], T[:, 0]], axis=1)
+    if len(L) > 1:
+        s = N[:-1] + N[1:]
+        n = np.hypot(s[:, 0], s[:, 1])
+        cusp = n < _CUSP
+        B[1:-1] = np.where(cusp[:, None], T[:-1], s / np.where(cusp, 1.0, n)[:, None])
+    S = np.concatenate([[0.0], np.cumsum(L)])
+    a0 = B[:-1, 0] * T[:, 0] + B[:-1, 1] * T[:, 1]
+    # b = cos(turn/2) ≥ 0 in exact arithmetic; rounding must not make it negative
+    b0 = np.maximum(B[:-1, 0] * N[:, 0] + B[:-1, 1] * N[:, 1], 0.0)
+    a1 = B[1:, 0] * T[:, 0] + B[1:, 1] * T[:, 1]
+    b1 = np.maximum(B[1:, 0] * N[:, 0] + B[1:, 1] * N[:, 1], 0.0)
+    return S, T, N, L, a0, b0, a1, b1
+
+
+def _joint_codes(c: np.ndarray, b1: np.ndarray, kind: int, mitre_limit: float) -> np.ndarray:
+    """Per-vertex joint codes: ``kind`` at flagged interior vertices (``mitre`` past the
+    limit becomes ``bevel``), ``SMOOTH`` elsewhere; ``c``'s end flags are cleared."""
+    M = len(b1)
+    code = np.zeros(M + 1, np.int8)
+    c[0] = c[-1] = False
+    if M > 1:
+        bis = b1[:-1]  # cos(turn/2) at each interior vertex; 0 at a cusp
+        kinds = np.full(M - 1, kind, np.int8)
+        past = bis * mitre_limit < 1.0 - 1e-12
+        kinds = np.where((kinds == MITRE) & past, BEVEL, kinds)
+        code[1:-1] = np.where(c[1:-1], kinds, SMOOTH)
+    return code
+
+
+@functools.cache
+def _compiled() -> types.ModuleType | None:
+    """The compiled framing (:mod:`skeletal.deform.bend_frames_jit`), if numba is installed."""
+    if os.environ.get(NO_JIT):
+        return None
+    try:
+        from skeletal.deform import bend_frames_jit
+    except ImportError:
+        return None
+    return bend_frames_jit
 
 
 def _vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray,

@@ -39,8 +39,12 @@ def bend_path(app: Application) -> BendPath:
     flattened segments' (which lag by half a segment's turn: an error that grows
     with the lateral offset).
     """
-    pts, corner = flatten(app.path, path_share(app) * app.tolerance)
-    start, end = end_directions(app.path.cubics()[[0, -1]], 1e-12 * _scale(pts))
+    sp = app.path
+    pts, corner = flatten(sp, path_share(app) * app.tolerance)
+    # the first and last segments as cubics (the rows of sp.cubics(), without the rest)
+    last_start = sp.ctrl[-2, 2] if len(sp.ctrl) > 1 else sp.start
+    ends = np.stack([np.vstack([sp.start, sp.ctrl[0]]), np.vstack([last_start, sp.ctrl[-1]])])
+    start, end = end_directions(ends, 1e-12 * _scale(pts))
     return prepare(pts, corner, app.joint, app.mitre_limit, (start[0], end[1]))
 
 

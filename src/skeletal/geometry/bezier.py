@@ -8,12 +8,21 @@ A batch of cubics is an ``(n, 4, 2)`` float64 array of control points
 
 from __future__ import annotations
 
+import functools
+import os
+import types
+
 import numpy as np
 import numpy.typing as npt
 
 from skeletal.arrays import FloatArray, IntArray
+from skeletal.compiled import NO_JIT, use_compiled
 
-_MAX_PIECES = float(2**40)
+#: The most pieces :func:`uniform_piece_counts` gives a cubic.
+MAX_PIECES = float(2**40)
+#: Cubic count from which :func:`end_directions` runs compiled before numba is loaded
+#: (:func:`skeletal.compiled.use_compiled`; the same doubles either way).
+JIT_MIN_CUBICS = 20_000
 
 
 def _prepare(cubics: npt.ArrayLike, t: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -97,8 +106,8 @@ def uniform_piece_counts(cubics: npt.ArrayLike, tolerance: float) -> IntArray:
     with np.errstate(over="ignore", invalid="ignore"):
         bound = second_derivative_bound(cubics)
         n = np.ceil(np.sqrt(bound / (8.0 * tolerance)) * (1.0 + 1e-12))
-    n = np.where(np.isfinite(n), n, _MAX_PIECES)
-    return np.clip(n, 1.0, _MAX_PIECES).astype(np.int64)
+    n = np.where(np.isfinite(n), n, MAX_PIECES)
+    return np.clip(n, 1.0, MAX_PIECES).astype(np.int64)
 
 
 def end_directions(cubics: npt.ArrayLike, eps: float) -> tuple[FloatArray, FloatArray]:
@@ -110,6 +119,12 @@ def end_directions(cubics: npt.ArrayLike, eps: float) -> tuple[FloatArray, Float
     A curve with all points within ``eps`` gets a zero vector.
     """
     c = np.asarray(cubics, dtype=np.float64)
+    if c.ndim == 3 and c.shape[1:] == (4, 2) and use_compiled(len(c), JIT_MIN_CUBICS):
+        jit = _compiled()
+        if jit is not None:
+            ends: tuple[FloatArray, FloatArray] = jit.end_directions(
+                np.ascontiguousarray(c), float(eps))
+            return ends
     start = _first_long(np.stack([c[:, 1] - c[:, 0], c[:, 2] - c[:, 0], c[:, 3] - c[:, 0]], 1), eps)
     end = _first_long(np.stack([c[:, 3] - c[:, 2], c[:, 3] - c[:, 1], c[:, 3] - c[:, 0]], 1), eps)
     return start, end
@@ -127,3 +142,15 @@ def _first_long(cands: FloatArray, eps: float) -> FloatArray:
     out = np.zeros_like(v)
     out[ok] = v[ok] / L[ok, None]
     return out
+
+
+@functools.cache
+def _compiled() -> types.ModuleType | None:
+    """The compiled loops (:mod:`skeletal.geometry.flatten_jit`), if numba is installed."""
+    if os.environ.get(NO_JIT):
+        return None
+    try:
+        from skeletal.geometry import flatten_jit
+    except ImportError:
+        return None
+    return flatten_jit

@@ -8,13 +8,17 @@ between curve and polyline is then at most ``tolerance``, in coordinate units.
 
 from __future__ import annotations
 
+import functools
 import math
+import os
+import types
 from collections.abc import Iterable
 
 import numpy as np
 
+from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.errors import GeometryError, InputError
-from skeletal.geometry.bezier import end_directions, uniform_piece_counts
+from skeletal.geometry.bezier import MAX_PIECES, end_directions, uniform_piece_counts
 from skeletal.geometry.path import LINE, Subpath
 from skeletal.limits import charge
 
@@ -22,6 +26,10 @@ from skeletal.limits import charge
 CORNER_ANGLE = 1e-4
 #: Control-point differences below this fraction of the coordinates' magnitude are rounding noise.
 DEGENERATE = 1e-13
+#: Segment count from which the compiled flattening is used before numba is loaded
+#: (:func:`skeletal.compiled.use_compiled`; once it is, every subpath is flattened
+#: compiled, the same doubles).
+JIT_MIN_SEGMENTS = 20_000
 
 
 def check_tolerance(tolerance: object) -> float:
@@ -53,6 +61,12 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     cub, kinds, eps = kept_segments(sp)
     if len(cub) == 0:
         return _frozen(sp.start[None].copy()), _frozen(np.ones(1, bool))
+    jit = _compiled() if use_compiled(len(cub), JIT_MIN_SEGMENTS) else None
+    if jit is not None:
+        pieces = jit.piece_counts(cub, kinds == LINE, tol, MAX_PIECES)
+        _charge(int(pieces.sum()), tol)
+        pts, corner = jit.polyline(cub, pieces, sp.closed, eps, CORNER_ANGLE)
+        return _frozen(pts), _frozen(corner)
     pts, first = _segment_points(cub, kinds, tol)
     d_start, d_end = end_directions(cub, eps)
     corner = np.zeros(len(pts), bool)
@@ -87,10 +101,15 @@ def kept_segments(sp: Subpath) -> tuple[np.ndarray, np.ndarray, float]:
     coincide up to rounding, and the rounding-noise length ``eps``
     (:data:`DEGENERATE` of the largest coordinate); coordinates must be finite."""
     cubics = sp.cubics()
-    if not (np.all(np.isfinite(cubics)) and np.all(np.isfinite(sp.start))):
+    jit = _compiled() if use_compiled(len(cubics), JIT_MIN_SEGMENTS) else None
+    if jit is not None:
+        finite, eps, keep = jit.kept(cubics, sp.start, DEGENERATE)
+    else:
+        finite = bool(np.all(np.isfinite(cubics)) and np.all(np.isfinite(sp.start)))
+        eps = DEGENERATE * (float(np.abs(cubics).max()) if finite and len(cubics) else 0.0)
+        keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
+    if not finite:
         raise GeometryError("subpath coordinates must be finite", "path")
-    eps = DEGENERATE * (float(np.abs(cubics).max()) if len(cubics) else 0.0)
-    keep = np.abs(cubics - cubics[:, :1]).max(axis=(1, 2), initial=0.0) > eps
     if keep.all():
         return cubics, sp.kinds, eps
     return cubics[keep], sp.kinds[keep], eps
@@ -103,8 +122,7 @@ def _segment_points(cub: np.ndarray, kinds: np.ndarray,
     if np.all(kinds == LINE):
         # one piece each, at t = 0: the Bernstein sum below with s = 1, t = 0 (the same
         # doubles, signed zeros included)
-        charge(len(cub), "points", "tolerance", f"flattening to tolerance {tol:g}; use a "
-                                                "larger tolerance")
+        _charge(len(cub), tol)
         pts = cub[:, 0] * 1.0
         pts += 0.0 * cub[:, 1]
         pts += 0.0 * cub[:, 2]
@@ -112,8 +130,7 @@ def _segment_points(cub: np.ndarray, kinds: np.ndarray,
         return pts, np.arange(len(cub))
     pieces = np.where(kinds == LINE, 1, uniform_piece_counts(cub, tol))
     total = int(pieces.sum())
-    charge(total, "points", "tolerance", f"flattening to tolerance {tol:g}; use a larger "
-                                         "tolerance")
+    _charge(total, tol)
     first = np.cumsum(pieces) - pieces
     seg = np.repeat(np.arange(len(cub)), pieces)
     t = ((np.arange(total) - first[seg]) / pieces[seg])[:, None]
@@ -123,6 +140,23 @@ def _segment_points(cub: np.ndarray, kinds: np.ndarray,
     pts += (3.0 * s * t * t) * cub[seg, 2]
     pts += (t * t * t) * cub[seg, 3]
     return pts, first
+
+
+def _charge(points: int, tol: float) -> None:
+    charge(points, "points", "tolerance", f"flattening to tolerance {tol:g}; use a larger "
+                                          "tolerance")
+
+
+@functools.cache
+def _compiled() -> types.ModuleType | None:
+    """The compiled loops (:mod:`skeletal.geometry.flatten_jit`), if numba is installed."""
+    if os.environ.get(NO_JIT):
+        return None
+    try:
+        from skeletal.geometry import flatten_jit
+    except ImportError:
+        return None
+    return flatten_jit
 
 
 def flatten_path(subpaths: Iterable[Subpath],
