@@ -41,16 +41,13 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
     for i in numba.prange(X.shape[0]):  # a plain range where not compiled in parallel
         x = X[i]
         y = Y[i]
-        # bucket lookup, then a short forward scan: S[j] <= x < S[j+1]
+        # bucket lookup (past the end: the last bucket; NaN: j = 0), then a short forward
+        # scan, its usual single step without a branch: S[j] <= x < S[j+1]
         f = x * scale
-        if not f > 0.0:  # also NaN
-            j = 0
-        elif f >= nb:
-            j = table[nb - 1]
-            while j < M - 1 and S[j + 1] <= x:
-                j += 1
-        else:
-            j = table[min(int(f), nb - 1)]
+        j = 0
+        if f > 0.0:
+            j = table[min(int(min(f, nb)), nb - 1)]
+            j += (j < M - 1) & (S[j + 1] <= x)
             while j < M - 1 and S[j + 1] <= x:
                 j += 1
         L = Lseg[j]
@@ -60,13 +57,15 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
         D = (1.0 - xc) * b0 + xc * b1
         A = (1.0 - xc) * a0 + xc * a1
         c = a1 * b0 - a0 * b1
-        lim = math.inf
-        if y * c < 0.0:
-            lim = L * D * D / abs(c)
-        if y >= 0.0:
-            lim = min(lim, lpos[j] + xc * L, lpos[j + 1] + (1.0 - xc) * L)
-        else:
-            lim = min(lim, lneg[j] + xc * L, lneg[j + 1] + (1.0 - xc) * L)
+        # no-fold clamp: the vertex limits plus the distance from them, and L·D²/|c| where
+        # y·c < 0, that division only where it may bind (|y|·|c| within 1e-6 of L·D², or
+        # tiny values): the same doubles as always taking it, without unpredictable branches
+        pos = y >= 0.0
+        lim = min((lpos[j] if pos else lneg[j]) + xc * L,
+                  (lpos[j + 1] if pos else lneg[j + 1]) + (1.0 - xc) * L)
+        LDD = L * D * D
+        if (y * c < 0.0) & ((abs(y) * abs(c) > LDD * 0.999999) | (LDD < 1e-280)):
+            lim = min(LDD / abs(c), lim)
         if abs(y) > lim:
             y = math.copysign(lim, y)
         tx, ty = T[j, 0], T[j, 1]
@@ -74,15 +73,20 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
         ypy = (1.0 - xc) * B[j, 1] + xc * B[j + 1, 1]
         bx = P[j, 0] + (x - S[j]) * tx
         by = P[j, 1] + (x - S[j]) * ty
-        k = 0.0 if D <= 1e-12 else y / D
+        k = y / D
+        k = 0.0 if D <= 1e-12 else k
         qx = bx + k * ypx
         qy = by + k * ypy
         jf, jn = joint[j + 1], joint[j]
         v = -1
-        if jf >= BEVEL and y * a1 > 0.0 and y * A > (1.0 - xi) * L * D:
-            v, kind, bc = j + 1, jf, b1
-        elif jn >= BEVEL and y * a0 < 0.0 and y * A < -xi * L * D:
-            v, kind, bc = j, jn, b0
+        # past an end normal (a few per cent of points: a predictable branch), which zone
+        past_far = y * A > (1.0 - xi) * L * D
+        past_near = y * A < -xi * L * D
+        if past_far or past_near:
+            if past_far and jf >= BEVEL and y * a1 > 0.0:
+                v, kind, bc = j + 1, jf, b1
+            elif past_near and jn >= BEVEL and y * a0 < 0.0:
+                v, kind, bc = j, jn, b0
         if v >= 0:
             dx, dy = bx - P[v, 0], by - P[v, 1]
             if kind == ROUND:
