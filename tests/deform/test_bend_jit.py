@@ -93,3 +93,29 @@ def test_parallel_is_the_serial_kernel(joint):
     parallel = bend_jit(bp, X, Y, parallel=True)
     assert serial.tobytes() == parallel.tobytes()
     np.testing.assert_allclose(parallel, bend(bp, X, Y), rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1.0, 1e150])
+@pytest.mark.parametrize("joint", ["mitre", "round"])
+def test_same_as_numpy_at_the_fold_limit(scale, joint):
+    """Offsets at, just inside and just past each segment's fold limit ``L·D²/|c|`` (where
+    the compiled loop decides whether to divide), on small, plain and huge paths with a
+    cusp (``D = 0`` at its end)."""
+    rng = np.random.default_rng(7)
+    heading = np.cumsum(rng.uniform(-2.8, 2.8, 40))
+    steps = rng.uniform(0.2, 3, 40)[:, None] * np.column_stack([np.cos(heading), np.sin(heading)])
+    path = np.vstack([[0, 0], np.cumsum(steps, axis=0)])
+    bp = prepare(scale * np.vstack([path, path[-2]]), None, joint, 4.0)
+    X = rng.uniform(0, bp.length, 20_000)
+    j, xi = bp.locate(X)
+    xc = np.clip(xi, 0.0, 1.0)
+    D = (1 - xc) * bp.b0[j] + xc * bp.b1[j]
+    c = bp.a1[j] * bp.b0[j] - bp.a0[j] * bp.b1[j]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fold = bp.L[j] * D * D / np.abs(c)
+    fold = np.where(np.isfinite(fold), fold, scale)
+    factor = rng.choice([1 - 1e-6, 1 - 1e-7, 1 - 1e-15, 1.0, 1 + 1e-15, 1 + 1e-7, 2.0], len(X))
+    Y = -np.sign(c) * fold * factor  # the folding side: Y·c < 0
+    Y = np.nextafter(Y, rng.choice([-np.inf, np.inf], len(X)))
+    assert bend_jit(bp, X, Y).tobytes() == bend(bp, X, Y).tobytes()
+    assert bend_jit(bp, X, Y, parallel=True).tobytes() == bend(bp, X, Y).tobytes()
