@@ -175,3 +175,65 @@ def test_the_shared_rule_picks_the_path(monkeypatch):
     th = np.linspace(0, 6, 200)
     fit.fit_ring(np.c_[np.cos(th), np.sin(th)] * 50, False, 0.05)
     assert asked == [(400, fit.JIT_MIN_NUMBERS)]
+
+
+# -- the sampled first estimate of long runs ------------------------------------------
+
+
+@st.composite
+def long_runs(draw):
+    """Long smooth runs (sampled estimate engaged) with cusps, kinks under the corner
+    angles, near-straight wiggles within or just above the tolerance, and tiny scales."""
+    kind = draw(st.sampled_from(["cycloid", "kinked", "wiggle", "spiral"]))
+    n = draw(st.integers(25, 900))
+    t = np.linspace(0.0, draw(st.floats(1.0, 4.0)) * np.pi, n)
+    if kind == "cycloid":  # cusps where the speed vanishes
+        pts = np.c_[t - np.sin(t), 1.0 - np.cos(t)] * 20.0
+    elif kind == "kinked":  # arcs meeting at turns of 5–14°, smooth in between
+        turns = np.where(np.arange(n) % draw(st.integers(9, 60)) == 0,
+                         np.radians(draw(st.floats(5.0, 14.0))), 0.02)
+        h = np.cumsum(turns)
+        pts = np.cumsum(np.c_[np.cos(h), np.sin(h)], axis=0)
+    elif kind == "wiggle":  # near-straight: a ripple about the tolerance's size
+        pts = np.c_[t * 30.0, draw(st.floats(0.005, 0.2)) * np.sin(t * draw(st.floats(1, 40)))]
+    else:
+        pts = np.c_[np.cos(t), np.sin(t)] * (5.0 + 10.0 * t[:, None])
+    scale = draw(st.sampled_from([1e-3, 1.0, 50.0]))
+    return pts * scale, draw(st.booleans()), draw(st.sampled_from([0.01, 0.05])) * scale
+
+
+@SETTINGS
+@given(long_runs())
+def test_long_runs_fit_alike_and_within_tolerance(ring):
+    points, closed, tolerance = ring
+    ref, got = both(points, closed, tolerance)
+    assert_same(ref, got)
+    assert within(points, closed, got, tolerance)
+
+
+def test_sampled_estimate_agrees_and_splits_at_the_kink():
+    from skeletal.geometry import fit_cubic, fit_jit_cubic
+    from skeletal.geometry.fit_runs import Points
+
+    # two arcs meeting at a 12° kink (not a corner: under 15°) at point 70 of 122
+    h = np.r_[np.full(70, 0.01), np.radians(12.0), np.full(50, 0.01)]
+    h = np.cumsum(h) - h[0]
+    p = np.vstack([[0.0, 0.0], np.cumsum(np.c_[np.cos(h), np.sin(h)], axis=0)])
+    arc = np.r_[0.0, np.cumsum(np.hypot(*np.diff(p, axis=0).T))]
+    pts = Points(p, p[:, 0].copy(), p[:, 1].copy(), arc)
+    t0, t1 = np.array([[1.0, 0.0]]), np.array([[np.cos(h[-1]), np.sin(h[-1])]])
+    a, b = np.array([0]), np.array([len(p) - 1])
+    miss, split = fit_cubic.sampled_misses(pts, a, b, t0, t1, 0.05)
+    assert miss[0] > 0.05 and split[0] == 70
+    ws = np.empty((fit_jit_cubic.WORK_ROWS, 256))
+    got = fit_jit_cubic.sampled_miss(p[:, 0].copy(), p[:, 1].copy(), arc, 0, len(p) - 1,
+                                     *t0[0], *t1[0], 0.05, ws)
+    assert got == (miss[0], split[0])
+    # on points of one cubic the estimate lets the full fit run: one cubic
+    s = np.linspace(0, 1, 300)[:, None]
+    c = np.array([[0, 0], [40, 90], [120, -60], [160, 10]], float)
+    one = ((1 - s) ** 3 * c[0] + 3 * (1 - s) ** 2 * s * c[1] + 3 * (1 - s) * s * s * c[2]
+           + s**3 * c[3])
+    ref, got = both(one, False, 0.05)
+    assert_same(ref, got)
+    assert got.segment_count == 1

@@ -71,7 +71,12 @@ from skeletal.geometry.fit_corners import (
     prepare_ring,
     units,
 )
-from skeletal.geometry.fit_cubic import chord_deviation, fit_cubics
+from skeletal.geometry.fit_cubic import (
+    SAMPLES,
+    chord_deviation,
+    fit_cubics,
+    sampled_misses,
+)
 from skeletal.geometry.fit_runs import SPLIT, Points
 from skeletal.geometry.path import CUBIC, LINE, Subpath, line_ctrl
 
@@ -235,7 +240,7 @@ def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.
         need = np.isnan(t1[:, 0])
         if need.any():
             t1[need] = -end_tangents(p[b[need]], p[b[need] - 1], p[b[need] - 2])
-        ok, ctrl, split, err = fit_cubics(pts, a, b, t0, t1, tol)
+        ok, ctrl, split, err = _fit_or_estimate(pts, a, b, t0, t1, tol)
         emit(CUBIC, ok, ctrl[ok])
         f = ~ok
         failed.append(a[f] * len(p) + b[f])
@@ -246,6 +251,29 @@ def _fit_runs(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray, t1: np.
     return (np.concatenate(kinds)[order], start[order], np.concatenate(ends)[order],
             np.concatenate(ctrls)[order], np.concatenate(tasks)[order],
             _unique(np.concatenate(failed)))
+
+
+def _fit_or_estimate(pts: Points, a: np.ndarray, b: np.ndarray, t0: np.ndarray,
+                     t1: np.ndarray, tol: float) -> tuple[np.ndarray, ...]:
+    """:func:`fit_cubics`, but a run of more than ``2·SAMPLES`` points whose sampled fit
+    (:func:`sampled_misses`) misses already fails without one, with the sampled fit's
+    error and split point."""
+    ok = np.zeros(len(a), bool)
+    ctrl = np.full((len(a), 4, 2), np.nan)
+    split = np.zeros(len(a), np.intp)
+    err = np.zeros(len(a))
+    full = b - a + 1 <= 2 * SAMPLES
+    long = np.flatnonzero(~full)
+    if len(long):
+        miss, worst = sampled_misses(pts, a[long], b[long], t0[long], t1[long], tol)
+        hopeless = ~(miss <= tol)
+        split[long[hopeless]], err[long[hopeless]] = worst[hopeless], miss[hopeless]
+        full[long[~hopeless]] = True
+    runs = np.flatnonzero(full)
+    if len(runs):
+        ok[runs], ctrl[runs], split[runs], err[runs] = fit_cubics(
+            pts, a[runs], b[runs], t0[runs], t1[runs], tol)
+    return ok, ctrl, split, err
 
 
 def _unique(a: np.ndarray) -> np.ndarray:
@@ -347,7 +375,7 @@ def _merge_pieces(pts: Points, kind: np.ndarray, start: np.ndarray, end: np.ndar
             left, right = ctrl[qc], ctrl[qc + 1]
             t0 = units(left[:, 1] - left[:, 0], left[:, 2] - left[:, 0])
             t1 = units(right[:, 3] - right[:, 2], right[:, 3] - right[:, 1])
-            good, c, _, _ = fit_cubics(pts, start[qc], end[qc + 1], t0, t1, tol)
+            good, c, _, _ = _fit_or_estimate(pts, start[qc], end[qc + 1], t0, t1, tol)
             ok[~lines] = good
             new[~lines] = c
         tried[q[~ok]] = True

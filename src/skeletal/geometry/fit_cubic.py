@@ -29,6 +29,12 @@ CUT = (50.0, 5.0, 1.5)
 STALL = 0.95**2
 
 
+#: Runs of more than ``2·SAMPLES`` points are first fitted through ``SAMPLES`` of them
+#: (:func:`sampled_misses`); where that already misses the tolerance the run is split
+#: without a full fit.
+SAMPLES = 12
+
+
 def chord_deviation(pts: Points, a: IntArray, b: IntArray) -> FloatArray:
     """Per run, the largest distance of its points ``a..b`` to the segment from ``a`` to ``b``."""
     g = gather(a, b)
@@ -54,29 +60,14 @@ def fit_cubics(pts: Points, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatA
     and each run's largest point error. Each run is computed relative to its
     first point.
     """
-    g = gather(a, b)
-    rid, first, last = g.rid, g.start, g.stop - 1
-    k = len(a)
-    ox, oy = pts.x[a], pts.y[a]
-    qx, qy = pts.x[g.idx] - ox[rid], pts.y[g.idx] - oy[rid]
-    ex, ey = pts.x[b] - ox, pts.y[b] - oy
-    span = pts.arc[b] - pts.arc[a]
-    u = (pts.arc[g.idx] - pts.arc[a][rid]) / span[rid]
-    u[first], u[last] = 0.0, 1.0
-    alpha, u = _refine(qx, qy, u, g, ex, ey, t0, t1, np.sqrt(ex * ex + ey * ey), span, tol)
-    K = _local_power(alpha, ex, ey, t0, t1)
-    err2 = _err2(K[:, rid], qx, qy, u)  # exactly at the parameters kept
+    g, alpha, K, u, err2 = _solve(pts, a, b, t0, t1, tol)
+    first, last = g.start, g.stop - 1
     err = np.sqrt(np.maximum.reduceat(err2, g.start))
     bad = ~(err <= tol)
-    split = np.zeros(k, np.intp)
-    if bad.any():
-        inner = err2.copy()
-        inner[first], inner[last] = -1.0, -1.0
-        sel = np.flatnonzero(bad[rid])
-        runs, at = argmax_by(inner[sel], rid[sel])
-        split[runs] = g.idx[np.clip(sel[at], first[runs] + 1, last[runs] - 1)]
+    split = _worst_inner(err2, g, bad)
     good = np.flatnonzero(~bad)
     if len(good):
+        ox, oy = pts.x[a], pts.y[a]
         worst = curve_gaps(pts, a, b, K, ox, oy, good, g, u, np.sqrt(err2), tol)
         fail = worst >= 0
         if fail.any():
@@ -86,6 +77,70 @@ def fit_cubics(pts: Points, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatA
     p0, p3 = pts.p[a], pts.p[b]
     ctrl = np.stack([p0, p0 + alpha[0][:, None] * t0, p3 - alpha[1][:, None] * t1, p3], axis=1)
     return ~bad, ctrl, split, err
+
+
+def sampled_misses(pts: Points, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray,
+                   tol: float) -> tuple[FloatArray, IntArray]:
+    """Per run ``a..b`` (at least ``SAMPLES`` points): the largest point error of the cubic
+    fitted as :func:`fit_cubics` fits (without the check) through only ``SAMPLES`` of
+    its points, ``a + ⌊j·(b − a)/(SAMPLES − 1)⌋``, and an inner point to split at: the
+    one, between the samples either side of the worst sample, farthest from that
+    cubic at parameters interpolated by arc length between the samples'.
+
+    An estimate of the full fit's error at a fraction of its cost: on a smooth run
+    the sampled fit is nearly the full one.
+    """
+    idx = (a[:, None] + ((b - a)[:, None] * np.arange(SAMPLES)) // (SAMPLES - 1)).ravel()
+    sub = Points(pts.p[idx], pts.x[idx], pts.y[idx], pts.arc[idx])
+    sa = np.arange(len(a)) * SAMPLES
+    g, _, K, u, err2 = _solve(sub, sa, sa + SAMPLES - 1, t0, t1, tol)
+    err = np.sqrt(np.maximum.reduceat(err2, g.start))
+    worst = _worst_inner(err2, g, np.ones(len(a), bool))  # positions in the samples
+    lo, hi = idx[worst - 1], idx[worst + 1]
+    w = gather(lo, hi)
+    run = w.rid
+    # the interval of samples holding each point: the left one up to the worst sample
+    left = np.where(w.idx < idx[worst][run], worst[run] - 1, worst[run])
+    s0, s1 = pts.arc[idx[left]], pts.arc[idx[left + 1]]
+    t = u[left] + (u[left + 1] - u[left]) * ((pts.arc[w.idx] - s0) / (s1 - s0))
+    ox, oy = pts.x[a][run], pts.y[a][run]
+    x, y = horner(K[:, run], t)
+    x, y = x - (pts.x[w.idx] - ox), y - (pts.y[w.idx] - oy)
+    e2 = x * x + y * y
+    e2[(w.idx <= a[run]) | (w.idx >= b[run])] = -1.0
+    _, at = argmax_by(e2, run)
+    return err, np.clip(w.idx[at], a + 1, b - 1)
+
+
+def _solve(pts: Points, a: IntArray, b: IntArray, t0: FloatArray, t1: FloatArray,
+           tol: float) -> tuple[Gather, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """The least-squares cubics of :func:`fit_cubics` before the check: the runs' gather,
+    ``(α1, α2)`` ``(2, k)``, local power coefficients ``(6, k)``, the points' parameters
+    and their squared errors there."""
+    g = gather(a, b)
+    rid, first, last = g.rid, g.start, g.stop - 1
+    ox, oy = pts.x[a], pts.y[a]
+    qx, qy = pts.x[g.idx] - ox[rid], pts.y[g.idx] - oy[rid]
+    ex, ey = pts.x[b] - ox, pts.y[b] - oy
+    span = pts.arc[b] - pts.arc[a]
+    u = (pts.arc[g.idx] - pts.arc[a][rid]) / span[rid]
+    u[first], u[last] = 0.0, 1.0
+    alpha, u = _refine(qx, qy, u, g, ex, ey, t0, t1, np.sqrt(ex * ex + ey * ey), span, tol)
+    K = _local_power(alpha, ex, ey, t0, t1)
+    return g, alpha, K, u, _err2(K[:, rid], qx, qy, u)  # exactly at the parameters kept
+
+
+def _worst_inner(err2: FloatArray, g: Gather, bad: BoolArray) -> IntArray:
+    """Per run, the point index of its largest inner error where ``bad`` (else 0)."""
+    split = np.zeros(len(bad), np.intp)
+    if bad.any():
+        rid, first, last = g.rid, g.start, g.stop - 1
+        inner = err2.copy()
+        inner[first], inner[last] = -1.0, -1.0
+        sel = np.flatnonzero(bad[rid])
+        runs, at = argmax_by(inner[sel], rid[sel])
+        split[runs] = g.idx[np.clip(sel[at], first[runs] + 1, last[runs] - 1)]
+    return split
 
 
 def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatArray,

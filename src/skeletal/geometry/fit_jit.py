@@ -20,12 +20,14 @@ import math
 import numba
 import numpy as np
 
+from skeletal.geometry.fit_cubic import SAMPLES
 from skeletal.geometry.fit_jit_cubic import (
     WORK_ROWS,
-    chord_deviation,
+    chord_within,
     fit_cubic,
     fmax,
     mid_tangent,
+    sampled_miss,
     units,
 )
 from skeletal.geometry.fit_jit_prepare import prepare_rings
@@ -106,7 +108,7 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
         a, b = int(stack[top, 0]), int(stack[top, 1])
         t0x, t0y, t1x, t1y = stack[top, 2], stack[top, 3], stack[top, 4], stack[top, 5]
         task = int(stack[top, 6])
-        if b - a == 1 or chord_deviation(x, y, a, b) <= tol:
+        if b - a == 1 or chord_within(x, y, a, b, tol):
             count = _emit(out, count, LINE, a, b, task)
             continue
         if t0x != t0x:
@@ -114,7 +116,8 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
         if t1x != t1x:
             t1x, t1y = _end_tangent(x, y, b, b - 1, b - 2)
             t1x, t1y = -t1x, -t1y
-        ok, split, err, a1, a2 = fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
+        ok, split, err, a1, a2 = _fit_or_estimate(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol,
+                                                  ws)
         if ok:
             _store(ctrl[count], x, y, a, b, a1, a2, t0x, t0y, t1x, t1y)
             count = _emit(out, count, CUBIC, a, b, task)
@@ -133,6 +136,19 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
             top = _push(stack, top, na, nb, ux, uy, sx, sy, task)
             sx, sy = ux, uy
     return count, np.sort(failed[:n_failed])
+
+
+@_JIT
+def _fit_or_estimate(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int,
+                     t0x: float, t0y: float, t1x: float, t1y: float, tol: float,
+                     ws: np.ndarray) -> tuple[bool, int, float, float, float]:  # pragma: no cover
+    """``fit._fit_or_estimate`` for one run: ``fit_cubic``, unless the run has more than
+    ``2·SAMPLES`` points and its sampled fit misses already."""
+    if b - a + 1 > 2 * SAMPLES:
+        miss, split = sampled_miss(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
+        if not miss <= tol:
+            return False, split, miss, 0.0, 0.0
+    return fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
 
 
 @_JIT
@@ -221,14 +237,14 @@ def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
     their chord, cubics refitted with the outer tangents."""
     a, b = out[q, 1], out[q + 1, 2]
     if out[q, 0] == LINE:
-        ok = chord_deviation(x, y, a, b) <= tol
+        ok = chord_within(x, y, a, b, tol)
     else:
         left, right = ctrl[q], ctrl[q + 1]
         t0x, t0y = units(left[1, 0] - left[0, 0], left[1, 1] - left[0, 1],
                           left[2, 0] - left[0, 0], left[2, 1] - left[0, 1])
         t1x, t1y = units(right[3, 0] - right[2, 0], right[3, 1] - right[2, 1],
                           right[3, 0] - right[1, 0], right[3, 1] - right[1, 1])
-        ok, _, _, a1, a2 = fit_cubic(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
+        ok, _, _, a1, a2 = _fit_or_estimate(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
         if ok:
             _store(ctrl[q], x, y, a, b, a1, a2, t0x, t0y, t1x, t1y)
     if ok:

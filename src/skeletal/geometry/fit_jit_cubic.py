@@ -21,16 +21,16 @@ import math
 import numba
 import numpy as np
 
-from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, STALL
+from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, SAMPLES, STALL
 
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 #: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
 #: normals x, y, squared errors, the points' offsets from the curve x, y, five products
-#: to sum, the stack of the pairwise sums.
-WORK_ROWS = 15
+#: to sum, the stack of the pairwise sums, the sampled points x, y and their arc lengths.
+WORK_ROWS = 18
 _QX, _QY, _U, _BEST, _NX, _NY, _ERR2, _RX, _RY, _P0 = range(10)
-_STACK = 14
+_STACK, _SX, _SY, _SARC = 14, 15, 16, 17
 
 #: Chord bounds are taken over this many segments either side of the chord's own.
 _WINDOW = 2
@@ -165,6 +165,26 @@ def chord_deviation(x: np.ndarray, y: np.ndarray, a: int,
         e = ex * ex + ey * ey
         worst = e if i == a else maximum(worst, e)
     return math.sqrt(worst)
+
+
+@_JIT
+def chord_within(x: np.ndarray, y: np.ndarray, a: int, b: int,
+                 tol: float) -> bool:  # pragma: no cover - compiled
+    """``chord_deviation(x, y, a, b) <= tol``, stopping at the first point farther (the
+    middle point first: on a curved run the farthest are there)."""
+    ax, ay = x[a], y[a]
+    dx, dy = x[b] - ax, y[b] - ay
+    den = dx * dx + dy * dy
+    inv = 1.0 / den if den > 0 else 0.0
+    mid = (a + b) // 2
+    for k in range(a - 1, b + 1):
+        i = mid if k < a else k
+        px, py = x[i] - ax, y[i] - ay
+        t = fmin(fmax((px * dx + py * dy) * inv, 0.0), 1.0)
+        ex, ey = px - t * dx, py - t * dy
+        if not math.sqrt(ex * ex + ey * ey) <= tol:
+            return False
+    return True
 
 
 @_JIT
@@ -303,11 +323,11 @@ def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: flo
 
 
 @_JIT
-def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
-              t0y: float, t1x: float, t1y: float, tol: float,
-              ws: np.ndarray) -> tuple[bool, int, float, float, float]:  # pragma: no cover
-    """``fit_cubic.fit_cubics`` for the one run ``a..b`` (three points or more):
-    ``(ok, split, err, α1, α2)``."""
+def _solve(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+           t0y: float, t1x: float, t1y: float, tol: float,
+           ws: np.ndarray) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``fit_cubic._solve`` for the one run ``a..b``: ``(α1, α2, largest squared error)``,
+    the parameters kept in ``ws[_BEST]`` and the squared errors there in ``ws[_ERR2]``."""
     n = b - a + 1
     ox, oy = x[a], y[a]
     qx, qy, u = ws[_QX], ws[_QY], ws[_U]
@@ -328,19 +348,74 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
         uy = t * (k1y + t * (k2y + t * k3y)) - qy[i]
         err2[i] = ux * ux + uy * uy
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
+    return a1, a2, worst
+
+
+@_JIT
+def _worst_inner(ws: np.ndarray, n: int) -> int:  # pragma: no cover - compiled
+    """Run position of the largest inner squared error in ``ws[_ERR2]`` (``_worst_inner``)."""
+    inner = ws[_P0]
+    inner[:n] = ws[_ERR2, :n]
+    inner[0] = inner[n - 1] = -1.0
+    return min(max(first_max(inner, n), 1), n - 2)
+
+
+@_JIT
+def sampled_miss(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+                 t0y: float, t1x: float, t1y: float, tol: float,
+                 ws: np.ndarray) -> tuple[float, int]:  # pragma: no cover - compiled
+    """``fit_cubic.sampled_misses`` for the one run ``a..b`` (at least ``SAMPLES`` points):
+    ``(error, split point)``."""
+    sx, sy, sarc = ws[_SX], ws[_SY], ws[_SARC]
+    idx = np.empty(SAMPLES, np.int64)
+    for j in range(SAMPLES):
+        idx[j] = a + ((b - a) * j) // (SAMPLES - 1)
+        sx[j], sy[j], sarc[j] = x[idx[j]], y[idx[j]], arc[idx[j]]
+    a1, a2, worst2 = _solve(sx, sy, sarc, 0, SAMPLES - 1, t0x, t0y, t1x, t1y, tol, ws)
+    w = _worst_inner(ws, SAMPLES)
+    ox, oy = x[a], y[a]
+    ex, ey = x[b] - ox, y[b] - oy
+    k1x, k1y, k2x, k2y, k3x, k3y = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
+    u = ws[_BEST]
+    lo, hi = idx[w - 1], idx[w + 1]
+    top = 0.0
+    at = lo
+    for i in range(lo, hi + 1):
+        left = w - 1 if i < idx[w] else w
+        s0, s1 = arc[idx[left]], arc[idx[left + 1]]
+        t = u[left] + (u[left + 1] - u[left]) * ((arc[i] - s0) / (s1 - s0))
+        px = t * (k1x + t * (k2x + t * k3x)) - (x[i] - ox)
+        py = t * (k1y + t * (k2y + t * k3y)) - (y[i] - oy)
+        e2 = px * px + py * py
+        if i <= a or i >= b:
+            e2 = -1.0
+        if i == lo:
+            top = e2
+        elif top == top and (e2 != e2 or e2 > top):
+            top, at = e2, i
+    if top != top:
+        at = lo
+    return math.sqrt(worst2), min(max(at, a + 1), b - 1)
+
+
+@_JIT
+def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+              t0y: float, t1x: float, t1y: float, tol: float,
+              ws: np.ndarray) -> tuple[bool, int, float, float, float]:  # pragma: no cover
+    """``fit_cubic.fit_cubics`` for the one run ``a..b`` (three points or more):
+    ``(ok, split, err, α1, α2)``."""
+    n = b - a + 1
+    a1, a2, worst = _solve(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
     err = math.sqrt(worst)
-    split = 0
     if not err <= tol:
-        inner = ws[_P0]
-        inner[:n] = err2[:n]
-        inner[0] = inner[n - 1] = -1.0
-        split = a + min(max(first_max(inner, n), 1), n - 2)
-        return False, split, err, a1, a2
-    errs = ws[_P0]
+        return False, a + _worst_inner(ws, n), err, a1, a2
+    ox, oy = x[a], y[a]
+    ex, ey = x[b] - ox, y[b] - oy
+    k = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
+    errs, err2 = ws[_P0], ws[_ERR2]
     for i in range(n):
         errs[i] = math.sqrt(err2[i])
-    gap = curve_gaps(x, y, a, b, (k1x, k1y, k2x, k2y, k3x, k3y), ox, oy, best_u, errs, tol,
-                     ws[_P0 + 1], ws[_P0 + 2])
+    gap = curve_gaps(x, y, a, b, k, ox, oy, ws[_BEST], errs, tol, ws[_P0 + 1], ws[_P0 + 2])
     if gap >= 0:
         return False, a + min(max(gap, 1), n - 2), err, a1, a2
     return True, 0, err, a1, a2
