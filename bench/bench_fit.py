@@ -16,6 +16,7 @@ Run as ``python bench/bench_fit.py``.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import subprocess
 import sys
@@ -45,17 +46,24 @@ print(t1 - t0, t2 - t1)
 """
 
 
-def timed(compiled: bool, fn, repeats: int) -> float:
-    """Best time of ``fn`` with the compiled fitter or the numpy passes."""
+@contextlib.contextmanager
+def fitter(compiled: bool):
+    """Every fit in the block by the compiled fitter, or by the numpy passes."""
     old, loops = fit.JIT_MIN_NUMBERS, fit._compiled
     fit.JIT_MIN_NUMBERS = 1 if compiled else 2**62
     if not compiled:
         fit._compiled = lambda: None
     try:
-        fn()
-        return best(fn, repeats)
+        yield
     finally:
         fit.JIT_MIN_NUMBERS, fit._compiled = old, loops
+
+
+def timed(compiled: bool, fn, repeats: int) -> float:
+    """Best time of ``fn`` with the compiled fitter or the numpy passes."""
+    with fitter(compiled):
+        fn()
+        return best(fn, repeats)
 
 
 def load_cost() -> tuple[float, float]:
@@ -64,6 +72,46 @@ def load_cost() -> tuple[float, float]:
     out = subprocess.run([sys.executable, "-c", _LOAD], capture_output=True, text=True,
                          env=env, check=True).stdout.split()
     return float(out[0]), float(out[1])
+
+
+def stage_times(rings, tolerance: float, repeats: int = 30) -> dict[str, float]:
+    """Best seconds of each stage inside the compiled call (ring preparation, fitting and
+    splitting, merging), over ``repeats`` calls."""
+    from skeletal.geometry.fit_jit import fit_rings
+
+    points, closed = [p for p, _ in rings], [c for _, c in rings]
+    best_of: dict[str, float] = {}
+    for _ in range(repeats):
+        stages: dict[str, float] = {}
+        fit_rings(points, closed, tolerance, 35.0, stages)
+        for name, t in stages.items():
+            best_of[name] = min(best_of.get(name, np.inf), t)
+    return best_of
+
+
+def work(pic, tolerance: float) -> tuple[int, int]:
+    """``(fits, point-rounds)`` of the numpy passes: cubics fitted (sampled estimates
+    included) and points through a least-squares solve, summed over solves."""
+    from skeletal.geometry import fit_cubic
+
+    counts = [0, 0]
+    solve, fits = fit_cubic._least_squares, fit_cubic._solve
+
+    def counted_solve(qx, *args):
+        counts[1] += len(qx)
+        return solve(qx, *args)
+
+    def counted_fits(pts, a, *args):
+        counts[0] += len(a)
+        return fits(pts, a, *args)
+
+    fit_cubic._least_squares, fit_cubic._solve = counted_solve, counted_fits
+    try:
+        with fitter(False):
+            fit.fit_picture_rings(pic, tolerance)
+    finally:
+        fit_cubic._least_squares, fit_cubic._solve = solve, fits
+    return counts[0], counts[1]
 
 
 def main():
@@ -84,6 +132,7 @@ def main():
     def each_ring():
         return [fit.fit_ring(p, c, tolerance) for p, c in rings]
 
+    print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     t_base = best(baseline, 50)
     numpy_path, compiled = False, True
     rows = {
@@ -115,6 +164,16 @@ def main():
         numba_import, first_fit = load_cost()
         print(f"| new process: import numba | {numba_import * 1e3:.0f} ms | |")
         print(f"| new process: first compiled fit (cache load) | {first_fit * 1e3:.0f} ms | |")
+        stages = stage_times(rings, tolerance)
+        whole = rows["fit_picture_rings, compiled (default)"]
+        stages["Python around the call"] = max(whole - sum(stages.values()), 0.0)
+        print("| compiled stage | best time | share |")
+        print("|---|---|---|")
+        for name, t in stages.items():
+            print(f"| {name} | {t * 1e3:.2f} ms | {t / whole:.0%} |")
+    fits, rounds = work(pic, tolerance)
+    print(f"| work | {fits:,} cubic fits, {rounds:,} point-rounds of least squares "
+          f"({rounds / vertices:.1f} per input vertex) | |")
 
 
 if __name__ == "__main__":

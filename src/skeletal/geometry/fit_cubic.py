@@ -14,7 +14,8 @@ from skeletal.arrays import BoolArray, FloatArray, IntArray
 from skeletal.geometry.fit_check import curve_gaps
 from skeletal.geometry.fit_runs import Gather, Points, argmax_by, gather, horner
 
-#: Least-squares solves per fit, each followed by ``NEWTON`` reparameterisations.
+#: Least-squares solves per fit, each followed by ``NEWTON`` reparameterisations (fewer
+#: where the points are all within the tolerance after one).
 ROUNDS = 4
 
 
@@ -178,8 +179,16 @@ def _refine(qx: FloatArray, qy: FloatArray, u: FloatArray, g: Gather, ex: FloatA
         al = _least_squares(qxs, qys, us, sub.start, tp[:, pos], t01[runs], chord[runs],
                             span[runs], normal)
         K = _local_power(al, ex[runs], ey[runs], t0[runs], t1[runs])[:, sub.rid]
-        for _ in range(NEWTON):
-            us, err2, dx, dy = _newton(K, qxs, qys, us, sub.start, sub.stop - 1)
+        us, err2, dx, dy = _newton(K, qxs, qys, us, sub.start, sub.stop - 1)
+        for _ in range(NEWTON - 1):
+            # a run within tol after a step takes no more (and stops after this solve)
+            more = np.repeat(~(np.maximum.reduceat(err2, sub.start) <= tol2),
+                             sub.stop - sub.start)
+            if not more.any():
+                break
+            v, e, ddx, ddy = _newton(K, qxs, qys, us, sub.start, sub.stop - 1)
+            us, err2 = np.where(more, v, us), np.where(more, e, err2)
+            dx, dy = np.where(more, ddx, dx), np.where(more, ddy, dy)
         inv = 1.0 / np.sqrt(dx * dx + dy * dy)
         inv[~np.isfinite(inv)] = 0.0
         if nx is None:

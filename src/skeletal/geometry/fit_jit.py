@@ -16,6 +16,7 @@ Units are those of the points; ``tol`` is a distance in the same units.
 from __future__ import annotations
 
 import math
+import time
 
 import numba
 import numpy as np
@@ -252,13 +253,18 @@ def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
     return ok
 
 
-def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float,
-              corner_angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                            np.ndarray, np.ndarray]:
+def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float, corner_angle: float,
+              stages: dict[str, float] | None = None) -> tuple[
+                  np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The rings ``points`` (finite ``(m, 2)`` arrays, one point or more) prepared and
     fitted as :mod:`skeletal.geometry.fit` does: ``(p, first, kind, start, end, ctrl)``,
     the prepared points end to end, where each ring begins in them ``(R + 1,)``, and
-    the pieces sorted by start (``ctrl`` ``(k, 4, 2)`` for cubics)."""
+    the pieces sorted by start (``ctrl`` ``(k, 4, 2)`` for cubics).
+
+    ``stages``, if given, gets the seconds of each compiled stage added to it
+    (``prepare``, ``fit``, ``merge``; for benchmarks)."""
+    clock = time.perf_counter
+    t0 = clock()
     sizes = np.array([len(q) for q in points], np.int64)
     offset = np.zeros(len(points) + 1, np.int64)
     np.cumsum(sizes, out=offset[1:])
@@ -272,6 +278,7 @@ def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float,
     k = prepare_rings(np.ascontiguousarray(raw[:, 0]), np.ascontiguousarray(raw[:, 1]), offset,
                       np.array(closed, np.bool_), tol, angles, px, py, arc, first, runs,
                       tangents)
+    t1 = clock()
     m = int(first[-1])
     x, y, arc = px[:m], py[:m], arc[:m]
     ws = np.empty((WORK_ROWS, max(m, 256)))
@@ -279,6 +286,10 @@ def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float,
     ctrl = np.empty((max(m, 1), 4, 2))
     count, failed = _fit_runs(x, y, arc, runs[:k, 0].copy(), runs[:k, 1].copy(), tangents[:k],
                               tol, ws, out, ctrl)
+    t2 = clock()
     count = _merge(x, y, arc, out, ctrl, count, runs[:k, 2].copy(), failed, tol, ws)
+    if stages is not None:
+        for name, seconds in (("prepare", t1 - t0), ("fit", t2 - t1), ("merge", clock() - t2)):
+            stages[name] = stages.get(name, 0.0) + seconds
     return (np.column_stack([x, y]), first, out[:count, 0].astype(np.int8),
             out[:count, 1], out[:count, 2], ctrl[:count])

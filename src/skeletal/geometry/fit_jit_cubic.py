@@ -239,9 +239,11 @@ def local_power(a1: float, a2: float, ex: float, ey: float, t0x: float, t0y: flo
 
 @_JIT
 def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, float],
-            step: int) -> float:  # pragma: no cover - compiled
+            step: int) -> tuple[float, bool]:  # pragma: no cover - compiled
     """Newton step ``step`` (of ``NEWTON``) of the parameters ``ws[_U]`` in place
-    (``fit_cubic._newton``); leaves the squared errors in ``ws``, returns the largest.
+    (``fit_cubic._newton``); leaves the squared errors in ``ws``, returns the largest and
+    whether every one is exactly the error at its new parameter (as ``_solve`` would
+    compute it: a moved parameter rounds to the Newton step's, and no error is NaN).
 
     The points' offsets from the curve at the parameters are kept for the next step
     (exactly the values it would compute); the last step leaves the unit normals at
@@ -251,6 +253,7 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
     nx, ny = ws[_NX], ws[_NY]
     last = step == NEWTON - 1
     worst = 0.0
+    exact = True
     for i in range(n):
         t = u[i]
         if step == 0:
@@ -276,14 +279,17 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
         if ev2 < e2:
             w = t + (v - t)
             u[i] = w
+            exact = exact and w == v
             if not last:
                 if w == v:
                     rx[i], ry[i] = vx, vy
                 else:
                     rx[i] = w * (k1x + w * (k2x + w * k3x)) - qx[i]
                     ry[i] = w * (k1y + w * (k2y + w * k3y)) - qy[i]
-        elif not last:
-            rx[i], ry[i] = x, y
+        else:
+            exact = exact and e2 == e2
+            if not last:
+                rx[i], ry[i] = x, y
         err2[i] = fmin(ev2, e2)
         if last:
             inv = 1.0 / math.sqrt(dx * dx + dy * dy)
@@ -291,35 +297,42 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
                 inv = 0.0
             nx[i], ny[i] = -dy * inv, dx * inv
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
-    return worst
+    return worst, exact
 
 
 @_JIT
 def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: float, ex: float,
             ey: float, chord: float, span: float,
-            tol: float) -> tuple[float, float]:  # pragma: no cover - compiled
+            tol: float) -> tuple[float, float, bool, float]:  # pragma: no cover - compiled
     """The best ``(α1, α2)`` of ``fit_cubic._refine`` for the run in ``ws``; its parameters
-    are left in ``ws[_BEST]``."""
+    are left in ``ws[_BEST]``. Then whether the squared errors in ``ws[_ERR2]`` are
+    exactly those at them (the last solve was the best, its Newton steps exact), and
+    their largest."""
     tol2 = tol * tol
     u, best_u = ws[_U], ws[_BEST]
     best_u[:n] = u[:n]
     alpha1 = alpha2 = 0.0
     best2 = math.inf
     t01 = t0x * t1x + t0y * t1y
+    kept = False
     for rnd in range(ROUNDS):
         al1, al2 = _least_squares(ws, n, t0x, t0y, t1x, t1y, ex, ey, t01, chord, span, rnd > 0)
         k1x, k1y, k2x, k2y, k3x, k3y = local_power(al1, al2, ex, ey, t0x, t0y, t1x, t1y)
         e2 = 0.0
+        exact = False
         for step in range(NEWTON):
-            e2 = _newton(ws, n, (k1x, k1y, k2x, k2y, k3x, k3y), step)
+            e2, exact = _newton(ws, n, (k1x, k1y, k2x, k2y, k3x, k3y), step)
+            if e2 <= tol2:  # within tol: no more steps, and this is the last solve
+                break
         prev = best2
+        kept = e2 < prev and exact
         if e2 < prev:
             alpha1, alpha2, best2 = al1, al2, e2
             best_u[:n] = u[:n]
         cut = CUT[rnd] * CUT[rnd] * tol2 if rnd < len(CUT) else tol2
         if e2 <= tol2 or e2 > STALL * prev or e2 > cut:
             break
-    return alpha1, alpha2
+    return alpha1, alpha2, kept, best2
 
 
 @_JIT
@@ -338,7 +351,9 @@ def _solve(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: f
     u[0], u[n - 1] = 0.0, 1.0
     ex, ey = x[b] - ox, y[b] - oy
     chord = math.sqrt(ex * ex + ey * ey)
-    a1, a2 = _refine(ws, n, t0x, t0y, t1x, t1y, ex, ey, chord, span, tol)
+    a1, a2, kept, worst = _refine(ws, n, t0x, t0y, t1x, t1y, ex, ey, chord, span, tol)
+    if kept:  # the errors at the kept parameters are in ws already, bit for bit
+        return a1, a2, worst
     k1x, k1y, k2x, k2y, k3x, k3y = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
     best_u, err2 = ws[_BEST], ws[_ERR2]
     worst = 0.0
@@ -422,12 +437,11 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
 
 
 @_JIT
-def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: np.ndarray,
-                     err: np.ndarray, tol: float, weak: np.ndarray,
-                     count: np.ndarray) -> tuple[int, np.ndarray]:  # pragma: no cover
-    """The weak intervals of ``curve_gaps`` cut into sampled chords: ``(-1, chords)`` with
-    rows ``lo, hi, interval, bound``, or ``(interval, empty)`` for a hopeless one
-    (``weak``, ``count``: scratch rows)."""
+def _weak_intervals(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: np.ndarray,
+                    err: np.ndarray, tol: float, weak: np.ndarray,
+                    count: np.ndarray) -> tuple[int, int]:  # pragma: no cover - compiled
+    """The weak intervals of ``curve_gaps``: ``(hopeless interval or -1, chord count)``,
+    per interval its bound of ``|B''|`` in ``weak`` and its chord count in ``count``."""
     hopeless = -1
     total_chords = 0
     for i in range(n - 1):
@@ -447,8 +461,13 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
         weak[i] = bound
         count[i] = m
         total_chords += int(m)
-    if hopeless >= 0:
-        return hopeless, np.zeros((0, 4))
+    return hopeless, total_chords
+
+
+@_JIT
+def _interval_chords(n: int, u: np.ndarray, weak: np.ndarray, count: np.ndarray,
+                     total_chords: int) -> np.ndarray:  # pragma: no cover - compiled
+    """The weak intervals cut into their sampled chords: rows ``lo, hi, interval, bound``."""
     chords = np.empty((total_chords, 4))
     c = 0
     for i in range(n - 1):
@@ -463,7 +482,7 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
             chords[c, 2] = i
             chords[c, 3] = weak[i]
             c += 1
-    return -1, chords
+    return chords
 
 
 @_JIT
@@ -475,9 +494,13 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
     origin ``ox, oy``) lies within ``tol`` of the polyline ``a..b``, else the run
     position of a point next to the worst place found (``weak``, ``count``: scratch)."""
     n = b - a + 1
-    hopeless, chords = _interval_chords(n, k[2], k[3], k[4], k[5], u, err, tol, weak, count)
+    hopeless, total_chords = _weak_intervals(n, k[2], k[3], k[4], k[5], u, err, tol, weak,
+                                             count)
     if hopeless >= 0:
         return hopeless
+    if total_chords == 0:
+        return -1
+    chords = _interval_chords(n, u, weak, count, total_chords)
     for rounds in range(4):
         m = chords.shape[0]
         if m == 0:
@@ -485,14 +508,24 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
         gap = np.empty(m)
         far = np.empty(m)
         lim = np.empty(m)
+        quick = np.zeros(m, np.bool_)
         farbad = False
         for c in range(m):
             lo, hi = chords[c, 0], chords[c, 1]
+            lim[c] = tol - chords[c, 3] * (hi - lo) ** 2 / 8.0
+            if _own_segment(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1, lo,
+                            hi) * (1.0 + 1e-12) <= lim[c]:
+                quick[c] = True
+                gap[c] = -1.0
+                continue
             gap[c], far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
                                           lo, hi)
-            lim[c] = tol - chords[c, 3] * (hi - lo) ** 2 / 8.0
             farbad = farbad or far[c] > lim[c]
         if farbad:
+            for c in range(m):
+                if quick[c]:
+                    far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
+                                          chords[c, 0], chords[c, 1])[1]
             return int(chords[first_max(far, m), 2])
         bad = 0
         for c in range(m):
@@ -514,6 +547,29 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
                 finer[8 * c + j, 3] = chords[c, 3]
         chords = finer
     return -1
+
+
+@_JIT
+def _own_segment(x: np.ndarray, y: np.ndarray,
+                 k: tuple[float, float, float, float, float, float], ox: float, oy: float,
+                 centre: int, seg_lo: int, seg_hi: int, lo: float,
+                 hi: float) -> float:  # pragma: no cover - compiled
+    """The larger distance of the chord's ends ``B(lo), B(hi)`` to segment ``centre`` alone:
+    by convexity a bound of the chord's distance to the polyline that :func:`_chord_bound`'s
+    (over more segments, from the same values) never exceeds but by rounding. A chord
+    within its limit by this bound passes ``curve_gaps`` as by the full one."""
+    k1x, k1y, k2x, k2y, k3x, k3y = k
+    p0x = lo * (k1x + lo * (k2x + lo * k3x))
+    p0y = lo * (k1y + lo * (k2y + lo * k3y))
+    p1x = hi * (k1x + hi * (k2x + hi * k3x))
+    p1y = hi * (k1y + hi * (k2y + hi * k3y))
+    j = min(max(centre, seg_lo), seg_hi)
+    sx, sy = x[j] - ox, y[j] - oy
+    vx, vy = x[j + 1] - x[j], y[j + 1] - y[j]
+    den = vx * vx + vy * vy
+    inv = 1.0 / den if den > 0 else 0.0
+    return maximum(_segment_distance(p0x, p0y, sx, sy, vx, vy, inv),
+                   _segment_distance(p1x, p1y, sx, sy, vx, vy, inv))
 
 
 @_JIT
