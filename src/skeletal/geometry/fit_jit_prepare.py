@@ -91,7 +91,7 @@ def _turns(px: np.ndarray, py: np.ndarray, at: int, n: int, closed: bool, ux: np
 def _turn(turn: np.ndarray, ux: np.ndarray, uy: np.ndarray, i: int, j: int,
           cross: np.ndarray) -> float:  # pragma: no cover - compiled
     """The turning angle at vertex ``i`` (edges ``j`` in, ``i`` out), computed if left out."""
-    t = turn[i]
+    t = float(turn[i])
     if t != t:
         t = math.atan2(abs(cross[i]), ux[j] * ux[i] + uy[j] * uy[i])
         turn[i] = t
