@@ -16,7 +16,13 @@ Curves", Graphics Gems, 1990) in numpy, with its result *checked*:
    from the run's first and last three points: least squares at chord-length
    parameters, then Newton–Raphson reparameterisation alternating with least
    squares along the curve's normals only (tangent distance minimisation,
-   which converges in a few rounds). A run that fails the check is split at
+   which converges in a few rounds; no second Newton step where the first
+   leaves every point within ``tolerance``). A run of more than 24 points is
+   first fitted the same way through 12 of its points only (evenly spaced by
+   index); where that already misses, the run is treated as failed without a
+   full fit, with the sampled fit's error, split where the sampled cubic is
+   farthest from the points between the samples either side of its worst one.
+   A run that fails the check is split at
    its worst point (tangent-continuous there), or, when the error says that
    several cubics are needed, at points of equal arc length. Neighbouring
    cubics of one run, and neighbouring straight segments, are then merged

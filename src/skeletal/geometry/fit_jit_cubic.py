@@ -26,8 +26,9 @@ from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, SAMPLES, STALL
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 #: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
-#: normals x, y, squared errors, the points' offsets from the curve x, y, five products
-#: to sum, the stack of the pairwise sums, the sampled points x, y and their arc lengths.
+#: the curve's derivative x, y (the normals come from it), squared errors, the points'
+#: offsets from the curve x, y, five products to sum, the stack of the pairwise sums,
+#: the sampled points x, y and their arc lengths.
 WORK_ROWS = 18
 _QX, _QY, _U, _BEST, _NX, _NY, _ERR2, _RX, _RY, _P0 = range(10)
 _STACK, _SX, _SY, _SARC = 14, 15, 16, 17
@@ -202,10 +203,15 @@ def _least_squares(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t
         b2 = 3.0 * su * ui
         w3 = ui * ui * (3.0 - 2.0 * ui)
         cx, cy = w3 * ex - qx[i], w3 * ey - qy[i]
-        if normal:
-            na = b1 * (nx[i] * t0x + ny[i] * t0y)
-            nb = b2 * (nx[i] * t1x + ny[i] * t1y)
-            nc = nx[i] * cx + ny[i] * cy
+        if normal:  # the unit normal from the derivative the last Newton step left
+            dx, dy = nx[i], ny[i]
+            inv = 1.0 / math.sqrt(dx * dx + dy * dy)
+            if not math.isfinite(inv):
+                inv = 0.0
+            nxi, nyi = -dy * inv, dx * inv
+            na = b1 * (nxi * t0x + nyi * t0y)
+            nb = b2 * (nxi * t1x + nyi * t1y)
+            nc = nxi * cx + nyi * cy
             s0[i], s1[i], s2[i], s3[i], s4[i] = na * na, na * nb, nb * nb, na * nc, nb * nc
         else:
             s0[i], s1[i], s2[i] = b1 * b1, b1 * b2, b2 * b2
@@ -246,8 +252,8 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
     compute it: a moved parameter rounds to the Newton step's, and no error is NaN).
 
     The points' offsets from the curve at the parameters are kept for the next step
-    (exactly the values it would compute); the last step leaves the unit normals at
-    the parameters before it."""
+    (exactly the values it would compute); the last step leaves the curve's derivative
+    at the parameters before it (for the normals of the next solve)."""
     k1x, k1y, k2x, k2y, k3x, k3y = k
     qx, qy, u, err2, rx, ry = ws[_QX], ws[_QY], ws[_U], ws[_ERR2], ws[_RX], ws[_RY]
     nx, ny = ws[_NX], ws[_NY]
@@ -291,11 +297,8 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
             if not last:
                 rx[i], ry[i] = x, y
         err2[i] = fmin(ev2, e2)
-        if last:
-            inv = 1.0 / math.sqrt(dx * dx + dy * dy)
-            if not math.isfinite(inv):
-                inv = 0.0
-            nx[i], ny[i] = -dy * inv, dx * inv
+        if last:  # normalised only if another solve follows (_least_squares)
+            nx[i], ny[i] = dx, dy
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
     return worst, exact
 
