@@ -237,3 +237,33 @@ def test_sampled_estimate_agrees_and_splits_at_the_kink():
     ref, got = both(one, False, 0.05)
     assert_same(ref, got)
     assert got.segment_count == 1
+
+
+@SETTINGS
+@given(long_runs(), st.integers(0, 2**32 - 1))
+def test_sampled_estimates_agree_and_split_inside(ring, seed):
+    # the estimate of one run straight from both paths: the same error, the same split
+    # point, strictly inside the run (a split at an end would not shorten it)
+    from skeletal.geometry import fit_cubic, fit_jit_cubic
+    from skeletal.geometry.fit_corners import end_tangents
+    from skeletal.geometry.fit_runs import Points
+
+    points, _, tolerance = ring
+    keep = np.r_[True, np.hypot(*np.diff(points, axis=0).T) > 1e-9 * tolerance]
+    p = points[keep]
+    rng = np.random.default_rng(seed)
+    a = int(rng.integers(0, max(1, len(p) - 25)))
+    b = min(len(p) - 1, a + int(rng.integers(24, 400)))
+    if b - a + 1 < 2 * fit_cubic.SAMPLES + 1:
+        return
+    arc = np.r_[0.0, np.cumsum(np.hypot(*np.diff(p, axis=0).T))]
+    t0 = end_tangents(p[[a]], p[[a + 1]], p[[a + 2]])
+    t1 = -end_tangents(p[[b]], p[[b - 1]], p[[b - 2]])
+    pts = Points(p, p[:, 0].copy(), p[:, 1].copy(), arc)
+    with np.errstate(all="ignore"):
+        miss, split = fit_cubic.sampled_misses(pts, np.array([a]), np.array([b]), t0, t1,
+                                               tolerance)
+    ws = np.empty((fit_jit_cubic.WORK_ROWS, max(len(p), 256)))
+    got = fit_jit_cubic.sampled_miss(pts.x, pts.y, arc, a, b, *t0[0], *t1[0], tolerance, ws)
+    assert np.array_equal([got[0]], miss) and got[1] == split[0]
+    assert a < split[0] < b
