@@ -21,16 +21,17 @@ import math
 import numba
 import numpy as np
 
-from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, STALL
+from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, SAMPLES, STALL
 
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 #: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
-#: normals x, y, squared errors, the points' offsets from the curve x, y, five products
-#: to sum, the stack of the pairwise sums.
-WORK_ROWS = 15
+#: the curve's derivative x, y (the normals come from it), squared errors, the points'
+#: offsets from the curve x, y, five products to sum, the stack of the pairwise sums,
+#: the sampled points x, y and their arc lengths.
+WORK_ROWS = 18
 _QX, _QY, _U, _BEST, _NX, _NY, _ERR2, _RX, _RY, _P0 = range(10)
-_STACK = 14
+_STACK, _SX, _SY, _SARC = 14, 15, 16, 17
 
 #: Chord bounds are taken over this many segments either side of the chord's own.
 _WINDOW = 2
@@ -168,6 +169,26 @@ def chord_deviation(x: np.ndarray, y: np.ndarray, a: int,
 
 
 @_JIT
+def chord_within(x: np.ndarray, y: np.ndarray, a: int, b: int,
+                 tol: float) -> bool:  # pragma: no cover - compiled
+    """``chord_deviation(x, y, a, b) <= tol``, stopping at the first point farther (the
+    middle point first: on a curved run the farthest are there)."""
+    ax, ay = x[a], y[a]
+    dx, dy = x[b] - ax, y[b] - ay
+    den = dx * dx + dy * dy
+    inv = 1.0 / den if den > 0 else 0.0
+    mid = (a + b) // 2
+    for k in range(a - 1, b + 1):
+        i = mid if k < a else k
+        px, py = x[i] - ax, y[i] - ay
+        t = fmin(fmax((px * dx + py * dy) * inv, 0.0), 1.0)
+        ex, ey = px - t * dx, py - t * dy
+        if not math.sqrt(ex * ex + ey * ey) <= tol:
+            return False
+    return True
+
+
+@_JIT
 def _least_squares(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: float,
                    ex: float, ey: float, t01: float, chord: float, span: float,
                    normal: bool) -> tuple[float, float]:  # pragma: no cover - compiled
@@ -182,10 +203,15 @@ def _least_squares(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t
         b2 = 3.0 * su * ui
         w3 = ui * ui * (3.0 - 2.0 * ui)
         cx, cy = w3 * ex - qx[i], w3 * ey - qy[i]
-        if normal:
-            na = b1 * (nx[i] * t0x + ny[i] * t0y)
-            nb = b2 * (nx[i] * t1x + ny[i] * t1y)
-            nc = nx[i] * cx + ny[i] * cy
+        if normal:  # the unit normal from the derivative the last Newton step left
+            dx, dy = nx[i], ny[i]
+            inv = 1.0 / math.sqrt(dx * dx + dy * dy)
+            if not math.isfinite(inv):
+                inv = 0.0
+            nxi, nyi = -dy * inv, dx * inv
+            na = b1 * (nxi * t0x + nyi * t0y)
+            nb = b2 * (nxi * t1x + nyi * t1y)
+            nc = nxi * cx + nyi * cy
             s0[i], s1[i], s2[i], s3[i], s4[i] = na * na, na * nb, nb * nb, na * nc, nb * nc
         else:
             s0[i], s1[i], s2[i] = b1 * b1, b1 * b2, b2 * b2
@@ -219,18 +245,21 @@ def local_power(a1: float, a2: float, ex: float, ey: float, t0x: float, t0y: flo
 
 @_JIT
 def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, float],
-            step: int) -> float:  # pragma: no cover - compiled
+            step: int) -> tuple[float, bool]:  # pragma: no cover - compiled
     """Newton step ``step`` (of ``NEWTON``) of the parameters ``ws[_U]`` in place
-    (``fit_cubic._newton``); leaves the squared errors in ``ws``, returns the largest.
+    (``fit_cubic._newton``); leaves the squared errors in ``ws``, returns the largest and
+    whether every one is exactly the error at its new parameter (as ``_solve`` would
+    compute it: a moved parameter rounds to the Newton step's, and no error is NaN).
 
     The points' offsets from the curve at the parameters are kept for the next step
-    (exactly the values it would compute); the last step leaves the unit normals at
-    the parameters before it."""
+    (exactly the values it would compute); the last step leaves the curve's derivative
+    at the parameters before it (for the normals of the next solve)."""
     k1x, k1y, k2x, k2y, k3x, k3y = k
     qx, qy, u, err2, rx, ry = ws[_QX], ws[_QY], ws[_U], ws[_ERR2], ws[_RX], ws[_RY]
     nx, ny = ws[_NX], ws[_NY]
     last = step == NEWTON - 1
     worst = 0.0
+    exact = True
     for i in range(n):
         t = u[i]
         if step == 0:
@@ -256,58 +285,65 @@ def _newton(ws: np.ndarray, n: int, k: tuple[float, float, float, float, float, 
         if ev2 < e2:
             w = t + (v - t)
             u[i] = w
+            exact = exact and w == v
             if not last:
                 if w == v:
                     rx[i], ry[i] = vx, vy
                 else:
                     rx[i] = w * (k1x + w * (k2x + w * k3x)) - qx[i]
                     ry[i] = w * (k1y + w * (k2y + w * k3y)) - qy[i]
-        elif not last:
-            rx[i], ry[i] = x, y
+        else:
+            exact = exact and e2 == e2
+            if not last:
+                rx[i], ry[i] = x, y
         err2[i] = fmin(ev2, e2)
-        if last:
-            inv = 1.0 / math.sqrt(dx * dx + dy * dy)
-            if not math.isfinite(inv):
-                inv = 0.0
-            nx[i], ny[i] = -dy * inv, dx * inv
+        if last:  # normalised only if another solve follows (_least_squares)
+            nx[i], ny[i] = dx, dy
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
-    return worst
+    return worst, exact
 
 
 @_JIT
 def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: float, ex: float,
             ey: float, chord: float, span: float,
-            tol: float) -> tuple[float, float]:  # pragma: no cover - compiled
+            tol: float) -> tuple[float, float, bool, float]:  # pragma: no cover - compiled
     """The best ``(α1, α2)`` of ``fit_cubic._refine`` for the run in ``ws``; its parameters
-    are left in ``ws[_BEST]``."""
+    are left in ``ws[_BEST]``. Then whether the squared errors in ``ws[_ERR2]`` are
+    exactly those at them (the last solve was the best, its Newton steps exact), and
+    their largest."""
     tol2 = tol * tol
     u, best_u = ws[_U], ws[_BEST]
     best_u[:n] = u[:n]
     alpha1 = alpha2 = 0.0
     best2 = math.inf
     t01 = t0x * t1x + t0y * t1y
+    kept = False
     for rnd in range(ROUNDS):
         al1, al2 = _least_squares(ws, n, t0x, t0y, t1x, t1y, ex, ey, t01, chord, span, rnd > 0)
         k1x, k1y, k2x, k2y, k3x, k3y = local_power(al1, al2, ex, ey, t0x, t0y, t1x, t1y)
         e2 = 0.0
+        exact = False
         for step in range(NEWTON):
-            e2 = _newton(ws, n, (k1x, k1y, k2x, k2y, k3x, k3y), step)
+            e2, exact = _newton(ws, n, (k1x, k1y, k2x, k2y, k3x, k3y), step)
+            if e2 <= tol2:  # within tol: no more steps, and this is the last solve
+                break
         prev = best2
+        kept = e2 < prev and exact
         if e2 < prev:
             alpha1, alpha2, best2 = al1, al2, e2
             best_u[:n] = u[:n]
         cut = CUT[rnd] * CUT[rnd] * tol2 if rnd < len(CUT) else tol2
         if e2 <= tol2 or e2 > STALL * prev or e2 > cut:
             break
-    return alpha1, alpha2
+    return alpha1, alpha2, kept, best2
 
 
 @_JIT
-def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
-              t0y: float, t1x: float, t1y: float, tol: float,
-              ws: np.ndarray) -> tuple[bool, int, float, float, float]:  # pragma: no cover
-    """``fit_cubic.fit_cubics`` for the one run ``a..b`` (three points or more):
-    ``(ok, split, err, α1, α2)``."""
+def _solve(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+           t0y: float, t1x: float, t1y: float, tol: float,
+           ws: np.ndarray) -> tuple[float, float, float]:  # pragma: no cover - compiled
+    """``fit_cubic._solve`` for the one run ``a..b``: ``(α1, α2, largest squared error)``,
+    the parameters kept in ``ws[_BEST]`` and the squared errors there in ``ws[_ERR2]``."""
     n = b - a + 1
     ox, oy = x[a], y[a]
     qx, qy, u = ws[_QX], ws[_QY], ws[_U]
@@ -318,7 +354,9 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
     u[0], u[n - 1] = 0.0, 1.0
     ex, ey = x[b] - ox, y[b] - oy
     chord = math.sqrt(ex * ex + ey * ey)
-    a1, a2 = _refine(ws, n, t0x, t0y, t1x, t1y, ex, ey, chord, span, tol)
+    a1, a2, kept, worst = _refine(ws, n, t0x, t0y, t1x, t1y, ex, ey, chord, span, tol)
+    if kept:  # the errors at the kept parameters are in ws already, bit for bit
+        return a1, a2, worst
     k1x, k1y, k2x, k2y, k3x, k3y = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
     best_u, err2 = ws[_BEST], ws[_ERR2]
     worst = 0.0
@@ -328,31 +366,85 @@ def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x
         uy = t * (k1y + t * (k2y + t * k3y)) - qy[i]
         err2[i] = ux * ux + uy * uy
         worst = err2[i] if i == 0 else maximum(worst, err2[i])
+    return a1, a2, worst
+
+
+@_JIT
+def _worst_inner(ws: np.ndarray, n: int) -> int:  # pragma: no cover - compiled
+    """Run position of the largest inner squared error in ``ws[_ERR2]`` (``_worst_inner``)."""
+    inner = ws[_P0]
+    inner[:n] = ws[_ERR2, :n]
+    inner[0] = inner[n - 1] = -1.0
+    return min(max(first_max(inner, n), 1), n - 2)
+
+
+@_JIT
+def sampled_miss(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+                 t0y: float, t1x: float, t1y: float, tol: float,
+                 ws: np.ndarray) -> tuple[float, int]:  # pragma: no cover - compiled
+    """``fit_cubic.sampled_misses`` for the one run ``a..b`` (at least ``SAMPLES`` points):
+    ``(error, split point)``."""
+    sx, sy, sarc = ws[_SX], ws[_SY], ws[_SARC]
+    idx = np.empty(SAMPLES, np.int64)
+    for j in range(SAMPLES):
+        idx[j] = a + ((b - a) * j) // (SAMPLES - 1)
+        sx[j], sy[j], sarc[j] = x[idx[j]], y[idx[j]], arc[idx[j]]
+    a1, a2, worst2 = _solve(sx, sy, sarc, 0, SAMPLES - 1, t0x, t0y, t1x, t1y, tol, ws)
+    w = _worst_inner(ws, SAMPLES)
+    ox, oy = x[a], y[a]
+    ex, ey = x[b] - ox, y[b] - oy
+    k1x, k1y, k2x, k2y, k3x, k3y = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
+    u = ws[_BEST]
+    lo, hi = idx[w - 1], idx[w + 1]
+    top = 0.0
+    at = lo
+    for i in range(lo, hi + 1):
+        left = w - 1 if i < idx[w] else w
+        s0, s1 = arc[idx[left]], arc[idx[left + 1]]
+        t = u[left] + (u[left + 1] - u[left]) * ((arc[i] - s0) / (s1 - s0))
+        px = t * (k1x + t * (k2x + t * k3x)) - (x[i] - ox)
+        py = t * (k1y + t * (k2y + t * k3y)) - (y[i] - oy)
+        e2 = px * px + py * py
+        if i <= a or i >= b:
+            e2 = -1.0
+        if i == lo:
+            top = e2
+        elif top == top and (e2 != e2 or e2 > top):
+            top, at = e2, i
+    if top != top:
+        at = lo
+    return math.sqrt(worst2), min(max(at, a + 1), b - 1)
+
+
+@_JIT
+def fit_cubic(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
+              t0y: float, t1x: float, t1y: float, tol: float,
+              ws: np.ndarray) -> tuple[bool, int, float, float, float]:  # pragma: no cover
+    """``fit_cubic.fit_cubics`` for the one run ``a..b`` (three points or more):
+    ``(ok, split, err, α1, α2)``."""
+    n = b - a + 1
+    a1, a2, worst = _solve(x, y, arc, a, b, t0x, t0y, t1x, t1y, tol, ws)
     err = math.sqrt(worst)
-    split = 0
     if not err <= tol:
-        inner = ws[_P0]
-        inner[:n] = err2[:n]
-        inner[0] = inner[n - 1] = -1.0
-        split = a + min(max(first_max(inner, n), 1), n - 2)
-        return False, split, err, a1, a2
-    errs = ws[_P0]
+        return False, a + _worst_inner(ws, n), err, a1, a2
+    ox, oy = x[a], y[a]
+    ex, ey = x[b] - ox, y[b] - oy
+    k = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
+    errs, err2 = ws[_P0], ws[_ERR2]
     for i in range(n):
         errs[i] = math.sqrt(err2[i])
-    gap = curve_gaps(x, y, a, b, (k1x, k1y, k2x, k2y, k3x, k3y), ox, oy, best_u, errs, tol,
-                     ws[_P0 + 1], ws[_P0 + 2])
+    gap = curve_gaps(x, y, a, b, k, ox, oy, ws[_BEST], errs, tol, ws[_P0 + 1], ws[_P0 + 2])
     if gap >= 0:
         return False, a + min(max(gap, 1), n - 2), err, a1, a2
     return True, 0, err, a1, a2
 
 
 @_JIT
-def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: np.ndarray,
-                     err: np.ndarray, tol: float, weak: np.ndarray,
-                     count: np.ndarray) -> tuple[int, np.ndarray]:  # pragma: no cover
-    """The weak intervals of ``curve_gaps`` cut into sampled chords: ``(-1, chords)`` with
-    rows ``lo, hi, interval, bound``, or ``(interval, empty)`` for a hopeless one
-    (``weak``, ``count``: scratch rows)."""
+def _weak_intervals(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: np.ndarray,
+                    err: np.ndarray, tol: float, weak: np.ndarray,
+                    count: np.ndarray) -> tuple[int, int]:  # pragma: no cover - compiled
+    """The weak intervals of ``curve_gaps``: ``(hopeless interval or -1, chord count)``,
+    per interval its bound of ``|B''|`` in ``weak`` and its chord count in ``count``."""
     hopeless = -1
     total_chords = 0
     for i in range(n - 1):
@@ -372,8 +464,13 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
         weak[i] = bound
         count[i] = m
         total_chords += int(m)
-    if hopeless >= 0:
-        return hopeless, np.zeros((0, 4))
+    return hopeless, total_chords
+
+
+@_JIT
+def _interval_chords(n: int, u: np.ndarray, weak: np.ndarray, count: np.ndarray,
+                     total_chords: int) -> np.ndarray:  # pragma: no cover - compiled
+    """The weak intervals cut into their sampled chords: rows ``lo, hi, interval, bound``."""
     chords = np.empty((total_chords, 4))
     c = 0
     for i in range(n - 1):
@@ -388,7 +485,7 @@ def _interval_chords(n: int, k2x: float, k2y: float, k3x: float, k3y: float, u: 
             chords[c, 2] = i
             chords[c, 3] = weak[i]
             c += 1
-    return -1, chords
+    return chords
 
 
 @_JIT
@@ -400,9 +497,13 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
     origin ``ox, oy``) lies within ``tol`` of the polyline ``a..b``, else the run
     position of a point next to the worst place found (``weak``, ``count``: scratch)."""
     n = b - a + 1
-    hopeless, chords = _interval_chords(n, k[2], k[3], k[4], k[5], u, err, tol, weak, count)
+    hopeless, total_chords = _weak_intervals(n, k[2], k[3], k[4], k[5], u, err, tol, weak,
+                                             count)
     if hopeless >= 0:
         return hopeless
+    if total_chords == 0:
+        return -1
+    chords = _interval_chords(n, u, weak, count, total_chords)
     for rounds in range(4):
         m = chords.shape[0]
         if m == 0:
@@ -410,14 +511,24 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
         gap = np.empty(m)
         far = np.empty(m)
         lim = np.empty(m)
+        quick = np.zeros(m, np.bool_)
         farbad = False
         for c in range(m):
             lo, hi = chords[c, 0], chords[c, 1]
+            lim[c] = tol - chords[c, 3] * (hi - lo) ** 2 / 8.0
+            if _own_segment(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1, lo,
+                            hi) * (1.0 + 1e-12) <= lim[c]:
+                quick[c] = True
+                gap[c] = -1.0
+                continue
             gap[c], far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
                                           lo, hi)
-            lim[c] = tol - chords[c, 3] * (hi - lo) ** 2 / 8.0
             farbad = farbad or far[c] > lim[c]
         if farbad:
+            for c in range(m):
+                if quick[c]:
+                    far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
+                                          chords[c, 0], chords[c, 1])[1]
             return int(chords[first_max(far, m), 2])
         bad = 0
         for c in range(m):
@@ -439,6 +550,29 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
                 finer[8 * c + j, 3] = chords[c, 3]
         chords = finer
     return -1
+
+
+@_JIT
+def _own_segment(x: np.ndarray, y: np.ndarray,
+                 k: tuple[float, float, float, float, float, float], ox: float, oy: float,
+                 centre: int, seg_lo: int, seg_hi: int, lo: float,
+                 hi: float) -> float:  # pragma: no cover - compiled
+    """The larger distance of the chord's ends ``B(lo), B(hi)`` to segment ``centre`` alone:
+    by convexity a bound of the chord's distance to the polyline that :func:`_chord_bound`'s
+    (over more segments, from the same values) never exceeds but by rounding. A chord
+    within its limit by this bound passes ``curve_gaps`` as by the full one."""
+    k1x, k1y, k2x, k2y, k3x, k3y = k
+    p0x = lo * (k1x + lo * (k2x + lo * k3x))
+    p0y = lo * (k1y + lo * (k2y + lo * k3y))
+    p1x = hi * (k1x + hi * (k2x + hi * k3x))
+    p1y = hi * (k1y + hi * (k2y + hi * k3y))
+    j = min(max(centre, seg_lo), seg_hi)
+    sx, sy = x[j] - ox, y[j] - oy
+    vx, vy = x[j + 1] - x[j], y[j + 1] - y[j]
+    den = vx * vx + vy * vy
+    inv = 1.0 / den if den > 0 else 0.0
+    return maximum(_segment_distance(p0x, p0y, sx, sy, vx, vy, inv),
+                   _segment_distance(p1x, p1y, sx, sy, vx, vy, inv))
 
 
 @_JIT
