@@ -84,7 +84,7 @@ def picture(document: _document.Document, tolerance: float = TOLERANCE, *,
     for i, item in enumerate(document.items):
         try:
             if isinstance(item, Application):
-                if i not in document.fixed_tolerance:
+                if i not in document.fixed_tolerance and item.tolerance != tolerance:
                     item = replace(item, tolerance=tolerance)
                 part = _deform.apply(item, ev)
             else:

@@ -8,6 +8,8 @@ and its ``recursion`` renderer draws strokes that apply themselves.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -83,10 +85,19 @@ class _Straight:
             bp = split_at(bp, ends, app.joint, app.mitre_limit)
         self.app, self.bp, self.evaluation = app, bp, evaluation
         self.whole = sections(app.stroke, app, bp.length)
-        self.theta = normal_angle(bp)
         self.kernel = bend_kernel(app)
         self._memo: dict[tuple[int, float, int, int], tuple[np.ndarray, np.ndarray, _Rows]] = {}
-        self.secs = [sections(p.stroke, app, p.length) for p in self.pieces]
+        self.secs = [self.whole if p.stroke is app.stroke and p.length == bp.length
+                     else sections(p.stroke, app, p.length) for p in self.pieces]
+
+    @functools.cached_property
+    def _normal_angle(self) -> Callable[[np.ndarray], np.ndarray]:
+        return normal_angle(self.bp)
+
+    def theta(self, X: np.ndarray) -> np.ndarray:
+        """The path normal's page angle (radians) at arc lengths ``X``
+        (:func:`~skeletal.deform.mapping.normal_angle`, framed on first use)."""
+        return self._normal_angle(X)
 
     def plain_map(self) -> PlainMap | None:
         """:meth:`page` as data where it can be (constant width and shear, the sausage
@@ -210,11 +221,7 @@ def apply(app: Application, evaluation: Evaluation | None = None) -> Picture:
         return frame.sheared(r)[0]
 
     curved = _curve_rings(app, flesh, rigid, ring_refine)
-    plain = ~curved
-    vplain = plain[flesh.vertex_ring()]
-    coords, offsets = refine(rows[vplain], np.concatenate([[0], np.cumsum(
-                                 np.diff(flesh.ring_offsets)[plain])]),
-                             flesh.ring_closed[plain], ring_refine[plain],
+    coords, offsets = refine(*_refined_rings(flesh, rows, ring_refine, ~curved),
                              frame.page, split_x, bp.S[1:-1], tolerance,
                              pieces=app.subdivision, length=bp.length, plain=frame.plain_map())
     coords, offsets, curves = _with_curves(frame, flesh, owner, curved, coords, offsets,
@@ -241,6 +248,17 @@ def framed_path(app: Application, evaluation: Evaluation) -> BendPath:
     key = (app.path, float(path_share(app) * app.tolerance), app.joint,
            float(app.mitre_limit))
     return evaluation.cache.get("bend_path", key, lambda: bend_path(app))
+
+
+def _refined_rings(flesh: Picture, rows: np.ndarray, ring_refine: np.ndarray,
+                   plain: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The rows, ring offsets, closed flags and refine flags of the ``plain`` rings
+    (those not mapped to cubics): all of ``flesh``'s as they are where every ring is."""
+    if plain.all():
+        return rows, flesh.ring_offsets, flesh.ring_closed, ring_refine
+    offsets = np.concatenate([[0], np.cumsum(np.diff(flesh.ring_offsets)[plain])])
+    return (rows[plain[flesh.vertex_ring()]], offsets, flesh.ring_closed[plain],
+            ring_refine[plain])
 
 
 def _curve_rings(app: Application, flesh: Picture, rigid: np.ndarray,

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import os
+import threading
 from collections.abc import Callable
 from types import ModuleType
 from typing import NamedTuple
@@ -278,16 +279,48 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
                       0.0 if budget is None else budget.used, 0.0, BYTES_PER["points"],
                       0.0 if budget is None else 1.0])
     log = np.zeros((4 + MAX_DEPTH, 2), np.int64)
+    scratch = _scratch()
     out, counts, ok = fused.refine_plain(
         pts, np.asarray(ring_offsets, np.int64), np.asarray(ring_closed, np.bool_),
         np.asarray(ring_refine, np.bool_), partitions, float(tolerance),
         0 if pieces is not None else MAX_DEPTH, -1 if pieces is None else int(pieces),
-        float(length), float(plain.sin_phi), float(plain.cos_phi), frames, state, log)
+        float(length), float(plain.sin_phi), float(plain.cos_phi), frames, state, log, scratch)
+    _keep_scratch(scratch)
     if not ok:
         return None
     for kind, count in log[:int(state[2])].tolist():
         _charge(kind, count, tolerance, pieces)
     return out, np.concatenate([[0], np.cumsum(counts)])
+
+
+#: Most bytes of scratch space a thread keeps between fused refinements (a larger
+#: refinement takes fresh memory for the rest).
+SCRATCH_BYTES = 64 << 20
+_threads = threading.local()
+
+Scratch = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def _scratch() -> Scratch:
+    """This thread's scratch space for the fused refinement: float and integer arenas and
+    their bump pointers (:func:`skeletal.deform.refine_jit.floats`), reset."""
+    space: Scratch | None = getattr(_threads, "scratch", None)
+    if space is None:
+        space = (np.empty(0), np.empty(0, np.int64), np.zeros(4, np.int64))
+        _threads.scratch = space
+    space[2][:] = 0
+    return space
+
+
+def _keep_scratch(space: Scratch) -> None:
+    """Grow this thread's scratch space to what the last call needed (a quarter more),
+    within ``SCRATCH_BYTES``."""
+    need_f, need_i = int(space[2][2]), int(space[2][3])
+    if need_f <= len(space[0]) and need_i <= len(space[1]):
+        return
+    nf, ni = max(len(space[0]), need_f + need_f // 4), max(len(space[1]), need_i + need_i // 4)
+    if 8 * (nf + ni) <= SCRATCH_BYTES:
+        _threads.scratch = (np.empty(nf), np.empty(ni, np.int64), np.zeros(4, np.int64))
 
 
 @functools.cache

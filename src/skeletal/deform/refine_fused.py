@@ -34,7 +34,9 @@ from skeletal.deform.refine_jit import (
     crossing_counts,
     crossings,
     cut_pieces,
-    midpoints,
+    floats,
+    floats2,
+    ints,
     ordered_cuts,
     piece_ends,
 )
@@ -55,18 +57,18 @@ def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
 
 
 @_jit
-def page(rows: np.ndarray, sin_phi: float, cos_phi: float,
-         frames: tuple[np.ndarray, ...]) -> np.ndarray:  # pragma: no cover
+def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndarray, ...],
+         sc: Any = None) -> np.ndarray:  # pragma: no cover
     """Rows ``(n, k)`` to the page: ``X + Y·sin φ``, ``Y·cos φ`` bent along ``frames``
     (the :class:`~skeletal.deform.bend.BendPath` arrays in the kernel's order), plus
     columns 3:5 where ``k ≥ 5``."""
     n = rows.shape[0]
-    xs = np.empty(n)
-    ys = np.empty(n)
+    xs = floats(sc, n)
+    ys = floats(sc, n)
     for i in range(n):
         xs[i] = rows[i, 0] + rows[i, 1] * sin_phi
         ys[i] = rows[i, 1] * cos_phi
-    out = np.empty((n, 2))
+    out = floats2(sc, n, 2)
     _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
             frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
     if rows.shape[1] >= 5:
@@ -74,6 +76,33 @@ def page(rows: np.ndarray, sin_phi: float, cos_phi: float,
             out[i, 0] += rows[i, 3]
             out[i, 1] += rows[i, 4]
     return out
+
+
+@_jit
+def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndarray,
+                      b: np.ndarray, sin_phi: float, cos_phi: float,
+                      frames: tuple[np.ndarray, ...],
+                      sc: Any) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+    """The middle fraction of every piece and its :func:`page` point, without building
+    its row: the same lerps (``refine_jit.midpoints``) and the same mapping."""
+    n = ce.shape[0]
+    tm, xs, ys = floats(sc, n), floats(sc, n), floats(sc, n)
+    for i in range(n):
+        t = tm[i] = 0.5 * (c0[i] + c1[i])
+        j = ce[i]
+        x = a[j, 0] + t * (b[j, 0] - a[j, 0])
+        y = a[j, 1] + t * (b[j, 1] - a[j, 1])
+        xs[i] = x + y * sin_phi
+        ys[i] = y * cos_phi
+    out = floats2(sc, n, 2)
+    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+    if a.shape[1] >= 5:
+        for i in range(n):
+            t, j = tm[i], ce[i]
+            out[i, 0] += a[j, 3] + t * (b[j, 3] - a[j, 3])
+            out[i, 1] += a[j, 4] + t * (b[j, 4] - a[j, 4])
+    return tm, out
 
 
 @_jit
@@ -94,15 +123,11 @@ def _charge(state: np.ndarray, log: np.ndarray, kind: int,
 
 
 @_jit
-def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
-           ring_refine: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
+def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray, ring_refine: np.ndarray,
+           sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """Every vertex's ring and next vertex, whether it starts an edge, the edges' start
     vertices ``e`` and each vertex's edge (-1 for none), as ``refine._edges``."""
-    ring = np.empty(n, np.int64)
-    nxt = np.empty(n, np.int64)
-    has_edge = np.zeros(n, np.bool_)
-    edge_of = np.full(n, -1, np.int64)
-    e = np.empty(n, np.int64)
+    ring, nxt, edge_of, e = ints(sc, n), ints(sc, n), ints(sc, n), ints(sc, n)
     ne = 0
     for r in range(ring_offsets.shape[0] - 1):
         lo, hi = ring_offsets[r], ring_offsets[r + 1]
@@ -110,20 +135,20 @@ def _edges(n: int, ring_offsets: np.ndarray, ring_closed: np.ndarray,
             ring[v] = r
             last = v + 1 == hi
             nxt[v] = lo if last else v + 1
+            edge_of[v] = -1
             if ring_refine[r] and not (last and not ring_closed[r]) and hi - lo > 1:
-                has_edge[v] = True
                 edge_of[v] = ne
                 e[ne] = v
                 ne += 1
-    return ring, nxt, has_edge, edge_of, e[:ne]
+    return ring, nxt, edge_of, e[:ne]
 
 
 @_jit
 def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, state: np.ndarray,
-                log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
+                log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.fixed_cuts`` (charged), or empty arrays and false if refused."""
     n = xa.shape[0]
-    cnt = np.empty(n, np.int64)
+    cnt = ints(sc, n)
     total = 0
     for i in range(n):
         lo = min(max(min(xa[i], xb[i]), 0.0), length)
@@ -133,8 +158,8 @@ def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, stat
         total += cnt[i] - 1
     if not _charge(state, log, FIXED, total):
         return np.empty(0, np.int64), np.empty(0), False
-    rep = np.empty(total, np.int64)
-    t = np.empty(total)
+    rep = ints(sc, total)
+    t = floats(sc, total)
     m = 0
     for i in range(n):
         for k in range(1, cnt[i]):
@@ -146,24 +171,24 @@ def _fixed_cuts(xa: np.ndarray, xb: np.ndarray, pieces: int, length: float, stat
 
 @_jit
 def _cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, pieces: int, length: float,
-          state: np.ndarray, log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
+          state: np.ndarray, log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """Every edge's start, cuts (partition crossings, then fixed cuts) and end, in the order
     of ``refine._order`` (``edge + t/2``, stable), and whether the budget allowed them."""
-    k0, cnt = crossing_counts(xa, xb, partitions)
+    k0, cnt = crossing_counts(xa, xb, partitions, sc)
     total = 0
     for i in range(cnt.shape[0]):
         total += cnt[i]
     empty = (np.empty(0, np.int64), np.empty(0), False)
     if not _charge(state, log, SPLITS, total):
         return empty
-    rep, tcut = crossings(xa, xb, partitions, k0, cnt, total)
+    rep, tcut = crossings(xa, xb, partitions, k0, cnt, total, sc)
     if pieces >= 0:
-        frep, ft, ok = _fixed_cuts(xa, xb, pieces, length, state, log)
+        frep, ft, ok = _fixed_cuts(xa, xb, pieces, length, state, log, sc)
         if not ok:
             return empty
         rep, tcut = np.concatenate((rep, frep)), np.concatenate((tcut, ft))
     ne = xa.shape[0]
-    edge_id, tval, ok = ordered_cuts(ne, rep, tcut)
+    edge_id, tval, ok = ordered_cuts(ne, rep, tcut, sc)
     if not ok:  # cuts not in one run per edge (fixed cuts added): sort them
         edge_id = np.concatenate((np.arange(ne), rep, np.arange(ne)))
         tval = np.concatenate((np.zeros(ne), tcut, np.ones(ne)))
@@ -173,9 +198,17 @@ def _cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, pieces: int, l
 
 
 @_jit
-def _grow(a: np.ndarray, size: int) -> np.ndarray:  # pragma: no cover
-    """``a`` (1-D or 2-D) copied into a first axis of ``size``."""
-    out = np.empty((size,) + a.shape[1:], a.dtype)
+def _grown(a: np.ndarray, size: int, sc: Any) -> np.ndarray:  # pragma: no cover
+    """``a`` (1-D int64) copied into the start of ``size`` items of scratch."""
+    out = ints(sc, size)
+    out[:a.shape[0]] = a
+    return out
+
+
+@_jit
+def _grown_f(a: np.ndarray, size: int, sc: Any) -> np.ndarray:  # pragma: no cover
+    """``a`` (1-D float64) copied into the start of ``size`` items of scratch."""
+    out = floats(sc, size)
     out[:a.shape[0]] = a
     return out
 
@@ -183,28 +216,28 @@ def _grow(a: np.ndarray, size: int) -> np.ndarray:  # pragma: no cover
 @_jit
 def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray,
              a: np.ndarray, b: np.ndarray, tolerance: float, depth: int, sin_phi: float,
-             cos_phi: float, frames: tuple[np.ndarray, ...], state: np.ndarray,
-             log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
+             cos_phi: float, frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
+             sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine._halved`` with the nodes linked in edge order: every node's edge ``ne_``,
-    fraction ``nt``, mapped point ``nq`` and next node ``nn`` (-1 at an edge's end), in
-    the twin's order (first pieces, then each round's midpoints), the node count and
-    whether the budget allowed every round."""
+    fraction ``nt``, mapped point ``nq`` (``x, y`` pairs) and next node ``nn`` (-1 at an
+    edge's end), in the twin's order (first pieces, then each round's midpoints), the
+    node count and whether the budget allowed every round."""
     m = pe.shape[0]
     cap = max(2 * m, 16)
-    ne_, nt, nq, nn = np.empty(cap, np.int64), np.empty(cap), np.empty((cap, 2)), \
-        np.empty(cap, np.int64)
+    ne_, nt, nq, nn = ints(sc, cap), floats(sc, cap), floats(sc, 2 * cap), ints(sc, cap)
+    cs = ints(sc, m)
     for i in range(m):
-        ne_[i], nt[i], nq[i, 0], nq[i, 1] = pe[i], t0[i], q0[i, 0], q0[i, 1]
+        ne_[i], nt[i], nq[2 * i], nq[2 * i + 1] = pe[i], t0[i], q0[i, 0], q0[i, 1]
         nn[i] = i + 1 if i + 1 < m and pe[i + 1] == pe[i] else -1
+        cs[i] = i
     count = m
-    ce, c0, c1, cq0, cq1, cs = pe, t0, t1, q0, q1, np.arange(m)
+    ce, c0, c1, cq0, cq1 = pe, t0, t1, q0, q1
     for _ in range(depth):
         k = ce.shape[0]
         if k == 0:
             break
-        tm, rows = midpoints(ce, c0, c1, a, b)
-        qm = page(rows, sin_phi, cos_phi, frames)
-        bad = np.empty(k, np.int64)
+        tm, qm = _mapped_midpoints(ce, c0, c1, a, b, sin_phi, cos_phi, frames, sc)
+        bad = ints(sc, k)
         nb = 0
         for i in range(k):
             dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
@@ -218,34 +251,46 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
             return ne_, nt, nq, nn, count, False
         if count + nb > cap:
             cap = max(2 * cap, count + nb)
-            ne_, nt, nq, nn = _grow(ne_, cap), _grow(nt, cap), _grow(nq, cap), _grow(nn, cap)
-        ne2, n0, n1, s2 = np.empty(2 * nb, np.int64), np.empty(2 * nb), np.empty(2 * nb), \
-            np.empty(2 * nb, np.int64)
-        nq0, nq1 = np.empty((2 * nb, 2)), np.empty((2 * nb, 2))
-        for r in range(nb):
-            i = bad[r]
-            node = count + r
-            ne_[node], nt[node], nq[node, 0], nq[node, 1] = ce[i], tm[i], qm[i, 0], qm[i, 1]
-            nn[node] = nn[cs[i]]
-            nn[cs[i]] = node
-            # all left halves, then all right halves, as the twin concatenates them
-            ne2[r], n0[r], n1[r], s2[r] = ce[i], c0[i], tm[i], cs[i]
-            ne2[nb + r], n0[nb + r], n1[nb + r], s2[nb + r] = ce[i], tm[i], c1[i], node
-            for c in range(2):
-                nq0[r, c], nq1[r, c] = cq0[i, c], qm[i, c]
-                nq0[nb + r, c], nq1[nb + r, c] = qm[i, c], cq1[i, c]
+            ne_, nt, nq, nn = (_grown(ne_, cap, sc), _grown_f(nt, cap, sc),
+                               _grown_f(nq, 2 * cap, sc), _grown(nn, cap, sc))
+        ce, c0, c1, cq0, cq1, cs = _split(bad[:nb], ce, c0, c1, cq0, cq1, cs, tm, qm, count,
+                                          ne_, nt, nq, nn, sc)
         count += nb
-        ce, c0, c1, cq0, cq1, cs = ne2, n0, n1, nq0, nq1, s2
     return ne_, nt, nq, nn, count, True
 
 
 @_jit
-def _assemble(ring: np.ndarray, has_edge: np.ndarray, edge_of: np.ndarray, e: np.ndarray,
-              head: np.ndarray, ne_: np.ndarray, nt: np.ndarray, nq: np.ndarray,
-              nn: np.ndarray, count: int, mapped: np.ndarray,
-              n_rings: int) -> tuple[Any, ...]:  # pragma: no cover
+def _split(bad: np.ndarray, ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray,
+           cq1: np.ndarray, cs: np.ndarray, tm: np.ndarray, qm: np.ndarray, count: int,
+           ne_: np.ndarray, nt: np.ndarray, nq: np.ndarray, nn: np.ndarray,
+           sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+    """The ``bad`` pieces halved: their midpoints become nodes ``count…`` (each linked in
+    after its piece's start ``cs``), and the halves the next round's pieces, all left
+    halves then all right halves, as the twin concatenates them."""
+    nb = bad.shape[0]
+    ne2, n0, n1, s2 = ints(sc, 2 * nb), floats(sc, 2 * nb), floats(sc, 2 * nb), ints(sc, 2 * nb)
+    nq0, nq1 = floats2(sc, 2 * nb, 2), floats2(sc, 2 * nb, 2)
+    for r in range(nb):
+        i = bad[r]
+        node = count + r
+        ne_[node], nt[node], nq[2 * node], nq[2 * node + 1] = ce[i], tm[i], qm[i, 0], qm[i, 1]
+        nn[node] = nn[cs[i]]
+        nn[cs[i]] = node
+        ne2[r], n0[r], n1[r], s2[r] = ce[i], c0[i], tm[i], cs[i]
+        ne2[nb + r], n0[nb + r], n1[nb + r], s2[nb + r] = ce[i], tm[i], c1[i], node
+        for c in range(2):
+            nq0[r, c], nq1[r, c] = cq0[i, c], qm[i, c]
+            nq0[nb + r, c], nq1[nb + r, c] = qm[i, c], cq1[i, c]
+    return ne2, n0, n1, nq0, nq1, s2
+
+
+@_jit
+def _assemble(ring: np.ndarray, edge_of: np.ndarray, e: np.ndarray, head: np.ndarray,
+              ne_: np.ndarray, nt: np.ndarray, nq: np.ndarray, nn: np.ndarray, count: int,
+              mapped: np.ndarray, n_rings: int) -> tuple[Any, ...]:  # pragma: no cover
     """Output points in ring order (each edge's nodes, vertices that start no edge) and
-    the point count per ring; sorted by the twin's key where the list order is not its."""
+    the point count per ring (both fresh arrays); sorted by the twin's key where the list
+    order is not its."""
     n = ring.shape[0]
     n_lone = n - e.shape[0]
     out = np.empty((count + n_lone, 2))
@@ -254,16 +299,16 @@ def _assemble(ring: np.ndarray, has_edge: np.ndarray, edge_of: np.ndarray, e: np
     last_key, last_idx = -math.inf, -1
     for v in range(n):
         start = w
-        node = head[edge_of[v]] if has_edge[v] else -1
+        node = head[edge_of[v]] if edge_of[v] >= 0 else -1
         if node < 0:
-            out[w] = mapped[v]
+            out[w, 0], out[w, 1] = mapped[v, 0], mapped[v, 1]
             key, idx = float(v), count + lone
             ok = ok and (key > last_key or (key == last_key and idx > last_idx))
             last_key, last_idx = key, idx
             lone += 1
             w += 1
         while node >= 0:
-            out[w] = nq[node]
+            out[w, 0], out[w, 1] = nq[2 * node], nq[2 * node + 1]
             key = v + 0.5 * nt[node]
             ok = ok and (key > last_key or (key == last_key and node > last_idx))
             last_key, last_idx = key, node
@@ -271,25 +316,25 @@ def _assemble(ring: np.ndarray, has_edge: np.ndarray, edge_of: np.ndarray, e: np
             w += 1
         counts[ring[v]] += w - start
     if not ok:
-        out = _sorted(has_edge, e, ne_, nt, nq, count, mapped)
+        out = _sorted(edge_of, e, ne_, nt, nq, count, mapped)
     return out, counts
 
 
 @_jit
-def _sorted(has_edge: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray,
+def _sorted(edge_of: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray,
             nq: np.ndarray, count: int, mapped: np.ndarray) -> np.ndarray:  # pragma: no cover
     """The nodes, then the vertices that start no edge, in the twin's order: a stable sort
     by ``vertex + t/2``."""
-    n = has_edge.shape[0]
+    n = edge_of.shape[0]
     n_lone = n - e.shape[0]
     key = np.empty(count + n_lone)
     q = np.empty((count + n_lone, 2))
     for i in range(count):
         key[i] = e[ne_[i]] + 0.5 * nt[i]
-        q[i] = nq[i]
+        q[i, 0], q[i, 1] = nq[2 * i], nq[2 * i + 1]
     w = count
     for v in range(n):
-        if not has_edge[v]:
+        if edge_of[v] < 0:
             key[w] = v + 0.5 * 0.0
             q[w] = mapped[v]
             w += 1
@@ -300,45 +345,45 @@ def _sorted(has_edge: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray
 def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
                  ring_refine: np.ndarray, partitions: np.ndarray, tolerance: float, depth: int,
                  pieces: int, length: float, sin_phi: float, cos_phi: float,
-                 frames: tuple[np.ndarray, ...], state: np.ndarray,
-                 log: np.ndarray) -> tuple[Any, ...]:  # pragma: no cover
+                 frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
+                 sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.refine`` of finite rows ``pts`` mapped by :func:`page` (``pieces`` -1 for
-    adaptive refinement): page points, points per ring and whether the budget allowed
-    the work (if not, the points are unusable)."""
+    adaptive refinement), its working arrays taken from the scratch ``sc``
+    (:func:`~skeletal.deform.refine_jit.floats`): page points, points per ring and
+    whether the budget allowed the work (if not, the points are unusable)."""
     n, k = pts.shape
-    ring, nxt, has_edge, edge_of, e = _edges(n, ring_offsets, ring_closed, ring_refine)
+    ring, nxt, edge_of, e = _edges(n, ring_offsets, ring_closed, ring_refine, sc)
     ne = e.shape[0]
-    n_rings = ring_offsets.shape[0] - 1
     refused = (np.empty((0, 2)), np.empty(0, np.int64), False)
     if not _charge(state, log, EDGES, n + ne):
         return refused
-    a, b = np.empty((ne, k)), np.empty((ne, k))
+    a, b = floats2(sc, ne, k), floats2(sc, ne, k)
+    xa, xb = floats(sc, ne), floats(sc, ne)
     for i in range(ne):
         for c in range(k):
             a[i, c] = pts[e[i], c]
             b[i, c] = pts[nxt[e[i]], c]
-    mapped = page(pts, sin_phi, cos_phi, frames)
-    # fixed cuts are placed by the unsheared straight frame, partitions by the sheared
-    xa, xb = np.empty(ne), np.empty(ne)
-    for i in range(ne):
+        # fixed cuts are placed by the unsheared straight frame, partitions by the sheared
         if pieces >= 0:
             xa[i], xb[i] = a[i, 0], b[i, 0]
         else:
             xa[i] = a[i, 0] + a[i, 1] * sin_phi
             xb[i] = b[i, 0] + b[i, 1] * sin_phi
-    edge_id, tval, ok = _cuts(xa, xb, partitions, pieces, length, state, log)
+    mapped = page(pts, sin_phi, cos_phi, frames, sc)
+    edge_id, tval, ok = _cuts(xa, xb, partitions, pieces, length, state, log, sc)
     if not ok:
         return refused
-    pe, t0, t1, inner, rows = cut_pieces(edge_id, tval, e, a, b)
-    q_inner = page(rows, sin_phi, cos_phi, frames)
-    q0, q1 = piece_ends(pe, t0, inner, q_inner, e, nxt, mapped)
+    pe, t0, t1, inner, rows = cut_pieces(edge_id, tval, e, a, b, sc)
+    q_inner = page(rows, sin_phi, cos_phi, frames, sc)
+    q0, q1 = piece_ends(pe, t0, inner, q_inner, e, nxt, mapped, sc)
     ne_, nt, nq, nn, count, ok = _halving(pe, t0, t1, q0, q1, a, b, tolerance, depth, sin_phi,
-                                          cos_phi, frames, state, log)
+                                          cos_phi, frames, state, log, sc)
     if not ok:
         return refused
-    head = np.full(ne, -1, np.int64)
+    head = ints(sc, ne)
+    head[:] = -1
     for i in range(pe.shape[0] - 1, -1, -1):
         head[pe[i]] = i
-    out, counts = _assemble(ring, has_edge, edge_of, e, head, ne_, nt, nq, nn, count, mapped,
-                            n_rings)
+    out, counts = _assemble(ring, edge_of, e, head, ne_, nt, nq, nn, count, mapped,
+                            ring_offsets.shape[0] - 1)
     return out, counts, True

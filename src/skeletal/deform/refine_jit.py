@@ -7,6 +7,11 @@ back into Python between the loops, with the same batches of points as the
 numpy twin. Used when numba is installed (``pip install skeletal[fast]``)
 and ``SKELETAL_NO_JIT`` is unset.
 
+Loops that take ``scratch`` (``None``, or the float and integer arenas and their
+bump pointers of :func:`floats`) take their outputs from it: a caller running many
+loops in one compiled call reuses the same memory from call to call instead of
+paging in fresh arrays (which, for arrays of megabytes, costs more than the loops).
+
 The loops index without bounds checks: their callers pass edge indices into
 ``a``/``b``/``e`` that the numpy twin would index too (built by
 :func:`skeletal.deform.refine._edges` and the cut functions, never from input).
@@ -15,23 +20,63 @@ The loops index without bounds checks: their callers pass edge indices into
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numba
 import numpy as np
 
 _jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 
+#: Scratch space: float and integer arenas and their bump pointers (see :func:`floats`).
+Scratch = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+@_jit
+def floats(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
+    """``n`` float64 from ``scratch`` (``(floats, ints, top)``: ``top`` holds the next free
+    float and int, then the floats and ints needed so far), fresh where it has no room
+    (or is ``None``). Valid until the caller's scratch is reset."""
+    if scratch is None:
+        return np.empty(n)
+    arena, _, top = scratch
+    p = top[0]
+    top[0] = p + n
+    top[2] = max(top[2], p + n)
+    if p + n <= arena.shape[0]:
+        return arena[p:p + n]
+    return np.empty(n)
+
+
+@_jit
+def ints(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
+    """``n`` int64 from ``scratch``, as :func:`floats`."""
+    if scratch is None:
+        return np.empty(n, np.int64)
+    _, arena, top = scratch
+    p = top[1]
+    top[1] = p + n
+    top[3] = max(top[3], p + n)
+    if p + n <= arena.shape[0]:
+        return arena[p:p + n]
+    return np.empty(n, np.int64)
+
+
+@_jit
+def floats2(scratch: Scratch | None, n: int, k: int) -> np.ndarray:  # pragma: no cover
+    """An ``(n, k)`` float64 array from ``scratch``, as :func:`floats`."""
+    return floats(scratch, n * k).reshape((n, k))
+
 
 @_jit
 def cut_pieces(edge_id: np.ndarray, tval: np.ndarray, e: np.ndarray, a: np.ndarray,
-               b: np.ndarray) -> tuple[np.ndarray, ...]:  # pragma: no cover
+               b: np.ndarray, scratch: Any = None) -> tuple[np.ndarray, ...]:  # pragma: no cover
     """Pieces between consecutive sorted cuts of one edge (a repeated cut dropped, the
     first piece of an edge kept): ``(pe, t0, t1, inner, rows)``, ``inner`` the pieces
     starting inside their edge and ``rows`` the straight-frame rows of those starts."""
     n = edge_id.shape[0]
-    pe = np.empty(max(n - 1, 0), np.int64)
-    t0 = np.empty(max(n - 1, 0))
-    t1 = np.empty(max(n - 1, 0))
+    pe = ints(scratch, max(n - 1, 0))
+    t0 = floats(scratch, max(n - 1, 0))
+    t1 = floats(scratch, max(n - 1, 0))
     m = 0
     for i in range(n - 1):
         if edge_id[i + 1] == edge_id[i]:
@@ -41,13 +86,13 @@ def cut_pieces(edge_id: np.ndarray, tval: np.ndarray, e: np.ndarray, a: np.ndarr
                 t0[m] = tval[i]
                 t1[m] = tval[i + 1]
                 m += 1
-    inner = np.empty(m, np.int64)
+    inner = ints(scratch, m)
     k = 0
     for i in range(m):
         if t0[i] > 0.0:
             inner[k] = i
             k += 1
-    rows = np.empty((k, a.shape[1]))
+    rows = floats2(scratch, k, a.shape[1])
     for r in range(k):
         i = inner[r]
         _lerp(a, b, pe[i], t0[i], rows, r)
@@ -56,12 +101,12 @@ def cut_pieces(edge_id: np.ndarray, tval: np.ndarray, e: np.ndarray, a: np.ndarr
 
 @_jit
 def piece_ends(pe: np.ndarray, t0: np.ndarray, inner: np.ndarray, q_inner: np.ndarray,
-               e: np.ndarray, nxt: np.ndarray,
-               mapped: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+               e: np.ndarray, nxt: np.ndarray, mapped: np.ndarray,
+               scratch: Any = None) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
     """Mapped start ``q0`` and end ``q1`` of every piece: an edge's vertex where the
     piece starts (ends) at it, else ``q_inner`` (the mapped inner cuts)."""
     m = pe.shape[0]
-    q0 = np.empty((m, 2))
+    q0 = floats2(scratch, m, 2)
     for i in range(m):
         if t0[i] == 0.0:
             v = e[pe[i]]
@@ -73,7 +118,7 @@ def piece_ends(pe: np.ndarray, t0: np.ndarray, inner: np.ndarray, q_inner: np.nd
     for r in range(inner.shape[0]):
         q0[inner[r], 0] = q_inner[r, 0]
         q0[inner[r], 1] = q_inner[r, 1]
-    q1 = np.empty((m, 2))
+    q1 = floats2(scratch, m, 2)
     for i in range(m):
         if i == m - 1 or pe[i + 1] != pe[i]:
             v = nxt[e[pe[i]]]
@@ -86,12 +131,12 @@ def piece_ends(pe: np.ndarray, t0: np.ndarray, inner: np.ndarray, q_inner: np.nd
 
 
 @_jit
-def midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndarray,
-              b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+def midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndarray, b: np.ndarray,
+              scratch: Any = None) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
     """The middle fraction ``tm`` of every piece and its straight-frame row."""
     n = ce.shape[0]
-    tm = np.empty(n)
-    rows = np.empty((n, a.shape[1]))
+    tm = floats(scratch, n)
+    rows = floats2(scratch, n, a.shape[1])
     for i in range(n):
         tm[i] = 0.5 * (c0[i] + c1[i])
         _lerp(a, b, ce[i], tm[i], rows, i)
@@ -140,27 +185,64 @@ def _lerp(a: np.ndarray, b: np.ndarray, edge: int, t: float, out: np.ndarray,
 
 
 @_jit
-def crossing_counts(xa: np.ndarray, xb: np.ndarray,
-                    partitions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+def crossing_counts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray,
+                    scratch: Any = None) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
     """First partition index strictly inside each piece ``xa[i] → xb[i]`` and how many
     lie strictly inside (finite inputs)."""
     n = xa.shape[0]
-    k0 = np.empty(n, np.int64)
-    cnt = np.empty(n, np.int64)
+    k0 = ints(scratch, n)
+    cnt = ints(scratch, n)
+    guess = 0
     for i in range(n):
         lo, hi = min(xa[i], xb[i]), max(xa[i], xb[i])
-        k0[i] = np.searchsorted(partitions, lo, side="right")
-        cnt[i] = max(np.searchsorted(partitions, hi, side="left") - k0[i], 0)
+        # neighbouring edges cross nearby partitions: search from the last answer
+        guess = k0[i] = _searched(partitions, lo, True, guess)
+        cnt[i] = max(_searched(partitions, hi, False, guess) - k0[i], 0)
     return k0, cnt
+
+
+@numba.njit(inline="always")
+def _before(p: float, x: float, right: bool) -> bool:  # pragma: no cover
+    return p <= x if right else p < x
+
+
+@_jit
+def _searched(p: np.ndarray, x: float, right: bool, guess: int) -> int:  # pragma: no cover
+    """``np.searchsorted(p, x, side="right" if right else "left")`` for sorted ``p`` and a
+    finite ``x``: galloping from index ``guess``, then bisecting."""
+    n = p.shape[0]
+    g = min(max(guess, 0), n)
+    if g < n and _before(p[g], x, right):
+        lo, probe, step = g + 1, g + 1, 1
+        while probe < n and _before(p[probe], x, right):
+            lo = probe + 1
+            probe = lo + step
+            step *= 2
+        hi = min(probe, n)
+    else:
+        hi, probe, step = g, g - 1, 1
+        while probe >= 0 and not _before(p[probe], x, right):
+            hi = probe
+            probe = hi - step
+            step *= 2
+        lo = max(probe + 1, 0)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if _before(p[mid], x, right):
+            lo = mid + 1
+        else:
+            hi = mid
+    return int(lo)
 
 
 @_jit
 def crossings(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, k0: np.ndarray,
-              cnt: np.ndarray, total: int) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
+              cnt: np.ndarray, total: int,
+              scratch: Any = None) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover
     """The piece index and fraction of every crossing counted by :func:`crossing_counts`
     (a NaN fraction is 0.5, fractions clipped to [0, 1], as the numpy twin does)."""
-    rep = np.empty(total, np.int64)
-    t = np.empty(total)
+    rep = ints(scratch, total)
+    t = floats(scratch, total)
     m = 0
     for i in range(xa.shape[0]):
         for c in range(cnt[i]):
@@ -178,8 +260,8 @@ def crossings(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, k0: np.nda
 
 
 @_jit
-def ordered_cuts(n_edges: int, rep: np.ndarray,
-                 tcut: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:  # pragma: no cover
+def ordered_cuts(n_edges: int, rep: np.ndarray, tcut: np.ndarray,
+                 scratch: Any = None) -> tuple[np.ndarray, np.ndarray, bool]:  # pragma: no cover
     """Every edge's start (``t = 0``), its cuts and its end (``t = 1``) in the order of a
     stable sort by ``edge + t/2`` (:func:`skeletal.deform.refine._order`), without
     sorting: ``rep`` must list edges in order, and each edge's cut keys must run one way
@@ -187,9 +269,9 @@ def ordered_cuts(n_edges: int, rep: np.ndarray,
     their given order. ``ok`` is false (and the arrays unusable) if an edge's cut keys
     do not run one way."""
     m = rep.shape[0]
-    edge_id = np.empty(2 * n_edges + m, np.int64)
-    tval = np.empty(2 * n_edges + m)
-    key = np.empty(m)
+    edge_id = ints(scratch, 2 * n_edges + m)
+    tval = floats(scratch, 2 * n_edges + m)
+    key = floats(scratch, m)
     for i in range(m):
         key[i] = rep[i] + 0.5 * tcut[i]
     w = 0
