@@ -107,11 +107,11 @@ def main(threads: int = 1):
         "load (dict -> Document)": best(lambda: skeletal.load(doc)),
         "load, path readers without numba": without_compiled_readers(
             lambda: best(lambda: skeletal.load(doc))),
-        "picture (apply), drawn again": best(lambda: loaded.picture()),
+        "picture (apply), drawn again": best(lambda: loaded.picture(), 20),
         "picture (apply), fresh evaluation": best(
             lambda: loaded.picture(evaluation=evaluation())),
         "picture (apply), drawn again, refinement mapping per round": without_fused_refinement(
-            lambda: best(lambda: loaded.picture())),
+            lambda: best(lambda: loaded.picture(), 20)),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
         "SVG, cubics fitted by the numpy passes": numpy_fitter(
             lambda: best(lambda: render_bytes(pic, ".svg"))),

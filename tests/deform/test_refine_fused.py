@@ -188,3 +188,19 @@ def test_applications_draw_the_same_doubles(options):
     after = apply(app)
     assert before.coords.tobytes() == after.coords.tobytes()
     assert before.ring_offsets.tolist() == after.ring_offsets.tolist()
+
+
+def test_threads_refine_alike():
+    """Each thread refines in its own scratch space: concurrent refinements of different
+    sizes give what each gives alone."""
+    fused_loops()
+    from concurrent.futures import ThreadPoolExecutor
+
+    apps = [Application(arrow(), f"M 0 0 C 80 -{60 + 20 * k} 220 140 300 20 L 340 -30",
+                        width=20.0 + 3 * k, joint="round", tolerance=0.02 * (k + 1))
+            for k in range(4)]
+    alone = [apply(app).coords.tobytes() for app in apps]
+    with ThreadPoolExecutor(4) as pool:
+        for _ in range(3):
+            together = list(pool.map(lambda app: apply(app).coords.tobytes(), apps * 3))
+            assert together == alone * 3
