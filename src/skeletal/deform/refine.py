@@ -266,8 +266,9 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
     """:func:`refine` in one compiled call, or ``None`` where it does not apply (no compiled
     loops, non-finite input) or the budget refuses the work (the numpy twin then refuses
     it with its own message)."""
-    fused = _fused() if _compiled() is not None and use_compiled(
-        len(pts), JIT_MIN_NUMBERS) else None
+    # the threshold first: a small input must not load numba (and the loops) at all
+    fused = _fused() if use_compiled(len(pts), JIT_MIN_NUMBERS) and _compiled() is not None \
+        else None
     pts = np.ascontiguousarray(pts, dtype=np.float64)
     partitions = np.ascontiguousarray(partitions, dtype=np.float64)
     if fused is None or not (np.isfinite(pts).all() and np.isfinite(partitions).all()
