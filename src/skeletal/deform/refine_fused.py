@@ -34,6 +34,7 @@ from skeletal.deform.refine_jit import (
     crossing_counts,
     crossings,
     cut_pieces,
+    far_from_chord,
     floats,
     floats2,
     ints,
@@ -238,13 +239,7 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
             break
         tm, qm = _mapped_midpoints(ce, c0, c1, a, b, sin_phi, cos_phi, frames, sc)
         bad = ints(sc, k)
-        nb = 0
-        for i in range(k):
-            dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
-            dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
-            if math.hypot(dx, dy) > tolerance:
-                bad[nb] = i
-                nb += 1
+        nb = far_from_chord(qm, cq0, cq1, tolerance, bad)
         if nb == 0:
             break
         if not _charge(state, log, HALVING, 3 * nb):

@@ -151,15 +151,8 @@ def halve(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray, cq1: 
     mapped chord, halved: ``(bad_e, bad_t, bad_q, ce, c0, c1, cq0, cq1)``, the edge,
     middle fraction and mapped middle of each, then the halves (all left halves,
     then all right halves, as the numpy twin concatenates them)."""
-    n = ce.shape[0]
-    bad = np.empty(n, np.int64)
-    k = 0
-    for i in range(n):
-        dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
-        dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
-        if math.hypot(dx, dy) > tolerance:
-            bad[k] = i
-            k += 1
+    bad = np.empty(ce.shape[0], np.int64)
+    k = far_from_chord(qm, cq0, cq1, tolerance, bad)
     be, bt, bq = np.empty(k, np.int64), np.empty(k), np.empty((k, 2))
     ne, n0, n1 = np.empty(2 * k, np.int64), np.empty(2 * k), np.empty(2 * k)
     nq0, nq1 = np.empty((2 * k, 2)), np.empty((2 * k, 2))
@@ -174,6 +167,22 @@ def halve(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray, cq1: 
             nq0[r, c], nq0[k + r, c] = cq0[i, c], qm[i, c]
             nq1[r, c], nq1[k + r, c] = qm[i, c], cq1[i, c]
     return be, bt, bq, ne, n0, n1, nq0, nq1
+
+
+@numba.njit(inline="always")
+def far_from_chord(qm: np.ndarray, cq0: np.ndarray, cq1: np.ndarray, tolerance: float,
+                   bad: np.ndarray) -> int:  # pragma: no cover
+    """The pieces whose mapped midpoint ``qm`` is further than ``tolerance`` from the
+    middle of their mapped chord ``cq0 → cq1``: their indices written to the front of
+    ``bad`` (as long as ``qm``), in order; returns how many."""
+    k = 0
+    for i in range(qm.shape[0]):
+        dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
+        dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
+        if math.hypot(dx, dy) > tolerance:
+            bad[k] = i
+            k += 1
+    return k
 
 
 @numba.njit(inline="always")
