@@ -63,6 +63,7 @@ HOOK = """mode => {
   ed.socket.receive = (data) => { t2 = performance.now(); receive(data); };
   window.engine = [];
   window.engineCpu = [];
+  window.wire = [];
   // the page draws a preview when it arrives and emits 'preview'; the next animation
   // frame shows it, and a message posted from that frame's callback is handled once
   // the frame's style, layout and paint are done
@@ -78,6 +79,11 @@ HOOK = """mode => {
     start = t0; handled = t1; received = t2; drawn = performance.now();
     window.engine.push(header.engine_ms);
     window.engineCpu.push(header.engine_cpu_ms);
+    // the server's clock is the page's (one machine): page → server, in the server,
+    // server → page
+    const origin = performance.timeOrigin;
+    window.wire.push([header.received_at - (origin + handled), header.sent_at - header.received_at,
+                      origin + received - header.sent_at]);
     requestAnimationFrame(() => { frame = performance.now(); after.port2.postMessage(0); });
   });
 }"""
@@ -164,7 +170,8 @@ def run(mode: str, doc: Path, args: list[str]) -> dict[str, list]:
             mouse("mouseReleased", x, y, buttons=0)
             # the first ones warm up
             out = {k: page.evaluate(f"() => window.{k}")[5:] for k in ("samples", "engine",
-                                                                        "engineCpu", "parts")}
+                                                                        "engineCpu", "parts",
+                                                                        "wire")}
             browser.close()
     finally:
         proc.terminate()
@@ -178,6 +185,10 @@ def summary(samples: list[float]) -> str:
             f"max {a.max():6.1f} ms   ({len(a)} round trips)")
 
 
+#: handler → answer, by the server's clock: the request's way to the server (the
+#: page's send, chromium's network process, the server's WebSocket and JSON reading),
+#: the server (the engine, packing), the answer's way back.
+WIRE = ("page → server", "in the server", "server → page")
 PARTS = ("event → handler", "handler → answer", "answer → drawn", "drawn → frame",
          "frame → painted")
 
@@ -192,6 +203,10 @@ def report(title: str, base: dict, drag: dict) -> None:
     b, g = np.median(base["parts"], axis=0), np.median(drag["parts"], axis=0)
     for name, x, y in zip(PARTS, b, g, strict=True):
         print(f"    {name:18s} median {y:6.1f} ms   (baseline {x:6.1f} ms)")
+        if name == "handler → answer":
+            wb, wg = np.median(base["wire"], axis=0), np.median(drag["wire"], axis=0)
+            for part, u, v in zip(WIRE, wb, wg, strict=True):
+                print(f"      {part:16s} median {v:6.2f} ms   (baseline {u:6.2f} ms)")
     mb, md = statistics.median(base["samples"]), statistics.median(drag["samples"])
     pb, pd = np.percentile(base["samples"], 95), np.percentile(drag["samples"], 95)
     print(f"  | {title.split(':')[0]} | {md:.0f} ms | {pd:.0f} ms | {mb:.0f} ms | {pb:.0f} ms "

@@ -318,3 +318,71 @@ def test_node_drag_overlay_goes_with_its_preview(live):
                            ".dataset.revision) > r", arg=rev)
     page.evaluate("() => window.restoreSend()")
     assert moved[0] + moved[2] / 2 > x + 12
+
+
+STATUS_SPY = """() => {
+  const ed = window.editor, status = ed.pointerStatus;
+  window.statusWrites = [];
+  new MutationObserver((records) => { window.statusWrites.push(records.length); })
+    .observe(document.getElementById('status-pointer'),
+             {characterData: true, childList: true, subtree: true});
+  window.statusShown = [];
+  const show = status.show.bind(status);
+  status.show = () => {
+    const before = status.text.data;
+    show();
+    if (status.text.data !== before) window.statusShown.push(window.event?.type ?? null);
+  };
+}"""
+
+
+def test_node_drag_selection_box_and_status_follow_the_preview(live):
+    """During a node drag the selection box is the box of the picture shown (the
+    preview's, not the item's before the drag), and the pointer's position in the
+    status bar is written with the preview it belongs to, and only when it changes."""
+    page = live
+    page.click("[data-testid='tool:select']")
+    page.evaluate("() => window.editor.select([0])")
+    page.evaluate(SPY)
+    page.evaluate(STATUS_SPY)
+    before = page.evaluate("() => window.editor.items.bbox(0)")
+    node = page.locator("#overlay rect[data-role=point]").nth(1)
+    box = [float(node.get_attribute(a)) for a in ("x", "y", "width", "height")]
+    x, y = box[0] + box[2] / 2, box[1] + box[3] / 2
+    inp = Input(page)
+    inp.press(x, y)
+    px = page.evaluate("() => window.editor.pixel")
+    for k in range(1, 5):
+        inp.move(x + 5 * k, y + 40 * k)  # down, well past the item's old box
+        page.wait_for_function("() => { const p = window.editor.lastPreview;"
+                               " return p && p.seq === window.editor.socket.seq; }")
+        shown = page.evaluate("() => window.editor.lastPreview.items[0].bbox")
+        sel = page.locator("#overlay rect.sel-box")
+        assert sel.count() == 1
+        got = [float(sel.get_attribute(a)) for a in ("x", "y", "width", "height")]
+        want = [shown[0] - 3 * px, shown[1] - 3 * px, shown[2] - shown[0] + 6 * px,
+                shown[3] - shown[1] + 6 * px]
+        assert np.allclose(got, want, atol=1e-6)
+        # the pointer's position, as shown with this preview
+        text = page.text_content("#status-pointer")
+        p = page.evaluate("() => window.editor.tools.drag.last")
+        assert text == f"{p[0]:.1f}, {p[1]:.1f}"
+    assert shown[3] > before[3] + 60  # the box grew with the picture
+    # on raw input the status is written with the previews, never on its own frame
+    assert page.evaluate("() => window.statusShown").count("pointermove") == 0
+    assert "message" in page.evaluate("() => window.statusShown")
+    # writing the same position again changes nothing on the page
+    writes = page.evaluate("() => window.statusWrites.length")
+    page.evaluate("() => { const s = window.editor.pointerStatus; s.at([1, 2]); s.at([1, 2]); }")
+    page.wait_for_function("n => window.statusWrites.length > n", arg=writes)
+    page.wait_for_timeout(50)
+    assert page.evaluate("() => window.statusWrites.length") == writes + 1
+    rev = int(page.get_attribute("[data-testid=canvas]", "data-revision") or 0)
+    inp.release(x + 20, y + 160)
+    page.wait_for_function("r => Number(document.querySelector('[data-testid=canvas]')"
+                           ".dataset.revision) > r", arg=rev)
+    # after the drag the box is the saved item's
+    after = page.evaluate("() => window.editor.items.bbox(0)")
+    sel = page.locator("#overlay rect.sel-box")
+    got = [float(sel.get_attribute(a)) for a in ("x", "y")]
+    assert np.allclose(got, [after[0] - 3 * px, after[1] - 3 * px], atol=1e-6)

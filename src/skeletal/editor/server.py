@@ -96,6 +96,8 @@ class Connection:
     def __init__(self, socket: WebSocket):
         self.socket = socket
         self.known: set[str] = set()
+        #: When the message being handled was read off the socket (``time.time()``, s).
+        self.received = 0.0
 
 
 class Editor:
@@ -159,11 +161,14 @@ class Editor:
             part = self.engine.render(message.get("item"), index, s.strokes, s.canvas,
                                       preview_tolerance(message))
             # the engine's wall time, and its CPU time (all threads; on a loaded machine
-            # the wall time includes waiting for a core)
+            # the wall time includes waiting for a core); when the request was read and
+            # its answer sent (epoch ms, the clock the page's performance.timeOrigin uses)
             header = {"type": "preview", "seq": message.get("seq"), "index": message.get("index"),
                       "channel": message.get("channel"),
                       "engine_ms": round(1e3 * (time.perf_counter() - start), 2),
-                      "engine_cpu_ms": round(1e3 * (time.process_time() - cpu), 2)}
+                      "engine_cpu_ms": round(1e3 * (time.process_time() - cpu), 2),
+                      "received_at": round(1e3 * conn.received, 3)}
+            header["sent_at"] = round(1e3 * time.time(), 3)
             await conn.socket.send_bytes(encode(header, [part]))
         elif op == "ink":
             await self.ink(conn, message)
@@ -339,6 +344,7 @@ async def _serve_socket(editor: Editor, ws: WebSocket) -> None:
         await editor.send_all(conn)
         while True:
             text = await ws.receive_text()
+            conn.received = time.time()
             channel = None
             try:
                 message = json.loads(text)

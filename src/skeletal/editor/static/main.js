@@ -19,6 +19,7 @@ class Editor {
     this.stroke = null;
     this.previewIndex = null;
     this.listeners = [];
+    this.pointerStatus = new PointerStatus($("status-pointer"));
     this.socket = new Socket({
       state: (m) => this.onState(m),
       render: (h, c) => this.onRender(h, c),
@@ -80,11 +81,7 @@ class Editor {
   onPreview(header, coords) {
     if (header.seq < (this.previewFloor || 0)) return;
     const entry = header.items[0];
-    const status = document.getElementById("status-pointer");
-    if (entry.error || status.dataset.error) {  // the pointer's position stays otherwise
-      status.textContent = entry.error || "";
-      status.dataset.error = entry.error ? "1" : "";
-    }
+    this.pointerStatus.failed(entry.error);
     let g = this.previewLayer.firstChild;
     if (!g) g = el("g", { "data-testid": "preview" }, this.previewLayer);
     fillGroup(g, entry, coords);
@@ -93,7 +90,7 @@ class Editor {
       const own = this.items.group(header.index);
       if (own && own.style.display !== "none") own.style.display = "none";
     }
-    this.tools.previewShown();
+    this.tools.previewShown(header.index, entry);
     this.lastPreview = header;
     this.emit("preview", header);
   }
@@ -128,7 +125,7 @@ class Editor {
     this.socket.cancel("preview");
     this.socket.cancel("ink");
     this.previewFloor = this.socket.seq + 1;
-    document.getElementById("status-pointer").dataset.error = "";
+    this.pointerStatus.failed(null);
     this.previewLayer.replaceChildren();
     if (this.previewIndex !== null && this.previewIndex !== undefined) {
       const own = this.items.group(this.previewIndex);
@@ -207,6 +204,38 @@ class Editor {
   // One screen pixel in page units.
   get pixel() {
     return 1 / this.zoom;
+  }
+}
+
+// The status bar's pointer field: the pointer's page position, or in its place the
+// error of the last preview. Its text is written only when it changes (each write
+// costs the page a frame's style, layout and paint).
+class PointerStatus {
+  constructor(element) {
+    element.replaceChildren();
+    this.text = element.appendChild(document.createTextNode(""));
+    this.position = "";
+    this.error = "";
+  }
+
+  show() {
+    const text = this.error || this.position;
+    if (this.text.data !== text) this.text.data = text;
+  }
+
+  // The pointer at page point p; with `later`, shown at the next show() (a node drag
+  // shows it with the preview it belongs to).
+  at(p, later = false) {
+    this.position = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
+    if (!later) this.show();
+  }
+
+  // The last preview's error (null or "" when it had none).
+  failed(error) {
+    const e = error || "";
+    if (e === this.error) return;
+    this.error = e;
+    this.show();
   }
 }
 

@@ -112,9 +112,9 @@ export class Tools {
 
   move(e) {
     const p = this.editor.toPage(e);
-    const status = document.getElementById("status-pointer");
-    if (!status.dataset.error) status.textContent = `${p[0].toFixed(1)}, ${p[1].toFixed(1)}`;
     const drag = this.drag;
+    // during a node drag on raw input the position is shown with the drag's overlay
+    this.editor.pointerStatus.at(p, !!drag && drag.raw && (drag.kind === "point" || drag.kind === "width"));
     if (this.tool === "polyline" && this.polyline) { this.previewPolyline(p); return; }
     if (!drag) return;
     if (drag.kind === "guide") { this.editor.define.moveGuide(drag.guide, p); return; }
@@ -342,12 +342,17 @@ export class Tools {
   overlayDrag(drag) {
     drag.unshown = null;
     this.drawOverlay(0, 0, drag);
+    this.editor.pointerStatus.show();
   }
 
-  // A preview arrived: the overlay of the drag it belongs to goes with it.
-  previewShown() {
+  // The preview `entry` of item `index` was drawn: a node, handle or width drag of that
+  // item takes its bounding box (its selection box follows the picture shown), and on
+  // raw input its overlay goes with it.
+  previewShown(index, entry) {
     const drag = this.drag;
-    if (drag && drag.raw && (drag.kind === "point" || drag.kind === "width")) this.overlayDrag(drag);
+    if (!drag || (drag.kind !== "point" && drag.kind !== "width") || index !== drag.index) return;
+    drag.bbox = entry.error ? null : entry.bbox;
+    if (drag.raw) this.overlayDrag(drag);
   }
 
   // During a node drag the overlay keeps its elements and only their changed
@@ -372,7 +377,7 @@ export class Tools {
     if (!this.state || this.tool !== "select") return;
     const px = ed.pixel;
     for (const i of ed.selection) {
-      const b = ed.items.bbox(i);
+      const b = (live && i === live.index && live.bbox) || ed.items.bbox(i);
       if (!b) continue;
       el("rect", { x: b[0] + dx - 3 * px, y: b[1] + dy - 3 * px, width: b[2] - b[0] + 6 * px,
         height: b[3] - b[1] + 6 * px, class: "sel-box", "stroke-width": px }, o);
