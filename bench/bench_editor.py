@@ -74,7 +74,16 @@ HOOK = """mode => {
     window.samples.push(painted - start);
     window.parts.push([handled - start, received - handled, drawn - received, frame - drawn,
                        painted - frame]);
+    if (window.waiting) window.waiting();
   };
+  // resolves once there are more than n samples: the driver waits on this promise, not by
+  // polling the page at every frame (which would draw frames a user's idle page does not)
+  window.sampled = (n) => new Promise((resolve, reject) => {
+    const check = () => { if (window.samples.length > n) { window.waiting = null; resolve(); } };
+    window.waiting = check;
+    check();
+    setTimeout(() => reject(new Error(`no sample ${n} within 10 s`)), 10000);
+  });
   ed.on('preview', (header) => {
     start = t0; handled = t1; received = t2; drawn = performance.now();
     window.engine.push(header.engine_ms);
@@ -166,7 +175,7 @@ def run(mode: str, doc: Path, args: list[str]) -> dict[str, list]:
                 # at a random time within a frame interval after the last one was shown
                 time.sleep(rng.uniform(0, FRAME))
                 mouse("mouseMoved", x + 30 * np.sin(angle), y + 20 * np.cos(angle))
-                page.wait_for_function("n => window.samples.length > n", arg=i)
+                page.evaluate("n => window.sampled(n)", i)
             mouse("mouseReleased", x, y, buttons=0)
             # the first ones warm up
             out = {k: page.evaluate(f"() => window.{k}")[5:] for k in ("samples", "engine",

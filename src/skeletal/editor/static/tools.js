@@ -137,7 +137,9 @@ export class Tools {
       this.inkSamples(e);
     } else if (drag.kind === "point" || drag.kind === "width") {
       drag.raw = true;
-      this.editSelect(drag, this.editor.toPage(e));
+      const p = this.editor.toPage(e);
+      this.editor.pointerStatus.at(p, true);  // shown with the preview asked for here
+      this.editSelect(drag, p);
     }
   }
 
