@@ -34,7 +34,7 @@ import shapely
 import skeletal
 from skeletal.api import render_bytes
 from skeletal.deform.apply import apply
-from skeletal.deform.mapping import point_map
+from skeletal.deform.mapping import point_stages
 from skeletal.geometry.svgpath import parse_path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,27 +87,34 @@ def _directed(points: np.ndarray, segs: np.ndarray) -> float:
     return float(d.max())
 
 
-def _dense_image(D, cubics: np.ndarray, spacing: float) -> np.ndarray:
-    """Segments ``(k, 2, 2)`` of the images under ``D`` of every cubic, cut until each
-    image chord is at most ``spacing`` long (halving the parameter steps that are longer;
-    after 40 halvings a chord still longer spans a jump of the map and is kept)."""
+def _dense_image(stages, cubics: np.ndarray, spacing: float) -> np.ndarray:
+    """Segments ``(k, 2, 2)`` of the images under the point map ``stages`` (straight frame,
+    path, kernel: :func:`point_stages`) of every cubic, cut until each image chord is at
+    most ``spacing`` long and no parameter step crosses a vertex of the bent path in
+    ``X`` (halving the steps that do; a crossing is followed down to 1e-14 of the
+    parameter). The map bends sharply at those vertices: at a concave corner whose
+    no-fold clamp binds, the images of constant ``Y`` turn back in a narrow needle whose
+    tip, ``C + (m/b)·B``, a chord test alone misses (by 0.17 on bench_pipeline's case).
+    After 60 halvings a chord still longer spans a jump of the map and is kept."""
+    straight, bp, kernel = stages
     seg = np.repeat(np.arange(len(cubics)), 8)
     t0 = np.tile(np.arange(8) / 8, len(cubics))
     t1 = t0 + 1 / 8
     out = []
-    for _ in range(40):
-        ends = D(np.concatenate([_at(cubics[seg], t0), _at(cubics[seg], t1)]))
-        a, b = np.split(ends, 2)
-        long = np.hypot(*(b - a).T) > spacing
+    for _ in range(60):
+        X0, Y0 = straight(_at(cubics[seg], t0))
+        X1, Y1 = straight(_at(cubics[seg], t1))
+        a, b = kernel(bp, X0, Y0), kernel(bp, X1, Y1)
+        cross = np.searchsorted(bp.S, X0) != np.searchsorted(bp.S, X1)
+        long = (np.hypot(*(b - a).T) > spacing) | (cross & (t1 - t0 > 1e-14))
         out.append(np.stack([a[~long], b[~long]], axis=1))
         if not long.any():
-            break
-        if len(out) == 40:  # jumps of the map (a tear at a corner): bridged, as drawn
-            out.append(np.stack([a[long], b[long]], axis=1))
             break
         mid = 0.5 * (t0[long] + t1[long])
         seg, t0, t1 = (np.concatenate([seg[long], seg[long]]), np.concatenate([t0[long], mid]),
                        np.concatenate([mid, t1[long]]))
+    else:  # jumps of the map (a tear at a corner): bridged, as drawn
+        out.append(np.stack([a[long], b[long]], axis=1))
     return np.concatenate(out)
 
 
@@ -121,14 +128,15 @@ def written_error(doc: dict, svg: str, curves: bool) -> float:
     """Largest distance both ways between the outlines written in ``svg`` (parsed back) and
     the exact deformation of the document's flesh: the application's own point map
     (``curves`` as drawn: its path flattened as that drawing's), every flesh segment's
-    image cut into chords of at most 0.02 page units."""
+    image cut into chords of at most 0.02 page units and at every vertex of the bent path
+    (:func:`_dense_image`)."""
     loaded = skeletal.load(doc)
     exact = []
     for item in loaded.items:
-        D = point_map(replace(item, curves=curves))
+        stages = point_stages(replace(item, curves=curves))
         for shape in item.stroke.shapes:
             for sp in shape.subpaths:
-                exact.append(_dense_image(D, sp.cubics(), 0.02))
+                exact.append(_dense_image(stages, sp.cubics(), 0.02))
     ex = np.concatenate(exact)
     written = np.concatenate([_polylines(sp.cubics(), 64)
                               for d in re.findall(r' d="([^"]+)"', svg)

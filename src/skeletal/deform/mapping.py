@@ -149,21 +149,28 @@ def point_map(app: Application) -> Callable[[np.ndarray], np.ndarray]:
     if m is not None:
         lin, off = m[:, :2].copy(), m[:, 2].copy()
         return lambda q: np.asarray(q, dtype=np.float64).reshape(-1, 2) @ lin.T + off
+    straight, bp, kernel = point_stages(app)
+    return lambda q: kernel(bp, *straight(q))
+
+
+def point_stages(app: Application) -> tuple[
+        Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]], BendPath, Kernel]:
+    """:func:`point_map` (bent, also where it is affine) in its two steps: ``straight``
+    takes definition points ``(n, 2)`` to straight-frame ``X``, ``Y`` (page units,
+    after width and shear), then ``kernel(bp, X, Y)`` bends them along ``bp``."""
     stroke = app.stroke
     bp = bend_path(app)
     sec = sections(stroke, app, bp.length)
     theta = normal_angle(bp)
-    kernel = bend_kernel(app)
 
-    def mapped(q: np.ndarray) -> np.ndarray:
+    def straight(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         q = np.asarray(q, dtype=np.float64).reshape(-1, 2)
         px, py = stroke.local(q)
         X, Y, g = anchored_frame(stroke, app, sec, px, py, np.full(len(q), -1, np.int32))
         X, Y = flipped(app, bp.length, X, Y)
-        Xs, Ys = width_shear(app, sec, theta, X, Y, g)
-        return kernel(bp, Xs, Ys)
+        return width_shear(app, sec, theta, X, Y, g)
 
-    return mapped
+    return straight, bp, bend_kernel(app)
 
 
 def application_scale(app: Application) -> float:
