@@ -35,6 +35,7 @@ import skeletal
 from skeletal.api import render_bytes
 from skeletal.deform.apply import apply
 from skeletal.deform.mapping import point_stages
+from skeletal.deform.smooth_path import kernel_regimes
 from skeletal.geometry.svgpath import parse_path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -90,11 +91,13 @@ def _directed(points: np.ndarray, segs: np.ndarray) -> float:
 def _dense_image(stages, cubics: np.ndarray, spacing: float) -> np.ndarray:
     """Segments ``(k, 2, 2)`` of the images under the point map ``stages`` (straight frame,
     path, kernel: :func:`point_stages`) of every cubic, cut until each image chord is at
-    most ``spacing`` long and no parameter step crosses a vertex of the bent path in
-    ``X`` (halving the steps that do; a crossing is followed down to 1e-14 of the
-    parameter). The map bends sharply at those vertices: at a concave corner whose
-    no-fold clamp binds, the images of constant ``Y`` turn back in a narrow needle whose
-    tip, ``C + (m/b)·B``, a chord test alone misses (by 0.17 on bench_pipeline's case).
+    most ``spacing`` long and the kernel's smooth piece is the same at both ends of every
+    parameter step (:func:`kernel_regimes` with every vertex of the bent path as a
+    kink: halving the steps where it differs, down to 1e-14 of the parameter). The map
+    bends sharply there: at a concave corner whose no-fold clamp binds, the images of
+    constant ``Y`` turn back in a narrow needle whose tip, ``C + (m/b)·B``, a chord test
+    alone misses (by 0.17 on bench_pipeline's case), and where the clamp starts to bind
+    a crossing line can turn back likewise.
     After 60 halvings a chord still longer spans a jump of the map and is kept."""
     straight, bp, kernel = stages
     seg = np.repeat(np.arange(len(cubics)), 8)
@@ -105,7 +108,7 @@ def _dense_image(stages, cubics: np.ndarray, spacing: float) -> np.ndarray:
         X0, Y0 = straight(_at(cubics[seg], t0))
         X1, Y1 = straight(_at(cubics[seg], t1))
         a, b = kernel(bp, X0, Y0), kernel(bp, X1, Y1)
-        cross = np.searchsorted(bp.S, X0) != np.searchsorted(bp.S, X1)
+        cross = kernel_regimes(bp, bp.S, X0, Y0) != kernel_regimes(bp, bp.S, X1, Y1)
         long = (np.hypot(*(b - a).T) > spacing) | (cross & (t1 - t0 > 1e-14))
         out.append(np.stack([a[~long], b[~long]], axis=1))
         if not long.any():
