@@ -78,7 +78,7 @@ def test_huge_arc_lengths_stay_in_bounds():
     Y = np.array([1.0, -1.0, 0.5, 0.0])
     out = np.empty((len(X), 2))
     _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.buckets, out)
+            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets, out)
     np.testing.assert_allclose(out, bend(bp, X, Y), rtol=1e-12)
 @pytest.mark.parametrize("joint", ["mitre", "round"])
 def test_parallel_is_the_serial_kernel(joint):

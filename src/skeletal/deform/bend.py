@@ -54,7 +54,10 @@ class BendPath:
     projections ``a0 = B_j·T``, ``b0 = B_j·N``, ``a1 = B_{j+1}·T``,
     ``b1 = B_{j+1}·N``; ``limit_pos``/``limit_neg`` (per vertex) bound the
     lateral offset on the ``Y > 0`` / ``Y < 0`` side at that vertex's bisector,
-    the smaller of the two adjacent segments' no-fold limits there.
+    the smaller of the two adjacent segments' no-fold limits there, and
+    ``slope_pos``/``slope_neg`` (per segment) the rate at which that limit may
+    grow per unit of arc length along the segment (1, or ``tan α`` on the
+    concave side of the legs of a corner of half-angle ``α``).
     ``buckets`` (``4·M``) is the segment at the start of each equal arc-length
     bucket, for a fast segment lookup.
     """
@@ -73,6 +76,8 @@ class BendPath:
     b1: np.ndarray
     limit_pos: np.ndarray
     limit_neg: np.ndarray
+    slope_pos: np.ndarray
+    slope_neg: np.ndarray
     buckets: np.ndarray
 
     @property
@@ -125,11 +130,13 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = J
     B[-1] = _end_normal(p[-1] - p[-2], end_tangents, -1)
     S, T, N, L, a0, b0, a1, b1 = _segment_frames(p, B)
     code = _joint_codes(c, b1, kind, mitre_limit)
-    lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1, code)
+    slope_pos, slope_neg = _leg_slopes(a1, b1, code)
+    lim_pos, lim_neg = _vertex_limits(L, a0, b0, a1, b1, code, slope_pos, slope_neg)
     nb = 4 * M
     buckets = np.clip(np.searchsorted(S, np.arange(nb) * (S[-1] / nb), side="right") - 1,
                       0, M - 1).astype(np.int64)
-    arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg, buckets)
+    arrays = (p, S, B, code, c, T, N, L, a0, b0, a1, b1, lim_pos, lim_neg, slope_pos,
+              slope_neg, buckets)
     return BendPath(*(_ro(a) for a in arrays))
 
 
@@ -220,39 +227,72 @@ def _compiled() -> types.ModuleType | None:
     return bend_frames_jit
 
 
-def _vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray,
-                   b1: np.ndarray, code: np.ndarray) -> list[np.ndarray]:
-    """Per-vertex clamp of each side: the minimum of the adjacent segments' fold limits,
-    lowered where needed so that it changes by at most one unit per unit of arc length.
+def _leg_slopes(a1: np.ndarray, b1: np.ndarray, code: np.ndarray) -> list[np.ndarray]:
+    """Per-segment growth rate of the clamp on the ``Y > 0`` and ``Y < 0`` sides:
+    ``tan α = b/|a|`` of the nearest sharp corner (a turn past 90°: ``tan α < 1``, ``α``
+    the angle between a leg and the bisector) behind or ahead where that side is its
+    concave one, else 1. Milder corners between do not end a leg.
 
-    Segment ``j`` folds on the side where ``Y·c < 0`` (``c = a1·b0 − a0·b1``)
-    beyond ``L·D(ξ)²/|c|``; at its ends ``D`` is ``b0`` and ``b1``. Where one
-    end is a bevel/round joint on its convex side and the other end is concave
-    on that side, the concave bisector must not reach back past the joint's
-    normal (``|Y| ≤ L·b/|a|`` at the concave end), or the joint zone would
-    cover the whole segment and tear it from its neighbour.
+    Along a straight leg, points at arc distance ``s`` from a corner cross its bisector
+    past an offset of ``s·tan α``: a clamp growing faster lets one leg's flesh reach
+    into the other's.
+    """
+    M = len(a1)
+    a = np.concatenate([[0.0], a1])  # a = B·T, b = B·N of each vertex's incoming segment
+    b = np.concatenate([[0.0], b1])
+    corner = np.zeros(M + 1, bool)
+    corner[1:-1] = code[1:-1] != SMOOTH
+    sharp = corner & (b < np.abs(a))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rate = np.where(sharp, b / np.where(sharp, np.abs(a), 1.0), 1.0)
+    idx = np.arange(M + 1)
+    prev = np.maximum.accumulate(np.where(sharp, idx, 0))[:-1]  # at or before j (0: none)
+    nxt = np.minimum.accumulate(np.where(sharp, idx, M)[::-1])[::-1][1:]  # after j (M: none)
+    out = []
+    for concave in (a < 0.0, a > 0.0):  # Y > 0 is concave where a < 0 (convex: Y·a > 0)
+        own = np.where(concave, rate, 1.0)  # 1 at the ends and at corners that are not sharp
+        out.append(np.minimum(own[prev], own[nxt]))
+    return out
+
+
+def _vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray,
+                   b1: np.ndarray, code: np.ndarray, slope_pos: np.ndarray,
+                   slope_neg: np.ndarray) -> list[np.ndarray]:
+    """Per-vertex clamp of each side: the minimum of the adjacent segments' limits,
+    lowered where needed so that it changes by at most its side's slope (1, or
+    :func:`_leg_slopes`' ``tan α``) per unit of arc length.
+
+    Segment ``j``'s points on the side where ``Y·c < 0`` (``c = a1·b0 − a0·b1``) cross
+    its end bisectors beyond ``L·D(ξ)·min(b0, b1)/|c|`` (and fold beyond ``L·D(ξ)²/|c|``,
+    never lower); at its ends that is ``L·b0·min(b0, b1)/|c|`` and
+    ``L·b1·min(b0, b1)/|c|``. Where one end is a bevel/round joint on its convex side
+    and the other end is concave on that side, the concave bisector must not reach
+    back past the joint's normal (``|Y| ≤ L·b/|a|`` at the concave end), or the joint
+    zone would cover the whole segment and tear it from its neighbour.
     """
     c = a1 * b0 - a0 * b1
-    S = np.concatenate([[0.0], np.cumsum(L)])
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        start = np.where(c != 0, L * b0 * b0 / np.abs(c), np.inf)
-        end = np.where(c != 0, L * b1 * b1 / np.abs(c), np.inf)
+        start = np.where(c != 0, L * b0 * np.minimum(b0, b1) / np.abs(c), np.inf)
+        end = np.where(c != 0, L * b1 * np.minimum(b0, b1) / np.abs(c), np.inf)
     same = a0 * a1 > 0  # one end convex, the other concave, on the same side
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         reach_end = np.where(same & (code[:-1] >= BEVEL), L * b1 / np.abs(a1), np.inf)
         reach_start = np.where(same & (code[1:] >= BEVEL), L * b0 / np.abs(a0), np.inf)
     out = []
-    for sign, concave in ((1.0, c < 0), (-1.0, c > 0)):  # Y>0 folds where c<0, Y<0 where c>0
+    for sign, concave, slope in ((1.0, c < 0, slope_pos), (-1.0, c > 0, slope_neg)):
+        # Y>0 folds where c<0, Y<0 where c>0
         m = np.full(len(L) + 1, np.inf)
         m[:-1] = np.where(concave, start, np.inf)
         m[1:] = np.minimum(m[1:], np.where(concave, end, np.inf))
         # convex near end for side `sign` means sign·a0 < 0; convex far end, sign·a1 > 0
         m[1:] = np.minimum(m[1:], np.where(sign * a0 < 0, reach_end, np.inf))
         m[:-1] = np.minimum(m[:-1], np.where(sign * a1 > 0, reach_start, np.inf))
-        # 1-Lipschitz in arc length (m_k ≤ m_i + |S_k − S_i|), so that the clamp
-        # envelope min(m_j + ξL, m_{j+1} + (1−ξ)L) is continuous across vertices
-        m = np.minimum(m, S + np.minimum.accumulate(m - S))
-        m = np.minimum(m, np.minimum.accumulate((m + S)[::-1])[::-1] - S)
+        # Lipschitz in arc length at the side's slopes (m_k ≤ m_i + |W_k − W_i|, W the
+        # slope-weighted arc length), so that the clamp envelope
+        # min(m_j + ξ·L·σ, m_{j+1} + (1−ξ)·L·σ) is continuous across vertices
+        W = np.concatenate([[0.0], np.cumsum(L * slope)])
+        m = np.minimum(m, W + np.minimum.accumulate(m - W))
+        m = np.minimum(m, np.minimum.accumulate((m + W)[::-1])[::-1] - W)
         out.append(m)
     return out
 
@@ -283,8 +323,9 @@ def clamp_terms(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> tuple[
 
     Returns the segment ``j``, the position ``xi`` along it (clipped: ``xc``), the
     interpolated normal scale ``D``, and three limits on ``|Y|`` (page units): the
-    segment's own, ``L·D²/|c|`` on the side where ``Y·c < 0`` (else infinite), and each
-    end vertex's limit plus the distance from that vertex (slope 1, so that the two
+    segment's own, ``L·D·min(b0, b1)/|c|`` on the side where ``Y·c < 0`` (else
+    infinite: beyond it the point crosses an end bisector), and each end vertex's limit
+    plus the distance from that vertex times the side's slope (so that the two
     segments meeting on a bisector clamp alike there: no tearing).
     """
     j, xi = bp.locate(X)
@@ -294,10 +335,12 @@ def clamp_terms(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> tuple[
     D = (1.0 - xc) * b0 + xc * b1
     c = a1 * b0 - a0 * b1
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        seg = np.where((c != 0.0) & (Y * c < 0.0), L * D * D / np.abs(c), np.inf)
+        seg = np.where((c != 0.0) & (Y * c < 0.0), L * D * np.minimum(b0, b1) / np.abs(c),
+                       np.inf)
     pos = Y >= 0.0
-    vlim = np.where(pos, bp.limit_pos[j], bp.limit_neg[j]) + xc * L
-    vlim1 = np.where(pos, bp.limit_pos[j + 1], bp.limit_neg[j + 1]) + (1.0 - xc) * L
+    slope = np.where(pos, bp.slope_pos[j], bp.slope_neg[j])
+    vlim = np.where(pos, bp.limit_pos[j], bp.limit_neg[j]) + xc * L * slope
+    vlim1 = np.where(pos, bp.limit_pos[j + 1], bp.limit_neg[j + 1]) + (1.0 - xc) * L * slope
     return j, xi, xc, D, (seg, vlim, vlim1)
 
 

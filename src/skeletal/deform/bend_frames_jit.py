@@ -59,7 +59,7 @@ def frames(p: np.ndarray, c: np.ndarray, ends: np.ndarray, kind: int, mitre: int
     M = q.shape[0] - 1
     if M < 1:
         e, e2 = np.empty(0), np.empty((0, 2))
-        return q, e, e2, np.empty(0, np.int8), f, e2, e2, e, e, e, e, e, e, e, \
+        return q, e, e2, np.empty(0, np.int8), f, e2, e2, e, e, e, e, e, e, e, e, e, \
             np.empty(0, np.int64)
     B = np.empty((M + 1, 2))
     B[0, 0], B[0, 1] = end_normal(q[1, 0] - q[0, 0], q[1, 1] - q[0, 1], ends[0], cos_end)
@@ -67,9 +67,11 @@ def frames(p: np.ndarray, c: np.ndarray, ends: np.ndarray, kind: int, mitre: int
                                   cos_end)
     S, T, N, L, a0, b0, a1, b1 = segment_frames(q, B, cusp)
     code = joint_codes(f, b1, kind, mitre, bevel, mitre_limit)
-    lpos = vertex_limits(L, S, a0, b0, a1, b1, code, bevel, 1.0)
-    lneg = vertex_limits(L, S, a0, b0, a1, b1, code, bevel, -1.0)
-    return q, S, B, code, f, T, N, L, a0, b0, a1, b1, lpos, lneg, buckets(S)
+    spos = leg_slopes(a1, b1, code, 1.0)
+    sneg = leg_slopes(a1, b1, code, -1.0)
+    lpos = vertex_limits(L, a0, b0, a1, b1, code, bevel, 1.0, spos)
+    lneg = vertex_limits(L, a0, b0, a1, b1, code, bevel, -1.0, sneg)
+    return q, S, B, code, f, T, N, L, a0, b0, a1, b1, lpos, lneg, spos, sneg, buckets(S)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -138,10 +140,40 @@ def joint_codes(c: np.ndarray, b1: np.ndarray, kind: int, mitre: int, bevel: int
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def vertex_limits(L: np.ndarray, S: np.ndarray, a0: np.ndarray, b0: np.ndarray,
-                  a1: np.ndarray, b1: np.ndarray, code: np.ndarray, bevel: int,
-                  sign: float) -> np.ndarray:  # pragma: no cover - compiled
-    """One side's per-vertex clamp (``bend._vertex_limits``), ``sign`` +1 for ``Y > 0``."""
+def leg_slopes(a1: np.ndarray, b1: np.ndarray, code: np.ndarray,
+               sign: float) -> np.ndarray:  # pragma: no cover - compiled
+    """One side's per-segment clamp slopes (``bend._leg_slopes``), ``sign`` +1 for
+    ``Y > 0``: ``tan α`` of the nearest sharp corner behind or ahead where this side is
+    its concave one, else 1."""
+    M = a1.shape[0]
+    own = np.ones(M + 1)
+    sharp = np.zeros(M + 1, np.bool_)
+    for k in range(1, M):
+        a, b = a1[k - 1], b1[k - 1]
+        if code[k] != 0 and b < abs(a):
+            sharp[k] = True
+            if a < 0.0 if sign > 0.0 else a > 0.0:
+                own[k] = b / abs(a)
+    out = np.empty(M)
+    last = 1.0
+    for j in range(M):  # the sharp corner at or before j
+        if sharp[j]:
+            last = own[j]
+        out[j] = last
+    last = 1.0
+    for j in range(M - 1, -1, -1):  # the sharp corner after j
+        if sharp[j + 1]:
+            last = own[j + 1]
+        out[j] = min(out[j], last)
+    return out
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def vertex_limits(L: np.ndarray, a0: np.ndarray, b0: np.ndarray, a1: np.ndarray,
+                  b1: np.ndarray, code: np.ndarray, bevel: int, sign: float,
+                  slope: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """One side's per-vertex clamp (``bend._vertex_limits``), ``sign`` +1 for ``Y > 0``,
+    Lipschitz at the side's ``slope`` per segment."""
     M = L.shape[0]
     m = np.full(M + 1, math.inf)
     for j in range(M):
@@ -149,20 +181,24 @@ def vertex_limits(L: np.ndarray, S: np.ndarray, a0: np.ndarray, b0: np.ndarray,
         concave = c < 0.0 if sign > 0.0 else c > 0.0
         same = a0[j] * a1[j] > 0.0
         if concave and c != 0.0:
-            m[j] = min(m[j], L[j] * b0[j] * b0[j] / abs(c))
-            m[j + 1] = min(m[j + 1], L[j] * b1[j] * b1[j] / abs(c))
+            m[j] = min(m[j], L[j] * b0[j] * min(b0[j], b1[j]) / abs(c))
+            m[j + 1] = min(m[j + 1], L[j] * b1[j] * min(b0[j], b1[j]) / abs(c))
         if same and code[j] >= bevel and sign * a0[j] < 0.0:
             m[j + 1] = min(m[j + 1], L[j] * b1[j] / abs(a1[j]))
         if same and code[j + 1] >= bevel and sign * a1[j] > 0.0:
             m[j] = min(m[j], L[j] * b0[j] / abs(a0[j]))
+    W = np.empty(M + 1)
+    W[0] = 0.0
+    for j in range(M):
+        W[j + 1] = W[j] + L[j] * slope[j]
     run = math.inf
     for k in range(M + 1):
-        run = min(run, m[k] - S[k])
-        m[k] = min(m[k], S[k] + run)
+        run = min(run, m[k] - W[k])
+        m[k] = min(m[k], W[k] + run)
     run = math.inf
     for k in range(M, -1, -1):
-        run = min(run, m[k] + S[k])
-        m[k] = min(m[k], run - S[k])
+        run = min(run, m[k] + W[k])
+        m[k] = min(m[k], run - W[k])
     return m
 
 

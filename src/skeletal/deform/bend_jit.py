@@ -33,7 +33,8 @@ PARALLEL_MIN_POINTS = 100_000
 def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: np.ndarray,
                  joint: np.ndarray, T: np.ndarray, Lseg: np.ndarray, a0s: np.ndarray,
                  b0s: np.ndarray, a1s: np.ndarray, b1s: np.ndarray, lpos: np.ndarray,
-                 lneg: np.ndarray, table: np.ndarray, out: np.ndarray
+                 lneg: np.ndarray, spos: np.ndarray, sneg: np.ndarray, table: np.ndarray,
+                 out: np.ndarray
                  ) -> None:  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
@@ -57,15 +58,17 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
         D = (1.0 - xc) * b0 + xc * b1
         A = (1.0 - xc) * a0 + xc * a1
         c = a1 * b0 - a0 * b1
-        # no-fold clamp: the vertex limits plus the distance from them, and L·D²/|c| where
-        # y·c < 0, that division only where it may bind (|y|·|c| within 1e-6 of L·D², or
-        # tiny values): the same doubles as always taking it, without unpredictable branches
+        # no-fold clamp: the vertex limits plus the distance from them, and L·D·min(b0, b1)/|c|
+        # where y·c < 0, that division only where it may bind (|y|·|c| within 1e-6 of
+        # L·D·min(b0, b1), or tiny values): the same doubles as always taking it, without
+        # unpredictable branches
         pos = y >= 0.0
-        lim = min((lpos[j] if pos else lneg[j]) + xc * L,
-                  (lpos[j + 1] if pos else lneg[j + 1]) + (1.0 - xc) * L)
-        LDD = L * D * D
-        if (y * c < 0.0) & ((abs(y) * abs(c) > LDD * 0.999999) | (LDD < 1e-280)):
-            lim = min(LDD / abs(c), lim)
+        slope = spos[j] if pos else sneg[j]
+        lim = min((lpos[j] if pos else lneg[j]) + xc * L * slope,
+                  (lpos[j + 1] if pos else lneg[j + 1]) + (1.0 - xc) * L * slope)
+        LDB = L * D * min(b0, b1)
+        if (y * c < 0.0) & ((abs(y) * abs(c) > LDB * 0.999999) | (LDB < 1e-280)):
+            lim = min(LDB / abs(c), lim)
         if abs(y) > lim:
             y = math.copysign(lim, y)
         tx, ty = T[j, 0], T[j, 1]
@@ -142,7 +145,7 @@ def bend_jit(bp: BendPath, X: np.ndarray, Y: np.ndarray, *,
                     and threading.current_thread() is threading.main_thread())
     kernel = _parallel if parallel else _serial
     kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.buckets, out)
+            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets, out)
     return out
 
 
@@ -167,7 +170,7 @@ _CHECKED: weakref.WeakKeyDictionary[BendPath, bool] = weakref.WeakKeyDictionary(
 def _check_frames(bp: BendPath) -> None:
     M = len(bp.L)
     per_vertex = (bp.points, bp.S, bp.B, bp.joint, bp.limit_pos, bp.limit_neg)
-    per_segment = (bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1)
+    per_segment = (bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1, bp.slope_pos, bp.slope_neg)
     if (M < 1 or any(len(a) != M + 1 for a in per_vertex)
             or any(len(a) != M for a in per_segment) or len(bp.buckets) < 1
             or bp.points.shape[1:] != (2,) or bp.B.shape[1:] != (2,) or bp.T.shape[1:] != (2,)

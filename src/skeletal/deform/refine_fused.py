@@ -54,7 +54,7 @@ def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
     (:class:`~skeletal.errors.GeometryError` if inconsistent)."""
     check_preconditions(bp, np.zeros(0), np.zeros(0))
     return (bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.buckets)
+            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets)
 
 
 @_jit
@@ -71,7 +71,8 @@ def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndar
         ys[i] = rows[i, 1] * cos_phi
     out = floats2(sc, n, 2)
     _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
+            frames[13], frames[14], out)
     if rows.shape[1] >= 5:
         for i in range(n):
             out[i, 0] += rows[i, 3]
@@ -97,7 +98,8 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
         ys[i] = y * cos_phi
     out = floats2(sc, n, 2)
     _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
+            frames[13], frames[14], out)
     if a.shape[1] >= 5:
         for i in range(n):
             t, j = tm[i], ce[i]
