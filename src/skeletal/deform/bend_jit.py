@@ -34,8 +34,7 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
                  joint: np.ndarray, T: np.ndarray, Lseg: np.ndarray, a0s: np.ndarray,
                  b0s: np.ndarray, a1s: np.ndarray, b1s: np.ndarray, lpos: np.ndarray,
                  lneg: np.ndarray, spos: np.ndarray, sneg: np.ndarray, table: np.ndarray,
-                 out: np.ndarray
-                 ) -> None:  # pragma: no cover
+                 out: np.ndarray) -> None:  # pragma: no cover
     M = Lseg.shape[0]
     nb = table.shape[0]
     scale = nb / S[M]
@@ -58,10 +57,9 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, P: np.ndarray, S: np.ndarray, B: 
         D = (1.0 - xc) * b0 + xc * b1
         A = (1.0 - xc) * a0 + xc * a1
         c = a1 * b0 - a0 * b1
-        # no-fold clamp: the vertex limits plus the distance from them, and L·D·min(b0, b1)/|c|
-        # where y·c < 0, that division only where it may bind (|y|·|c| within 1e-6 of
-        # L·D·min(b0, b1), or tiny values): the same doubles as always taking it, without
-        # unpredictable branches
+        # clamp: vertex limits plus slope × distance, and L·D·min(b0, b1)/|c| where y·c < 0,
+        # divided only where it may bind (|y|·|c| within 1e-6 of L·D·min(b0, b1), or tiny):
+        # the same doubles as always dividing, without unpredictable branches
         pos = y >= 0.0
         slope = spos[j] if pos else sneg[j]
         lim = min((lpos[j] if pos else lneg[j]) + xc * L * slope,
