@@ -67,9 +67,26 @@ class CompileRecorder:
         for key, seconds in self.own.most_common():
             lines.append(f"  {seconds:7.1f} {self.total[key]:7.1f} {self.count[key]:3d}  {key}")
             lines += [f"        {sig}" for sig in self.signatures[key]]
+        lines += ["", "signatures at the end (compiled or loaded from the cache), per function:"]
+        lines += [f"  {len(sigs):3d}  {name}" for name, sigs in loaded_signatures()]
         lines += ["", "tests that compiled most (own s):"]
         lines += [f"  {seconds:7.1f} s  {name}" for name, seconds in self.by_test.most_common(40)]
         path.write_text("\n".join(lines) + "\n")
+
+
+def loaded_signatures():
+    """``(name, signatures)`` of every compiled function of the loaded skeletal modules."""
+    from numba.core.dispatcher import Dispatcher
+
+    found = {}
+    for name, module in list(sys.modules.items()):
+        if not name.startswith("skeletal."):
+            continue
+        for value in list(vars(module).values()):
+            if isinstance(value, Dispatcher):
+                key = f"{value.py_func.__module__}.{value.py_func.__qualname__}"
+                found[key] = value.signatures
+    return sorted(found.items(), key=lambda item: (-len(item[1]), item[0]))
 
 
 RECORDER: CompileRecorder | None = None

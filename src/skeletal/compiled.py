@@ -21,6 +21,9 @@ from __future__ import annotations
 import os
 import sys
 
+import numpy as np
+import numpy.typing as npt
+
 #: Environment variable that, when set to anything non-empty, keeps every loop in numpy.
 NO_JIT = "SKELETAL_NO_JIT"
 
@@ -30,3 +33,13 @@ def use_compiled(size: int, threshold: int) -> bool:
     if os.environ.get(NO_JIT):
         return False
     return size >= threshold or "numba" in sys.modules
+
+
+def read_only(a: npt.ArrayLike, dtype: npt.DTypeLike) -> np.ndarray:
+    """``a`` as a C-contiguous ``dtype`` array seen through a read-only view (a copy only
+    where ``a`` is not one already). numba compiles a loop once per argument type, and a
+    writable and a read-only array are different types: an input a loop only reads is
+    passed read-only always, so the loop is compiled once whoever made the array."""
+    out = np.ascontiguousarray(a, dtype).view()
+    out.flags.writeable = False
+    return out

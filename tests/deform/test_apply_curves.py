@@ -42,31 +42,46 @@ def drawn_points(ctrl: np.ndarray, spacing: float) -> np.ndarray:
     return np.vstack(out)
 
 
-def directed(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest distance from a point of ``a`` to the nearest point of dense ``b``."""
-    _, d = STRtree(points(b)).query_nearest(points(a), return_distance=True,
-                                            all_matches=False)
+def directed(a: np.ndarray, b: np.ndarray | STRtree) -> float:
+    """Largest distance from a point of ``a`` to the nearest point of dense ``b`` (points, or
+    an STRtree of them built once for several queries)."""
+    tree = b if isinstance(b, STRtree) else STRtree(points(b))
+    _, d = tree.query_nearest(points(a), return_distance=True, all_matches=False)
     return float(d.max())
 
 
-def hausdorff(a: np.ndarray, b: np.ndarray) -> float:
+def hausdorff(a: np.ndarray, b: np.ndarray, a_tree: STRtree | None = None) -> float:
     """Symmetric Hausdorff distance of two dense point sets (nearest points, STRtree)."""
-    return max(directed(a, b), directed(b, a))
+    return max(directed(a, b), directed(b, STRtree(points(a)) if a_tree is None else a_tree))
 
 
 def stroke(d: str = FLESH) -> Stroke:
     return Stroke.create(((0, 0), (100, 0)), [PathShape(parse_path(d), Style(fill="#246"))], 20.0)
 
 
-def svg_rings(svg: str) -> list[np.ndarray]:
+def svg_rings(svg: str, samples: int = 4000) -> list[np.ndarray]:
     """Every subpath of the SVG's ``<path>`` data (page coordinates, no viewBox applied),
-    sampled densely by svgelements."""
+    each segment's points computed by svgelements at parameters close enough that
+    neighbours are at most ``1/samples`` of the subpath's chord length apart (denser than
+    ``samples`` points spread by arc length; svgelements' arc lengths take seconds)."""
     rings = []
     for d in re.findall(r'<path d="([^"]+)"', svg):
         for sub in svgelements.Path(d).as_subpaths():
-            p = svgelements.Path(sub)
-            pts = [p.point(t) for t in np.linspace(0, 1, 4000)]
-            rings.append(np.array([[q.x, q.y] for q in pts]))
+            segments = [seg for seg in svgelements.Path(sub).segments()
+                        if not isinstance(seg, svgelements.Move)]
+            assert not any(isinstance(seg, svgelements.Arc) for seg in segments)
+            nodes = [np.array([[q.x, q.y] for q in (getattr(seg, name, None) for name in
+                                                     ("start", "control", "control1",
+                                                      "control2", "end")) if q is not None])
+                     for seg in segments]
+            spacing = sum(float(np.hypot(*(n[-1] - n[0]))) for n in nodes) / samples
+            parts = []
+            for seg, n in zip(segments, nodes, strict=True):
+                # |B'(t)| ≤ 3 × the longest control-polygon leg (any degree up to 3)
+                speed = 3 * float(np.hypot(*np.diff(n, axis=0).T).max(initial=0.0))
+                count = int(np.ceil(speed / spacing)) + 2 if spacing > 0 else 2
+                parts.append(seg.npoint(np.linspace(0, 1, count)))
+            rings.append(np.vstack(parts))
     return rings
 
 
@@ -91,13 +106,14 @@ def test_curves_are_within_tolerance_of_the_exact_map_and_in_the_svg(joint, widt
     step = float(np.hypot(*np.diff(exact, axis=0).T).max())
     ctrl, _ = out.curves.segments(0)
     drawn = drawn_points(ctrl, 0.02 * tol)
+    drawn_tree = STRtree(points(drawn))
     half = 0.5 * tol  # the flesh's share; the other half is the path's flattening
     # nearest sample distances: within the tolerance plus half the sampling step
-    assert hausdorff(drawn, exact) <= half * 1.001 + step / 2
+    assert hausdorff(drawn, exact, drawn_tree) <= half * 1.001 + step / 2
     # the SVG holds these cubics (within its rounding), not a fit of the polyline
     svg = picture_to_svg(out, tolerance=tol)
     (ring,) = svg_rings(svg)
-    assert directed(ring, drawn) <= 0.1 * tol + 0.02 * tol
+    assert directed(ring, drawn_tree) <= 0.1 * tol + 0.02 * tol
     (d,) = re.findall(r'<path d="([^"]+)"', svg)
     written = len(svgelements.Path(d)) - 1  # less the move
     assert written in (len(ctrl), len(ctrl) + 1)  # the closing line may be written as Z

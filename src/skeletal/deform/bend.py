@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from skeletal.compiled import NO_JIT, use_compiled
+from skeletal.compiled import NO_JIT, read_only, use_compiled
 from skeletal.defaults import JOINT, MITRE_LIMIT, Joint
 from skeletal.errors import GeometryError
 
@@ -110,7 +110,7 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = J
     kind = JOINT_CODES[Joint.of(joint, "joint")]
     jit = _compiled() if use_compiled(len(p), JIT_MIN_VERTICES) else None
     if jit is not None:
-        arrays = jit.frames(np.ascontiguousarray(p), np.ascontiguousarray(c),
+        arrays = jit.frames(read_only(p, np.float64), np.ascontiguousarray(c),
                             _end_rows(end_tangents), kind, MITRE, BEVEL, float(mitre_limit),
                             _ZERO, _CUSP, _COS_END_ANGLE)
         if len(arrays[0]) < 2:

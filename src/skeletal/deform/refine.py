@@ -23,7 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from skeletal.compiled import NO_JIT, use_compiled
+from skeletal.compiled import NO_JIT, read_only, use_compiled
 from skeletal.deform.bend import BendPath
 from skeletal.limits import BYTES_PER, DEFAULT_LIMIT, charge, open_budget
 
@@ -215,6 +215,9 @@ def _partition_cuts_compiled(loops: ModuleType, xa: np.ndarray, xb: np.ndarray,
     ends go to the numpy twin."""
     if not (np.isfinite(xa).all() and np.isfinite(xb).all() and np.isfinite(partitions).all()):
         return partition_cuts(xa, xb, partitions)
+    # one compiled signature: contiguous ends, read-only partitions
+    xa, xb = np.ascontiguousarray(xa, np.float64), np.ascontiguousarray(xb, np.float64)
+    partitions = read_only(partitions, np.float64)
     k0, cnt = loops.crossing_counts(xa, xb, partitions)
     total = int(cnt.sum())
     _charge(SPLITS, total)
@@ -270,7 +273,7 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
     fused = _fused() if use_compiled(len(pts), JIT_MIN_NUMBERS) and _compiled() is not None \
         else None
     pts = np.ascontiguousarray(pts, dtype=np.float64)
-    partitions = np.ascontiguousarray(partitions, dtype=np.float64)
+    partitions = read_only(partitions, np.float64)
     if fused is None or not (np.isfinite(pts).all() and np.isfinite(partitions).all()
                              and np.isfinite(plain.sin_phi) and np.isfinite(plain.cos_phi)):
         return None
@@ -282,8 +285,8 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
     log = np.zeros((4 + MAX_DEPTH, 2), np.int64)
     scratch = _scratch()
     out, counts, ok = fused.refine_plain(
-        pts, np.asarray(ring_offsets, np.int64), np.asarray(ring_closed, np.bool_),
-        np.asarray(ring_refine, np.bool_), partitions, float(tolerance),
+        pts, read_only(ring_offsets, np.int64), read_only(ring_closed, np.bool_),
+        np.ascontiguousarray(ring_refine, np.bool_), partitions, float(tolerance),
         0 if pieces is not None else MAX_DEPTH, -1 if pieces is None else int(pieces),
         float(length), float(plain.sin_phi), float(plain.cos_phi), frames, state, log, scratch)
     _keep_scratch(scratch)

@@ -106,7 +106,7 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
     return tm, out
 
 
-@_jit
+@numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy", inline="always")
 def _charge(state: np.ndarray, log: np.ndarray, kind: int,
             count: int) -> bool:  # pragma: no cover
     """Log a charge of ``count`` points; false if the budget refuses it

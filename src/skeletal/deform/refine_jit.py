@@ -26,12 +26,17 @@ import numba
 import numpy as np
 
 _jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
+#: The type of a :data:`Scratch` (or ``None``): the arena helpers below are compiled for
+#: these at import, so callers whose counters type inference first sees as
+#: ``Literal[int](0)`` do not compile them again for each literal.
+_SCRATCH = ("Tuple((float64[::1], int64[::1], int64[::1]))", "none")
 
 #: Scratch space: float and integer arenas and their bump pointers (see :func:`floats`).
 Scratch = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
-@_jit
+@numba.njit([f"({s}, int64)" for s in _SCRATCH], cache=True, fastmath=False, nogil=True,
+           error_model="numpy")
 def floats(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
     """``n`` float64 from ``scratch`` (``(floats, ints, top)``: ``top`` holds the next free
     float and int, then the floats and ints needed so far), fresh where it has no room
@@ -47,7 +52,8 @@ def floats(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
     return np.empty(n)
 
 
-@_jit
+@numba.njit([f"({s}, int64)" for s in _SCRATCH], cache=True, fastmath=False, nogil=True,
+           error_model="numpy")
 def ints(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
     """``n`` int64 from ``scratch``, as :func:`floats`."""
     if scratch is None:
@@ -61,7 +67,8 @@ def ints(scratch: Scratch | None, n: int) -> np.ndarray:  # pragma: no cover
     return np.empty(n, np.int64)
 
 
-@_jit
+@numba.njit([f"({s}, int64, int64)" for s in _SCRATCH], cache=True, fastmath=False,
+           nogil=True, error_model="numpy")
 def floats2(scratch: Scratch | None, n: int, k: int) -> np.ndarray:  # pragma: no cover
     """An ``(n, k)`` float64 array from ``scratch``, as :func:`floats`."""
     return floats(scratch, n * k).reshape((n, k))
@@ -215,7 +222,7 @@ def _before(p: float, x: float, right: bool) -> bool:  # pragma: no cover
     return p <= x if right else p < x
 
 
-@_jit
+@numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy", inline="always")
 def _searched(p: np.ndarray, x: float, right: bool, guess: int) -> int:  # pragma: no cover
     """``np.searchsorted(p, x, side="right" if right else "left")`` for sorted ``p`` and a
     finite ``x``: galloping from index ``guess``, then bisecting."""

@@ -162,7 +162,7 @@ def _store(c: np.ndarray, x: np.ndarray, y: np.ndarray, a: int, b: int, a1: floa
     c[3, 0], c[3, 1] = x[b], y[b]
 
 
-@_JIT
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _push(stack: np.ndarray, top: int, a: int, b: int, t0x: float, t0y: float, t1x: float,
           t1y: float, task: int) -> int:  # pragma: no cover - compiled
     row = stack[top]
@@ -170,7 +170,7 @@ def _push(stack: np.ndarray, top: int, a: int, b: int, t0x: float, t0y: float, t
     return top + 1
 
 
-@_JIT
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _emit(out: np.ndarray, count: int, kind: int, a: int, b: int,
           task: int) -> int:  # pragma: no cover - compiled
     row = out[count]

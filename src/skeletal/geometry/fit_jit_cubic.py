@@ -17,13 +17,26 @@ units.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
 
 import numba
 import numpy as np
 
 from skeletal.geometry.fit_cubic import CUT, NEWTON, ROUNDS, SAMPLES, STALL
 
+_F = TypeVar("_F", bound=Callable[..., Any])
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
+_INLINE = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+def _typed(signature: str) -> Callable[[_F], _F]:
+    """``_JIT`` compiled for ``signature`` only, at import: a helper a compiled caller calls
+    with a counter still typed ``Literal[int](0)`` (type inference's first pass over a loop)
+    is then not compiled a second time for that literal."""
+    return cast(Callable[[_F], _F],
+                numba.njit(signature, cache=True, nogil=True, error_model="numpy"))
+
 
 #: Rows of the workspace (at least 256 wide): local x, y, parameters, best parameters,
 #: the curve's derivative x, y (the normals come from it), squared errors, the points'
@@ -37,7 +50,7 @@ _STACK, _SX, _SY, _SARC = 14, 15, 16, 17
 _WINDOW = 2
 
 
-@_JIT
+@_typed("(float64[::1], int64, int64)")
 def _block(v: np.ndarray, lo: int, n: int) -> float:  # pragma: no cover - compiled
     """numpy's pairwise sum of at most 128 values: plain below 8, else eight lanes."""
     if n < 8:
@@ -136,7 +149,7 @@ def fmin(a: float, b: float) -> float:  # pragma: no cover - compiled
     return a if a <= b else b
 
 
-@_JIT
+@_INLINE
 def first_max(v: np.ndarray, n: int) -> int:  # pragma: no cover - compiled
     """Position of the first largest of ``v[:n]`` (0 if one is NaN), as ``argmax_by``."""
     top = v[0]
@@ -338,7 +351,8 @@ def _refine(ws: np.ndarray, n: int, t0x: float, t0y: float, t1x: float, t1y: flo
     return alpha1, alpha2, kept, best2
 
 
-@_JIT
+@_typed("(float64[::1], float64[::1], float64[::1], int64, int64, float64, float64, float64, "
+        "float64, float64, float64[:, ::1])")
 def _solve(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: float,
            t0y: float, t1x: float, t1y: float, tol: float,
            ws: np.ndarray) -> tuple[float, float, float]:  # pragma: no cover - compiled
@@ -369,7 +383,7 @@ def _solve(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, t0x: f
     return a1, a2, worst
 
 
-@_JIT
+@_INLINE
 def _worst_inner(ws: np.ndarray, n: int) -> int:  # pragma: no cover - compiled
     """Run position of the largest inner squared error in ``ws[_ERR2]`` (``_worst_inner``)."""
     inner = ws[_P0]

@@ -14,7 +14,7 @@ import math
 import numba
 import numpy as np
 
-from skeletal.geometry.fit_jit_cubic import maximum, mid_tangent
+from skeletal.geometry.fit_jit_cubic import _typed, maximum, mid_tangent
 
 _JIT = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -37,7 +37,8 @@ def _shift(i: int, k: int, n: int) -> int:  # pragma: no cover - compiled
     return i + k if i + k < n else i + k - n
 
 
-@_JIT
+@_typed("(float64[::1], float64[::1], int64, int64, boolean, float64, float64[::1], "
+        "float64[::1], int64)")
 def _dedupe(x: np.ndarray, y: np.ndarray, lo: int, hi: int, closed: bool, eps: float,
             px: np.ndarray, py: np.ndarray, at: int) -> int:  # pragma: no cover - compiled
     """``fit_corners._dedupe`` of the ring ``lo..hi - 1`` written from ``px[at]``; returns
@@ -55,7 +56,8 @@ def _dedupe(x: np.ndarray, y: np.ndarray, lo: int, hi: int, closed: bool, eps: f
     return m
 
 
-@_JIT
+@_typed("(float64[::1], float64[::1], int64, int64, boolean, float64[::1], float64[::1], "
+        "float64[::1], float64[::1], float64[::1], float64)")
 def _turns(px: np.ndarray, py: np.ndarray, at: int, n: int, closed: bool, ux: np.ndarray,
            uy: np.ndarray, length: np.ndarray, turn: np.ndarray, cross: np.ndarray,
            small: float) -> int:  # pragma: no cover - compiled
@@ -211,7 +213,8 @@ def prepare_rings(x: np.ndarray, y: np.ndarray, offset: np.ndarray, closed: np.n
     return k
 
 
-@_JIT
+@_typed("(float64[::1], float64[::1], int64, int64, boolean, boolean[::1], float64[::1], "
+        "float64[::1], float64[::1], int64, int64[:, ::1], float64[:, ::1], int64)")
 def _runs(px: np.ndarray, py: np.ndarray, at: int, m: int, closed: bool, brk: np.ndarray,
           sx: np.ndarray, sy: np.ndarray, tmp: np.ndarray, ring: int, runs: np.ndarray,
           tangents: np.ndarray, k: int) -> int:  # pragma: no cover - compiled

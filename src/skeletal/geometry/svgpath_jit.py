@@ -256,7 +256,7 @@ def _build(cmds: np.ndarray, nums: np.ndarray, kinds: np.ndarray, ctrl: np.ndarr
     return nseg, nsub, narc
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _open(subs: np.ndarray, starts: np.ndarray, nsub: int, nseg: int, x: float,
           y: float) -> int:  # pragma: no cover - compiled
     """Start subpath ``nsub`` (open, at its first segment ``nseg``) at ``(x, y)``."""
@@ -265,7 +265,7 @@ def _open(subs: np.ndarray, starts: np.ndarray, nsub: int, nseg: int, x: float,
     return nsub + 1
 
 
-@numba.njit(cache=True, nogil=True)
+@numba.njit(cache=True, nogil=True, inline="always")
 def _line(kinds: np.ndarray, ctrl: np.ndarray, s: int, x0: float, y0: float, x1: float,
           y1: float) -> int:  # pragma: no cover - compiled
     """Segment ``s``: a straight line as an exact cubic (:func:`~skeletal.geometry.path.line_ctrl`'s
@@ -278,7 +278,9 @@ def _line(kinds: np.ndarray, ctrl: np.ndarray, s: int, x0: float, y0: float, x1:
     return s + 1
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit("(int64[:, ::1], int64, float64[::1], int8[::1], float64[:, :, ::1], "
+           "float64[:, ::1], int64, int64, float64, float64, float64, float64, int64)",
+           cache=True, nogil=True, error_model="numpy")
 def _curves(cmds: np.ndarray, c: int, nums: np.ndarray, kinds: np.ndarray, ctrl: np.ndarray,
             arcs: np.ndarray, nseg: int, narc: int, cx: float, cy: float, px: float, py: float,
             prev: int) -> tuple[int, int, int, float, float, float, float, int]:  # pragma: no cover

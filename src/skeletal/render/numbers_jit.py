@@ -15,6 +15,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from skeletal.compiled import read_only
+
 #: Bytes a number can take: lead, sign, 16 digits, point, suffix.
 MAX_BYTES = 20
 
@@ -95,7 +97,7 @@ def write_numbers(values: np.ndarray, decimals: int, prefix: np.ndarray | None,
     """The text of ``values`` with ``decimals`` (rules of
     :func:`~skeletal.render.numbers.format_numbers`, ``prefix``/``suffix`` as there), or
     ``None`` if a scaled value reaches 2**53 (the caller's Python formatting takes those)."""
-    values = np.ascontiguousarray(values, np.float64)
+    values = read_only(values, np.float64)
     n = len(values)
     pre = _NONE if prefix is None else np.ascontiguousarray(prefix, np.uint8)
     suf = _NONE if suffix is None else np.ascontiguousarray(suffix, np.uint8)
