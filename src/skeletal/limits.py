@@ -45,6 +45,15 @@ MIN_SIZE = 1e-9
 DEFAULT_LIMIT = 1 << 30
 #: Estimated peak bytes per unit of work, by kind.
 BYTES_PER = {"points": 64, "triangles": 160, "pixels": 10, "iterations": 2, "pairs": 1}
+#: Peak bytes per point of the stages whose points cost more than ``BYTES_PER["points"]``
+#: (measured on both twins, numpy and compiled, the larger taken, rounded up):
+#: ``path`` — flattening an application's path and framing it for bending (the
+#: polyline, its temporaries and the 15 per-vertex arrays of a
+#: :class:`~skeletal.deform.bend.BendPath`; measured 228); ``split`` — a flesh edge's
+#: piece made where it crosses a path vertex, mapped to the page (measured 426);
+#: ``halving`` — a point of a halving round (midpoint rows, their mapping and the
+#: pieces' bookkeeping; measured 70 to 106, over cumulative rounds).
+POINT_BYTES = {"path": 256, "split": 448, "halving": 128}
 
 
 @dataclass
@@ -54,9 +63,11 @@ class Budget:
     limit: float = DEFAULT_LIMIT
     used: float = 0.0
 
-    def charge(self, count: float, kind: str, where: str | None, what: str = "") -> None:
-        """Add ``count`` units of ``kind``; :class:`LimitError` at ``where`` if over the limit."""
-        cost = float(count) * BYTES_PER[kind]
+    def charge(self, count: float, kind: str, where: str | None, what: str = "",
+               per: float | None = None) -> None:
+        """Add ``count`` units of ``kind`` at ``per`` bytes each (default
+        ``BYTES_PER[kind]``); :class:`LimitError` at ``where`` if over the limit."""
+        cost = float(count) * (BYTES_PER[kind] if per is None else per)
         if not math.isfinite(cost) or self.used + cost > self.limit:
             detail = f" ({what})" if what else ""
             raise LimitError(
@@ -87,10 +98,12 @@ def work_budget(limit: float | str | None = None) -> Iterator[Budget]:
         _current.reset(token)
 
 
-def charge(count: float, kind: str, where: str | None, what: str = "") -> None:
-    """Charge ``count`` units of ``kind`` to the open budget (or check it against the default)."""
+def charge(count: float, kind: str, where: str | None, what: str = "",
+           per: float | None = None) -> None:
+    """Charge ``count`` units of ``kind`` (``per`` bytes each, default ``BYTES_PER[kind]``)
+    to the open budget (or check it against the default)."""
     budget = _current.get()
-    (budget if budget is not None else Budget()).charge(count, kind, where, what)
+    (budget if budget is not None else Budget()).charge(count, kind, where, what, per)
 
 
 _SIZE = re.compile(r"^\s*(\d+(?:\.\d*)?|\.\d+)\s*([kmgt]?)i?b?\s*$", re.IGNORECASE)

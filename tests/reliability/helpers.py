@@ -52,26 +52,30 @@ class Outcome:
         return f"{self.kind} (exit {self.code}, {self.peak_bytes / 2**20:.0f} MB): {self.err[:400]}"
 
 
-def env() -> dict:
+def env(no_jit: bool = False) -> dict:
+    """This environment with the worktree's sources first; ``no_jit`` turns the compiled
+    loops off (``SKELETAL_NO_JIT``)."""
     e = dict(os.environ)
     e["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + e.get("PYTHONPATH", "")
+    if no_jit:
+        e["SKELETAL_NO_JIT"] = "1"
     return e
 
 
 def run_cli(args: list, output: Path | None = None, timeout: float = 60.0,
-            wall: float | None = None) -> Outcome:
+            wall: float | None = None, no_jit: bool = False) -> Outcome:
     """``skeletal ARGS`` in a child process, classified; ``output`` is the file it writes.
 
     The child may use ``timeout`` seconds of CPU time (on a loaded machine, wall-clock
     time says little) and ``wall`` seconds of real time (default four times ``timeout``;
     a child blocked on a FIFO uses no CPU), and map at most :data:`CHILD_MEMORY`; past
-    either limit the case is a ``"hang"``.
+    either limit the case is a ``"hang"``. ``no_jit`` runs it without the compiled loops.
     """
     argv = [sys.executable, "-m", "skeletal", *map(str, args)]
     wall = 4 * timeout if wall is None else wall
     spec = json.dumps([argv, int(timeout), wall, CHILD_MEMORY])
     p = subprocess.run([sys.executable, "-c", _RUNNER, spec],
-                       capture_output=True, text=True, env=env(), timeout=wall + 30)
+                       capture_output=True, text=True, env=env(no_jit), timeout=wall + 30)
     r = json.loads(p.stdout)
     return Outcome(classify(r["code"], r["err"], output), r["code"], r["err"], r["peak"])
 

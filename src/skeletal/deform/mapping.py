@@ -19,6 +19,7 @@ from skeletal.deform.kernel import bend_many
 from skeletal.geometry.bezier import end_directions
 from skeletal.geometry.flatten import flatten
 from skeletal.geometry.path import LINE
+from skeletal.limits import POINT_BYTES
 from skeletal.model.application import Application
 from skeletal.model.stroke import Stroke
 
@@ -40,7 +41,7 @@ def bend_path(app: Application) -> BendPath:
     with the lateral offset).
     """
     sp = app.path
-    pts, corner = flatten(sp, path_share(app) * app.tolerance)
+    pts, corner = flatten(sp, path_share(app) * app.tolerance, POINT_BYTES["path"])
     # the first and last segments as cubics (the rows of sp.cubics(), without the rest)
     last_start = sp.ctrl[-2, 2] if len(sp.ctrl) > 1 else sp.start
     ends = np.stack([np.vstack([sp.start, sp.ctrl[0]]), np.vstack([last_start, sp.ctrl[-1]])])

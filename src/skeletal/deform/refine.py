@@ -25,7 +25,7 @@ import numpy as np
 
 from skeletal.compiled import NO_JIT, use_compiled
 from skeletal.deform.bend import BendPath
-from skeletal.limits import BYTES_PER, DEFAULT_LIMIT, charge, open_budget
+from skeletal.limits import BYTES_PER, DEFAULT_LIMIT, POINT_BYTES, charge, open_budget
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
 MAX_DEPTH = 16
@@ -244,19 +244,26 @@ def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarr
     return np.concatenate(out_e), np.concatenate(out_t), np.concatenate(out_q)
 
 
+#: Bytes per point of each kind of refinement charge (:data:`skeletal.limits.POINT_BYTES`),
+#: indexed by ``EDGES`` … ``HALVING``; the fused compiled call charges by the same table.
+KIND_BYTES = (BYTES_PER["points"], POINT_BYTES["split"], POINT_BYTES["split"],
+              POINT_BYTES["halving"])
+
+
 def _charge(kind: int, count: int, tolerance: float = 0.0, pieces: int | None = None) -> None:
     """Charge refinement's work of ``kind`` (``EDGES`` …) to the budget."""
+    per = KIND_BYTES[kind]
     if kind == EDGES:
-        charge(count, "points", "tolerance", "mapping the flesh")
+        charge(count, "points", "tolerance", "mapping the flesh", per)
     elif kind == SPLITS:
         charge(count, "points", "tolerance", "splitting edges at the path's vertices; "
-                                             "use a larger tolerance")
+                                             "use a larger tolerance", per)
     elif kind == FIXED:
         charge(count, "points", "subdivision", f"a fixed subdivision of {pieces}; use a "
-                                               "smaller subdivision")
+                                               "smaller subdivision", per)
     else:
         charge(count, "points", "tolerance", f"refining edges to tolerance {tolerance:g}; "
-                                             "use a larger tolerance or a smaller width")
+                                             "use a larger tolerance or a smaller width", per)
 
 
 def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
@@ -277,8 +284,8 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
     frames = fused.kernel_frames(plain.bp)
     budget = open_budget()
     state = np.array([DEFAULT_LIMIT if budget is None else budget.limit,
-                      0.0 if budget is None else budget.used, 0.0, BYTES_PER["points"],
-                      0.0 if budget is None else 1.0])
+                      0.0 if budget is None else budget.used, 0.0, 0.0,
+                      0.0 if budget is None else 1.0, *KIND_BYTES])
     log = np.zeros((4 + MAX_DEPTH, 2), np.int64)
     scratch = _scratch()
     out, counts, ok = fused.refine_plain(

@@ -10,7 +10,8 @@ and the point order are the same; the bookkeeping loops are
 
 Work is charged as the numpy twin charges it, in the same order and before it is
 allocated, against a copy of the budget's state (``state``: limit, used, count of
-charges, bytes per point, whether the budget is shared); every charge is logged
+charges, unused, whether the budget is shared, then the bytes per point of each
+kind of charge); every charge is logged
 (``log``: kind, count) for the caller to replay into the real budget, and the call
 stops at the first charge the budget refuses.
 
@@ -115,7 +116,7 @@ def _charge(state: np.ndarray, log: np.ndarray, kind: int,
     log[k, 0] = kind
     log[k, 1] = count
     state[2] = k + 1
-    cost = float(count) * state[3]
+    cost = float(count) * state[5 + kind]
     used = state[1] if state[4] != 0.0 else 0.0
     if not math.isfinite(cost) or used + cost > state[0]:
         return False

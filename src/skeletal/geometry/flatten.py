@@ -43,7 +43,8 @@ def check_tolerance(tolerance: object) -> float:
     return tol
 
 
-def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
+def flatten(sp: Subpath, tolerance: float,
+            per: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The polyline ``(points (m, 2), corner (m,) bool)`` of ``sp``, read-only arrays.
 
     Every point of the curve is within ``tolerance`` (coordinate units) of the
@@ -56,6 +57,8 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     are smooth. A closed subpath's points do not repeat the start, and
     ``corner[0]`` describes the join of the last segment into the first. A
     subpath without (non-degenerate) segments gives its start, a corner.
+    The points are charged to the work budget before they are made, at ``per`` bytes
+    each (default ``BYTES_PER["points"]``; a caller keeping more per point says so).
     """
     tol = check_tolerance(tolerance)
     cub, kinds, eps = kept_segments(sp)
@@ -64,10 +67,10 @@ def flatten(sp: Subpath, tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     jit = _compiled() if use_compiled(len(cub), JIT_MIN_SEGMENTS) else None
     if jit is not None:
         pieces = jit.piece_counts(cub, kinds == LINE, tol, MAX_PIECES)
-        _charge(int(pieces.sum()), tol)
+        _charge(int(pieces.sum()), tol, per)
         pts, corner = jit.polyline(cub, pieces, sp.closed, eps, CORNER_ANGLE)
         return _frozen(pts), _frozen(corner)
-    pts, first = _segment_points(cub, kinds, tol)
+    pts, first = _segment_points(cub, kinds, tol, per)
     d_start, d_end = end_directions(cub, eps)
     corner = np.zeros(len(pts), bool)
     corner[first[1:]] = _turn(d_end[:-1], d_start[1:]) > CORNER_ANGLE
@@ -115,14 +118,14 @@ def kept_segments(sp: Subpath) -> tuple[np.ndarray, np.ndarray, float]:
     return cubics[keep], sp.kinds[keep], eps
 
 
-def _segment_points(cub: np.ndarray, kinds: np.ndarray,
-                    tol: float) -> tuple[np.ndarray, np.ndarray]:
+def _segment_points(cub: np.ndarray, kinds: np.ndarray, tol: float,
+                    per: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The points of every segment but its end (uniform pieces, see the module
     docstring), and the index of each segment's first point."""
     if np.all(kinds == LINE):
         # one piece each, at t = 0: the Bernstein sum below with s = 1, t = 0 (the same
         # doubles, signed zeros included)
-        _charge(len(cub), tol)
+        _charge(len(cub), tol, per)
         pts = cub[:, 0] * 1.0
         pts += 0.0 * cub[:, 1]
         pts += 0.0 * cub[:, 2]
@@ -130,7 +133,7 @@ def _segment_points(cub: np.ndarray, kinds: np.ndarray,
         return pts, np.arange(len(cub))
     pieces = np.where(kinds == LINE, 1, uniform_piece_counts(cub, tol))
     total = int(pieces.sum())
-    _charge(total, tol)
+    _charge(total, tol, per)
     first = np.cumsum(pieces) - pieces
     seg = np.repeat(np.arange(len(cub)), pieces)
     t = ((np.arange(total) - first[seg]) / pieces[seg])[:, None]
@@ -142,9 +145,9 @@ def _segment_points(cub: np.ndarray, kinds: np.ndarray,
     return pts, first
 
 
-def _charge(points: int, tol: float) -> None:
+def _charge(points: int, tol: float, per: float | None = None) -> None:
     charge(points, "points", "tolerance", f"flattening to tolerance {tol:g}; use a larger "
-                                          "tolerance")
+                                          "tolerance", per)
 
 
 @functools.cache
