@@ -23,7 +23,7 @@ from collections.abc import Callable
 import numpy as np
 
 from skeletal.deform.refine import partition_cuts
-from skeletal.limits import charge
+from skeletal.limits import BYTES_PER, charge
 from skeletal.model.picture import Picture, ShapeInfo
 from skeletal.model.shapes import ImageShape
 from skeletal.model.warped_image import WarpedImage
@@ -67,7 +67,8 @@ def _crossings(corners: np.ndarray, split_x: Callable[[np.ndarray], np.ndarray],
         s, t = (a, other) if along == 0 else (other, a)
         x = split_x(_bilinear(corners, s, t))
         # a crossing at a sample counts
-        seg, f = partition_cuts(x[:-1], x[1:], partitions, at_ends=True)
+        seg, f = partition_cuts(x[:-1], x[1:], partitions, at_ends=True,
+                                per=BYTES_PER["points"])
         out.append(a[seg] + f * (a[1] - a[0]))
     return np.concatenate(out)
 

@@ -250,9 +250,11 @@ KIND_BYTES = (BYTES_PER["points"], POINT_BYTES["split"], POINT_BYTES["split"],
               POINT_BYTES["halving"])
 
 
-def _charge(kind: int, count: int, tolerance: float = 0.0, pieces: int | None = None) -> None:
-    """Charge refinement's work of ``kind`` (``EDGES`` …) to the budget."""
-    per = KIND_BYTES[kind]
+def _charge(kind: int, count: int, tolerance: float = 0.0, pieces: int | None = None,
+            per: float | None = None) -> None:
+    """Charge refinement's work of ``kind`` (``EDGES`` …) to the budget, at ``per`` bytes a
+    point (default ``KIND_BYTES[kind]``)."""
+    per = KIND_BYTES[kind] if per is None else per
     if kind == EDGES:
         charge(count, "points", "tolerance", "mapping the flesh", per)
     elif kind == SPLITS:
@@ -383,17 +385,20 @@ def _order(major: np.ndarray, t: np.ndarray) -> np.ndarray:
 
 
 def partition_cuts(xa: np.ndarray, xb: np.ndarray, partitions: np.ndarray, *,
-                   at_ends: bool = False) -> tuple[np.ndarray, np.ndarray]:
+                   at_ends: bool = False,
+                   per: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Where the straight pieces ``xa[i] → xb[i]`` cross the sorted ``partitions``.
 
     Returns the piece index and the fraction ``t`` in [0, 1] of every crossing,
     pieces in order; a partition exactly at an end counts only if ``at_ends``.
+    The crossings are charged as refinement's splits (pieces mapped to the page),
+    or at ``per`` bytes each for a caller that keeps the crossings alone.
     """
     lo, hi = np.minimum(xa, xb), np.maximum(xa, xb)
     k0 = np.searchsorted(partitions, lo, side="left" if at_ends else "right")
     k1 = np.searchsorted(partitions, hi, side="right" if at_ends else "left")
     cnt = np.maximum(k1 - k0, 0)
-    _charge(SPLITS, int(cnt.sum()))
+    _charge(SPLITS, int(cnt.sum()), per=per)
     rep = np.repeat(np.arange(len(xa)), cnt)
     kk = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt) + k0[rep]
     with np.errstate(divide="ignore", invalid="ignore"):
