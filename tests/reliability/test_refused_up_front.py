@@ -74,5 +74,6 @@ def test_the_path_flattened_at_the_smallest_tolerance(tmp_path, no_jit):
 def test_edges_split_at_the_vertices_of_a_fine_path(tmp_path, no_jit):
     """The path (460,000 points, 110 MB charged) fits; splitting the flesh at its vertices
     (2.8 million pieces) is refused before the pieces are made."""
+    # with the compiled loops and a cold numba cache the child also compiles them
     refused(tmp_path, bench_document(3e-7), "/items/0: tolerance",
-            "splitting edges at the path's vertices", 400, no_jit)
+            "splitting edges at the path's vertices", 400 if no_jit else 700, no_jit)
