@@ -10,7 +10,8 @@ and the point order are the same; the bookkeeping loops are
 
 Work is charged as the numpy twin charges it, in the same order and before it is
 allocated, against a copy of the budget's state (``state``: limit, used, count of
-charges, bytes per point, whether the budget is shared); every charge is logged
+charges, unused, whether the budget is shared, then the bytes per point of each
+kind of charge); every charge is logged
 (``log``: kind, count) for the caller to replay into the real budget, and the call
 stops at the first charge the budget refuses.
 
@@ -54,7 +55,7 @@ def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
     (:class:`~skeletal.errors.GeometryError` if inconsistent)."""
     check_preconditions(bp, np.zeros(0), np.zeros(0))
     return (bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.buckets)
+            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets)
 
 
 @_jit
@@ -71,7 +72,8 @@ def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndar
         ys[i] = rows[i, 1] * cos_phi
     out = floats2(sc, n, 2)
     _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
+            frames[13], frames[14], out)
     if rows.shape[1] >= 5:
         for i in range(n):
             out[i, 0] += rows[i, 3]
@@ -97,7 +99,8 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
         ys[i] = y * cos_phi
     out = floats2(sc, n, 2)
     _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12], out)
+            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
+            frames[13], frames[14], out)
     if a.shape[1] >= 5:
         for i in range(n):
             t, j = tm[i], ce[i]
@@ -106,7 +109,7 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
     return tm, out
 
 
-@_jit
+@numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy", inline="always")
 def _charge(state: np.ndarray, log: np.ndarray, kind: int,
             count: int) -> bool:  # pragma: no cover
     """Log a charge of ``count`` points; false if the budget refuses it
@@ -115,7 +118,7 @@ def _charge(state: np.ndarray, log: np.ndarray, kind: int,
     log[k, 0] = kind
     log[k, 1] = count
     state[2] = k + 1
-    cost = float(count) * state[3]
+    cost = float(count) * state[5 + kind]
     used = state[1] if state[4] != 0.0 else 0.0
     if not math.isfinite(cost) or used + cost > state[0]:
         return False
