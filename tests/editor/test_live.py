@@ -296,8 +296,13 @@ def test_node_drag_overlay_goes_with_its_preview(live):
         inp.move(x + 3 * k, y - 4 * k)
         page.wait_for_function("() => { const p = window.editor.lastPreview;"
                                " return p && p.seq === window.editor.socket.seq; }")
-    assert page.evaluate("() => window.overlaid.length") >= 4
-    assert set(page.evaluate("() => window.overlaid")) == {"message"}
+    overlaid = page.evaluate("() => window.overlaid")
+    assert overlaid.count("message") >= 4
+    # by itself (on a pointer event) only where its preview was later than a frame, which
+    # a loaded machine may cause
+    late = page.evaluate("() => window.editor.tools.lateOverlays")
+    assert set(overlaid) <= {"message", "pointermove"}
+    assert overlaid.count("pointermove") <= late
     # answers held back for 150 ms: the nodes do not wait for them
     page.evaluate("""() => {
       window.overlaid = [];
@@ -368,9 +373,12 @@ def test_node_drag_selection_box_and_status_follow_the_preview(live):
         p = page.evaluate("() => window.editor.tools.drag.last")
         assert text == f"{p[0]:.1f}, {p[1]:.1f}"
     assert shown[3] > before[3] + 60  # the box grew with the picture
-    # on raw input the status is written with the previews, never on its own frame
-    assert page.evaluate("() => window.statusShown").count("pointermove") == 0
-    assert "message" in page.evaluate("() => window.statusShown")
+    # on raw input the status is written with the previews, on its own frame only where
+    # a preview was later than a frame (a loaded machine)
+    shown_on = page.evaluate("() => window.statusShown")
+    late = page.evaluate("() => window.editor.tools.lateOverlays")
+    assert shown_on.count("pointermove") <= late
+    assert "message" in shown_on
     # writing the same position again changes nothing on the page
     writes = page.evaluate("() => window.statusWrites.length")
     page.evaluate("() => { const s = window.editor.pointerStatus; s.at([1, 2]); s.at([1, 2]); }")

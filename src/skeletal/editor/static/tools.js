@@ -19,6 +19,7 @@ export class Tools {
     this.tool = "pen";
     this.drag = null;
     this.polyline = null;
+    this.lateOverlays = 0;  // overlays drawn by themselves because their preview was late
     const svg = editor.svg;
     svg.addEventListener("pointerdown", (e) => this.down(e));
     svg.addEventListener("pointermove", (e) => this.move(e));
@@ -282,7 +283,9 @@ export class Tools {
       // shows both, and no frame's work competes with the engine meanwhile), unless
       // that preview is later than a frame interval
       const waiting = drag.unshown !== undefined && drag.unshown !== null;
-      if (!drag.raw || (waiting && performance.now() - drag.unshown > OVERLAY_WAIT_MS)) this.overlayDrag(drag);
+      const late = drag.raw && waiting && performance.now() - drag.unshown > OVERLAY_WAIT_MS;
+      if (late) this.lateOverlays += 1;  // counted: the page's tests tell these apart
+      if (!drag.raw || late) this.overlayDrag(drag);
     }
   }
 
