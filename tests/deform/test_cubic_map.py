@@ -141,9 +141,10 @@ def test_a_bevelled_cusp_after_a_turn(stages):
           half=23.21768563615029, tol=0.01, seed=107071, cusp=True, stages=stages)
 
 
-@pytest.mark.xfail(strict=True, reason="known miss: a bevelled cusp right after a straight "
-                   "run; the sampled check accepts a piece 1.8x the tolerance off")
-def test_known_miss_at_a_bevelled_cusp():
+def test_once_missed_bevelled_cusp():
+    """A bevelled cusp right after a straight run, where the sampled check once accepted a
+    piece 1.8x the tolerance off; since the legs of sharp corners are kept on their side
+    of the bisector the map there is different, and the pieces are within tolerance."""
     inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
     inner(path=np.array([[0.0, 0.0], [50.156, 0.0], [79.717, -3.8e-13], [55.396, 100.9],
                          [50.273, 162.592], [30.560, 271.644]]), joint="bevel",
@@ -151,7 +152,7 @@ def test_known_miss_at_a_bevelled_cusp():
 
 
 def test_the_bevelled_cusp_after_a_straight_run_with_stages():
-    """The known miss above, cut where the kernel's regime changes: within tolerance."""
+    """The once-missed cusp above, cut where the kernel's regime changes: within tolerance."""
     inner = test_curves_and_polylines_in_the_straight_frame.hypothesis.inner_test
     inner(path=np.array([[0.0, 0.0], [50.156, 0.0], [79.717, -3.8e-13], [55.396, 100.9],
                          [50.273, 162.592], [30.560, 271.644]]), joint="bevel",

@@ -323,7 +323,7 @@ def test_bent_stroke_within_tolerance_and_compact():
         assert np.array_equal(alone.kinds, sp.kinds) and np.array_equal(alone.ctrl, sp.ctrl)
         vertices += len(points)
         segments += sp.segment_count
-    assert vertices > 12_000
+    assert vertices > 11_500  # the case is large (11,968 vertices)
     # about 11.5 input vertices per segment; checked to stay above 10
     assert segments <= vertices / 10
     assert np.count_nonzero(np.concatenate([sp.kinds for sp in fitted]) == CUBIC) > segments / 2

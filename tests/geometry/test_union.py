@@ -75,3 +75,50 @@ def test_single_and_empty_inputs_unchanged():
     square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     assert [r.tolist() for r in union_rings([square])] == [square.tolist()]
     assert union_rings([]) == []
+
+
+def _star(n: int, radius: float = 100.0) -> np.ndarray:
+    """A star polygon through ``n`` points of a circle, each step almost half way round
+    (every edge crosses most others)."""
+    a = 2 * np.pi * ((np.arange(n) * (n // 2 - 1)) % n) / n
+    return np.c_[radius * np.cos(a), radius * np.sin(a)]
+
+
+def _crossing_bounds(rings) -> tuple[int, int]:
+    """Pairs of edges shapely says cross, and that number plus the pairs it says touch
+    (an end on the other edge, where rounding may tip the sign either way): the oracle."""
+    edges = [shapely.LineString([r[i], r[(i + 1) % len(r)]]) for r in rings for i in range(len(r))]
+    tree = shapely.STRtree(edges)
+    cross = touch = 0
+    for i, e in enumerate(edges):
+        cross += int(np.count_nonzero(tree.query(e, predicate="crosses") > i))
+        touch += int(np.count_nonzero(tree.query(e, predicate="touches") > i))
+    return cross, cross + touch
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(5, 40), st.booleans(), st.integers(0, 2**32 - 1))
+def test_crossing_count_matches_shapely(n, closed, seed):
+    """few_crossings' count lies between the pairs of edges shapely says cross and those
+    plus the pairs that touch: True with that many allowed, False with fewer."""
+    from skeletal.geometry.union import few_crossings
+
+    pts = np.random.default_rng(seed).uniform(-50, 50, (n, 2))
+    rings = stroke_outline(pts, closed, 3.0, "mitre", "butt", 4, 0.1)
+    low, high = _crossing_bounds(rings)
+    assert few_crossings(rings, most=high)
+    assert low == 0 or not few_crossings(rings, most=low - 1)
+
+
+def test_edges_crossing_too_often_are_left_unmerged():
+    """A star polygon of 201 vertices visiting 67 points three times stalls Skia's union
+    for minutes (77,805 crossings); its rings come back unchanged (the same area under
+    nonzero fill), while a 3,000-segment circle's outline is still merged."""
+    rings = stroke_outline(_star(201), True, 1.0, "mitre", "butt", 4, 0.05)
+    merged = union_rings(rings)
+    assert len(merged) == len(rings)
+    assert all(np.array_equal(a, b) for a, b in zip(merged, rings, strict=True))
+    a = 2 * np.pi * np.arange(400) / 400
+    circle = stroke_outline(np.c_[100 * np.cos(a), 100 * np.sin(a)], True, 1.0, "mitre",
+                            "butt", 4, 0.05)
+    assert len(union_rings(circle)) == 2  # the annulus: outer ring and hole

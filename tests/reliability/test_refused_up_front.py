@@ -77,3 +77,19 @@ def test_edges_split_at_the_vertices_of_a_fine_path(tmp_path, no_jit):
     # with the compiled loops and a cold numba cache the child also compiles them
     refused(tmp_path, bench_document(3e-7), "/items/0: tolerance",
             "splitting edges at the path's vertices", 400 if no_jit else 700, no_jit)
+
+
+def test_stroked_shape_whose_edges_all_cross_renders_unmerged(tmp_path):
+    """A 3,000-vertex star polygon drawn with its stroke outlined: every long edge crosses
+    most others (millions of crossings), which the outline merge would spend hours on;
+    it is drawn unmerged instead: exit 0 and a whole SVG."""
+    n = 3000
+    a = 2 * np.pi * ((np.arange(n) * (n // 2 - 1)) % n) / n
+    pts = np.round(np.c_[100 * np.cos(a), 100 * np.sin(a)], 6).tolist()
+    doc = {"skeletal": 1, "canvas": {"width": 220, "height": 220},
+           "items": [{"type": "polygon", "points": pts, "fill": "none", "stroke": "#000",
+                      "stroke_width": 0.5}]}
+    out = tmp_path / "star.svg"
+    r = run_cli(["render", write_doc(tmp_path / "star.json", doc), "-o", out], out)
+    assert r.kind == "ok", r
+    assert out.read_text().rstrip().endswith("</svg>")

@@ -13,14 +13,29 @@ import numpy as np
 
 from skeletal.limits import charge
 
+#: Most edge crossings a union is computed for. Skia's time grows quickly with them
+#: (measured: 19,500 crossings 0.3 s, 178,500 5 s, 320,000 24 s), and some inputs with
+#: coincident crossings of fewer stall it for minutes (a star polygon of 201 vertices
+#: that visits 67 points three times: 77,805 crossings). A stroke outline's per-segment
+#: rings cross about four times per segment (3,000 for a 3,000-segment circle).
+MAX_CROSSINGS = 50_000
+#: Most pairs of edges whose extents overlap along the sweep axis that are tested for
+#: crossings (the test's time: about 30 ms per million pairs).
+MAX_CANDIDATES = 20_000_000
+#: Pairs tested at once (memory: about 200 bytes per pair).
+_CHUNK = 1 << 19
+
 
 def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
     """Rings ``(k, 2)`` (first point not repeated) covering the nonzero union of ``rings``.
 
     Outer rings keep the orientation of the input's positive rings, holes
     have the opposite one, and no two output rings overlap, so nonzero and
-    even-odd fill agree. Fewer than two rings, or input the library refuses,
-    come back unchanged.
+    even-odd fill agree. Fewer than two rings, input the library refuses, and
+    input whose edges cross too often for the library (more than
+    :data:`MAX_CROSSINGS` crossings, or more than :data:`MAX_CANDIDATES` pairs
+    of edges to test for them) come back unchanged: the same area under
+    nonzero fill, not merged.
     """
     rings = [np.asarray(r, dtype=np.float64).reshape(-1, 2) for r in rings]
     rings = [r for r in rings if len(r) >= 3]
@@ -30,6 +45,8 @@ def union_rings(rings: list[np.ndarray]) -> list[np.ndarray]:
 
     every = np.concatenate(rings)
     charge_union(len(every))
+    if not few_crossings(rings):
+        return rings
     centre = 0.5 * (every.min(axis=0) + every.max(axis=0))
     local = [r - centre for r in rings]
     path = pathops.Path()
@@ -84,3 +101,51 @@ def _exact_inputs(points: np.ndarray, inputs: np.ndarray, originals: np.ndarray,
     out: np.ndarray = points + centre
     out[hit] = originals[order[at[hit]]]
     return out
+
+
+def few_crossings(rings: list[np.ndarray], most: int = MAX_CROSSINGS,
+                  candidates: int = MAX_CANDIDATES) -> bool:
+    """Whether the edges of ``rings`` (closed, first point not repeated) cross each other
+    at most ``most`` times, counted by a sweep along the axis where fewer edge extents
+    overlap; ``False`` also when that axis has more than ``candidates`` overlapping
+    pairs. Crossings are proper ones (each edge's ends strictly on either side of the
+    other's line); edges that touch or overlap collinearly are not counted. The count
+    stops as soon as it passes ``most``."""
+    a = np.concatenate(rings)
+    b = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    pairs = []
+    for ax in (0, 1):
+        order = np.argsort(lo[:, ax], kind="stable")
+        e = np.searchsorted(lo[order, ax], hi[order, ax], side="right")
+        count = np.maximum(e - np.arange(len(e)) - 1, 0)
+        pairs.append((int(count.sum()), ax, order, count))
+    total, axis, order, count = min(pairs, key=lambda t: t[0])
+    if total > candidates:
+        return False
+    a, b, lo, hi = a[order], b[order], lo[order], hi[order]
+    other = 1 - axis
+    first = np.concatenate([[0], np.cumsum(count)])
+    start, found = 0, 0
+    while start < len(count):
+        stop = int(np.searchsorted(first, first[start] + _CHUNK, side="right"))
+        stop = min(max(stop - 1, start + 1), len(count))
+        c = count[start:stop]
+        i = np.repeat(np.arange(start, stop), c)
+        j = i + 1 + np.arange(len(i)) - np.repeat(first[start:stop] - first[start], c)
+        keep = (lo[j, other] <= hi[i, other]) & (lo[i, other] <= hi[j, other])
+        i, j = i[keep], j[keep]
+        r, s = b[i] - a[i], b[j] - a[j]
+        side_j = _cross(r, a[j] - a[i]) * _cross(r, b[j] - a[i])
+        side_i = _cross(s, a[i] - a[j]) * _cross(s, b[i] - a[j])
+        found += int(np.count_nonzero((side_j < 0) & (side_i < 0)))
+        if found > most:
+            return False
+        start = stop
+    return True
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The z component of ``u × v`` for rows of 2-vectors."""
+    z: np.ndarray = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+    return z
