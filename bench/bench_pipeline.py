@@ -9,7 +9,9 @@ fitted cubics and with straight segments) beside a baseline measured in the
 same run: ``json.loads(json.dumps(doc))`` of the same document (the least
 any reader of it must do). ``.picture()`` is timed drawing the loaded document
 again (its own evaluation keeps the flattened flesh and the framed
-path) and with a fresh evaluation (everything flattened and framed), and drawn
+path), with a fresh evaluation (the path framed anew; the definitions' prepared
+flesh is kept beside them) and loaded and drawn anew (new definitions:
+everything flattened and framed), and drawn
 again with refinement returning to Python for each halving round's mapping (the
 path before refinement ran in one compiled call) as that row's baseline. The
 default is one thread for numba (the target is per core); pass
@@ -110,6 +112,8 @@ def main(threads: int = 1):
         "picture (apply), drawn again": best(lambda: loaded.picture(), 20),
         "picture (apply), fresh evaluation": best(
             lambda: loaded.picture(evaluation=evaluation())),
+        "load + picture, definitions new (flattened anew)": best(
+            lambda: skeletal.load(doc).picture()),
         "picture (apply), drawn again, refinement mapping per round": without_fused_refinement(
             lambda: best(lambda: loaded.picture(), 20)),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),

@@ -4,7 +4,9 @@ A curved flesh (12 wavy cubic bands, ~16,000 vertices once flattened, and a
 rigid anchored head) along the 20-Bézier, 10-corner path of
 ``bench_bend``, whose middle node is dragged a little per step (the editor's
 drag-to-redraw). Prints, from one run: the first application (a fresh
-evaluation: flattening, preparation, bending, refinement), re-application
+evaluation of a new definition: flattening, preparation, bending, refinement),
+a fresh evaluation of a definition prepared before (its prepared flesh is kept
+beside the definition), re-application
 along the moved path with one evaluation kept across steps (its prepared
 flesh reused) and refinement's share of it, the same with refinement returning
 to Python for each halving round's mapping (before it ran in one compiled
@@ -27,9 +29,10 @@ from bench_bend import best, path_20_beziers_10_corners
 from skeletal.api import apply, evaluation
 from skeletal.deform import apply as apply_module
 from skeletal.deform import refine as refine_module
-from skeletal.deform.apply import prepared_flesh
+from skeletal.deform.apply import flesh_picture
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.mapping import bend_path
+from skeletal.deform.prepared import prepare
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.stroke import Anchor
@@ -73,8 +76,11 @@ def main(steps: int = 40):
     rows = {
         "bend kernel over the flesh (baseline)": best(lambda: bend_many(bp, X, Y)),
         "preparation alone (flattening, frame data)": best(
-            lambda: prepared_flesh(stroke, tol, evaluation()), 5),
-        "first application (fresh evaluation)": best(lambda: apply(app, evaluation()), 5),
+            lambda: prepare(stroke, flesh_picture(stroke, tol, evaluation())), 5),
+        "first application (fresh evaluation)": best(
+            lambda: apply(replace(app, stroke=replace(stroke)), evaluation()), 5),
+        "fresh evaluation, definition prepared before": best(
+            lambda: apply(app, evaluation()), 5),
         "re-application, path moved (kept evaluation)": best(lambda: apply(next(drag), kept),
                                                              steps),
         "re-application, refinement mapping per round": without_fused_refinement(

@@ -155,3 +155,51 @@ def test_a_new_document_has_its_own_evaluation():
     doc.picture()
     other = copy(doc, title="x")
     assert other._evaluation is not doc._evaluation and len(other._evaluation.cache) == 0
+
+
+def test_a_fresh_evaluation_reuses_the_definitions_prepared_flesh(monkeypatch):
+    import skeletal.deform.apply as apply_module
+
+    stroke = _stroke()
+    path = Subpath.polyline([[0, 0], [80, 20], [150, 40]])
+    first = apply(Application(stroke, path, width=16.0), Evaluation())
+    flattened = []
+    real = apply_module.flesh_picture
+    monkeypatch.setattr(apply_module, "flesh_picture",
+                        lambda *a, **k: flattened.append(a[0]) or real(*a, **k))
+    again = apply(Application(stroke, path, width=16.0), Evaluation())
+    assert flattened == [] and _same(again, first)
+    # a new definition (an edit) is flattened anew, and so is another tolerance
+    edited = replace(stroke, shapes=stroke.shapes)
+    apply(Application(edited, path, width=16.0), Evaluation())
+    apply(Application(stroke, path, width=16.0, tolerance=0.01), Evaluation())
+    assert flattened == [edited, stroke]
+
+
+def test_definitions_keep_a_few_tolerances_and_go_with_the_definition():
+    import gc
+
+    from skeletal.deform import prepared
+
+    stroke = _stroke()
+    path = Subpath.polyline([[0, 0], [80, 20], [150, 40]])
+    for k in range(prepared.PER_DEFINITION + 3):
+        apply(Application(stroke, path, width=16.0, tolerance=0.05 * 2.0 ** -k))
+    assert len(prepared._SHARED[stroke]) == prepared.PER_DEFINITION
+    gc.collect()
+    before = len(prepared._SHARED)
+    del stroke
+    gc.collect()
+    assert len(prepared._SHARED) == before - 1
+
+
+def test_flesh_applying_strokes_is_prepared_per_evaluation():
+    from skeletal.deform import prepared
+    from skeletal.model.shapes import ApplicationShape
+
+    inner = _stroke()
+    outer = Stroke.create([[0, 0], [100, 0]],
+                          [ApplicationShape("inner", "M0 0 L100 0", {"width": 8.0})],
+                          thickness=16.0, scope={"inner": inner})
+    apply(Application(outer, Subpath.polyline([[0, 0], [80, 20]]), width=16.0))
+    assert outer not in prepared._SHARED

@@ -39,7 +39,7 @@ from skeletal.deform.mapping import (
     path_share,
 )
 from skeletal.deform.paint import bend_paints, relayered
-from skeletal.deform.prepared import Prepared, local_points, prepare
+from skeletal.deform.prepared import Prepared, local_points, prepare, shared
 from skeletal.deform.refine import PlainMap, refine
 from skeletal.deform.rigid import rigid_correction
 from skeletal.deform.smooth_path import smooth_path
@@ -397,13 +397,20 @@ def prepared_flesh(stroke: Stroke, tolerance: float,
     """The flesh of :func:`flesh_picture` prepared for bending
     (:mod:`skeletal.deform.prepared`), memoised in ``evaluation``'s cache under
     ``(stroke, tolerance)``: re-applying a definition along any path at the same
-    definition-unit tolerance reuses it."""
+    definition-unit tolerance reuses it. Flesh that applies no stroke is also kept
+    beside the definition (:func:`~skeletal.deform.prepared.shared`), for any
+    evaluation."""
     evaluation = evaluation_or_new(evaluation)
     if isinstance(stroke, _GivenFlesh) and stroke.picture is not None:
         return prepare(stroke, stroke.picture)
-    return evaluation.cache.get("prepared", (stroke, float(tolerance)),
-                                lambda: prepare(stroke, flesh_picture(stroke, tolerance,
-                                                                      evaluation)))
+
+    def make() -> Prepared:
+        return prepare(stroke, flesh_picture(stroke, tolerance, evaluation))
+
+    if not applications(stroke):  # the same in every evaluation: kept beside the definition
+        return evaluation.cache.get("prepared", (stroke, float(tolerance)),
+                                    lambda: shared(stroke, tolerance, make))
+    return evaluation.cache.get("prepared", (stroke, float(tolerance)), make)
 
 
 def condensation_picture(stroke: Stroke, tolerance: float,

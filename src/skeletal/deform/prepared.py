@@ -6,10 +6,20 @@ many applications of one stroke) then pays only for the straight frame, the
 bend, refinement and output. :func:`skeletal.deform.apply.prepared_flesh` keeps
 one :class:`Prepared` per ``(definition, tolerance)`` in the evaluation's cache
 (store ``"prepared"``, bounded: :data:`skeletal.deform.evaluation.STORE_LIMITS`).
+
+A definition whose flesh applies no stroke has the same prepared flesh in every
+evaluation (a pure function of the frozen definition and the tolerance), so
+:func:`shared` keeps it beside the definition too: a fresh evaluation applying it
+again (a document drawn anew, a font's next glyph) pays only the bend and output.
+Entries are held by weak reference to the definition (gone with it), at most
+:data:`PER_DEFINITION` tolerances each.
 """
 
 from __future__ import annotations
 
+import threading
+import weakref
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,6 +47,32 @@ class Prepared:
     origin_px: np.ndarray
     origin_py: np.ndarray
     ring_refine: np.ndarray
+
+
+#: Tolerances whose prepared flesh :func:`shared` keeps per definition (oldest dropped).
+PER_DEFINITION = 4
+_SHARED: weakref.WeakKeyDictionary[Stroke, dict[float, Prepared]] = weakref.WeakKeyDictionary()
+_LOCK = threading.Lock()
+
+
+def shared(stroke: Stroke, tolerance: float, make: Callable[[], Prepared]) -> Prepared:
+    """The prepared flesh of ``stroke`` at ``tolerance`` (definition units) kept beside the
+    definition, made by ``make()`` the first time. Only for definitions whose flesh
+    depends on nothing else (no applications of strokes in it)."""
+    key = float(tolerance)
+    with _LOCK:
+        kept = _SHARED.get(stroke)
+        found = None if kept is None else kept.get(key)
+    if found is not None:
+        return found
+    value = make()
+    with _LOCK:
+        kept = _SHARED.setdefault(stroke, {})
+        kept.pop(key, None)
+        while len(kept) >= PER_DEFINITION:
+            del kept[next(iter(kept))]
+        kept[key] = value
+    return value
 
 
 def prepare(stroke: Stroke, picture: Picture) -> Prepared:
