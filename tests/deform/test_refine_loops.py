@@ -122,3 +122,27 @@ def test_compiled_partition_cuts_are_numpys(xs, parts):
     rep, t = refine_module.partition_cuts(x[:-1], x[1:], partitions)
     crep, ct = refine_module._partition_cuts_compiled(loops, x[:-1], x[1:], partitions)
     assert rep.tolist() == crep.tolist() and t.tobytes() == ct.tobytes()
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from([0.0, 1e-300, 1e-160, 1e-3, 0.025, 1.0, 1e160, 1e300]),
+       st.integers(0, 2**32 - 1))
+def test_the_compiled_chord_test_decides_as_hypot(tol, seed):
+    """The squared-distance shortcut of ``far_from_chord`` against ``hypot > tolerance``
+    at the boundary (distances a few ulps from it), tiny and huge distances."""
+    jit = pytest.importorskip("skeletal.deform.refine_jit")
+    rng = np.random.default_rng(seed)
+    n = 400
+    angle = rng.uniform(0, 2 * np.pi, n)
+    scale = np.where(rng.random(n) < 0.5, tol, 10.0 ** rng.uniform(-320, 307, n))
+    d = scale * np.nextafter(1.0, 1.0 + rng.integers(-1, 2, n)) ** rng.integers(0, 4, n)
+    d = d * (1 + rng.integers(-3, 4, n) * np.finfo(float).eps)
+    mid = rng.uniform(-1e3, 1e3, (n, 2))
+    half = rng.uniform(-1, 1, (n, 2)) * np.minimum(scale, 1e3)[:, None]
+    cq0, cq1 = mid - half, mid + half
+    qm = 0.5 * (cq0 + cq1) + np.column_stack([d * np.cos(angle), d * np.sin(angle)])
+    qm, cq0, cq1 = (np.where(np.isfinite(v), v, 0.0) for v in (qm, cq0, cq1))
+    want = np.flatnonzero(np.hypot(*(qm - 0.5 * (cq0 + cq1)).T) > tol)
+    bad = np.empty(n, np.int64)
+    k = jit.far_from_chord(qm, cq0, cq1, tol, bad)
+    assert bad[:k].tolist() == want.tolist()

@@ -10,6 +10,9 @@ The bookkeeping (cuts, ordering, halving) runs through compiled loops
 says so; the numpy functions here are their twin, giving the same doubles. A
 page map given as data (:class:`PlainMap`) lets the whole refinement run in one
 compiled call (:mod:`skeletal.deform.refine_fused`), with the same doubles again.
+With a page map given as data, pieces that a closed-form bound puts within the
+tolerance (:mod:`skeletal.deform.refine_bound`) pass without their midpoint being
+mapped: the same output, fewer points bent.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import numpy as np
 
 from skeletal.compiled import NO_JIT, read_only, use_compiled
 from skeletal.deform.bend import BendPath
+from skeletal.deform.refine_bound import chord_bounds, segment_table
 from skeletal.limits import BYTES_PER, DEFAULT_LIMIT, POINT_BYTES, charge, open_budget
 
 #: Halvings per edge are capped at this depth (a piece is then 2⁻¹⁶ of its edge).
@@ -94,7 +98,8 @@ def refine(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
         functools.partial(_first_pieces_compiled, loops),
         functools.partial(_halved_compiled, loops))
     start = first_pieces(edges, a, b, mapped, mapping, rep, tcut)
-    pe, t, q = halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH)
+    pe, t, q = halved(start, a, b, mapping, tolerance, 0 if pieces is not None else MAX_DEPTH,
+                      None if plain is None else _sure(plain, a, b, tolerance))
     # refined edge points, plus vertices that start no edge, in ring order
     lone = np.flatnonzero(~edges.has_edge)
     vert = np.concatenate([edges.e[pe], lone])
@@ -166,14 +171,33 @@ def _first_pieces(edges: _Edges, a: np.ndarray, b: np.ndarray, mapped: np.ndarra
     return _Pieces(pe, t0, t1, q0, q1)
 
 
+#: Which pieces ``(edges, t0, t1)`` pass the halving test for certain (their midpoints
+#: need not be mapped).
+Sure = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+
+
+def _sure(plain: PlainMap, a: np.ndarray, b: np.ndarray, tolerance: float) -> Sure:
+    """The pieces of edges ``a → b`` that :func:`~skeletal.deform.refine_bound.chord_bounds`
+    puts within ``tolerance`` under ``plain``."""
+    def sure(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray) -> np.ndarray:
+        bounds = chord_bounds(plain.bp, segment_table(plain.bp), plain.sin_phi, plain.cos_phi,
+                              a, b, ce, c0, c1)
+        return np.asarray(bounds <= tolerance)
+
+    return sure
+
+
 def _halved(cur: _Pieces, a: np.ndarray, b: np.ndarray,
             mapping: Callable[[np.ndarray], np.ndarray], tolerance: float,
-            depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            depth: int, sure: Sure | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Pieces halved (up to ``depth`` times) until every mapped midpoint is within
     ``tolerance`` of the mapped chord; returns the edge, fraction and mapped point of
-    every piece start, unsorted."""
+    every piece start, unsorted. Pieces ``sure`` says pass are not tested."""
     out_e, out_t, out_q = [cur.pe], [cur.t0], [cur.q0]
     for _ in range(depth):
+        if sure is not None:
+            keep = ~sure(cur.pe, cur.t0, cur.t1)
+            cur = _Pieces(*(v[keep] for v in cur))
         ce, c0, c1, cq0, cq1 = cur
         if not len(ce):
             break
@@ -227,11 +251,15 @@ def _partition_cuts_compiled(loops: ModuleType, xa: np.ndarray, xb: np.ndarray,
 
 def _halved_compiled(loops: ModuleType, cur: _Pieces, a: np.ndarray, b: np.ndarray,
                      mapping: Callable[[np.ndarray], np.ndarray], tolerance: float,
-                     depth: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                     depth: int, sure: Sure | None = None) -> tuple[np.ndarray, np.ndarray,
+                                                                   np.ndarray]:
     """:func:`_halved` through the compiled loops."""
     out_e, out_t, out_q = [cur.pe], [cur.t0], [cur.q0]
     ce, c0, c1, cq0, cq1 = cur
     for _ in range(depth):
+        if sure is not None:
+            keep = ~sure(ce, c0, c1)
+            ce, c0, c1, cq0, cq1 = ce[keep], c0[keep], c1[keep], cq0[keep], cq1[keep]
         if not len(ce):
             break
         tm, rows = loops.midpoints(ce, c0, c1, a, b)
@@ -297,7 +325,8 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
         pts, read_only(ring_offsets, np.int64), read_only(ring_closed, np.bool_),
         np.ascontiguousarray(ring_refine, np.bool_), partitions, float(tolerance),
         0 if pieces is not None else MAX_DEPTH, -1 if pieces is None else int(pieces),
-        float(length), float(plain.sin_phi), float(plain.cos_phi), frames, state, log, scratch)
+        float(length), float(plain.sin_phi), float(plain.cos_phi), frames,
+        segment_table(plain.bp), state, log, scratch)
     _keep_scratch(scratch)
     if not ok:
         return None

@@ -31,6 +31,7 @@ import numpy as np
 
 from skeletal.deform.bend import BendPath
 from skeletal.deform.bend_jit import _serial, check_preconditions
+from skeletal.deform.refine_bound_jit import uncertain
 from skeletal.deform.refine_jit import (
     crossing_counts,
     crossings,
@@ -220,8 +221,8 @@ def _grown_f(a: np.ndarray, size: int, sc: Any) -> np.ndarray:  # pragma: no cov
 @_jit
 def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray,
              a: np.ndarray, b: np.ndarray, tolerance: float, depth: int, sin_phi: float,
-             cos_phi: float, frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
-             sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+             cos_phi: float, frames: tuple[np.ndarray, ...], table: np.ndarray,
+             state: np.ndarray, log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine._halved`` with the nodes linked in edge order: every node's edge ``ne_``,
     fraction ``nt``, mapped point ``nq`` (``x, y`` pairs) and next node ``nn`` (-1 at an
     edge's end), in the twin's order (first pieces, then each round's midpoints), the
@@ -237,6 +238,9 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
     count = m
     ce, c0, c1, cq0, cq1 = pe, t0, t1, q0, q1
     for _ in range(depth):
+        # pieces the closed-form bound puts within tolerance pass without a test
+        keep = uncertain(ce, c0, c1, a, b, sin_phi, cos_phi, frames[1], table, tolerance, sc)
+        ce, c0, c1, cq0, cq1, cs = _kept(keep, ce, c0, c1, cq0, cq1, cs, sc)
         k = ce.shape[0]
         if k == 0:
             break
@@ -255,6 +259,22 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
                                           ne_, nt, nq, nn, sc)
         count += nb
     return ne_, nt, nq, nn, count, True
+
+
+@_jit
+def _kept(keep: np.ndarray, ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray,
+          cq1: np.ndarray, cs: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+    """The pieces ``keep`` (indices, in order) of a round's pieces and their start nodes."""
+    n = keep.shape[0]
+    if n == ce.shape[0]:
+        return ce, c0, c1, cq0, cq1, cs
+    ke, k0, k1, ks = ints(sc, n), floats(sc, n), floats(sc, n), ints(sc, n)
+    kq0, kq1 = floats2(sc, n, 2), floats2(sc, n, 2)
+    for r in range(n):
+        i = keep[r]
+        ke[r], k0[r], k1[r], ks[r] = ce[i], c0[i], c1[i], cs[i]
+        kq0[r, 0], kq0[r, 1], kq1[r, 0], kq1[r, 1] = cq0[i, 0], cq0[i, 1], cq1[i, 0], cq1[i, 1]
+    return ke, k0, k1, kq0, kq1, ks
 
 
 @_jit
@@ -343,8 +363,8 @@ def _sorted(edge_of: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray,
 def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
                  ring_refine: np.ndarray, partitions: np.ndarray, tolerance: float, depth: int,
                  pieces: int, length: float, sin_phi: float, cos_phi: float,
-                 frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
-                 sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+                 frames: tuple[np.ndarray, ...], table: np.ndarray, state: np.ndarray,
+                 log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.refine`` of finite rows ``pts`` mapped by :func:`page` (``pieces`` -1 for
     adaptive refinement), its working arrays taken from the scratch ``sc``
     (:func:`~skeletal.deform.refine_jit.floats`): page points, points per ring and
@@ -375,7 +395,7 @@ def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndar
     q_inner = page(rows, sin_phi, cos_phi, frames, sc)
     q0, q1 = piece_ends(pe, t0, inner, q_inner, e, nxt, mapped, sc)
     ne_, nt, nq, nn, count, ok = _halving(pe, t0, t1, q0, q1, a, b, tolerance, depth, sin_phi,
-                                          cos_phi, frames, state, log, sc)
+                                          cos_phi, frames, table, state, log, sc)
     if not ok:
         return refused
     head = ints(sc, ne)

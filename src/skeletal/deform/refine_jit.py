@@ -181,12 +181,23 @@ def far_from_chord(qm: np.ndarray, cq0: np.ndarray, cq1: np.ndarray, tolerance: 
                    bad: np.ndarray) -> int:  # pragma: no cover
     """The pieces whose mapped midpoint ``qm`` is further than ``tolerance`` from the
     middle of their mapped chord ``cq0 → cq1``: their indices written to the front of
-    ``bad`` (as long as ``qm``), in order; returns how many."""
+    ``bad`` (as long as ``qm``), in order; returns how many.
+
+    The numpy twin's test is ``hypot(dx, dy) > tolerance``; the squared distance
+    (within a few ulps of ``hypot``², a fifth of its cost) decides wherever it is
+    further than a relative 1e-9 from ``tolerance``² and in the normal range, and
+    ``hypot`` itself decides the rest: the same decisions."""
     k = 0
+    t2 = tolerance * tolerance
+    lo, hi = t2 * (1.0 - 1e-9), t2 * (1.0 + 1e-9)
+    normal = t2 > 1e-290
     for i in range(qm.shape[0]):
         dx = qm[i, 0] - 0.5 * (cq0[i, 0] + cq1[i, 0])
         dy = qm[i, 1] - 0.5 * (cq0[i, 1] + cq1[i, 1])
-        if math.hypot(dx, dy) > tolerance:
+        d2 = dx * dx + dy * dy
+        if normal and d2 < lo:
+            continue
+        if (normal and hi < d2 < 1e300) or math.hypot(dx, dy) > tolerance:
             bad[k] = i
             k += 1
     return k
