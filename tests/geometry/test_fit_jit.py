@@ -242,8 +242,9 @@ def test_sampled_estimate_agrees_and_splits_at_the_kink():
 @SETTINGS
 @given(long_runs(), st.integers(0, 2**32 - 1))
 def test_sampled_estimates_agree_and_split_inside(ring, seed):
-    # the estimate of one run straight from both paths: the same error, the same split
-    # point, strictly inside the run (a split at an end would not shorten it)
+    # the estimate of one run straight from both paths: the same error and, where it
+    # misses, the same split point, strictly inside the run (a split at an end would not
+    # shorten it)
     from skeletal.geometry import fit_cubic, fit_jit_cubic
     from skeletal.geometry.fit_corners import end_tangents
     from skeletal.geometry.fit_runs import Points
@@ -265,5 +266,7 @@ def test_sampled_estimates_agree_and_split_inside(ring, seed):
                                                tolerance)
     ws = np.empty((fit_jit_cubic.WORK_ROWS, max(len(p), 256)))
     got = fit_jit_cubic.sampled_miss(pts.x, pts.y, arc, a, b, *t0[0], *t1[0], tolerance, ws)
-    assert np.array_equal([got[0]], miss) and got[1] == split[0]
+    assert np.array_equal([got[0]], miss)
     assert a < split[0] < b
+    if not miss[0] <= tolerance:  # a split point is only needed (and made) for a miss
+        assert got[1] == split[0]

@@ -168,10 +168,10 @@ def _fit(points: Sequence[npt.ArrayLike], closed: Sequence[bool], tol: float,
     if not arrays:
         return []
     flags = [bool(c) for c in closed]
-    p, first, kind, start, end, ctrl = compiled(arrays, flags, tol, corner_angle)
-    cut = np.searchsorted(start, first)
-    return [_assemble(p, p[first[r]], kind[i:j], start[i:j], end[i:j], ctrl[i:j], flags[r])
-            for r, (i, j) in enumerate(zip(cut[:-1], cut[1:], strict=True))]
+    x, y, first, kind, seg, cut = compiled(arrays, flags, tol, corner_angle)
+    at, cut = first[:-1].tolist(), cut.tolist()
+    return [Subpath(np.array([x[f], y[f]]), kind[cut[r]:cut[r + 1]], seg[cut[r]:cut[r + 1]],
+                    c) for r, (f, c) in enumerate(zip(at, flags, strict=True))]
 
 
 def _fit_rings(rings: list[Ring], tol: float) -> list[Subpath]:

@@ -253,13 +253,42 @@ def _merge_pair(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray,
     return ok
 
 
+@_JIT
+def _segments(x: np.ndarray, y: np.ndarray, out: np.ndarray, ctrl: np.ndarray, count: int,
+              first: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # pragma: no cover
+    """The pieces as :class:`~skeletal.geometry.path.Subpath` rows (``fit._assemble``): kinds,
+    ``(c1, c2, end)`` ``(count, 3, 2)`` (a line as ``line_ctrl`` makes it), and where each
+    ring's pieces begin ``(R + 1,)``."""
+    kind = np.empty(count, np.int8)
+    seg = np.empty((count, 3, 2))
+    for q in range(count):
+        kind[q] = out[q, 0]
+        a, b = out[q, 1], out[q, 2]
+        if out[q, 0] == LINE:
+            dx, dy = x[b] - x[a], y[b] - y[a]
+            seg[q, 0, 0], seg[q, 0, 1] = x[a] + dx / 3.0, y[a] + dy / 3.0
+            seg[q, 1, 0], seg[q, 1, 1] = x[a] + 2.0 * dx / 3.0, y[a] + 2.0 * dy / 3.0
+        else:
+            seg[q, 0, 0], seg[q, 0, 1] = ctrl[q, 1, 0], ctrl[q, 1, 1]
+            seg[q, 1, 0], seg[q, 1, 1] = ctrl[q, 2, 0], ctrl[q, 2, 1]
+        seg[q, 2, 0], seg[q, 2, 1] = x[b], y[b]
+    cut = np.empty(first.shape[0], np.int64)
+    q = 0
+    for r in range(first.shape[0]):
+        while q < count and out[q, 1] < first[r]:
+            q += 1
+        cut[r] = q
+    return kind, seg, cut
+
+
 def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float, corner_angle: float,
               stages: dict[str, float] | None = None) -> tuple[
                   np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The rings ``points`` (finite ``(m, 2)`` arrays, one point or more) prepared and
-    fitted as :mod:`skeletal.geometry.fit` does: ``(p, first, kind, start, end, ctrl)``,
-    the prepared points end to end, where each ring begins in them ``(R + 1,)``, and
-    the pieces sorted by start (``ctrl`` ``(k, 4, 2)`` for cubics).
+    fitted as :mod:`skeletal.geometry.fit` does: ``(x, y, first, kind, seg, cut)``, the
+    prepared points end to end and where each ring begins in them ``(R + 1,)``, the
+    pieces' kinds and ``(c1, c2, end)`` ``(k, 3, 2)`` sorted by start, and where each
+    ring's pieces begin ``(R + 1,)``.
 
     ``stages``, if given, gets the seconds of each compiled stage added to it
     (``prepare``, ``fit``, ``merge``; for benchmarks)."""
@@ -281,15 +310,16 @@ def fit_rings(points: list[np.ndarray], closed: list[bool], tol: float, corner_a
     t1 = clock()
     m = int(first[-1])
     x, y, arc = px[:m], py[:m], arc[:m]
-    ws = np.empty((WORK_ROWS, max(m, 256)))
+    widest = int((runs[:k, 1] - runs[:k, 0]).max()) + 1 if k else 0
+    ws = np.empty((WORK_ROWS, max(widest, 256)))
     out = np.empty((max(m, 1), 4), np.int64)
     ctrl = np.empty((max(m, 1), 4, 2))
     count, failed = _fit_runs(x, y, arc, runs[:k, 0].copy(), runs[:k, 1].copy(), tangents[:k],
                               tol, ws, out, ctrl)
     t2 = clock()
     count = _merge(x, y, arc, out, ctrl, count, runs[:k, 2].copy(), failed, tol, ws)
+    kind, seg, cut = _segments(x, y, out, ctrl, count, first)
     if stages is not None:
         for name, seconds in (("prepare", t1 - t0), ("fit", t2 - t1), ("merge", clock() - t2)):
             stages[name] = stages.get(name, 0.0) + seconds
-    return (np.column_stack([x, y]), first, out[:count, 0].astype(np.int8),
-            out[:count, 1], out[:count, 2], ctrl[:count])
+    return x, y, first, kind, seg, cut

@@ -397,24 +397,30 @@ def sampled_miss(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, 
                  t0y: float, t1x: float, t1y: float, tol: float,
                  ws: np.ndarray) -> tuple[float, int]:  # pragma: no cover - compiled
     """``fit_cubic.sampled_misses`` for the one run ``a..b`` (at least ``SAMPLES`` points):
-    ``(error, split point)``."""
+    ``(error, split point)``; the split point only where the error exceeds ``tol``
+    (else ``a + 1``: the run is fitted in full next)."""
     sx, sy, sarc = ws[_SX], ws[_SY], ws[_SARC]
-    idx = np.empty(SAMPLES, np.int64)
     for j in range(SAMPLES):
-        idx[j] = a + ((b - a) * j) // (SAMPLES - 1)
-        sx[j], sy[j], sarc[j] = x[idx[j]], y[idx[j]], arc[idx[j]]
+        i = a + ((b - a) * j) // (SAMPLES - 1)
+        sx[j], sy[j], sarc[j] = x[i], y[i], arc[i]
     a1, a2, worst2 = _solve(sx, sy, sarc, 0, SAMPLES - 1, t0x, t0y, t1x, t1y, tol, ws)
+    miss = math.sqrt(worst2)
+    if miss <= tol:  # the full fit follows: no split point needed
+        return miss, a + 1
     w = _worst_inner(ws, SAMPLES)
+    # the samples either side of the worst one, and it
+    lo = a + ((b - a) * (w - 1)) // (SAMPLES - 1)
+    mid = a + ((b - a) * w) // (SAMPLES - 1)
+    hi = a + ((b - a) * (w + 1)) // (SAMPLES - 1)
     ox, oy = x[a], y[a]
     ex, ey = x[b] - ox, y[b] - oy
     k1x, k1y, k2x, k2y, k3x, k3y = local_power(a1, a2, ex, ey, t0x, t0y, t1x, t1y)
     u = ws[_BEST]
-    lo, hi = idx[w - 1], idx[w + 1]
     top = 0.0
     at = lo
     for i in range(lo, hi + 1):
-        left = w - 1 if i < idx[w] else w
-        s0, s1 = arc[idx[left]], arc[idx[left + 1]]
+        left = w - 1 if i < mid else w
+        s0, s1 = (arc[lo], arc[mid]) if i < mid else (arc[mid], arc[hi])
         t = u[left] + (u[left + 1] - u[left]) * ((arc[i] - s0) / (s1 - s0))
         px = t * (k1x + t * (k2x + t * k3x)) - (x[i] - ox)
         py = t * (k1y + t * (k2y + t * k3y)) - (y[i] - oy)
@@ -427,7 +433,7 @@ def sampled_miss(x: np.ndarray, y: np.ndarray, arc: np.ndarray, a: int, b: int, 
             top, at = e2, i
     if top != top:
         at = lo
-    return math.sqrt(worst2), min(max(at, a + 1), b - 1)
+    return miss, min(max(at, a + 1), b - 1)
 
 
 @_JIT
@@ -522,17 +528,14 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
         m = chords.shape[0]
         if m == 0:
             return -1
-        gap = np.empty(m)
-        far = np.empty(m)
-        lim = np.empty(m)
-        quick = np.zeros(m, np.bool_)
+        values = np.empty((3, m))  # per chord: its bound (-1: passed quickly), ends, limit
+        gap, far, lim = values[0], values[1], values[2]
         farbad = False
         for c in range(m):
             lo, hi = chords[c, 0], chords[c, 1]
             lim[c] = tol - chords[c, 3] * (hi - lo) ** 2 / 8.0
             if _own_segment(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1, lo,
                             hi) * (1.0 + 1e-12) <= lim[c]:
-                quick[c] = True
                 gap[c] = -1.0
                 continue
             gap[c], far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
@@ -540,7 +543,7 @@ def curve_gaps(x: np.ndarray, y: np.ndarray, a: int, b: int,
             farbad = farbad or far[c] > lim[c]
         if farbad:
             for c in range(m):
-                if quick[c]:
+                if gap[c] == -1.0:
                     far[c] = _chord_bound(x, y, k, ox, oy, a + int(chords[c, 2]), a, b - 1,
                                           chords[c, 0], chords[c, 1])[1]
             return int(chords[first_max(far, m), 2])
