@@ -1,7 +1,8 @@
 """Bend-kernel and end-to-end benchmark (figures for docs/performance.md).
 
 Prints, from one run: bend-kernel throughput (numpy and, when numba is
-installed, compiled) for 1,000,000 points on a 200-segment polyline beside a
+installed, compiled, beside the compiled loop as it was before its per-segment table,
+timed in turn) for 1,000,000 points on a 200-segment polyline beside a
 plain numpy affine transform of the same points; the naive normal-offset
 method; framing a moved path (flattening and ``bend.prepare``, as the editor's drag
 does every step), compiled beside the numpy passes; and end-to-end ``apply`` + SVG
@@ -12,6 +13,7 @@ the best of several repeats (the machine is shared; ratios matter more than abso
 from __future__ import annotations
 
 import contextlib
+import functools
 import time
 
 import numpy as np
@@ -37,6 +39,18 @@ def best(fn, repeats=7):
     return min(times)
 
 
+def interleaved(fns, rounds):
+    """Best time of each of ``fns`` (name → callable), the calls taken in turn, ``rounds``
+    times: on a shared machine every variant sees the same load."""
+    times = dict.fromkeys(fns, float("inf"))
+    for _ in range(rounds):
+        for name, fn in fns.items():
+            t = time.perf_counter()
+            fn()
+            times[name] = min(times[name], time.perf_counter() - t)
+    return times
+
+
 def kernel_figures(n=1_000_000):
     rng = np.random.default_rng(0)
     heading = np.cumsum(rng.uniform(-1.2, 1.2, 200))
@@ -50,29 +64,37 @@ def kernel_figures(n=1_000_000):
     rows = {"affine (numpy baseline)": best(lambda: pts @ m.T + 1.0),
             "bend, numpy": best(lambda: bend(bp, X, Y), 3),
             "naive normals, numpy": best(lambda: naive(bp, X, Y), 3)}
+    before = {}
     try:
         import numba
+        from bend_kernel_before import bend_before
 
         from skeletal.deform.bend_jit import bend_jit
 
-        for parallel in (False, True):  # compile outside the timing
-            bend_jit(bp, X[:10], Y[:10], parallel=parallel)
-        serial = "bend, compiled, 1 thread"
-        rows[serial] = best(lambda: bend_jit(bp, X, Y, parallel=False))
         threads = numba.get_num_threads()
-        rows[f"bend, compiled, {threads} threads (prange)"] = best(
-            lambda: bend_jit(bp, X, Y, parallel=True))
+        fns = {}
+        for parallel, label in ((False, "1 thread"), (True, f"{threads} threads (prange)")):
+            bend_jit(bp, X[:10], Y[:10], parallel=parallel)  # compile outside the timing
+            bend_before(bp, X[:10], Y[:10], parallel)
+            assert bend_jit(bp, X, Y, parallel=parallel).tobytes() == \
+                bend_before(bp, X, Y, parallel).tobytes()
+            fns[f"bend, compiled before, {label}"] = \
+                functools.partial(bend_before, bp, X, Y, parallel)
+            fns[f"bend, compiled, {label}"] = \
+                functools.partial(bend_jit, bp, X, Y, parallel=parallel)
+            before[f"bend, compiled, {label}"] = f"bend, compiled before, {label}"
+        rows.update(interleaved(fns, 11))
     except ImportError:
-        serial = None
+        pass
     base = rows["affine (numpy baseline)"]
     print(f"Bend kernel, {n:,} points on a 200-segment polyline (round joints):")
     for name, t in rows.items():
-        print(f"  {name:36s} {t * 1e3:8.1f} ms  {n / t / 1e6:8.1f} M points/s"
+        print(f"  {name:40s} {t * 1e3:8.1f} ms  {n / t / 1e6:8.1f} M points/s"
               f"  {t / base:6.1f}x affine")
-    print("| kernel | M points/s | x affine (numpy baseline) | x compiled, 1 thread |")
+    print("| kernel | M points/s | time, x affine (numpy baseline) | x compiled before |")
     print("|---|---|---|---|")
     for name, t in rows.items():
-        ratio = f"{rows[serial] / t:.2f}" if serial and "compiled" in name else ""
+        ratio = f"{rows[before[name]] / t:.2f}" if name in before else ""
         print(f"| {name} | {n / t / 1e6:.1f} | {t / base:.2f} | {ratio} |")
 
 

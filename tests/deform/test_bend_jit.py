@@ -31,12 +31,12 @@ def test_same_as_numpy(joint):
 def test_inconsistent_frames_are_refused_once_checked():
     from dataclasses import replace
 
-    from skeletal.deform.bend_jit import _CHECKED
+    from skeletal.deform.bend_jit import _FRAMES
     from skeletal.errors import GeometryError
 
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
     bend_jit(bp, np.array([1.0]), np.array([0.5]))
-    assert bp in _CHECKED  # frames checked once per path
+    assert bp in _FRAMES  # frames checked and built once per path
     for bad in (replace(bp, L=bp.L[:-1]), replace(bp, buckets=bp.buckets + 5)):
         with pytest.raises(GeometryError, match="inconsistent"):
             bend_jit(bad, np.array([1.0]), np.array([0.5]))
@@ -48,8 +48,8 @@ def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
     import skeletal.deform.kernel as dispatch
 
     calls = []
-    real = jit.bend_jit
-    monkeypatch.setattr(jit, "bend_jit", lambda *a: calls.append(1) or real(*a))
+    real = jit.bend_finite
+    monkeypatch.setattr(jit, "bend_finite", lambda *a: calls.append(1) or real(*a))
     getattr(dispatch._compiled, "cache_clear", lambda: None)()
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
     dispatch.bend_many(bp, np.array([1.0, 12.0]), np.array([0.5, -0.5]))
@@ -57,7 +57,7 @@ def test_kernel_switch_reaches_the_compiled_kernel(kernel, monkeypatch):
 
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
-def test_non_finite_input_is_refused_before_the_call(bad):
+def test_non_finite_input_is_refused(bad):
     from skeletal.errors import GeometryError
 
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "mitre", 4.0)
@@ -71,14 +71,14 @@ def test_huge_arc_lengths_stay_in_bounds():
     """The loop clamps its bucket index before converting it: a point at 2⁶⁴ (which made
     the float-to-int conversion wrap to a negative index) lands on the last segment."""
     from skeletal.deform.bend_jit import _serial as _kernel
+    from skeletal.deform.bend_jit import kernel_frames
 
     path = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
     bp = prepare(path, None, "bevel", 4.0)
     X = np.array([18446744073709551616.0, 1e300, -1e300, 5.0])
     Y = np.array([1.0, -1.0, 0.5, 0.0])
     out = np.empty((len(X), 2))
-    _kernel(X, Y, bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets, out)
+    assert _kernel(X, Y, kernel_frames(bp), out) == 0
     np.testing.assert_allclose(out, bend(bp, X, Y), rtol=1e-12)
 @pytest.mark.parametrize("joint", ["mitre", "round"])
 def test_parallel_is_the_serial_kernel(joint):
@@ -119,3 +119,31 @@ def test_same_as_numpy_at_the_fold_limit(scale, joint):
     Y = np.nextafter(Y, rng.choice([-np.inf, np.inf], len(X)))
     assert bend_jit(bp, X, Y).tobytes() == bend(bp, X, Y).tobytes()
     assert bend_jit(bp, X, Y, parallel=True).tobytes() == bend(bp, X, Y).tobytes()
+
+
+@pytest.mark.parametrize("scale", [1e-9, 1.0, 1e150])
+@pytest.mark.parametrize("joint", ["mitre", "round"])
+def test_clamp_skip_bound_is_below_every_limit(scale, joint):
+    """The per-segment offset below which the loop skips the clamp is at most the clamp's
+    limit anywhere on the segment (numpy's :func:`clamp_terms`), on either side; offsets
+    at that bound and one ulp either side bend to numpy's doubles."""
+    from skeletal.deform.bend import clamp_terms
+    from skeletal.deform.bend_jit import _SAFE, kernel_frames
+
+    rng = np.random.default_rng(8)
+    heading = np.cumsum(rng.uniform(-3.0, 3.0, 50))
+    steps = rng.uniform(0.05, 4, 50)[:, None] * np.column_stack([np.cos(heading),
+                                                                np.sin(heading)])
+    path = np.vstack([[0, 0], np.cumsum(steps, axis=0)])
+    bp = prepare(scale * np.vstack([path, path[-2]]), None, joint, 4.0)
+    hot = kernel_frames(bp)[0]
+    X = np.concatenate([rng.uniform(0, bp.length, 20_000), bp.S, bp.S[:-1] + 0.5 * bp.L])
+    for sign in (1.0, -1.0):
+        j, _, _, _, (seg, vlim, vlim1) = clamp_terms(bp, X, np.full(len(X), sign))
+        safe = hot[j, _SAFE + (sign < 0)]
+        assert np.all(safe <= np.minimum(seg, np.minimum(vlim, vlim1)))
+        Y = sign * np.concatenate([safe, np.nextafter(safe, np.inf),
+                                   np.nextafter(safe, -np.inf)])
+        Y = np.where(np.isfinite(Y), Y, 0.0)
+        XX = np.tile(X, 3)
+        assert bend_jit(bp, XX, Y).tobytes() == bend(bp, XX, Y).tobytes()

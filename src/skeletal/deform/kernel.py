@@ -26,18 +26,20 @@ def bend_many(bp: BendPath, X: np.ndarray, Y: np.ndarray) -> np.ndarray:
     """
     if use_compiled(len(X), JIT_MIN_NUMBERS):
         kernel = _compiled()
-        if kernel is not None and np.isfinite(X).all() and np.isfinite(Y).all():
-            bent: np.ndarray = kernel(bp, X, Y)
+        bent = None if kernel is None else kernel(bp, X, Y)
+        if bent is not None:
             return bent
     return bend(bp, X, Y)  # non-finite points too: their results are refused downstream
 
 
 @functools.cache
-def _compiled() -> Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray] | None:
+def _compiled() -> Callable[[BendPath, np.ndarray, np.ndarray], np.ndarray | None] | None:
+    """The compiled kernel (``None`` for input that is not all finite), if numba is
+    installed."""
     if os.environ.get(NO_JIT):
         return None
     try:
-        from skeletal.deform.bend_jit import bend_jit
+        from skeletal.deform.bend_jit import bend_finite
     except ImportError:
         return None
-    return bend_jit
+    return bend_finite

@@ -29,8 +29,8 @@ from typing import Any
 import numba
 import numpy as np
 
-from skeletal.deform.bend import BendPath
-from skeletal.deform.bend_jit import _serial, check_preconditions
+from skeletal.deform.bend_jit import _serial
+from skeletal.deform.bend_jit import kernel_frames as kernel_frames
 from skeletal.deform.refine_jit import (
     crossing_counts,
     crossings,
@@ -50,19 +50,11 @@ _jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 EDGES, SPLITS, FIXED, HALVING = 0, 1, 2, 3
 
 
-def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
-    """``bp``'s arrays in the compiled kernel's order, checked for it
-    (:class:`~skeletal.errors.GeometryError` if inconsistent)."""
-    check_preconditions(bp, np.zeros(0), np.zeros(0))
-    return (bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets)
-
-
 @_jit
 def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndarray, ...],
          sc: Any = None) -> np.ndarray:  # pragma: no cover
     """Rows ``(n, k)`` to the page: ``X + Y·sin φ``, ``Y·cos φ`` bent along ``frames``
-    (the :class:`~skeletal.deform.bend.BendPath` arrays in the kernel's order), plus
+    (:func:`~skeletal.deform.bend_jit.kernel_frames` of the path), plus
     columns 3:5 where ``k ≥ 5``."""
     n = rows.shape[0]
     xs = floats(sc, n)
@@ -71,9 +63,7 @@ def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndar
         xs[i] = rows[i, 0] + rows[i, 1] * sin_phi
         ys[i] = rows[i, 1] * cos_phi
     out = floats2(sc, n, 2)
-    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
-            frames[13], frames[14], out)
+    _serial(xs, ys, frames, out)
     if rows.shape[1] >= 5:
         for i in range(n):
             out[i, 0] += rows[i, 3]
@@ -98,9 +88,7 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
         xs[i] = x + y * sin_phi
         ys[i] = y * cos_phi
     out = floats2(sc, n, 2)
-    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
-            frames[13], frames[14], out)
+    _serial(xs, ys, frames, out)
     if a.shape[1] >= 5:
         for i in range(n):
             t, j = tm[i], ce[i]
