@@ -49,77 +49,102 @@ def _bend_points(X: np.ndarray, Y: np.ndarray, frames: tuple[np.ndarray, ...],
                  out: np.ndarray) -> int:  # pragma: no cover
     """Page positions of ``X``, ``Y`` into ``out``; returns how many inputs are not finite
     (their outputs are then meaningless, but every index stays in bounds)."""
-    hot, S, table, snext, P, joint, lpos, lneg, spos, sneg = frames
-    M = hot.shape[0]
-    nb = table.shape[0]
-    scale = nb / S[M]
     n = X.shape[0]
     bad = 0
     for blk in numba.prange((n + BLOCK - 1) // BLOCK):  # a plain range where not parallel
         i0 = blk * BLOCK
-        i1 = min(i0 + BLOCK, n)
+        m = min(BLOCK, n - i0)
         js = np.empty(BLOCK, np.intp)
         zone = np.empty(BLOCK, np.intp)
-        nonfinite = 0
-        for i in range(i0, i1):
-            # bucket lookup (past the end: the last bucket; NaN: j = 0), its usual single
-            # step without a branch, then scans either way: S[j] <= x < S[j+1]
-            x = X[i]
-            nonfinite += 0 if (abs(x) < math.inf) & (abs(Y[i]) < math.inf) else 1
-            f = x * scale
-            j = 0
-            if f > 0.0:
-                b = min(int(min(f, nb)), nb - 1)
-                j = table[b] + (snext[b] <= x)
-                while j < M - 1 and S[j + 1] <= x:
-                    j += 1
-                while j > 0 and S[j] > x:
-                    j -= 1
-            js[i - i0] = j
-        nz = 0
-        for i in range(i0, i1):
-            j = js[i - i0]
-            y = Y[i]
-            xi, D, A, bx, by, ypx, ypy = _frame(
-                X[i], hot[j, _S], hot[j, _L], hot[j, _B0], hot[j, _B1], hot[j, _A0],
-                hot[j, _A1], hot[j, _PX], hot[j, _PY], hot[j, _TX], hot[j, _TY],
-                hot[j, _N0X], hot[j, _N0Y], hot[j, _N1X], hot[j, _N1Y])
-            if not abs(y) <= hot[j, _SAFE + (y < 0.0)]:  # the clamp may bind: rarely
-                y = _clamped(y, j, xi, hot[j, _L], D, hot[j, _A0], hot[j, _B0], hot[j, _A1],
-                             hot[j, _B1], lpos, lneg, spos, sneg)
-            k = y / D
-            k = 0.0 if D <= 1e-12 else k
-            out[i, 0] = bx + k * ypx
-            out[i, 1] = by + k * ypy
-            L = hot[j, _L]
-            zone[nz] = i
-            nz += (y * A > (1.0 - xi) * L * D) | (y * A < -xi * L * D)  # past an end normal
-        for q in range(nz):
-            i = zone[q]
-            j = js[i - i0]
-            y = Y[i]
-            xi, D, A, bx, by, ypx, ypy = _frame(
-                X[i], hot[j, _S], hot[j, _L], hot[j, _B0], hot[j, _B1], hot[j, _A0],
-                hot[j, _A1], hot[j, _PX], hot[j, _PY], hot[j, _TX], hot[j, _TY],
-                hot[j, _N0X], hot[j, _N0Y], hot[j, _N1X], hot[j, _N1Y])
-            if not abs(y) <= hot[j, _SAFE + (y < 0.0)]:
-                y = _clamped(y, j, xi, hot[j, _L], D, hot[j, _A0], hot[j, _B0], hot[j, _A1],
-                             hot[j, _B1], lpos, lneg, spos, sneg)
-            L = hot[j, _L]
-            jf, jn = joint[j + 1], joint[j]
-            if y * A > (1.0 - xi) * L * D and jf >= BEVEL and y * hot[j, _A1] > 0.0:
-                out[i, 0], out[i, 1] = _joint_point(bx, by, P[j + 1, 0], P[j + 1, 1],
-                                                    hot[j, _N1X], hot[j, _N1Y], ypx, ypy, y,
-                                                    hot[j, _B1], jf == ROUND)
-            elif y * A < -xi * L * D and jn >= BEVEL and y * hot[j, _A0] < 0.0:
-                out[i, 0], out[i, 1] = _joint_point(bx, by, P[j, 0], P[j, 1], hot[j, _N0X],
-                                                    hot[j, _N0Y], ypx, ypy, y, hot[j, _B0],
-                                                    jn == ROUND)
-        bad += nonfinite
+        bad += _segments(X, Y, i0, m, frames[1], frames[2], frames[3], js)
+        nz = _mitre(X, Y, i0, m, frames[0], js, zone, out)
+        _slow(X, Y, i0, nz, zone, js, frames, out)
     return bad
 
 
 _jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
+
+
+@_jit
+def _segments(X: np.ndarray, Y: np.ndarray, i0: int, m: int, S: np.ndarray,
+              table: np.ndarray, snext: np.ndarray, js: np.ndarray) -> int:  # pragma: no cover
+    """Segment ``js[q]`` of each point ``i0 + q`` (``q < m``): a bucket lookup (past the
+    end: the last bucket; NaN: segment 0), its usual single step without a branch, then
+    scans either way until ``S[j] <= x < S[j+1]``. Returns how many points are not
+    finite."""
+    M = S.shape[0] - 1
+    nb = table.shape[0]
+    scale = nb / S[M]
+    nonfinite = 0
+    for q in range(m):
+        x = X[i0 + q]
+        nonfinite += 0 if (abs(x) < math.inf) & (abs(Y[i0 + q]) < math.inf) else 1
+        f = x * scale
+        j = 0
+        if f > 0.0:
+            b = min(int(min(f, nb)), nb - 1)
+            j = table[b] + (snext[b] <= x)
+            while j < M - 1 and S[j + 1] <= x:
+                j += 1
+            while j > 0 and S[j] > x:
+                j -= 1
+        js[q] = j
+    return nonfinite
+
+
+@_jit
+def _mitre(X: np.ndarray, Y: np.ndarray, i0: int, m: int, hot: np.ndarray, js: np.ndarray,
+           zone: np.ndarray, out: np.ndarray) -> int:  # pragma: no cover
+    """The mitre mapping of points ``i0 + q`` into ``out``, without a branch; the offsets
+    ``q`` of those it does not finish (the clamp may bind, or past an end normal) into
+    ``zone``, in order; returns their count."""
+    flag = np.empty(m, np.bool_)
+    for q in range(m):
+        i, j, y = i0 + q, js[q], Y[i0 + q]
+        xi, D, A, bx, by, ypx, ypy = _frame(
+            X[i], hot[j, _S], hot[j, _L], hot[j, _B0], hot[j, _B1], hot[j, _A0],
+            hot[j, _A1], hot[j, _PX], hot[j, _PY], hot[j, _TX], hot[j, _TY],
+            hot[j, _N0X], hot[j, _N0Y], hot[j, _N1X], hot[j, _N1Y])
+        k = 0.0 if D <= 1e-12 else y / D
+        out[i, 0] = bx + k * ypx
+        out[i, 1] = by + k * ypy
+        L = hot[j, _L]
+        flag[q] = ((not abs(y) <= hot[j, _SAFE + (y < 0.0)])
+                   | (y * A > (1.0 - xi) * L * D) | (y * A < -xi * L * D))
+    nz = 0
+    for q in range(m):
+        zone[nz] = q
+        nz += flag[q]
+    return nz
+
+
+@_jit
+def _slow(X: np.ndarray, Y: np.ndarray, i0: int, nz: int, zone: np.ndarray, js: np.ndarray,
+          frames: tuple[np.ndarray, ...], out: np.ndarray) -> None:  # pragma: no cover
+    """Points ``i0 + zone[:nz]`` again, with the clamp and the joint zones."""
+    hot, P, joint = frames[0], frames[4], frames[5]
+    for r in range(nz):
+        i, j = i0 + zone[r], js[zone[r]]
+        y = Y[i]
+        xi, D, A, bx, by, ypx, ypy = _frame(
+            X[i], hot[j, _S], hot[j, _L], hot[j, _B0], hot[j, _B1], hot[j, _A0],
+            hot[j, _A1], hot[j, _PX], hot[j, _PY], hot[j, _TX], hot[j, _TY],
+            hot[j, _N0X], hot[j, _N0Y], hot[j, _N1X], hot[j, _N1Y])
+        L, a0, b0, a1, b1 = hot[j, _L], hot[j, _A0], hot[j, _B0], hot[j, _A1], hot[j, _B1]
+        if not abs(y) <= hot[j, _SAFE + (y < 0.0)]:
+            y = _clamped(y, j, xi, L, D, a0, b0, a1, b1, frames[6], frames[7], frames[8],
+                         frames[9])
+        k = 0.0 if D <= 1e-12 else y / D
+        qx, qy = bx + k * ypx, by + k * ypy
+        jf, jn = joint[j + 1], joint[j]
+        if y * A > (1.0 - xi) * L * D and jf >= BEVEL and y * a1 > 0.0:
+            qx, qy = _joint_point(bx, by, P[j + 1, 0], P[j + 1, 1], hot[j, _N1X],
+                                  hot[j, _N1Y], ypx, ypy, y, b1, jf == ROUND)
+        elif y * A < -xi * L * D and jn >= BEVEL and y * a0 < 0.0:
+            qx, qy = _joint_point(bx, by, P[j, 0], P[j, 1], hot[j, _N0X], hot[j, _N0Y],
+                                  ypx, ypy, y, b0, jn == ROUND)
+        out[i, 0] = qx
+        out[i, 1] = qy
 
 
 @_jit
