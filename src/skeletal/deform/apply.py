@@ -168,8 +168,11 @@ class _Straight:
         """Full rows ``(n, 5)`` of the prepared points ``prep`` (anchors ``ids``) in piece ``k``."""
         base = self.frame(k, prep.px, prep.py, ids)
         origins = base
-        if prep.rigid.any():
-            origins = self.frame(k, prep.origin_px, prep.origin_py, ids)
+        if prep.rigid.any():  # only the rigid vertices' origins are used (the frame is per point)
+            rigid = prep.rigid
+            origins = np.zeros_like(base)
+            origins[rigid] = self.frame(k, prep.origin_px[rigid], prep.origin_py[rigid],
+                                        ids[rigid], memo=False)
         D = rigid_correction(prep.rigid, base, origins, self.page, self.rigid_angle)
         return np.concatenate([base, D], axis=1)
 
