@@ -13,7 +13,8 @@ path), with a fresh evaluation (the path framed anew; the definitions' prepared
 flesh is kept beside them) and loaded and drawn anew (new definitions:
 everything flattened and framed), and drawn
 again with refinement returning to Python for each halving round's mapping (the
-path before refinement ran in one compiled call) as that row's baseline. The
+path before refinement ran in one compiled call) and with every piece's midpoint
+bent and tested (before refinement's chord bound) as those rows' baselines. The
 default is one thread for numba (the target is per core); pass
 ``--threads N`` to change it.
 
@@ -30,6 +31,7 @@ from dataclasses import replace
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
 from bench_inkscape import segments, written_error
+from bench_reapply import without_chord_bound
 
 import skeletal
 from skeletal.api import evaluation, render_bytes
@@ -116,6 +118,8 @@ def main(threads: int = 1):
             lambda: skeletal.load(doc).picture()),
         "picture (apply), drawn again, refinement mapping per round": without_fused_refinement(
             lambda: best(lambda: loaded.picture(), 20)),
+        "picture (apply), drawn again, every midpoint bent and tested": without_chord_bound(
+            lambda: best(lambda: loaded.picture(), 20)),
         "SVG, cubics fitted (default)": best(lambda: render_bytes(pic, ".svg")),
         "SVG, cubics fitted by the numpy passes": numpy_fitter(
             lambda: best(lambda: render_bytes(pic, ".svg"))),
@@ -152,6 +156,9 @@ def main(threads: int = 1):
     round_row = rows["picture (apply), drawn again, refinement mapping per round"]
     print(f"| apply drawn again, refinement in one compiled call vs mapping per round | "
           f"{fused_row * 1e3:.2f} ms | {round_row * 1e3:.2f} ms | {round_row / fused_row:.2f}x |")
+    every_row = rows["picture (apply), drawn again, every midpoint bent and tested"]
+    print(f"| apply drawn again, chord bound vs every midpoint bent and tested | "
+          f"{fused_row * 1e3:.2f} ms | {every_row * 1e3:.2f} ms | {every_row / fused_row:.2f}x |")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():

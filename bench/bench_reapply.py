@@ -10,7 +10,8 @@ beside the definition), re-application
 along the moved path with one evaluation kept across steps (its prepared
 flesh reused) and refinement's share of it, the same with refinement returning
 to Python for each halving round's mapping (before it ran in one compiled
-call), and, as the baseline, the bend
+call) and with every piece's midpoint bent and tested (before the chord
+bound of :mod:`skeletal.deform.refine_bound`), and, as the baseline, the bend
 kernel alone over the flesh's vertices in the straight frame (the least any
 re-application must do).
 
@@ -33,6 +34,7 @@ from skeletal.deform.apply import flesh_picture
 from skeletal.deform.kernel import bend_many
 from skeletal.deform.mapping import bend_path
 from skeletal.deform.prepared import prepare
+from skeletal.deform.refine_bound import COLUMNS, XHI, XLO
 from skeletal.geometry.svgpath import parse_path
 from skeletal.model import Application, PathShape, Stroke, Style
 from skeletal.model.stroke import Anchor
@@ -85,6 +87,8 @@ def main(steps: int = 40):
                                                              steps),
         "re-application, refinement mapping per round": without_fused_refinement(
             lambda: best(lambda: apply(next(drag), kept), steps)),
+        "re-application, every midpoint bent and tested": without_chord_bound(
+            lambda: best(lambda: apply(next(drag), kept), steps)),
     }
     base = rows["bend kernel over the flesh (baseline)"]
     framed = len(kept.cache.store("bend_path")) - 1  # each moved path is framed once
@@ -103,12 +107,17 @@ def main(steps: int = 40):
     print(f"  refinement's share of a re-application: {share:.0%} "
           f"(mapping per round: {before:.0%})")
     print(f"  refinement in one compiled call: re-application {per_round / again:.2f}x faster")
+    unbound = rows["re-application, every midpoint bent and tested"]
+    unbound_share = without_chord_bound(lambda: refinement_share(apps, kept))
+    print(f"  chord bound: re-application {unbound / again:.2f}x faster, refinement's share "
+          f"{share:.0%} against {unbound_share:.0%} testing every midpoint")
     print("| step | time | x baseline |")
     print("|---|---|---|")
     for name, t in rows.items():
         print(f"| {name} | {t * 1e3:.2f} ms | {t / base:.1f} |")
     print(f"| refinement's share of a re-application | {share:.0%} | |")
     print(f"| the same, refinement mapping per round | {before:.0%} | |")
+    print(f"| the same, every midpoint bent and tested | {unbound_share:.0%} | |")
 
 
 def without_fused_refinement(measure):
@@ -120,6 +129,24 @@ def without_fused_refinement(measure):
         return measure()
     finally:
         refine_module._fused = fused
+
+
+def without_chord_bound(measure):
+    """``measure()`` with refinement bending and testing every piece's midpoint (no segment
+    of the path bounds its pieces: :mod:`skeletal.deform.refine_bound` switched off)."""
+    table = refine_module.segment_table
+
+    def unbounded(bp):
+        off = np.zeros((len(bp.L), COLUMNS))
+        off[:, XLO], off[:, XHI] = np.inf, -np.inf
+        off.setflags(write=False)
+        return off
+
+    refine_module.segment_table = unbounded
+    try:
+        return measure()
+    finally:
+        refine_module.segment_table = table
 
 
 def refinement_share(apps, kept) -> float:
