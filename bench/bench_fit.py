@@ -11,6 +11,13 @@ segment counts, and what a new process pays once to load the compiled
 fitter from numba's cache. Times are the best of several repeats (the
 machine is shared; ratios matter more than absolute figures).
 
+Beside them, from the same run, the compiled fitter as it was before its
+speed-ups (commit ``BEFORE``, exported with ``git archive`` into a
+directory under the system's temporary one, compiled there once and timed in
+a subprocess, alternately with the current one): its whole call, its stages
+and its segment count. Skipped with a message where git or that commit is
+missing.
+
 Run as ``python bench/bench_fit.py``.
 """
 
@@ -20,6 +27,8 @@ import contextlib
 import os
 import subprocess
 import sys
+import tempfile
+from pathlib import Path
 
 import numpy as np
 from bench_bend import best, flesh_3000, path_20_beziers_10_corners
@@ -44,6 +53,109 @@ fit.fit_ring(np.c_[np.cos(th), np.sin(th)] * 50, False, 0.05)
 t2 = time.perf_counter()
 print(t1 - t0, t2 - t1)
 """
+
+
+#: The commit whose compiled fitter the current one is compared with.
+BEFORE = "c4614ce"
+
+#: Run in a new process on either source tree: ``fit._fit`` of the saved rings, best
+#: CPU seconds of the whole call and of each compiled stage (the fitter runs on the
+#: calling thread: its CPU time is the wall time of a quiet machine, and on a loaded
+#: one it leaves out the waits for a core), and the segment count.
+_TIMED = """
+import sys, time, types
+import numpy as np
+from skeletal.geometry import fit, fit_jit
+from skeletal.geometry.fit_jit import fit_rings
+fit_jit.time = types.SimpleNamespace(perf_counter=time.thread_time)
+data = np.load(sys.argv[1])
+rings = [data[f"r{i}"] for i in range(int(data["count"]))]
+closed = [bool(c) for c in data["closed"]]
+tol, repeats = float(data["tolerance"]), int(sys.argv[2])
+fit.JIT_MIN_NUMBERS = 1
+out = fit._fit(rings, closed, tol, 35.0)
+whole = np.inf
+for _ in range(repeats):
+    t = time.thread_time()
+    fit._fit(rings, closed, tol, 35.0)
+    whole = min(whole, time.thread_time() - t)
+stages = {}
+for _ in range(repeats):
+    s = {}
+    fit_rings(rings, closed, tol, 35.0, s)
+    for k, v in s.items():
+        stages[k] = min(stages.get(k, np.inf), v)
+print(whole, sum(sp.segment_count for sp in out),
+      " ".join(f"{k}={v}" for k, v in stages.items()))
+"""
+
+
+def export_before() -> Path | None:
+    """The ``src`` tree of commit ``BEFORE``, exported once into a temporary directory
+    (kept, with its numba cache, for later runs), or ``None`` where git cannot."""
+    root = Path(__file__).resolve().parent.parent
+    where = Path(tempfile.gettempdir()) / f"skeletal-bench-fit-{BEFORE}"
+    if (where / "src" / "skeletal").is_dir():
+        return where / "src"
+    try:
+        tar = subprocess.run(["git", "-C", str(root), "archive", BEFORE, "src"],
+                             capture_output=True, check=True).stdout
+        where.mkdir(parents=True, exist_ok=True)
+        subprocess.run(["tar", "-x", "-C", str(where)], input=tar, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return where / "src"
+
+
+def timed_tree(src: str, data: str, repeats: int) -> tuple[float, int, dict[str, float]]:
+    """``(whole seconds, segments, stage seconds)`` of the fitter in the tree ``src``."""
+    env = dict(os.environ, PYTHONPATH=src)
+    out = subprocess.run([sys.executable, "-c", _TIMED, data, str(repeats)],
+                         capture_output=True, text=True, env=env, check=True).stdout.split()
+    stages = {k: float(v) for k, v in (item.split("=") for item in out[2:])}
+    return float(out[0]), int(out[1]), stages
+
+
+def before_and_now(rings, tolerance: float, rounds: int = 3, repeats: int = 40):
+    """The fitter of ``BEFORE`` and the current one timed alternately in new processes
+    (best of ``rounds × repeats`` calls each), or ``None`` without git."""
+    old = export_before()
+    if old is None:
+        return None
+    now = str(Path(__file__).resolve().parent.parent / "src")
+    with tempfile.TemporaryDirectory() as tmp:
+        data = os.path.join(tmp, "rings.npz")
+        np.savez(data, count=len(rings), closed=[c for _, c in rings], tolerance=tolerance,
+                 **{f"r{i}": p for i, (p, _) in enumerate(rings)})
+        timed_tree(str(old), data, 1)  # compiles the old tree once (numba cache)
+        best_of: dict[str, tuple[float, int, dict[str, float]]] = {}
+        for _ in range(rounds):
+            for name, src in (("before", str(old)), ("now", now)):
+                whole, segments, stages = timed_tree(src, data, repeats)
+                if name in best_of:
+                    w, _, s = best_of[name]
+                    whole = min(whole, w)
+                    stages = {k: min(v, s[k]) for k, v in stages.items()}
+                best_of[name] = (whole, segments, stages)
+    return best_of
+
+
+def print_before_and_now(figures) -> None:
+    """Ready-to-paste rows: the fitter before and now, whole call and stages, segments."""
+    if figures is None:
+        print(f"(fitter of {BEFORE} not compared: git or that commit is missing)")
+        return
+    (w0, n0, s0), (w1, n1, s1) = figures["before"], figures["now"]
+    print(f"| compiled fitter, same run, CPU time | {BEFORE} (before) | now | before / now |")
+    print("|---|---|---|---|")
+    print(f"| whole call (`fit._fit`, all rings) | {w0 * 1e3:.2f} ms | {w1 * 1e3:.2f} ms "
+          f"| {w0 / w1:.2f}× |")
+    for name in s0:
+        print(f"| stage: {name} | {s0[name] * 1e3:.2f} ms | {s1[name] * 1e3:.2f} ms "
+              f"| {s0[name] / s1[name]:.2f}× |")
+    rest0, rest1 = w0 - sum(s0.values()), w1 - sum(s1.values())
+    print(f"| Python around the compiled call | {rest0 * 1e3:.2f} ms | {rest1 * 1e3:.2f} ms | |")
+    print(f"| segments | {n0:,} | {n1:,} | |")
 
 
 @contextlib.contextmanager
@@ -174,6 +286,8 @@ def main():
     fits, rounds = work(pic, tolerance)
     print(f"| work | {fits:,} cubic fits, {rounds:,} point-rounds of least squares "
           f"({rounds / vertices:.1f} per input vertex) | |")
+    if fit._compiled() is not None:
+        print_before_and_now(before_and_now(rings, tolerance))
 
 
 if __name__ == "__main__":

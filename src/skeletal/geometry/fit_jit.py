@@ -68,13 +68,13 @@ def _first_reaching(v: np.ndarray, lo: int, hi: int, at: float) -> int:  # pragm
 
 
 @_JIT
-def _cuts(arc: np.ndarray, a: int, b: int, split: int,
-          miss: float) -> np.ndarray:  # pragma: no cover - compiled
-    """The nodes ``a < … < b`` that cut a failed run (``fit._split_runs``)."""
+def _cuts(arc: np.ndarray, a: int, b: int, split: int, miss: float,
+          nodes: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """The nodes ``a < … < b`` that cut a failed run (``fit._split_runs``), written into
+    ``nodes`` (at least ``b - a + 1`` long) and returned as its first ones."""
     m = int(min(np.floor(SPLIT * fmax(miss, 0.0) ** 0.25), float(b - a)))
     if m < 3:
         m = 2
-    nodes = np.empty(m + 1, np.int64)
     nodes[0] = a
     count = 1
     for j in range(1, m):
@@ -99,6 +99,7 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
     n_pts = x.shape[0]
     stack = np.empty((n_pts + ra.shape[0], 7))  # a, b, t0x, t0y, t1x, t1y, task
     failed = np.empty(n_pts, np.int64)
+    cut_buffer = np.empty(n_pts + 1, np.int64)
     n_failed = 0
     count = 0
     top = 0
@@ -125,7 +126,7 @@ def _fit_runs(x: np.ndarray, y: np.ndarray, arc: np.ndarray, ra: np.ndarray, rb:
             continue
         failed[n_failed] = a * n_pts + b
         n_failed += 1
-        nodes = _cuts(arc, a, b, split, err / tol)
+        nodes = _cuts(arc, a, b, split, err / tol, cut_buffer)
         # pieces pushed right to left, each inner node taking the local tangent
         sx, sy = t1x, t1y
         for i in range(nodes.shape[0] - 2, -1, -1):
@@ -191,11 +192,11 @@ def _merge(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray, ctrl:
     while count > 1:
         found = False
         for q in range(count - 1):
-            k, nxt = out[q], out[q + 1]
-            c = (nxt[0] == k[0] and run_ring[nxt[3]] == run_ring[k[3]] and not tried[q]
-                 and (k[0] == LINE or nxt[3] == k[3]))
+            kind, task, later = out[q, 0], out[q, 3], out[q + 1, 3]
+            c = (out[q + 1, 0] == kind and run_ring[later] == run_ring[task] and not tried[q]
+                 and (kind == LINE or later == task))
             if c:
-                key = k[1] * n_pts + nxt[2]
+                key = out[q, 1] * n_pts + out[q + 1, 2]
                 i = np.searchsorted(failed, key)
                 c = not (i < failed.shape[0] and failed[i] == key)
             cand[q] = c
@@ -203,6 +204,7 @@ def _merge(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray, ctrl:
         if not found:
             break
         head = 0
+        lowest = count  # the first piece merged with the next in this round
         for q in range(count - 1):
             merged[q] = False
             if not cand[q]:
@@ -213,21 +215,32 @@ def _merge(x: np.ndarray, y: np.ndarray, arc: np.ndarray, out: np.ndarray, ctrl:
                 continue
             if _merge_pair(x, y, arc, out, ctrl, q, tol, ws):
                 merged[q] = True
+                lowest = min(lowest, q)
                 tried[q] = False
                 if q > 0:
                     tried[q - 1] = False
             else:
                 tried[q] = True
-        kept = 0
-        for q in range(count):
-            if q > 0 and merged[q - 1]:
-                continue
-            out[kept] = out[q]
-            ctrl[kept] = ctrl[q]
-            tried[kept] = tried[q]
-            kept += 1
-        count = kept
+        count = _drop_merged(out, ctrl, tried, merged, count, lowest)
     return count
+
+
+@_JIT
+def _drop_merged(out: np.ndarray, ctrl: np.ndarray, tried: np.ndarray, merged: np.ndarray,
+                 count: int, lowest: int) -> int:  # pragma: no cover - compiled
+    """The pieces after a merged one (``merged[q - 1]``) removed, in place, element by
+    element from the first merge on (``lowest``); returns the new count."""
+    kept = lowest + 1
+    for q in range(lowest + 1, count):
+        if merged[q - 1]:
+            continue
+        for j in range(4):
+            out[kept, j] = out[q, j]
+        for i in range(4):
+            ctrl[kept, i, 0], ctrl[kept, i, 1] = ctrl[q, i, 0], ctrl[q, i, 1]
+        tried[kept] = tried[q]
+        kept += 1
+    return min(kept, count)
 
 
 @_JIT

@@ -31,12 +31,6 @@ def _next(i: int, n: int) -> int:  # pragma: no cover - compiled
     return i + 1 if i + 1 < n else 0
 
 
-@_JIT
-def _shift(i: int, k: int, n: int) -> int:  # pragma: no cover - compiled
-    """``(i + k) % n`` for ``0 ≤ i, k < n``."""
-    return i + k if i + k < n else i + k - n
-
-
 @_typed("(float64[::1], float64[::1], int64, int64, boolean, float64, float64[::1], "
         "float64[::1], int64)")
 def _dedupe(x: np.ndarray, y: np.ndarray, lo: int, hi: int, closed: bool, eps: float,
@@ -232,21 +226,22 @@ def _runs(px: np.ndarray, py: np.ndarray, at: int, m: int, closed: bool, brk: np
         runs[k, 0], runs[k, 1], runs[k, 2] = at, at + m, ring
         tangents[k, 0], tangents[k, 1], tangents[k, 2], tangents[k, 3] = tx, ty, tx, ty
         return k + 1
-    if closed:
+    if closed:  # turned to start at the first break: ``a[i] = a[(i + first) % m]``
+        rest = m - first
         for arr in (px, py):
             tmp[:m] = arr[at:at + m]
-            for i in range(m):
-                arr[at + i] = tmp[_shift(i, first, m)]
+            arr[at:at + rest] = tmp[first:m]
+            arr[at + rest:at + m] = tmp[:first]
             arr[at + m] = arr[at]
         for arr in (sx, sy):
             tmp[:m] = arr[:m]
-            for i in range(m):
-                arr[i] = tmp[_shift(i, first, m)]
+            arr[:rest] = tmp[first:m]
+            arr[rest:m] = tmp[:first]
             arr[m] = arr[0]
+        marks = brk[:m].copy()
+        brk[:rest] = marks[first:m]
+        brk[rest:m] = marks[:first]
         brk[m] = True
-        tmp[:m] = brk[:m]
-        for i in range(m):
-            brk[i] = tmp[_shift(i, first, m)] != 0.0
     last = 0
     for i in range(1, m + 1 if closed else m):
         if brk[i]:
