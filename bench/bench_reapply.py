@@ -136,7 +136,7 @@ def without_chord_bound(measure):
     of the path bounds its pieces: :mod:`skeletal.deform.refine_bound` switched off)."""
     table = refine_module.segment_table
 
-    def unbounded(bp):
+    def unbounded(bp, rows=None):
         off = np.zeros((len(bp.L), COLUMNS))
         off[:, XLO], off[:, XHI] = np.inf, -np.inf
         off.setflags(write=False)

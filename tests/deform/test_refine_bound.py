@@ -171,3 +171,20 @@ def test_the_compiled_filter_makes_the_same_decisions():
                                         <= tol))
                 got = uncertain(ce, c0, c1, a, b, 0.2, 0.98, bp.S, table, tol, None)
                 assert got.tolist() == want.tolist()
+
+
+@pytest.mark.parametrize("joint", ["mitre", "bevel", "round"])
+def test_the_compiled_table_is_the_numpy_twins(joint):
+    pytest.importorskip("numba")
+    from skeletal.deform.refine_bound import COLUMNS, _table
+    from skeletal.deform.refine_bound_jit import table_rows
+
+    rng = np.random.default_rng(11)
+    for m in (1, 2, 7, 60):
+        path = _path(rng, m)
+        path[rng.random(m + 1) < 0.1] += 1e-13  # near-repeated vertices
+        bp = prepare(path, joint=joint)
+        got = np.empty((len(bp.L), COLUMNS))
+        table_rows(bp.S, bp.L, bp.B, bp.joint, bp.a0, bp.b0, bp.a1, bp.b1, bp.limit_pos,
+                   bp.limit_neg, bp.points, got)
+        assert got.tobytes() == _table(bp).tobytes()

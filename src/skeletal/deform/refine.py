@@ -180,7 +180,7 @@ def _sure(plain: PlainMap, a: np.ndarray, b: np.ndarray, tolerance: float) -> Su
     """The pieces of edges ``a → b`` that :func:`~skeletal.deform.refine_bound.chord_bounds`
     puts within ``tolerance`` under ``plain``."""
     def sure(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray) -> np.ndarray:
-        bounds = chord_bounds(plain.bp, segment_table(plain.bp), plain.sin_phi, plain.cos_phi,
+        bounds = chord_bounds(plain.bp, _segment_table(plain.bp), plain.sin_phi, plain.cos_phi,
                               a, b, ce, c0, c1)
         return np.asarray(bounds <= tolerance)
 
@@ -326,7 +326,7 @@ def _refined_fused(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.nd
         np.ascontiguousarray(ring_refine, np.bool_), partitions, float(tolerance),
         0 if pieces is not None else MAX_DEPTH, -1 if pieces is None else int(pieces),
         float(length), float(plain.sin_phi), float(plain.cos_phi), frames,
-        segment_table(plain.bp), state, log, scratch)
+        _segment_table(plain.bp), state, log, scratch)
     _keep_scratch(scratch)
     if not ok:
         return None
@@ -363,6 +363,14 @@ def _keep_scratch(space: Scratch) -> None:
     nf, ni = max(len(space[0]), need_f + need_f // 4), max(len(space[1]), need_i + need_i // 4)
     if 8 * (nf + ni) <= SCRATCH_BYTES:
         _threads.scratch = (np.empty(nf), np.empty(ni, np.int64), np.zeros(4, np.int64))
+
+
+def _segment_table(bp: BendPath) -> np.ndarray:
+    """:func:`~skeletal.deform.refine_bound.segment_table`, its rows filled by the compiled
+    twin where the compiled loops run."""
+    loops = _fused() if use_compiled(len(bp.L), JIT_MIN_NUMBERS) else None
+    rows = None if loops is None else loops.table_rows
+    return segment_table(bp, rows)
 
 
 @functools.cache

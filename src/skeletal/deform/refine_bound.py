@@ -26,6 +26,7 @@ framed path); :func:`chord_bounds` is the numpy twin of
 from __future__ import annotations
 
 import weakref
+from collections.abc import Callable
 
 import numpy as np
 
@@ -49,11 +50,23 @@ D_MIN = 1e-9
 _TABLES: weakref.WeakKeyDictionary[BendPath, np.ndarray] = weakref.WeakKeyDictionary()
 
 
-def segment_table(bp: BendPath) -> np.ndarray:
-    """Per-segment constants of the bound ``(M, COLUMNS)`` (read-only, kept per path)."""
+#: Fills a table's rows from the path's arrays (the compiled twin of :func:`_table`).
+Rows = Callable[..., None]
+
+
+def segment_table(bp: BendPath, rows: Rows | None = None) -> np.ndarray:
+    """Per-segment constants of the bound ``(M, COLUMNS)`` (read-only, kept per path),
+    filled by ``rows`` (:func:`skeletal.deform.refine_bound_jit.table_rows`) if given."""
     table = _TABLES.get(bp)
     if table is None:
-        table = _TABLES[bp] = _table(bp)
+        if rows is None:
+            table = _table(bp)
+        else:
+            table = np.empty((len(bp.L), COLUMNS))
+            rows(bp.S, bp.L, bp.B, bp.joint, bp.a0, bp.b0, bp.a1, bp.b1, bp.limit_pos,
+                 bp.limit_neg, bp.points, table)
+            table.setflags(write=False)
+        _TABLES[bp] = table
     return table
 
 

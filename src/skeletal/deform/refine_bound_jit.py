@@ -5,12 +5,15 @@ fast-math: the same doubles)."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numba
 import numpy as np
 
+from skeletal.deform.bend import BEVEL, SMOOTH
 from skeletal.deform.refine_bound import (
+    D_MIN,
     FAR,
     INV_L,
     K1,
@@ -21,6 +24,7 @@ from skeletal.deform.refine_bound import (
     SC0,
     SC1,
     SC2,
+    SPILL,
     XHI,
     XLO,
     YNEG,
@@ -75,3 +79,41 @@ def uncertain(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndarray, b: 
         out[k] = i
         k += 1 - ok
     return out[:k]
+
+
+@_jit
+def table_rows(S: np.ndarray, L: np.ndarray, B: np.ndarray, joint: np.ndarray, a0: np.ndarray,
+               b0: np.ndarray, a1: np.ndarray, b1: np.ndarray, lpos: np.ndarray,
+               lneg: np.ndarray, P: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover
+    """:func:`skeletal.deform.refine_bound._table`'s rows into ``out`` ``(M, COLUMNS)``, one
+    segment at a time (the same arithmetic)."""
+    M = L.shape[0]
+    for j in range(M):
+        zl = j >= 1 and joint[j - 1] >= BEVEL
+        zh = j + 2 <= M and joint[j + 2] >= BEVEL
+        lo_spill = joint[j] == SMOOTH and not zl
+        hi_spill = joint[j + 1] == SMOOTH and not zh
+        slack = SPILL * (abs(S[j]) + L[j])
+        out[j, XLO] = S[j] - (slack if lo_spill else 0.0)
+        out[j, XHI] = S[j + 1] + (slack if hi_spill else 0.0)
+        mb = min(b0[j], b1[j])
+        Dlow = mb - abs(b1[j] - b0[j]) * (slack / L[j])
+        c = a1[j] * b0[j] - a0[j] * b1[j]
+        fold = L[j] * Dlow * mb / abs(c)
+        out[j, YPOS] = min(min(lpos[j], lpos[j + 1]), fold if c < 0.0 else math.inf) * (1.0 - REL)
+        out[j, YNEG] = min(min(lneg[j], lneg[j + 1]), fold if c > 0.0 else math.inf) * (1.0 - REL)
+        out[j, FAR] = a1[j] if joint[j + 1] >= BEVEL else 0.0
+        out[j, NEAR] = a0[j] if joint[j] >= BEVEL else 0.0
+        Cn = math.hypot(B[j + 1, 0] * b0[j] - B[j, 0] * b1[j],
+                        B[j + 1, 1] * b0[j] - B[j, 1] * b1[j])
+        out[j, INV_L] = 1.0 / L[j]
+        out[j, K1] = 2.0 * Cn / (Dlow * Dlow)
+        out[j, K2] = 2.0 * Cn * abs(b1[j] - b0[j]) / (Dlow * Dlow * Dlow)
+        out[j, SC0] = abs(P[j, 0]) + abs(P[j, 1]) + L[j]
+        out[j, SC1] = 1.0 / Dlow
+        out[j, SC2] = Cn / (Dlow * Dlow * L[j])
+        off = not Dlow > D_MIN or math.isnan(out[j, YPOS]) or math.isnan(out[j, YNEG])
+        for col in (XLO, XHI, FAR, NEAR, INV_L, K1, K2, SC0, SC1, SC2):
+            off = off or not math.isfinite(out[j, col])
+        if off:
+            out[j, XLO], out[j, XHI] = math.inf, -math.inf

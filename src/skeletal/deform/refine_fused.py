@@ -31,6 +31,7 @@ import numpy as np
 
 from skeletal.deform.bend_jit import _serial
 from skeletal.deform.bend_jit import kernel_frames as kernel_frames
+from skeletal.deform.refine_bound_jit import table_rows as table_rows
 from skeletal.deform.refine_bound_jit import uncertain
 from skeletal.deform.refine_jit import (
     crossing_counts,
