@@ -44,10 +44,11 @@ system-deps:
 demo: system-deps $(STAMP)
 	$(PY) -m skeletal.demo examples out
 
+# pytest runs on every core (pytest-xdist; idle workers take tests from busy ones).
 test: system-deps $(STAMP)
 	$(PY) -m ruff check src tests bench
 	$(PY) -m mypy
-	$(PY) -m pytest
+	$(PY) -m pytest -n auto --dist worksteal
 
 bench: system-deps $(STAMP)
 	for b in bench/bench_*.py; do $(PY) $$b; done

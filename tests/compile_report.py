@@ -4,7 +4,8 @@ Set the variable to a file name (``SKELETAL_COMPILE_REPORT=compiles.txt pytest``
 ``NUMBA_CACHE_DIR=$(mktemp -d)`` for a cold run) and the session ends by writing, per
 compiled function, how many signatures it was compiled for and the seconds its compiles
 took (wall, own time: the compiles of the functions it calls are counted for them), then
-the seconds per module and the tests that paid for the most compiling. numba broadcasts
+the seconds per module and the tests that paid for the most compiling. In a parallel run
+each worker writes its own file, named with the worker's id (``compiles.gw0.txt``). numba broadcasts
 the ``numba:compile`` event only for a compile, never for a load from its on-disk cache.
 """
 
@@ -112,5 +113,8 @@ def current_test(nodeid: str):
 
 
 def finish():
+    """Write the report; each worker of a parallel run (pytest-xdist) to its own file."""
     if RECORDER is not None:
-        RECORDER.write(Path(os.environ[VARIABLE]))
+        path = Path(os.environ[VARIABLE])
+        worker = os.environ.get("PYTEST_XDIST_WORKER")
+        RECORDER.write(path.with_name(f"{path.stem}.{worker}{path.suffix}") if worker else path)
