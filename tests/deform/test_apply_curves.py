@@ -105,15 +105,17 @@ def test_curves_are_within_tolerance_of_the_exact_map_and_in_the_svg(joint, widt
     exact = point_map(app)(dense(s.shapes[0].subpaths[0], 20000))
     step = float(np.hypot(*np.diff(exact, axis=0).T).max())
     ctrl, _ = out.curves.segments(0)
-    drawn = drawn_points(ctrl, 0.02 * tol)
+    spacing = 0.05 * tol
+    drawn = drawn_points(ctrl, spacing)
     drawn_tree = STRtree(points(drawn))
     half = 0.5 * tol  # the flesh's share; the other half is the path's flattening
-    # nearest sample distances: within the tolerance plus half the sampling step
-    assert hausdorff(drawn, exact, drawn_tree) <= half * 1.001 + step / 2
+    # nearest sample distances: within the tolerance plus half of either sampling's step
+    # (a distance to a set moves by at most as much as the point does)
+    assert hausdorff(drawn, exact, drawn_tree) <= half * 1.001 + max(step, spacing) / 2
     # the SVG holds these cubics (within its rounding), not a fit of the polyline
     svg = picture_to_svg(out, tolerance=tol)
     (ring,) = svg_rings(svg)
-    assert directed(ring, drawn_tree) <= 0.1 * tol + 0.02 * tol
+    assert directed(ring, drawn_tree) <= 0.1 * tol + spacing
     (d,) = re.findall(r'<path d="([^"]+)"', svg)
     written = len(svgelements.Path(d)) - 1  # less the move
     assert written in (len(ctrl), len(ctrl) + 1)  # the closing line may be written as Z

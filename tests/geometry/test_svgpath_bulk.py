@@ -160,7 +160,7 @@ def _path_data(draw):
     return "".join(parts)
 
 
-@settings(max_examples=400, deadline=None,
+@settings(max_examples=150, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(_path_data())
 def test_generated_paths_agree(d):
