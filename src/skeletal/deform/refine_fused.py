@@ -29,8 +29,9 @@ from typing import Any
 import numba
 import numpy as np
 
-from skeletal.deform.bend import BendPath
-from skeletal.deform.bend_jit import _serial, check_preconditions
+from skeletal.deform.bend_jit import _serial
+from skeletal.deform.bend_jit import kernel_frames as kernel_frames
+from skeletal.deform.refine_bound_jit import uncertain
 from skeletal.deform.refine_jit import (
     crossing_counts,
     crossings,
@@ -50,19 +51,11 @@ _jit = numba.njit(cache=True, fastmath=False, nogil=True, error_model="numpy")
 EDGES, SPLITS, FIXED, HALVING = 0, 1, 2, 3
 
 
-def kernel_frames(bp: BendPath) -> tuple[np.ndarray, ...]:
-    """``bp``'s arrays in the compiled kernel's order, checked for it
-    (:class:`~skeletal.errors.GeometryError` if inconsistent)."""
-    check_preconditions(bp, np.zeros(0), np.zeros(0))
-    return (bp.points, bp.S, bp.B, bp.joint, bp.T, bp.L, bp.a0, bp.b0, bp.a1, bp.b1,
-            bp.limit_pos, bp.limit_neg, bp.slope_pos, bp.slope_neg, bp.buckets)
-
-
 @_jit
 def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndarray, ...],
          sc: Any = None) -> np.ndarray:  # pragma: no cover
     """Rows ``(n, k)`` to the page: ``X + Y·sin φ``, ``Y·cos φ`` bent along ``frames``
-    (the :class:`~skeletal.deform.bend.BendPath` arrays in the kernel's order), plus
+    (:func:`~skeletal.deform.bend_jit.kernel_frames` of the path), plus
     columns 3:5 where ``k ≥ 5``."""
     n = rows.shape[0]
     xs = floats(sc, n)
@@ -71,9 +64,7 @@ def page(rows: np.ndarray, sin_phi: float, cos_phi: float, frames: tuple[np.ndar
         xs[i] = rows[i, 0] + rows[i, 1] * sin_phi
         ys[i] = rows[i, 1] * cos_phi
     out = floats2(sc, n, 2)
-    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
-            frames[13], frames[14], out)
+    _serial(xs, ys, frames, out)
     if rows.shape[1] >= 5:
         for i in range(n):
             out[i, 0] += rows[i, 3]
@@ -98,9 +89,7 @@ def _mapped_midpoints(ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, a: np.ndar
         xs[i] = x + y * sin_phi
         ys[i] = y * cos_phi
     out = floats2(sc, n, 2)
-    _serial(xs, ys, frames[0], frames[1], frames[2], frames[3], frames[4], frames[5],
-            frames[6], frames[7], frames[8], frames[9], frames[10], frames[11], frames[12],
-            frames[13], frames[14], out)
+    _serial(xs, ys, frames, out)
     if a.shape[1] >= 5:
         for i in range(n):
             t, j = tm[i], ce[i]
@@ -220,8 +209,8 @@ def _grown_f(a: np.ndarray, size: int, sc: Any) -> np.ndarray:  # pragma: no cov
 @_jit
 def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1: np.ndarray,
              a: np.ndarray, b: np.ndarray, tolerance: float, depth: int, sin_phi: float,
-             cos_phi: float, frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
-             sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+             cos_phi: float, frames: tuple[np.ndarray, ...], table: np.ndarray,
+             state: np.ndarray, log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine._halved`` with the nodes linked in edge order: every node's edge ``ne_``,
     fraction ``nt``, mapped point ``nq`` (``x, y`` pairs) and next node ``nn`` (-1 at an
     edge's end), in the twin's order (first pieces, then each round's midpoints), the
@@ -237,6 +226,9 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
     count = m
     ce, c0, c1, cq0, cq1 = pe, t0, t1, q0, q1
     for _ in range(depth):
+        # pieces the closed-form bound puts within tolerance pass without a test
+        keep = uncertain(ce, c0, c1, a, b, sin_phi, cos_phi, frames[1], table, tolerance, sc)
+        ce, c0, c1, cq0, cq1, cs = _kept(keep, ce, c0, c1, cq0, cq1, cs, sc)
         k = ce.shape[0]
         if k == 0:
             break
@@ -255,6 +247,22 @@ def _halving(pe: np.ndarray, t0: np.ndarray, t1: np.ndarray, q0: np.ndarray, q1:
                                           ne_, nt, nq, nn, sc)
         count += nb
     return ne_, nt, nq, nn, count, True
+
+
+@_jit
+def _kept(keep: np.ndarray, ce: np.ndarray, c0: np.ndarray, c1: np.ndarray, cq0: np.ndarray,
+          cq1: np.ndarray, cs: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+    """The pieces ``keep`` (indices, in order) of a round's pieces and their start nodes."""
+    n = keep.shape[0]
+    if n == ce.shape[0]:
+        return ce, c0, c1, cq0, cq1, cs
+    ke, k0, k1, ks = ints(sc, n), floats(sc, n), floats(sc, n), ints(sc, n)
+    kq0, kq1 = floats2(sc, n, 2), floats2(sc, n, 2)
+    for r in range(n):
+        i = keep[r]
+        ke[r], k0[r], k1[r], ks[r] = ce[i], c0[i], c1[i], cs[i]
+        kq0[r, 0], kq0[r, 1], kq1[r, 0], kq1[r, 1] = cq0[i, 0], cq0[i, 1], cq1[i, 0], cq1[i, 1]
+    return ke, k0, k1, kq0, kq1, ks
 
 
 @_jit
@@ -343,8 +351,8 @@ def _sorted(edge_of: np.ndarray, e: np.ndarray, ne_: np.ndarray, nt: np.ndarray,
 def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndarray,
                  ring_refine: np.ndarray, partitions: np.ndarray, tolerance: float, depth: int,
                  pieces: int, length: float, sin_phi: float, cos_phi: float,
-                 frames: tuple[np.ndarray, ...], state: np.ndarray, log: np.ndarray,
-                 sc: Any) -> tuple[Any, ...]:  # pragma: no cover
+                 frames: tuple[np.ndarray, ...], table: np.ndarray, state: np.ndarray,
+                 log: np.ndarray, sc: Any) -> tuple[Any, ...]:  # pragma: no cover
     """``refine.refine`` of finite rows ``pts`` mapped by :func:`page` (``pieces`` -1 for
     adaptive refinement), its working arrays taken from the scratch ``sc``
     (:func:`~skeletal.deform.refine_jit.floats`): page points, points per ring and
@@ -375,7 +383,7 @@ def refine_plain(pts: np.ndarray, ring_offsets: np.ndarray, ring_closed: np.ndar
     q_inner = page(rows, sin_phi, cos_phi, frames, sc)
     q0, q1 = piece_ends(pe, t0, inner, q_inner, e, nxt, mapped, sc)
     ne_, nt, nq, nn, count, ok = _halving(pe, t0, t1, q0, q1, a, b, tolerance, depth, sin_phi,
-                                          cos_phi, frames, state, log, sc)
+                                          cos_phi, frames, table, state, log, sc)
     if not ok:
         return refused
     head = ints(sc, ne)
