@@ -77,6 +77,11 @@ def warm(group: str) -> None:
         doc.picture()
         for item in doc.items:  # flesh mapped directly to cubics, refinement per round
             apply(replace(item, curves=True))
+        from skeletal.deform.bend import prepare
+        from skeletal.deform.bend_jit import bend_jit
+
+        bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "mitre", 4.0)
+        bend_jit(bp, np.linspace(-1, 21, 9), np.zeros(9), parallel=True)  # the threaded twin
     elif group == "write":
         picture = skeletal.load(_plain_document()).picture()
         render_bytes(picture, ".svg")
