@@ -63,8 +63,26 @@ def test_non_finite_input_is_refused(bad):
     bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "mitre", 4.0)
     with pytest.raises(GeometryError, match="finite"):
         bend_jit(bp, np.array([1.0, bad]), np.array([0.0, 0.0]))
+    X = np.linspace(-5.0, 25.0, 300_000)  # the parallel loop counts them too
+    for parallel in (False, True):
+        for column in (0, 1):
+            XY = [X.copy(), np.zeros_like(X)]
+            XY[column][123_457] = bad
+            with pytest.raises(GeometryError, match="finite"):
+                bend_jit(bp, *XY, parallel=parallel)
     with pytest.raises(GeometryError, match="as many"):
         bend_jit(bp, np.array([1.0, 2.0]), np.array([0.0]))
+
+
+def test_non_finite_points_go_through_numpy(kernel):
+    """``bend_many`` with a non-finite point gives numpy's result (NaN where numpy's is)."""
+    from skeletal.deform.kernel import bend_many
+
+    bp = prepare(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), None, "round", 4.0)
+    X = np.array([1.0, np.nan, 12.0, np.inf, 5.0] * 100)
+    Y = np.array([0.5, 0.0, -0.5, 1.0, -np.inf] * 100)
+    with np.errstate(invalid="ignore"):
+        np.testing.assert_array_equal(bend_many(bp, X, Y), bend(bp, X, Y))
 
 
 def test_huge_arc_lengths_stay_in_bounds():

@@ -110,7 +110,7 @@ def prepare(points: np.ndarray, corner: np.ndarray | None = None, joint: str = J
     """
     p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     c = np.ones(len(p), bool) if corner is None else np.asarray(corner, bool).copy()
-    if len(p) < 2 or not np.all(np.isfinite(p)):
+    if len(p) < 2 or not np.isfinite(p).all():
         raise GeometryError("a path needs at least two finite points", "path")
     kind = JOINT_CODES[Joint.of(joint, "joint")]
     jit = _compiled() if use_compiled(len(p), JIT_MIN_VERTICES) else None
